@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(illum VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ILLUM_WERROR "Treat warnings as errors" OFF)
+option(ILLUM_BUILD_TESTS "Build the test suite" ON)
+option(ILLUM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(illum_warnings INTERFACE)
+target_compile_options(illum_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(ILLUM_WERROR)
+  target_compile_options(illum_warnings INTERFACE -Werror)
+endif()
+if(ILLUM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(ILLUM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,73 @@
+// Cook-Torrance microfacet reflection (Cook & Torrance 1982), in the form of
+// Walter et al. 2007 and Karis 2013 as the spec states it:
+//   f_r = (1 - F)(1 - metallic) base_color / pi  +  D G F / (4 (n.s)(n.v))
+// and the bracket of the illumination equation is pi f_r (n.s), so that a
+// white Lambertian lobe gives the same image as the lambert model.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+#include "illum/brdf/reflectance.h"
+
+namespace illum {
+
+namespace microfacet {
+
+// GGX / Trowbridge-Reitz normal distribution (Walter et al. 2007, eq. 33).
+inline float distribution_ggx(float n_dot_h, float alpha) {
+  float a2 = alpha * alpha;
+  float d = n_dot_h * n_dot_h * (a2 - 1) + 1;
+  return a2 / (kPi * d * d);
+}
+
+// Height-correlated Smith masking-shadowing folded with the 1/(4 n.s n.v)
+// denominator: V = G2 / (4 n.s n.v) (Heitz 2014, eq. 99; Filament's
+// V_SmithGGXCorrelated). Finite at n.v = 0 because n.s > 0 and alpha > 0.
+inline float visibility_smith_ggx_correlated(float n_dot_v, float n_dot_s, float alpha) {
+  float a2 = alpha * alpha;
+  float lambda_v = n_dot_s * std::sqrt(n_dot_v * n_dot_v * (1 - a2) + a2);
+  float lambda_s = n_dot_v * std::sqrt(n_dot_s * n_dot_s * (1 - a2) + a2);
+  return 0.5f / (lambda_v + lambda_s);
+}
+
+// Schlick's Fresnel approximation (Schlick 1994).
+inline Rgb fresnel_schlick(float v_dot_h, Rgb f0) {
+  float m = 1 - std::clamp(v_dot_h, 0.0f, 1.0f);
+  float m5 = m * m * m * m * m;
+  return f0 + (Rgb{1, 1, 1} - f0) * m5;
+}
+
+}  // namespace microfacet
+
+struct CookTorrance {
+  static constexpr std::string_view kModel = "cook-torrance";
+
+  Rgb base_color;
+  float alpha;     // roughness^2, at least 1e-3 (spec)
+  float metallic;
+
+  static CookTorrance from(const MaterialCoefficients& c) {
+    return {c.base_color, std::max(c.roughness * c.roughness, 1e-3f), c.metallic};
+  }
+
+  Rgb f0() const { return lerp(Rgb{0.04f, 0.04f, 0.04f}, base_color, metallic); }
+
+  Reflectance reflect(Vec3 n, Vec3 s, Vec3 v) const {
+    float n_dot_s = dot(n, s);
+    if (n_dot_s <= 0) return {};
+    float n_dot_v = std::max(dot(n, v), 0.0f);
+    Vec3 h = normalize(s + v);
+    float n_dot_h = std::max(dot(n, h), 0.0f);
+    Rgb f = microfacet::fresnel_schlick(dot(v, h), f0());
+    float dv = microfacet::distribution_ggx(n_dot_h, alpha) *
+               microfacet::visibility_smith_ggx_correlated(n_dot_v, n_dot_s, alpha);
+    // pi f_r (n.s): the diffuse lobe's 1/pi cancels against pi.
+    Rgb diffuse = (Rgb{1, 1, 1} - f) * base_color * ((1 - metallic) * n_dot_s);
+    Rgb specular = f * (kPi * dv * n_dot_s);
+    return {diffuse, specular};
+  }
+};
+
+}  // namespace illum

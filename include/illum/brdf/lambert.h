@@ -1,0 +1,23 @@
+// Lambert's cosine law (lecture, "Diffuse reflection"):
+//   I_diff = I_light k_d max(cos theta, 0),  cos theta = n.s.
+#pragma once
+
+#include <string_view>
+
+#include "illum/brdf/reflectance.h"
+
+namespace illum {
+
+struct Lambert {
+  static constexpr std::string_view kModel = "lambert";
+
+  Rgb kd;
+
+  static Lambert from(const MaterialCoefficients& c) { return {c.kd}; }
+
+  Reflectance reflect(Vec3 n, Vec3 s, Vec3 /*v*/) const {
+    return {kd * std::max(dot(n, s), 0.0f), {}};
+  }
+};
+
+}  // namespace illum

@@ -1,0 +1,29 @@
+// What every reflection model returns for one light: the bracket of the
+// illumination equation, split into its diffuse and specular parts,
+//   k_d max(n.s, 0)  and  k_s S,
+// per unit of arriving light. The split exists because Gouraud shading with a
+// texture keeps them apart (OpenGL's separate specular colour).
+#pragma once
+
+#include "illum/math.h"
+
+namespace illum {
+
+struct Reflectance {
+  Rgb diffuse;
+  Rgb specular;
+};
+
+// Coefficients of a material as the scene file gives them, after presets and
+// defaults are applied; every model takes the ones it uses.
+struct MaterialCoefficients {
+  Rgb ka{0.8f, 0.8f, 0.8f};
+  Rgb kd{0.8f, 0.8f, 0.8f};
+  Rgb ks{0, 0, 0};
+  float shininess = 32;
+  float roughness = 0.5f;
+  float metallic = 0;
+  Rgb base_color{0.8f, 0.8f, 0.8f};
+};
+
+}  // namespace illum

@@ -1,0 +1,34 @@
+// Errors that reach the user. Bad input (a scene, model or option the user
+// gave) is an InputError whose message names the file and the place in it;
+// anything else that fails is an internal or I/O failure.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace illum {
+
+// Exit statuses of the command line (documented in README.md).
+enum ExitStatus : int {
+  kExitOk = 0,
+  kExitBadInput = 1,     // malformed or invalid scene, model or image
+  kExitUsage = 2,        // wrong command-line arguments
+  kExitFailure = 3,      // I/O failure or internal error
+};
+
+class InputError : public std::runtime_error {
+ public:
+  // `where` is a JSON path ("objects[2].material"), "line 12", or empty.
+  InputError(const std::string& file, const std::string& where, const std::string& message)
+      : std::runtime_error(format(file, where, message)) {}
+
+ private:
+  static std::string format(const std::string& file, const std::string& where,
+                            const std::string& message) {
+    std::string s = file;
+    if (!where.empty()) s += (s.empty() ? "" : ": ") + where;
+    return s + (s.empty() ? "" : ": ") + message;
+  }
+};
+
+}  // namespace illum

@@ -1,0 +1,50 @@
+// Images as the renderer produces them (linear RGB floats) and as they are
+// written (8-bit RGB, encoded per the spec's image.encoding).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "illum/math.h"
+#include "illum/scene.h"
+
+namespace illum {
+
+struct LinearImage {
+  int width = 0, height = 0;
+  std::vector<Rgb> pixels;  // row 0 is the top row
+  Rgb at(int x, int y) const { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
+};
+
+struct Image8 {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;  // 3 bytes a pixel, row 0 is the top row
+  const uint8_t* at(int x, int y) const {
+    return &rgb[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3];
+  }
+};
+
+// The sRGB transfer function (IEC 61966-2-1), linear -> encoded, on [0, 1].
+float srgb_from_linear(float linear);
+float linear_from_srgb(float encoded);
+
+// Spec: byte = floor(clamp(v, 0, 1) * 255 + 0.5).
+uint8_t quantize(float v);
+
+Image8 encode(const LinearImage& image, Encoding encoding);
+
+// PNG through stb_image_write (Debian libstb-dev).
+std::vector<uint8_t> png_bytes(const Image8& image);
+// Writes a temporary file beside `path` and renames it into place, so that an
+// existing file is either replaced whole or left untouched. Throws
+// std::runtime_error naming the path on failure.
+void write_file_atomically(const std::filesystem::path& path, const std::vector<uint8_t>& bytes);
+void write_png(const std::filesystem::path& path, const Image8& image);
+
+// Reads an 8-bit PNG as RGB (alpha dropped), for tests and tools; throws
+// InputError naming the file.
+Image8 read_png(const std::filesystem::path& path);
+
+}  // namespace illum

@@ -1,0 +1,44 @@
+// Rendering a loaded scene: the pipeline vertex -> clip -> setup -> raster ->
+// shade -> resolve, tiled and multi-threaded. The image is the same, bit for
+// bit, whatever the number of threads.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "illum/image.h"
+#include "illum/scene.h"
+
+namespace illum {
+
+class ThreadPool;
+
+// Command-line overrides of the scene file (spec, "The command line").
+struct RenderOptions {
+  std::optional<int> width, height, samples;
+  std::optional<ShadingModel> shading;
+};
+
+struct RenderStats {
+  std::size_t triangles_submitted = 0;
+  std::size_t triangles_rasterized = 0;  // after culling and clipping
+  std::size_t samples_shaded = 0;
+};
+
+class Renderer {
+ public:
+  // `threads` <= 0: one per hardware thread.
+  explicit Renderer(int threads = 0);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  int threads() const;
+  LinearImage render(const Scene& scene, const RenderOptions& options = {},
+                     RenderStats* stats = nullptr);
+
+ private:
+  std::unique_ptr<ThreadPool> pool_;
+};
+
+}  // namespace illum

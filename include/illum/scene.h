@@ -1,0 +1,108 @@
+// The scene as the renderer sees it: what a scene file (spec:
+// shared/spec/scene-format.md) says, with every default applied and every
+// mesh loaded. Loading fills it (illum/scene_loader.h); rendering only reads it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "illum/brdf.h"
+#include "illum/light.h"
+#include "illum/math.h"
+
+namespace illum {
+
+enum class Encoding { srgb, linear };
+enum class ShadingModel { flat, gouraud, phong };
+enum class FogMode { none, linear, exp, exp2 };
+
+struct ImageSettings {
+  int width = 640;
+  int height = 480;
+  Rgb background{0, 0, 0};
+  Encoding encoding = Encoding::srgb;
+  int samples = 1;  // 1, 4 or 16: k x k ordered grid per pixel
+};
+
+struct Camera {
+  Vec3 position{0, 0, 5};
+  Vec3 target{0, 0, 0};
+  Vec3 up{0, 1, 0};
+  float fov_y = 45;  // degrees, vertical
+  float near = 0.1f;
+  float far = 100;
+};
+
+// Atmospheric attenuation (lecture): blends the surface colour with a fog
+// colour by the eye-to-surface distance.
+struct Fog {
+  FogMode mode = FogMode::none;
+  Rgb color{0.7f, 0.7f, 0.7f};
+  float start = 5;  // d_min: 100% object colour
+  float end = 20;   // d_max: 100% fog colour
+  float density = 1;
+};
+
+struct Material {
+  std::string name;
+  Rgb ka{0.8f, 0.8f, 0.8f};  // ambient reflectance
+  Brdf brdf = BlinnPhong{{0.8f, 0.8f, 0.8f}, {0, 0, 0}, 32};
+  bool double_sided = false;
+  // Image maps, paths resolved against the scene file's folder (texture
+  // sampling is issue 5; the keys are accepted and kept).
+  std::string texture;
+  std::string bump;
+  float bump_scale = 1;
+  std::string normal_map;
+};
+
+// An indexed triangle mesh with one material. Vertex attributes are parallel
+// arrays; `normals` always has one entry per position once loaded; `uvs` is
+// empty or has one entry per position.
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<Vec2> uvs;
+  std::vector<uint32_t> indices;  // three per triangle, counter-clockwise front
+
+  std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+// One mesh placed in the world.
+struct Instance {
+  std::shared_ptr<const Mesh> mesh;
+  uint32_t material = 0;  // index into Scene::materials
+  Transform world_from_object;
+};
+
+struct Scene {
+  std::string source;  // the file it came from, for messages
+  ImageSettings image;
+  std::optional<Camera> camera;  // none: framed from the bounding box
+  ShadingModel shading = ShadingModel::phong;
+  Rgb ambient{0.1f, 0.1f, 0.1f};  // I_a, including every ambient light
+  Fog fog;
+  std::optional<std::vector<Light>> lights;  // none: the spec's default light
+  std::vector<Material> materials;           // [0] is the default material
+  std::vector<Instance> instances;           // in file order: depth ties go to the first
+
+  // Bounding box of all instances in world space; empty when lo > hi.
+  struct Bounds {
+    Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+    bool empty() const { return lo.x > hi.x; }
+  };
+  Bounds world_bounds() const;
+};
+
+// The camera a render uses: the scene's, or the spec's framing of the
+// bounding box for the image's aspect ratio when the scene has none.
+Camera resolve_camera(const Scene& scene, int width, int height);
+
+// The lights a render uses: the scene's, or the spec's default light (white,
+// directional, from the camera's upper left) when the scene lists none.
+std::vector<Light> resolve_lights(const Scene& scene, const Camera& camera);
+
+}  // namespace illum

@@ -1,0 +1,33 @@
+// Reading scenes: the JSON scene format (spec: scene-format.md), the meshes it
+// names, and the built-in demo scene. Every failure is an InputError naming
+// the file and the JSON path or line.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "illum/scene.h"
+
+namespace illum {
+
+Scene load_scene_file(const std::filesystem::path& path);
+
+// `file` names the text in messages; relative paths inside are resolved
+// against `base_dir`.
+Scene parse_scene(std::string_view json_text, const std::string& file,
+                  const std::filesystem::path& base_dir);
+
+// Whether `path` names a model format that a scene's `mesh` can hold (.obj,
+// .gltf, .glb), by its extension.
+bool is_model_file(const std::filesystem::path& path);
+
+// A scene of just that model, with the spec's defaults: auto-framed camera,
+// default light and material.
+Scene model_scene(const std::filesystem::path& model);
+
+// The scene `illum render` draws when it is given none.
+Scene demo_scene();
+std::string_view demo_scene_json();
+
+}  // namespace illum

@@ -1,0 +1,38 @@
+# libillum, listed by pipeline stage.
+add_library(illum
+  core/math.cpp
+  core/thread_pool.cpp
+  # scene loading
+  scene/json_object.cpp
+  scene/scene_json.cpp
+  scene/scene.cpp
+  scene/obj_loader.cpp
+  scene/primitives.cpp
+  scene/normals.cpp
+  scene/demo_scene.cpp
+  light/light_registry.cpp
+  light/attenuation.cpp
+  light/directional.cpp
+  light/point.cpp
+  light/spot.cpp
+  brdf/brdf_registry.cpp
+  # the pipeline
+  vertex/vertex_stage.cpp
+  clip/clip.cpp
+  setup/triangle_setup.cpp
+  setup/setup_stage.cpp
+  raster/rasterizer.cpp
+  shade/illumination.cpp
+  shade/fragment_stage.cpp
+  resolve/resolve.cpp
+  resolve/encode.cpp
+  resolve/png_file.cpp
+  render/renderer.cpp
+)
+target_include_directories(illum
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(illum
+  PUBLIC Threads::Threads
+  PRIVATE illum_warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader PkgConfig::STB)
+target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")

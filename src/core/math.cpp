@@ -1,0 +1,122 @@
+#include "illum/math.h"
+
+namespace illum {
+
+bool invert(const Mat4& a, Mat4& out) {
+  // Gauss-Jordan elimination with partial pivoting, in double so that the
+  // normal matrix of a badly scaled transform keeps its precision.
+  double w[4][8];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      w[r][c] = a(r, c);
+      w[r][c + 4] = r == c ? 1.0 : 0.0;
+    }
+  for (int col = 0; col < 4; ++col) {
+    int pivot = col;
+    for (int r = col + 1; r < 4; ++r)
+      if (std::abs(w[r][col]) > std::abs(w[pivot][col])) pivot = r;
+    if (std::abs(w[pivot][col]) < 1e-30) return false;
+    if (pivot != col)
+      for (int c = 0; c < 8; ++c) std::swap(w[pivot][c], w[col][c]);
+    double inv = 1.0 / w[col][col];
+    for (int c = 0; c < 8; ++c) w[col][c] *= inv;
+    for (int r = 0; r < 4; ++r) {
+      if (r == col) continue;
+      double f = w[r][col];
+      if (f == 0) continue;
+      for (int c = 0; c < 8; ++c) w[r][c] -= f * w[col][c];
+    }
+  }
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) out(r, c) = static_cast<float>(w[r][c + 4]);
+  return true;
+}
+
+Mat4 translation(Vec3 t) {
+  Mat4 r = Mat4::identity();
+  r(0, 3) = t.x;
+  r(1, 3) = t.y;
+  r(2, 3) = t.z;
+  return r;
+}
+
+Mat4 scaling(Vec3 s) {
+  Mat4 r = Mat4::identity();
+  r(0, 0) = s.x;
+  r(1, 1) = s.y;
+  r(2, 2) = s.z;
+  return r;
+}
+
+Mat4 rotation_x(float degrees) {
+  float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+  Mat4 r = Mat4::identity();
+  r(1, 1) = c;
+  r(1, 2) = -s;
+  r(2, 1) = s;
+  r(2, 2) = c;
+  return r;
+}
+
+Mat4 rotation_y(float degrees) {
+  float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+  Mat4 r = Mat4::identity();
+  r(0, 0) = c;
+  r(0, 2) = s;
+  r(2, 0) = -s;
+  r(2, 2) = c;
+  return r;
+}
+
+Mat4 rotation_z(float degrees) {
+  float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+  Mat4 r = Mat4::identity();
+  r(0, 0) = c;
+  r(0, 1) = -s;
+  r(1, 0) = s;
+  r(1, 1) = c;
+  return r;
+}
+
+Mat4 look_at(Vec3 eye, Vec3 target, Vec3 up) {
+  // gluLookAt (OpenGL 2.1 reference pages): f = forward, s = f x up, u = s x f.
+  Vec3 f = normalize(target - eye);
+  Vec3 s = normalize(cross(f, up));
+  Vec3 u = cross(s, f);
+  Mat4 r = Mat4::identity();
+  r(0, 0) = s.x;
+  r(0, 1) = s.y;
+  r(0, 2) = s.z;
+  r(1, 0) = u.x;
+  r(1, 1) = u.y;
+  r(1, 2) = u.z;
+  r(2, 0) = -f.x;
+  r(2, 1) = -f.y;
+  r(2, 2) = -f.z;
+  r(0, 3) = -dot(s, eye);
+  r(1, 3) = -dot(u, eye);
+  r(2, 3) = dot(f, eye);
+  return r;
+}
+
+Mat4 perspective(float fov_y_degrees, float aspect, float near, float far) {
+  // gluPerspective: f = cot(fovy / 2).
+  float f = 1.0f / std::tan(radians(fov_y_degrees) * 0.5f);
+  Mat4 r;
+  r(0, 0) = f / aspect;
+  r(1, 1) = f;
+  r(2, 2) = (far + near) / (near - far);
+  r(2, 3) = 2 * far * near / (near - far);
+  r(3, 2) = -1;
+  return r;
+}
+
+Transform::Transform(const Mat4& matrix) : matrix_(matrix) {
+  Mat4 inverse;
+  // Only the linear 3x3 part matters for normals; the translation column of
+  // the inverse transpose lands in the bottom row and meets w = 0.
+  invertible_ = invert(matrix, inverse);
+  normal_matrix_ = invertible_ ? transpose(inverse) : Mat4::identity();
+}
+
+}  // namespace illum

@@ -1,0 +1,15 @@
+#include "illum/light/directional.h"
+
+#include "scene/json_object.h"
+
+namespace illum {
+
+DirectionalLight DirectionalLight::parse(JsonObject& keys, Rgb radiance) {
+  if (!keys.has("direction")) keys.fail_here("a directional light needs a direction");
+  Vec3 direction = keys.vec3("direction", {});
+  if (dot(direction, direction) == 0) keys.fail("direction", "must not be the zero vector");
+  // Rays travel along `direction`; s points back toward the light.
+  return {-normalize(direction), radiance};
+}
+
+}  // namespace illum

@@ -1,0 +1,83 @@
+#include "raster/rasterizer.h"
+
+#include <algorithm>
+
+namespace illum {
+
+void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
+  x0 = tile_x * kTileSize;
+  y0 = tile_y * kTileSize;
+  width = std::min(kTileSize, viewport.width - x0);
+  height = std::min(kTileSize, viewport.height - y0);
+  std::fill(std::begin(depth), std::end(depth), 1.0f);  // glClearDepth(1)
+  std::fill(std::begin(triangle), std::end(triangle), kNoTriangle);
+}
+
+void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile) {
+  const int x_begin = std::max(t.min_x, tile.x0), x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
+  const int y_begin = std::max(t.min_y, tile.y0), y_end = std::min(t.max_y, tile.y0 + tile.height - 1);
+  if (x_begin > x_end || y_begin > y_end) return;
+
+  // Edge functions are affine: step them by their constant increments.
+  int64_t row[3], step_x[3], step_y[3];
+  const int64_t px = sample_centre(x_begin), py = sample_centre(y_begin);
+  for (int i = 0; i < 3; ++i) {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    row[i] = t.edge(i, px, py) + t.edge_bias[i];
+    step_x[i] = -int64_t(t.y[b] - t.y[a]) * kSubpixelOne;
+    step_y[i] = int64_t(t.x[b] - t.x[a]) * kSubpixelOne;
+  }
+  // Depth is affine in screen space: z = z0 + dz/dx (x - x0) + dz/dy (y - y0),
+  // from the plane through the three snapped vertices.
+  const double area = double(t.area);
+  const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
+  const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
+  const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
+  const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
+  const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
+  const double z_origin = t.z[0] + (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) /
+                                       double(kSubpixelOne);
+
+  for (int y = y_begin; y <= y_end; ++y) {
+    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    float* depth = &tile.depth[(y - tile.y0) * kTileSize];
+    uint32_t* visible = &tile.triangle[(y - tile.y0) * kTileSize];
+    const double z_row = z_origin + dzdy * (y - y_begin);
+    for (int x = x_begin; x <= x_end; ++x) {
+      if ((e0 | e1 | e2) >= 0) {
+        float z = std::clamp(float(z_row + dzdx * (x - x_begin)), 0.0f, 1.0f);
+        int i = x - tile.x0;
+        if (z < depth[i]) {
+          depth[i] = z;
+          visible[i] = id;
+        }
+      }
+      e0 += step_x[0];
+      e1 += step_x[1];
+      e2 += step_x[2];
+    }
+    for (int i = 0; i < 3; ++i) row[i] += step_y[i];
+  }
+}
+
+void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
+  tile.reset(tile_x, tile_y, setup.viewport);
+  const int t = tile_y * setup.grid.tiles_x + tile_x;
+  for (const SetupChunk& chunk : setup.chunks)
+    for (uint32_t k = chunk.tile_start[t]; k < chunk.tile_start[t + 1]; ++k) {
+      uint32_t local = chunk.tile_triangles[k];
+      rasterize(chunk.triangles[local], chunk.first_id + local, tile);
+    }
+}
+
+Weights perspective_weights(const SetupTriangle& t, int sx, int sy) {
+  const int64_t px = sample_centre(sx), py = sample_centre(sy);
+  double q[3], sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    q[i] = double(t.edge(i, px, py)) / double(t.area) * t.inv_w[i];
+    sum += q[i];
+  }
+  return {{float(q[0] / sum), float(q[1] / sum), float(q[2] / sum)}};
+}
+
+}  // namespace illum

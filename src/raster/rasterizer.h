@@ -1,0 +1,39 @@
+// Stage 4, rasterization of one screen tile: every set-up triangle binned to
+// the tile, in submission order, is scan-converted against the tile's 32-bit
+// float depth buffer (less-than test: on a tie the first drawn wins). What
+// survives is recorded per sample as the id of the visible triangle, a
+// visibility buffer that the shading stage reads, so that each visible sample
+// is shaded once whatever the overdraw.
+#pragma once
+
+#include <cstdint>
+
+#include "setup/setup_stage.h"
+
+namespace illum {
+
+inline constexpr uint32_t kNoTriangle = UINT32_MAX;
+
+struct TileBuffer {
+  int x0 = 0, y0 = 0;          // first sample of the tile
+  int width = 0, height = 0;   // samples in this tile (smaller at the screen's edge)
+  float depth[kTileSize * kTileSize];
+  uint32_t triangle[kTileSize * kTileSize];  // frame-wide triangle id, or kNoTriangle
+
+  void reset(int tile_x, int tile_y, Viewport viewport);
+};
+
+void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile);
+
+// Rasterizes every triangle binned to tile (tile_x, tile_y).
+void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);
+
+// Perspective-correct barycentric weights at sample (sx, sy) (GL 4.6 spec,
+// eq. 14.9): screen-space weights lambda_i = edge_i / area, then
+// b_i = (lambda_i / w_i) / sum_j (lambda_j / w_j).
+struct Weights {
+  float b[3];
+};
+Weights perspective_weights(const SetupTriangle& t, int sx, int sy);
+
+}  // namespace illum

@@ -1,0 +1,79 @@
+// One frame through the pipeline. Each stage is a function over the previous
+// stage's output; the only shared mutable state is each tile's own output.
+#include <memory>
+
+#include "core/thread_pool.h"
+#include "illum/render.h"
+#include "raster/rasterizer.h"
+#include "render/frame.h"
+#include "resolve/resolve.h"
+#include "setup/setup_stage.h"
+#include "shade/fragment_stage.h"
+#include "vertex/vertex_stage.h"
+
+namespace illum {
+
+Frame make_frame(const Scene& scene, int width, int height, int samples, ShadingModel shading) {
+  Frame f;
+  f.width = width;
+  f.height = height;
+  f.samples_per_side = samples >= 16 ? 4 : (samples >= 4 ? 2 : 1);
+  f.camera = resolve_camera(scene, width, height);
+  f.eye = f.camera.position;
+  f.clip_from_world = perspective(f.camera.fov_y, float(width) / float(height), f.camera.near,
+                                  f.camera.far) *
+                      look_at(f.camera.position, f.camera.target, f.camera.up);
+  f.lights = resolve_lights(scene, f.camera);
+  f.ambient = scene.ambient;
+  f.fog = scene.fog;
+  f.shading = shading;
+  f.background = scene.image.background;
+  return f;
+}
+
+Renderer::Renderer(int threads) : pool_(std::make_unique<ThreadPool>(threads)) {}
+Renderer::~Renderer() = default;
+int Renderer::threads() const { return pool_->size(); }
+
+LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  const int width = options.width.value_or(scene.image.width);
+  const int height = options.height.value_or(scene.image.height);
+  const Frame frame = make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
+                                 options.shading.value_or(scene.shading));
+
+  std::vector<Draw> draws = process_vertices(scene, frame, *pool_);
+  SetupFrame setup = setup_frame(draws, frame, *pool_);
+
+  LinearImage image;
+  image.width = width;
+  image.height = height;
+  image.pixels.resize(std::size_t(width) * std::size_t(height));
+  struct Scratch {
+    TileBuffer tile;
+    Rgb colors[kTileSize * kTileSize];
+  };
+  std::vector<std::unique_ptr<Scratch>> scratch(std::size_t(pool_->size()));
+  for (auto& s : scratch) s = std::make_unique<Scratch>();
+  std::vector<std::size_t> visible(std::size_t(setup.grid.count()), 0);
+  pool_->parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
+    Scratch& s = *scratch[std::size_t(worker)];
+    int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
+    rasterize_tile(setup, tx, ty, s.tile);
+    shade_tile(frame, draws, setup, s.tile, s.colors);
+    resolve_tile(s.tile, s.colors, frame.samples_per_side, image);
+    if (stats)
+      for (int y = 0; y < s.tile.height; ++y)
+        for (int x = 0; x < s.tile.width; ++x)
+          visible[t] += s.tile.triangle[y * kTileSize + x] != kNoTriangle;
+  });
+
+  if (stats) {
+    *stats = {};
+    for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
+    for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();
+    for (std::size_t v : visible) stats->samples_shaded += v;
+  }
+  return image;
+}
+
+}  // namespace illum

@@ -1,0 +1,56 @@
+// A checked view of one JSON object of the scene file: every read names its
+// JSON path in errors, and finish() rejects the keys nobody read, so that a
+// misspelt key is an error ("objects[2].materail: unknown key").
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "illum/math.h"
+
+namespace illum {
+
+class JsonObject {
+ public:
+  // Throws InputError unless `value` is an object.
+  JsonObject(const nlohmann::json& value, std::string path, const std::string& file);
+
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return *file_; }
+  std::string path_of(const std::string& key) const;
+
+  bool has(const std::string& key) const { return value_->contains(key); }
+  // The raw value of a key (marked as read), or nullptr when absent.
+  const nlohmann::json* find(const std::string& key);
+
+  float number(const std::string& key, float fallback, float lo = -1e30f, float hi = 1e30f);
+  int integer(const std::string& key, int fallback, int lo, int hi);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key, const std::string& fallback);
+  std::optional<std::string> optional_string(const std::string& key);
+  Vec3 vec3(const std::string& key, Vec3 fallback);
+  std::optional<Vec3> optional_vec3(const std::string& key);
+  // Colours: three finite components, each >= 0.
+  Vec3 color(const std::string& key, Vec3 fallback);
+  std::optional<JsonObject> optional_object(const std::string& key);
+
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  [[noreturn]] void fail_here(const std::string& message) const;
+
+  // Rejects the first key that was never read.
+  void finish() const;
+
+ private:
+  const nlohmann::json* value_;
+  std::string path_;
+  const std::string* file_;
+  std::set<std::string> read_;
+};
+
+// Numbers as the scene file uses them: finite, or an error at `path`.
+float finite_number(const nlohmann::json& v, const std::string& path, const std::string& file);
+Vec3 vec3_value(const nlohmann::json& v, const std::string& path, const std::string& file);
+
+}  // namespace illum

@@ -1,0 +1,221 @@
+#include "scene/obj_loader.h"
+
+#include <tiny_obj_loader.h>
+
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "illum/error.h"
+#include "scene/normals.h"
+
+namespace illum {
+
+namespace {
+
+std::string read_text(const std::filesystem::path& path, const std::string& name) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(name, "", "cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Reads the MTL files an OBJ names, relative to the OBJ's folder, and notes
+// which materials state Ka: the spec's "Ka defaults to Kd" needs to tell an
+// absent Ka from tinyobjloader's default of zero.
+class MtlReader : public tinyobj::MaterialReader {
+ public:
+  MtlReader(std::filesystem::path folder, std::string obj_name)
+      : folder_(std::move(folder)), obj_name_(std::move(obj_name)) {}
+
+  bool operator()(const std::string& mtl_name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* material_map, std::string* warn,
+                  std::string* err) override {
+    std::filesystem::path path = folder_ / mtl_name;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      error_ = "material library '" + mtl_name + "' not found next to the OBJ";
+      return false;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    note_ambient(text.str());
+    std::istringstream stream(text.str());
+    tinyobj::LoadMtl(material_map, materials, &stream, warn, err);
+    return true;
+  }
+
+  const std::string& error() const { return error_; }
+  bool states_ambient(const std::string& material) const { return with_ka_.count(material) > 0; }
+
+ private:
+  void note_ambient(const std::string& text) {
+    std::istringstream lines(text);
+    std::string line, current;
+    while (std::getline(lines, line)) {
+      std::size_t start = line.find_first_not_of(" \t");
+      if (start == std::string::npos) continue;
+      std::string_view l(line.c_str() + start);
+      if (l.starts_with("newmtl")) {
+        std::string name(l.substr(6));
+        name.erase(0, name.find_first_not_of(" \t"));
+        name.erase(name.find_last_not_of(" \t\r") + 1);
+        current = name;
+      } else if (l.starts_with("Ka ") || l.starts_with("Ka\t")) {
+        with_ka_.insert(current);
+      }
+    }
+  }
+
+  std::filesystem::path folder_;
+  std::string obj_name_;
+  std::string error_;
+  std::set<std::string> with_ka_;
+};
+
+Rgb rgb(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
+
+Material convert(const tinyobj::material_t& m, const MtlReader& reader,
+                 const std::filesystem::path& folder, const std::string& name) {
+  auto check = [&](Rgb c, const char* key) {
+    if (!is_finite(c) || c.x < 0 || c.y < 0 || c.z < 0)
+      throw InputError(name, "material '" + m.name + "'", std::string(key) + " must be >= 0");
+    return c;
+  };
+  Material out;
+  out.name = m.name;
+  Rgb kd = check(rgb(m.diffuse), "Kd");
+  Rgb ks = check(rgb(m.specular), "Ks");
+  out.ka = reader.states_ambient(m.name) ? check(rgb(m.ambient), "Ka") : kd;
+  float ns = std::isfinite(m.shininess) ? std::clamp(float(m.shininess), 0.0f, 1000.0f) : 0.0f;
+  out.brdf = BlinnPhong{kd, ks, ns};
+  auto map_path = [&](const std::string& tex) {
+    return tex.empty() ? std::string() : (folder / tex).string();
+  };
+  out.texture = map_path(m.diffuse_texname);
+  out.bump = map_path(m.bump_texname);
+  out.bump_scale = float(m.bump_texopt.bump_multiplier);
+  out.normal_map = map_path(m.normal_texname);
+  return out;
+}
+
+struct Corner {
+  int v, vn, vt;
+  auto operator<=>(const Corner&) const = default;
+};
+
+}  // namespace
+
+LoadedModel load_obj(const std::filesystem::path& path, const std::string& name) {
+  std::string text = read_text(path, name);
+  std::istringstream stream(text);
+  MtlReader reader(path.parent_path(), name);
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn, err;
+  bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &reader,
+                             /*triangulate=*/false, /*default_vcols_fallback=*/false);
+  if (!reader.error().empty()) throw InputError(name, "", reader.error());
+  if (!ok) {
+    std::string first = err.substr(0, err.find('\n'));
+    throw InputError(name, "", first.empty() ? "not a readable OBJ file" : first);
+  }
+
+  const std::size_t vertex_count = attrib.vertices.size() / 3;
+  const std::size_t normal_count = attrib.normals.size() / 3;
+  const std::size_t uv_count = attrib.texcoords.size() / 2;
+  std::vector<Vec3> positions(vertex_count);
+  for (std::size_t i = 0; i < vertex_count; ++i) {
+    positions[i] = {float(attrib.vertices[3 * i]), float(attrib.vertices[3 * i + 1]),
+                    float(attrib.vertices[3 * i + 2])};
+    if (!is_finite(positions[i]))
+      throw InputError(name, "vertex " + std::to_string(i + 1), "coordinates must be finite");
+  }
+
+  // Fan-triangulate every face and remember each triangle's corners.
+  struct Triangle {
+    Corner c[3];
+    int material;
+  };
+  std::vector<Triangle> triangles;
+  std::vector<uint32_t> position_indices;  // for the averaged normals
+  int face_number = 0;
+  for (const tinyobj::shape_t& shape : shapes) {
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
+      ++face_number;
+      std::size_t n = shape.mesh.num_face_vertices[f];
+      std::vector<Corner> corners;
+      for (std::size_t k = 0; k < n; ++k) {
+        const tinyobj::index_t& idx = shape.mesh.indices[offset + k];
+        if (idx.vertex_index < 0 || std::size_t(idx.vertex_index) >= vertex_count)
+          throw InputError(name, "face " + std::to_string(face_number),
+                           "vertex index out of range");
+        if (idx.normal_index >= 0 && std::size_t(idx.normal_index) >= normal_count)
+          throw InputError(name, "face " + std::to_string(face_number),
+                           "normal index out of range");
+        if (idx.texcoord_index >= 0 && std::size_t(idx.texcoord_index) >= uv_count)
+          throw InputError(name, "face " + std::to_string(face_number),
+                           "texture coordinate index out of range");
+        corners.push_back({idx.vertex_index, idx.normal_index, idx.texcoord_index});
+      }
+      offset += n;
+      int material = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
+      if (material >= int(materials.size())) material = -1;
+      for (std::size_t k = 1; k + 1 < n; ++k) {
+        triangles.push_back({{corners[0], corners[k], corners[k + 1]}, material});
+        for (const Corner& c : triangles.back().c) position_indices.push_back(uint32_t(c.v));
+      }
+    }
+  }
+  if (triangles.empty()) throw InputError(name, "", "the file has no faces");
+
+  std::vector<Vec3> averaged = average_face_normals(positions, position_indices);
+
+  LoadedModel model;
+  for (const tinyobj::material_t& m : materials)
+    model.materials.push_back(convert(m, reader, path.parent_path(), name));
+
+  std::map<int, std::size_t> part_of_material;
+  std::vector<std::map<Corner, uint32_t>> corner_maps;
+  for (const Triangle& t : triangles) {
+    auto [it, added] = part_of_material.try_emplace(t.material, model.parts.size());
+    if (added) {
+      model.parts.push_back({{}, t.material});
+      corner_maps.emplace_back();
+    }
+    Mesh& mesh = model.parts[it->second].mesh;
+    auto& corner_map = corner_maps[it->second];
+    for (const Corner& c : t.c) {
+      auto [vit, fresh] = corner_map.try_emplace(c, uint32_t(mesh.positions.size()));
+      if (fresh) {
+        mesh.positions.push_back(positions[c.v]);
+        Vec3 n = averaged[c.v];
+        if (c.vn >= 0) {
+          Vec3 given{float(attrib.normals[3 * c.vn]), float(attrib.normals[3 * c.vn + 1]),
+                     float(attrib.normals[3 * c.vn + 2])};
+          if (!is_finite(given))
+            throw InputError(name, "normal " + std::to_string(c.vn + 1), "must be finite");
+          // A zero normal in the file cannot be lit: fall back to the average.
+          if (dot(given, given) > 0) n = normalize(given);
+        }
+        mesh.normals.push_back(n);
+        Vec2 uv{};
+        if (c.vt >= 0) {
+          uv = {float(attrib.texcoords[2 * c.vt]), float(attrib.texcoords[2 * c.vt + 1])};
+          if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
+            throw InputError(name, "texture coordinate " + std::to_string(c.vt + 1),
+                             "must be finite");
+        }
+        mesh.uvs.push_back(uv);
+      }
+      mesh.indices.push_back(vit->second);
+    }
+  }
+  return model;
+}
+
+}  // namespace illum

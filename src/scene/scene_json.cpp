@@ -1,0 +1,425 @@
+// The JSON scene format, version 1 (shared/spec/scene-format.md): every key,
+// its default and its range. Anything the spec does not allow is an
+// InputError naming the JSON path.
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "brdf/brdf_registry.h"
+#include "illum/error.h"
+#include "illum/scene_loader.h"
+#include "light/light_registry.h"
+#include "scene/json_object.h"
+#include "scene/obj_loader.h"
+#include "scene/primitives.h"
+
+namespace illum {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Limits that keep a hostile file from asking for unbounded work.
+constexpr int kMaxImageSide = 16384;
+constexpr int kMaxSegments = 4096;
+constexpr std::size_t kMaxSceneBytes = 64u << 20;
+
+void parse_image(JsonObject o, ImageSettings& image) {
+  image.width = o.integer("width", image.width, 1, kMaxImageSide);
+  image.height = o.integer("height", image.height, 1, kMaxImageSide);
+  image.background = o.color("background", image.background);
+  std::string enc = o.string("encoding", "srgb");
+  if (enc == "srgb")
+    image.encoding = Encoding::srgb;
+  else if (enc == "linear")
+    image.encoding = Encoding::linear;
+  else
+    o.fail("encoding", "must be \"srgb\" or \"linear\"");
+  image.samples = o.integer("samples", 1, 1, 16);
+  if (image.samples != 1 && image.samples != 4 && image.samples != 16)
+    o.fail("samples", "must be 1, 4 or 16");
+  o.finish();
+}
+
+Camera parse_camera(JsonObject o) {
+  Camera c;
+  c.position = o.vec3("position", c.position);
+  c.target = o.vec3("target", c.target);
+  c.up = o.vec3("up", c.up);
+  c.fov_y = o.number("fov_y", c.fov_y, 0, 180);
+  if (c.fov_y <= 0 || c.fov_y >= 180) o.fail("fov_y", "must be in (0, 180)");
+  c.near = o.number("near", c.near, 0);
+  if (c.near <= 0) o.fail("near", "must be > 0");
+  c.far = o.number("far", c.far, 0);
+  if (c.far <= c.near) o.fail("far", "must be greater than near");
+  Vec3 forward = c.target - c.position;
+  if (dot(forward, forward) == 0) o.fail("target", "must differ from position");
+  if (dot(cross(forward, c.up), cross(forward, c.up)) == 0)
+    o.fail("up", "must not be parallel to the viewing direction");
+  o.finish();
+  return c;
+}
+
+ShadingModel parse_shading(const json& v, const std::string& path, const std::string& file) {
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    if (s == "flat") return ShadingModel::flat;
+    if (s == "gouraud") return ShadingModel::gouraud;
+    if (s == "phong") return ShadingModel::phong;
+  }
+  throw InputError(file, path, "must be \"flat\", \"gouraud\" or \"phong\"");
+}
+
+Fog parse_fog(JsonObject o) {
+  Fog fog;
+  std::string mode = o.string("mode", "linear");
+  if (mode == "linear")
+    fog.mode = FogMode::linear;
+  else if (mode == "exp")
+    fog.mode = FogMode::exp;
+  else if (mode == "exp2")
+    fog.mode = FogMode::exp2;
+  else
+    o.fail("mode", "must be \"linear\", \"exp\" or \"exp2\"");
+  fog.color = o.color("color", fog.color);
+  fog.start = o.number("start", fog.start);
+  fog.end = o.number("end", fog.end);
+  if (fog.mode == FogMode::linear && fog.end == fog.start) o.fail("end", "must differ from start");
+  fog.density = o.number("density", fog.density, 0);
+  o.finish();
+  return fog;
+}
+
+ShadowSettings parse_shadow(JsonObject& o, bool& enabled) {
+  ShadowSettings s;
+  enabled = o.boolean("enabled", true);
+  s.resolution = o.integer("resolution", s.resolution, 16, kMaxImageSide);
+  s.bias = o.number("bias", s.bias, 0);
+  s.slope_bias = o.number("slope_bias", s.slope_bias, 0);
+  std::string filter = o.string("filter", "pcf");
+  if (filter == "none")
+    s.filter = ShadowSettings::Filter::none;
+  else if (filter == "pcf")
+    s.filter = ShadowSettings::Filter::pcf;
+  else
+    o.fail("filter", "must be \"none\" or \"pcf\"");
+  s.kernel = o.integer("kernel", s.kernel, 1, 15);
+  o.finish();
+  return s;
+}
+
+// Returns false for an ambient light, whose colour goes into I_a instead.
+bool parse_light(JsonObject o, Light& light, Rgb& ambient) {
+  std::optional<std::string> type = o.optional_string("type");
+  if (!type) o.fail_here("a light needs a type (ambient, " + light_type_names() + ")");
+  Rgb radiance = o.color("color", {1, 1, 1}) * o.number("intensity", 1, 0);
+  if (*type == "ambient") {
+    ambient += radiance;
+    o.finish();
+    return false;
+  }
+  if (!parse_light_kind(*type, o, radiance, light.kind))
+    o.fail("type", "unknown light type \"" + *type + "\" (ambient, " + light_type_names() + ")");
+  if (std::optional<JsonObject> shadow = o.optional_object("shadow")) {
+    bool enabled = true;
+    ShadowSettings s = parse_shadow(*shadow, enabled);
+    if (enabled) light.shadow = s;
+  }
+  o.finish();
+  return true;
+}
+
+Material parse_material(JsonObject o, const std::string& name, const fs::path& base_dir) {
+  MaterialCoefficients c;
+  std::string model = o.string("model", "blinn-phong");
+  std::optional<std::string> preset = o.optional_string("preset");
+  std::optional<Rgb> preset_color;
+  if (preset) {
+    // Lecture: "Simple metal: k_a and k_d share material color, k_s is white.
+    // Simple plastic: k_s also includes material color."
+    Rgb color = o.color("color", c.kd);
+    if (*preset == "metal") {
+      c.ka = c.kd = color;
+      c.ks = {1, 1, 1};
+    } else if (*preset == "plastic") {
+      c.ka = c.kd = c.ks = color;
+    } else {
+      o.fail("preset", "must be \"metal\" or \"plastic\"");
+    }
+    preset_color = color;
+  } else if (o.has("color")) {
+    o.fail("color", "only meaningful with a preset");
+  }
+  c.kd = o.color("kd", c.kd);
+  c.ks = o.color("ks", c.ks);
+  c.shininess = o.number("shininess", c.shininess, 0, 1000);
+  c.roughness = o.number("roughness", c.roughness, 0, 1);
+  c.metallic = o.number("metallic", c.metallic, 0, 1);
+  c.base_color = o.color("base_color", c.base_color);
+  // ka defaults to kd (to base_color for Cook-Torrance), unless a preset set it.
+  Rgb ka_default = preset_color ? c.ka : (model == CookTorrance::kModel ? c.base_color : c.kd);
+  c.ka = o.color("ka", ka_default);
+
+  std::optional<Brdf> brdf = make_brdf(model, c);
+  if (!brdf) o.fail("model", "unknown model \"" + model + "\" (" + brdf_model_names() + ")");
+
+  Material m;
+  m.name = name;
+  m.ka = c.ka;
+  m.brdf = *brdf;
+  m.double_sided = o.boolean("double_sided", false);
+  auto path_key = [&](const char* key) {
+    std::optional<std::string> p = o.optional_string(key);
+    return p ? (base_dir / *p).string() : std::string();
+  };
+  m.texture = path_key("texture");
+  m.bump = path_key("bump");
+  m.bump_scale = o.number("bump_scale", 1);
+  m.normal_map = path_key("normal_map");
+  o.finish();
+  return m;
+}
+
+Transform parse_transform(JsonObject o) {
+  Vec3 t = o.vec3("translate", {});
+  Vec3 r = o.vec3("rotate", {});
+  Vec3 s{1, 1, 1};
+  if (const json* v = o.find("scale")) {
+    if (v->is_number()) {
+      float k = finite_number(*v, o.path_of("scale"), o.file());
+      s = {k, k, k};
+    } else {
+      s = vec3_value(*v, o.path_of("scale"), o.file());
+    }
+    if (s.x == 0 || s.y == 0 || s.z == 0) o.fail("scale", "must not be zero");
+  }
+  o.finish();
+  // Spec: T * Rz * Ry * Rx * S.
+  return Transform(translation(t) * rotation_z(r.z) * rotation_y(r.y) * rotation_x(r.x) *
+                   scaling(s));
+}
+
+float positive(JsonObject& o, const char* key, float fallback) {
+  float v = o.number(key, fallback, 0);
+  if (v <= 0) o.fail(key, "must be > 0");
+  return v;
+}
+
+Mesh parse_primitive(JsonObject& o, const std::string& kind) {
+  if (kind == "sphere") {
+    float radius = positive(o, "radius", 1);
+    int segments = o.integer("segments", 32, 3, kMaxSegments);
+    int rings = o.integer("rings", 16, 2, kMaxSegments);
+    return make_sphere(radius, segments, rings);
+  }
+  if (kind == "cube") return make_cube(positive(o, "size", 1));
+  if (kind == "plane") {
+    float size = positive(o, "size", 1);
+    return make_plane(size, o.integer("subdivisions", 1, 1, kMaxSegments));
+  }
+  if (kind == "torus") {
+    float radius = positive(o, "radius", 1);
+    float tube = positive(o, "tube", 0.4f);
+    int segments = o.integer("segments", 48, 3, kMaxSegments);
+    int rings = o.integer("rings", 12, 3, kMaxSegments);
+    return make_torus(radius, tube, segments, rings);
+  }
+  if (kind == "cylinder") {
+    float radius = positive(o, "radius", 1);
+    float height = positive(o, "height", 1);
+    return make_cylinder(radius, height, o.integer("segments", 32, 3, kMaxSegments));
+  }
+  o.fail("primitive", "unknown primitive \"" + kind + "\" (sphere, cube, plane, torus, cylinder)");
+}
+
+// Reverses every triangle: a mirroring transform (negative determinant) turns
+// counter-clockwise faces clockwise, and glTF 2.0 (section 3.7.4) flips them back.
+bool mirrors(const Transform& t) {
+  const Mat4& m = t.matrix();
+  float det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+              m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+              m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+  return det < 0;
+}
+
+std::shared_ptr<const Mesh> with_winding_for(std::shared_ptr<const Mesh> mesh, const Transform& t) {
+  if (!mirrors(t)) return mesh;
+  auto flipped = std::make_shared<Mesh>(*mesh);
+  for (std::size_t i = 0; i + 2 < flipped->indices.size(); i += 3)
+    std::swap(flipped->indices[i + 1], flipped->indices[i + 2]);
+  return flipped;
+}
+
+class SceneParser {
+ public:
+  SceneParser(const std::string& file, const fs::path& base_dir) : file_(file), base_dir_(base_dir) {}
+
+  Scene parse(const json& doc) {
+    JsonObject top(doc, "", file_);
+    scene_.source = file_;
+    if (std::optional<std::string> format = top.optional_string("format"))
+      if (*format != "illum/1") top.fail("format", "must be \"illum/1\"");
+    if (auto image = top.optional_object("image")) parse_image(*image, scene_.image);
+    if (auto camera = top.optional_object("camera")) scene_.camera = parse_camera(*camera);
+    if (const json* s = top.find("shading")) scene_.shading = parse_shading(*s, "shading", file_);
+    scene_.ambient = top.color("ambient", scene_.ambient);
+    if (auto fog = top.optional_object("fog")) scene_.fog = parse_fog(*fog);
+    if (const json* lights = top.find("lights")) parse_lights(*lights);
+    scene_.materials.push_back(Material{});
+    scene_.materials[0].name = "(default)";
+    if (const json* materials = top.find("materials")) parse_materials(*materials);
+    const json* objects = top.find("objects");
+    if (!objects) top.fail_here("a scene needs \"objects\"");
+    if (!objects->is_array()) top.fail("objects", "expected an array");
+    for (std::size_t i = 0; i < objects->size(); ++i)
+      parse_object(JsonObject((*objects)[i], "objects[" + std::to_string(i) + "]", file_));
+    top.finish();
+    return std::move(scene_);
+  }
+
+ private:
+  void parse_lights(const json& lights) {
+    if (!lights.is_array()) throw InputError(file_, "lights", "expected an array");
+    scene_.lights.emplace();
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      Light light;
+      if (parse_light(JsonObject(lights[i], "lights[" + std::to_string(i) + "]", file_), light,
+                      scene_.ambient))
+        scene_.lights->push_back(light);
+    }
+  }
+
+  void parse_materials(const json& value) {
+    if (!value.is_object()) throw InputError(file_, "materials", "expected an object");
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      const std::string& name = it.key();
+      material_index_[name] = uint32_t(scene_.materials.size());
+      scene_.materials.push_back(
+          parse_material(JsonObject(it.value(), "materials." + name, file_), name, base_dir_));
+    }
+  }
+
+  void parse_object(JsonObject o) {
+    std::optional<uint32_t> material;
+    if (std::optional<std::string> name = o.optional_string("material")) {
+      auto it = material_index_.find(*name);
+      if (it == material_index_.end()) o.fail("material", "no material named \"" + *name + "\"");
+      material = it->second;
+    }
+    Transform transform;
+    if (auto t = o.optional_object("transform")) transform = parse_transform(*t);
+    std::optional<std::string> mesh = o.optional_string("mesh");
+    std::optional<std::string> primitive = o.optional_string("primitive");
+    if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
+    if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
+    if (primitive) {
+      auto shape = std::make_shared<const Mesh>(parse_primitive(o, *primitive));
+      add(shape, material.value_or(0), transform);
+    } else {
+      add_model(o, *mesh, material, transform);
+    }
+    o.finish();
+  }
+
+  void add_model(JsonObject& o, const std::string& mesh_path, std::optional<uint32_t> material,
+                 const Transform& transform) {
+    fs::path path = base_dir_ / mesh_path;
+    std::string ext = path.extension().string();
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext == ".gltf" || ext == ".glb")
+      o.fail("mesh", "glTF files are not supported yet");
+    if (ext != ".obj") o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
+    std::string key = fs::weakly_canonical(path).string();
+    auto cached = models_.find(key);
+    if (cached == models_.end()) {
+      LoadedModel model = load_obj(path, mesh_path);
+      Cached entry;
+      uint32_t first_material = uint32_t(scene_.materials.size());
+      for (Material& m : model.materials) scene_.materials.push_back(std::move(m));
+      for (LoadedModel::Part& part : model.parts)
+        entry.parts.push_back({std::make_shared<const Mesh>(std::move(part.mesh)),
+                               part.material < 0 ? 0u : first_material + uint32_t(part.material)});
+      cached = models_.emplace(key, std::move(entry)).first;
+    }
+    for (const auto& part : cached->second.parts)
+      add(part.mesh, material.value_or(part.material), transform);
+  }
+
+  void add(std::shared_ptr<const Mesh> mesh, uint32_t material, const Transform& transform) {
+    scene_.instances.push_back({with_winding_for(std::move(mesh), transform), material, transform});
+  }
+
+  struct Cached {
+    struct Part {
+      std::shared_ptr<const Mesh> mesh;
+      uint32_t material;
+    };
+    std::vector<Part> parts;
+  };
+
+  std::string file_;
+  fs::path base_dir_;
+  Scene scene_;
+  std::map<std::string, uint32_t> material_index_;
+  std::map<std::string, Cached> models_;
+};
+
+std::string line_and_column(std::string_view text, std::size_t byte) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir) {
+  if (json_text.size() > kMaxSceneBytes) throw InputError(file, "", "scene file larger than 64 MiB");
+  json doc;
+  try {
+    doc = json::parse(json_text.begin(), json_text.end());
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // nlohmann's text reads "[json.exception.parse_error.101] parse error at line 1, column 2:
+    // syntax error while parsing value - invalid literal; last read: 'x'"; keep what follows the
+    // location.
+    std::size_t detail = what.find(": ");
+    std::string reason = detail == std::string::npos ? what : what.substr(detail + 2);
+    throw InputError(file, line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
+                     "invalid JSON: " + reason);
+  }
+  SceneParser parser(file, base_dir);
+  return parser.parse(doc);
+}
+
+bool is_model_file(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".obj" || ext == ".gltf" || ext == ".glb";
+}
+
+Scene model_scene(const fs::path& model) {
+  json doc = {{"format", "illum/1"}, {"objects", {{{"mesh", model.filename().string()}}}}};
+  SceneParser parser(model.string(), model.parent_path());
+  return parser.parse(doc);
+}
+
+Scene load_scene_file(const fs::path& path) {
+  std::string name = path.string();
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(name, "", "is a folder, not a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(name, "", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), name, path.parent_path());
+}
+
+}  // namespace illum

@@ -1,0 +1,95 @@
+#include "setup/setup_stage.h"
+
+#include <algorithm>
+
+namespace illum {
+
+namespace {
+
+constexpr std::size_t kTrianglesPerChunk = 16384;
+
+struct ChunkRange {
+  std::size_t draw, begin, end;  // triangles [begin, end) of one draw
+};
+
+void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32_t draw_index,
+                 const ClipPlanes& planes, Viewport viewport, const TileGrid& grid,
+                 SetupChunk& chunk) {
+  const Draw& draw = draws[range.draw];
+  const bool double_sided = draw.material->double_sided;
+  std::vector<std::pair<uint32_t, uint32_t>> binned;  // (tile, triangle)
+  auto emit = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, uint32_t face) {
+    SetupTriangle t;
+    if (!setup_triangle(a, b, c, double_sided, viewport, t)) return;
+    t.draw = draw_index;
+    t.face = face;
+    uint32_t id = uint32_t(chunk.triangles.size());
+    chunk.triangles.push_back(t);
+    for (int ty = t.min_y / kTileSize; ty <= t.max_y / kTileSize; ++ty)
+      for (int tx = t.min_x / kTileSize; tx <= t.max_x / kTileSize; ++tx)
+        binned.push_back({uint32_t(ty * grid.tiles_x + tx), id});
+  };
+  for (std::size_t f = range.begin; f < range.end; ++f) {
+    const uint32_t* idx = draw.triangle(f);
+    const ClipVertex& a = draw.vertices[idx[0]];
+    const ClipVertex& b = draw.vertices[idx[1]];
+    const ClipVertex& c = draw.vertices[idx[2]];
+    unsigned ca = outcode(a.clip, planes), cb = outcode(b.clip, planes), cc = outcode(c.clip, planes);
+    if (ca & cb & cc) continue;  // wholly outside one plane
+    if ((ca | cb | cc) == 0) {
+      emit(a, b, c, uint32_t(f));
+      continue;
+    }
+    ClipVertex polygon[kMaxClippedVertices];
+    int n = clip_triangle(a, b, c, planes, polygon);
+    if (n == 0) continue;
+    std::size_t base = chunk.clipped_vertices.size();
+    for (int i = 0; i < n; ++i) chunk.clipped_vertices.push_back(polygon[i]);
+    for (int i = 1; i + 1 < n; ++i)
+      emit(chunk.clipped_vertices[base], chunk.clipped_vertices[base + i],
+           chunk.clipped_vertices[base + i + 1], uint32_t(f));
+  }
+  // Counting sort by tile; stable, so each tile's list stays in submission order.
+  chunk.tile_start.assign(grid.count() + 1, 0);
+  for (auto& [tile, id] : binned) ++chunk.tile_start[tile + 1];
+  for (int t = 0; t < grid.count(); ++t) chunk.tile_start[t + 1] += chunk.tile_start[t];
+  chunk.tile_triangles.resize(binned.size());
+  std::vector<uint32_t> fill(chunk.tile_start.begin(), chunk.tile_start.end() - 1);
+  for (auto& [tile, id] : binned) chunk.tile_triangles[fill[tile]++] = id;
+}
+
+}  // namespace
+
+const SetupTriangle& SetupFrame::triangle(uint32_t id) const {
+  auto it = std::upper_bound(chunks.begin(), chunks.end(), id,
+                             [](uint32_t v, const SetupChunk& c) { return v < c.first_id; });
+  const SetupChunk& chunk = *(it - 1);
+  return chunk.triangles[id - chunk.first_id];
+}
+
+SetupFrame setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool) {
+  SetupFrame out;
+  out.viewport = {frame.sample_width(), frame.sample_height()};
+  out.grid = TileGrid::covering(out.viewport);
+  // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
+  int side = std::max(out.viewport.width, out.viewport.height);
+  ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};
+
+  std::vector<ChunkRange> ranges;
+  for (std::size_t d = 0; d < draws.size(); ++d)
+    for (std::size_t b = 0; b < draws[d].triangle_count(); b += kTrianglesPerChunk)
+      ranges.push_back({d, b, std::min(draws[d].triangle_count(), b + kTrianglesPerChunk)});
+  out.chunks.resize(ranges.size());
+  pool.parallel_for(ranges.size(), [&](std::size_t i, int) {
+    setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), planes, out.viewport, out.grid,
+                out.chunks[i]);
+  });
+  uint32_t next_id = 0;
+  for (SetupChunk& c : out.chunks) {
+    c.first_id = next_id;
+    next_id += uint32_t(c.triangles.size());
+  }
+  return out;
+}
+
+}  // namespace illum

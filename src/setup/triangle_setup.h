@@ -1,0 +1,62 @@
+// Stage 3, triangle setup: clip space to the sample grid, snapped to fixed
+// point, oriented, culled, with the edge functions of Pineda (1988) and the
+// top-left fill rule of Direct3D / OpenGL. Integer edge functions make
+// rasterization exact: across a shared edge every sample belongs to exactly
+// one of the two triangles (watertight).
+#pragma once
+
+#include <cstdint>
+
+#include "vertex/vertex_stage.h"
+
+namespace illum {
+
+inline constexpr int kSubpixelBits = 8;  // 1/256 sample, as Direct3D's 8 bits
+inline constexpr int64_t kSubpixelOne = int64_t(1) << kSubpixelBits;
+inline constexpr int64_t kSubpixelHalf = kSubpixelOne / 2;
+
+// Screen coordinates are kept within +-2^20 samples so that edge functions
+// (products of two coordinate differences) fit in 64 bits.
+inline constexpr double kMaxScreenCoordinate = double(1 << 20);
+
+// Fixed-point coordinate of the centre of sample column/row i.
+constexpr int64_t sample_centre(int i) { return int64_t(i) * kSubpixelOne + kSubpixelHalf; }
+
+struct SetupTriangle {
+  // Vertices on the sample grid, x right and y down, in 1/256 sample units,
+  // ordered so that `area` > 0 (clockwise on screen).
+  int32_t x[3], y[3];
+  int64_t area;           // twice the triangle's area
+  int64_t edge_bias[3];   // 0 for a top or left edge, -1 otherwise (top-left rule)
+  float z[3];             // window depth in [0, 1]
+  float inv_w[3];         // 1 / w_clip, for perspective-correct interpolation
+  int32_t min_x, min_y, max_x, max_y;  // samples to visit, inclusive, inside the viewport
+  const ClipVertex* vertex[3];
+  uint32_t draw;          // index into the frame's draws
+  uint32_t face;          // triangle index within the draw's mesh
+  bool back_facing;       // a double-sided material's back face
+
+  // Edge function of the edge opposite vertex i at fixed-point (px, py):
+  // positive inside; vertex i's barycentric weight is edge(i) / area.
+  int64_t edge(int i, int64_t px, int64_t py) const {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    return int64_t(x[b] - x[a]) * (py - y[a]) - int64_t(y[b] - y[a]) * (px - x[a]);
+  }
+  // Whether the sample centre (px, py) is covered, by the top-left rule.
+  bool covers(int64_t px, int64_t py) const {
+    return edge(0, px, py) + edge_bias[0] >= 0 && edge(1, px, py) + edge_bias[1] >= 0 &&
+           edge(2, px, py) + edge_bias[2] >= 0;
+  }
+};
+
+struct Viewport {
+  int width, height;  // in samples
+};
+
+// Sets up the (already clipped) triangle (a, b, c), counter-clockwise when
+// front-facing. Returns false when it is culled, degenerate after snapping,
+// or covers no sample centre of the viewport.
+bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
+                    bool double_sided, Viewport viewport, SetupTriangle& out);
+
+}  // namespace illum

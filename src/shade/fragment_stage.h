@@ -1,0 +1,18 @@
+// Stage 5, shading of one tile's visible samples. Samples are grouped by the
+// triangle that covers them, and each group is shaded as batches: the
+// triangle's material, shading model and every light are dispatched once per
+// batch, never per sample.
+#pragma once
+
+#include <vector>
+
+#include "raster/rasterizer.h"
+
+namespace illum {
+
+// Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:
+// the background where no triangle is visible.
+void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupFrame& setup,
+                const TileBuffer& tile, Rgb* colors);
+
+}  // namespace illum

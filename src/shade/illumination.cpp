@@ -1,0 +1,54 @@
+#include "shade/illumination.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace illum {
+
+void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
+                LightSums& out) {
+  const int n = surface.count;
+  for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
+  std::visit(
+      [&](const auto& model) {
+        IncidentBatch incident;
+        for (const Light& light : lights) {
+          std::visit([&](const auto& kind) { kind.incident(surface.position, n, incident); },
+                     light.kind);
+          for (int i = 0; i < n; ++i) {
+            Reflectance r =
+                model.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
+            out.diffuse[i] += incident.arriving[i] * r.diffuse;
+            out.specular[i] += incident.arriving[i] * r.specular;
+          }
+        }
+      },
+      brdf);
+}
+
+void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
+                const SurfaceBatch& surface, Rgb* out) {
+  LightSums sums;
+  sum_lights(lights, material.brdf, surface, sums);
+  Rgb ambient_term = ambient * material.ka;  // contributes once, however many lights
+  for (int i = 0; i < surface.count; ++i)
+    out[i] = ambient_term + sums.diffuse[i] + sums.specular[i];
+}
+
+float fog_factor(const Fog& fog, float z) {
+  switch (fog.mode) {
+    case FogMode::linear:
+      return std::clamp((fog.end - z) / (fog.end - fog.start), 0.0f, 1.0f);
+    case FogMode::exp:
+      return std::exp(-fog.density * z);
+    case FogMode::exp2: {
+      float dz = fog.density * z;
+      return std::exp(-dz * dz);
+    }
+    case FogMode::none:
+      break;
+  }
+  return 1;
+}
+
+}  // namespace illum

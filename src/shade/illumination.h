@@ -1,0 +1,46 @@
+// The illumination equation of the spec (and the lecture's "putting it all
+// together"), evaluated for a batch of surface points:
+//   I = I_a k_a + sum over lights of f_att spot I_light (k_d max(n.s,0) + k_s S).
+// Flat, Gouraud and Phong shading differ only in where they call it: once per
+// triangle, once per vertex, once per pixel (style note 3).
+#pragma once
+
+#include <span>
+
+#include "illum/light.h"
+#include "illum/scene.h"
+
+namespace illum {
+
+struct SurfaceBatch {
+  int count = 0;
+  Vec3 position[kBatchSize];
+  Vec3 normal[kBatchSize];     // unit, facing the side being lit
+  Vec3 to_viewer[kBatchSize];  // v, unit
+};
+
+// The sums over the lights, kept apart for OpenGL's separate specular colour.
+struct LightSums {
+  Rgb diffuse[kBatchSize];
+  Rgb specular[kBatchSize];
+};
+
+// Dispatches once per light and once on the material's model for the whole
+// batch: no per-pixel switch on types.
+void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
+                LightSums& out);
+
+// I for each point of the batch, unclamped.
+void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
+                const SurfaceBatch& surface, Rgb* out);
+
+// Atmospheric attenuation (lecture; spec "Then fog"): the fraction f of the
+// surface colour that survives the eye-to-surface distance.
+float fog_factor(const Fog& fog, float eye_distance);
+inline Rgb apply_fog(const Fog& fog, Rgb color, float eye_distance) {
+  if (fog.mode == FogMode::none) return color;
+  float f = fog_factor(fog, eye_distance);
+  return color * f + fog.color * (1 - f);
+}
+
+}  // namespace illum

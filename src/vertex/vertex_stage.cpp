@@ -1,0 +1,72 @@
+#include "vertex/vertex_stage.h"
+
+#include "shade/illumination.h"
+
+namespace illum {
+
+namespace {
+
+// Vertices per work item: large enough to amortize dispatch, a multiple of
+// the lighting batch.
+constexpr std::size_t kVerticesPerItem = 16 * kBatchSize;
+
+struct WorkItem {
+  std::size_t draw, begin, end;
+};
+
+void light_vertices(const Frame& frame, const Material& material, ClipVertex* v, int count) {
+  SurfaceBatch surface;
+  surface.count = count;
+  for (int i = 0; i < count; ++i) {
+    surface.position[i] = v[i].varyings.world_position;
+    surface.normal[i] = v[i].varyings.world_normal;
+    surface.to_viewer[i] = normalize(frame.eye - surface.position[i]);
+  }
+  Rgb lit[kBatchSize];
+  // Spec, Gouraud: the vertex colours are clamped to [0,1], then interpolated.
+  illuminate(frame.lights, frame.ambient, material, surface, lit);
+  for (int i = 0; i < count; ++i) v[i].varyings.gouraud_color[0] = clamp01(lit[i]);
+  if (!material.double_sided) return;
+  // Two-sided lighting: the back face is lit with the flipped normal.
+  for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
+  illuminate(frame.lights, frame.ambient, material, surface, lit);
+  for (int i = 0; i < count; ++i) v[i].varyings.gouraud_color[1] = clamp01(lit[i]);
+}
+
+}  // namespace
+
+std::vector<Draw> process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool) {
+  std::vector<Draw> draws(scene.instances.size());
+  std::vector<WorkItem> items;
+  for (std::size_t d = 0; d < draws.size(); ++d) {
+    const Instance& inst = scene.instances[d];
+    draws[d].instance = &inst;
+    draws[d].material = &scene.materials[inst.material];
+    std::size_t n = inst.mesh->positions.size();
+    draws[d].vertices.resize(n);
+    for (std::size_t b = 0; b < n; b += kVerticesPerItem)
+      items.push_back({d, b, std::min(n, b + kVerticesPerItem)});
+  }
+  const bool gouraud = frame.shading == ShadingModel::gouraud;
+  pool.parallel_for(items.size(), [&](std::size_t item, int) {
+    const WorkItem& w = items[item];
+    Draw& draw = draws[w.draw];
+    const Mesh& mesh = *draw.instance->mesh;
+    const Transform& world_from_object = draw.instance->world_from_object;
+    for (std::size_t i = w.begin; i < w.end; ++i) {
+      ClipVertex& out = draw.vertices[i];
+      Vec3 p = world_from_object.point(mesh.positions[i]);
+      out.varyings.world_position = p;
+      out.varyings.world_normal = world_from_object.normal(mesh.normals[i]);
+      out.varyings.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
+      out.clip = frame.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+    }
+    if (gouraud)
+      for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
+        light_vertices(frame, *draw.material, &draw.vertices[b],
+                       int(std::min<std::size_t>(kBatchSize, w.end - b)));
+  });
+  return draws;
+}
+
+}  // namespace illum
