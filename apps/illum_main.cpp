@@ -13,8 +13,9 @@ namespace {
 
 using namespace illum;
 
-const std::map<std::string, ShadingModel> kShadingNames = {
-    {"flat", ShadingModel::flat}, {"gouraud", ShadingModel::gouraud}, {"phong", ShadingModel::phong}};
+const std::map<std::string, ShadingModel> kShadingNames = {{"flat", ShadingModel::flat},
+                                                           {"gouraud", ShadingModel::gouraud},
+                                                           {"phong", ShadingModel::phong}};
 
 struct RenderCommand {
   std::string scene;
@@ -52,11 +53,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RenderCommand render;
-  CLI::App* render_cmd = app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
-  render_cmd->add_option("scene", render.scene, "Scene file (.json), or a model (.obj); none: the demo scene");
+  CLI::App* render_cmd =
+      app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
+  render_cmd->add_option("scene", render.scene,
+                         "Scene file (.json), or a model (.obj); none: the demo scene");
   render_cmd->add_option("-o,--output", render.output, "Output PNG file")->capture_default_str();
-  render_cmd->add_option("--width", render.width, "Image width in pixels")->check(CLI::Range(1, 16384));
-  render_cmd->add_option("--height", render.height, "Image height in pixels")->check(CLI::Range(1, 16384));
+  render_cmd->add_option("--width", render.width, "Image width in pixels")
+      ->check(CLI::Range(1, 16384));
+  render_cmd->add_option("--height", render.height, "Image height in pixels")
+      ->check(CLI::Range(1, 16384));
   render_cmd->add_option("--shading", render.shading, "flat, gouraud or phong")
       ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
   render_cmd->add_option("--samples", render.samples, "Samples per pixel: 1, 4 or 16")

@@ -1,1 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(ILLUM_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian assimp-testmodels")
+
+# One test program per module; they see the library's internal headers.
+set(ILLUM_TESTS
+  test_math test_clip test_fill_rule test_interpolation test_primitives
+  test_scene_json test_obj test_lighting test_image test_render)
+foreach(name ${ILLUM_TESTS})
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE illum illum_test_warnings GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    ILLUM_ASSIMP_MODELS="${ILLUM_ASSIMP_MODELS}"
+    ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# The command line, run as a user would: exit codes, messages, output files.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE illum illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_cli illum_cli)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)

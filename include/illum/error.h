@@ -11,9 +11,9 @@ namespace illum {
 // Exit statuses of the command line (documented in README.md).
 enum ExitStatus : int {
   kExitOk = 0,
-  kExitBadInput = 1,     // malformed or invalid scene, model or image
-  kExitUsage = 2,        // wrong command-line arguments
-  kExitFailure = 3,      // I/O failure or internal error
+  kExitBadInput = 1,  // malformed or invalid scene, model or image
+  kExitUsage = 2,     // wrong command-line arguments
+  kExitFailure = 3,   // I/O failure or internal error
 };
 
 class InputError : public std::runtime_error {

@@ -15,7 +15,9 @@ namespace illum {
 struct LinearImage {
   int width = 0, height = 0;
   std::vector<Rgb> pixels;  // row 0 is the top row
-  Rgb at(int x, int y) const { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
+  Rgb at(int x, int y) const {
+    return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+  }
 };
 
 struct Image8 {

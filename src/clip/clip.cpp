@@ -9,12 +9,18 @@ constexpr int kPlaneCount = 6;
 // Signed distance (up to scale) of a clip-space point to plane i; >= 0 inside.
 float distance(const Vec4& p, int plane, float g) {
   switch (plane) {
-    case 0: return p.z + p.w;      // near: z >= -w
-    case 1: return p.w - p.z;      // far: z <= w
-    case 2: return p.x + g * p.w;  // left guard band
-    case 3: return g * p.w - p.x;  // right
-    case 4: return p.y + g * p.w;  // bottom
-    default: return g * p.w - p.y; // top
+    case 0:
+      return p.z + p.w;  // near: z >= -w
+    case 1:
+      return p.w - p.z;  // far: z <= w
+    case 2:
+      return p.x + g * p.w;  // left guard band
+    case 3:
+      return g * p.w - p.x;  // right
+    case 4:
+      return p.y + g * p.w;  // bottom
+    default:
+      return g * p.w - p.y;  // top
   }
 }
 
@@ -36,7 +42,8 @@ int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
   in[1] = b;
   in[2] = c;
   int count = 3;
-  unsigned any_outside = outcode(a.clip, planes) | outcode(b.clip, planes) | outcode(c.clip, planes);
+  unsigned any_outside =
+      outcode(a.clip, planes) | outcode(b.clip, planes) | outcode(c.clip, planes);
   for (int plane = 0; plane < kPlaneCount && count > 0; ++plane) {
     if (!(any_outside & (1u << plane))) continue;
     int n = 0;

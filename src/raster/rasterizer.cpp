@@ -14,8 +14,10 @@ void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
 }
 
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile) {
-  const int x_begin = std::max(t.min_x, tile.x0), x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
-  const int y_begin = std::max(t.min_y, tile.y0), y_end = std::min(t.max_y, tile.y0 + tile.height - 1);
+  const int x_begin = std::max(t.min_x, tile.x0),
+            x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
+  const int y_begin = std::max(t.min_y, tile.y0),
+            y_end = std::min(t.max_y, tile.y0 + tile.height - 1);
   if (x_begin > x_end || y_begin > y_end) return;
 
   // Edge functions are affine: step them by their constant increments.
@@ -35,8 +37,8 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile) {
   const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
   const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
   const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
-  const double z_origin = t.z[0] + (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) /
-                                       double(kSubpixelOne);
+  const double z_origin =
+      t.z[0] + (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) / double(kSubpixelOne);
 
   for (int y = y_begin; y <= y_end; ++y) {
     int64_t e0 = row[0], e1 = row[1], e2 = row[2];

@@ -15,8 +15,8 @@ namespace illum {
 inline constexpr uint32_t kNoTriangle = UINT32_MAX;
 
 struct TileBuffer {
-  int x0 = 0, y0 = 0;          // first sample of the tile
-  int width = 0, height = 0;   // samples in this tile (smaller at the screen's edge)
+  int x0 = 0, y0 = 0;         // first sample of the tile
+  int width = 0, height = 0;  // samples in this tile (smaller at the screen's edge)
   float depth[kTileSize * kTileSize];
   uint32_t triangle[kTileSize * kTileSize];  // frame-wide triangle id, or kNoTriangle
 

@@ -20,9 +20,9 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
   f.samples_per_side = samples >= 16 ? 4 : (samples >= 4 ? 2 : 1);
   f.camera = resolve_camera(scene, width, height);
   f.eye = f.camera.position;
-  f.clip_from_world = perspective(f.camera.fov_y, float(width) / float(height), f.camera.near,
-                                  f.camera.far) *
-                      look_at(f.camera.position, f.camera.target, f.camera.up);
+  f.clip_from_world =
+      perspective(f.camera.fov_y, float(width) / float(height), f.camera.near, f.camera.far) *
+      look_at(f.camera.position, f.camera.target, f.camera.up);
   f.lights = resolve_lights(scene, f.camera);
   f.ambient = scene.ambient;
   f.fog = scene.fog;
@@ -33,13 +33,16 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
 
 Renderer::Renderer(int threads) : pool_(std::make_unique<ThreadPool>(threads)) {}
 Renderer::~Renderer() = default;
-int Renderer::threads() const { return pool_->size(); }
+int Renderer::threads() const {
+  return pool_->size();
+}
 
 LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
   const int width = options.width.value_or(scene.image.width);
   const int height = options.height.value_or(scene.image.height);
-  const Frame frame = make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
-                                 options.shading.value_or(scene.shading));
+  const Frame frame =
+      make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
+                 options.shading.value_or(scene.shading));
 
   std::vector<Draw> draws = process_vertices(scene, frame, *pool_);
   SetupFrame setup = setup_frame(draws, frame, *pool_);

@@ -1,13 +1,13 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "illum/error.h"
 #include "illum/image.h"
@@ -74,7 +74,8 @@ void write_png(const std::filesystem::path& path, const Image8& image) {
 Image8 read_png(const std::filesystem::path& path) {
   int w = 0, h = 0, channels = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
-  if (!data) throw InputError(path.string(), "", std::string("cannot read image: ") + stbi_failure_reason());
+  if (!data)
+    throw InputError(path.string(), "", std::string("cannot read image: ") + stbi_failure_reason());
   Image8 out;
   out.width = w;
   out.height = h;

@@ -48,6 +48,8 @@ std::string_view demo_scene_json() {
 })json";
 }
 
-Scene demo_scene() { return parse_scene(demo_scene_json(), "(demo scene)", "."); }
+Scene demo_scene() {
+  return parse_scene(demo_scene_json(), "(demo scene)", ".");
+}
 
 }  // namespace illum

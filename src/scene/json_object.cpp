@@ -7,7 +7,9 @@
 namespace illum {
 
 namespace {
-std::string type_name(const nlohmann::json& v) { return v.type_name(); }
+std::string type_name(const nlohmann::json& v) {
+  return v.type_name();
+}
 }  // namespace
 
 float finite_number(const nlohmann::json& v, const std::string& path, const std::string& file) {
@@ -58,7 +60,8 @@ float JsonObject::number(const std::string& key, float fallback, float lo, float
 int JsonObject::integer(const std::string& key, int fallback, int lo, int hi) {
   const nlohmann::json* v = find(key);
   if (!v) return fallback;
-  if (!v->is_number_integer() && !(v->is_number_float() && std::floor(v->get<double>()) == v->get<double>()))
+  if (!v->is_number_integer() &&
+      !(v->is_number_float() && std::floor(v->get<double>()) == v->get<double>()))
     fail(key, "expected an integer");
   double d = v->get<double>();
   if (d < lo || d > hi)

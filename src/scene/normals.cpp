@@ -16,4 +16,26 @@ std::vector<Vec3> average_face_normals(std::span<const Vec3> positions,
   return sum;
 }
 
+Vec3 polygon_normal(std::span<const Vec3> positions, std::span<const uint32_t> corners) {
+  Vec3 n{};
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    Vec3 a = positions[corners[i]], b = positions[corners[(i + 1) % corners.size()]];
+    n += {(a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y)};
+  }
+  return normalize(n);
+}
+
+std::vector<Vec3> average_polygon_normals(std::span<const Vec3> positions,
+                                          std::span<const uint32_t> corners,
+                                          std::span<const uint32_t> start) {
+  std::vector<Vec3> sum(positions.size());
+  for (std::size_t f = 0; f + 1 < start.size(); ++f) {
+    std::span<const uint32_t> polygon = corners.subspan(start[f], start[f + 1] - start[f]);
+    Vec3 n = polygon_normal(positions, polygon);
+    for (uint32_t v : polygon) sum[v] += n;
+  }
+  for (Vec3& n : sum) n = normalize(n);
+  return sum;
+}
+
 }  // namespace illum

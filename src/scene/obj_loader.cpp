@@ -75,7 +75,9 @@ class MtlReader : public tinyobj::MaterialReader {
   std::set<std::string> with_ka_;
 };
 
-Rgb rgb(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
+Rgb rgb(const tinyobj::real_t c[3]) {
+  return {float(c[0]), float(c[1]), float(c[2])};
+}
 
 Material convert(const tinyobj::material_t& m, const MtlReader& reader,
                  const std::filesystem::path& folder, const std::string& name) {
@@ -141,7 +143,7 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name)
     int material;
   };
   std::vector<Triangle> triangles;
-  std::vector<uint32_t> position_indices;  // for the averaged normals
+  std::vector<uint32_t> polygon_corners, polygon_start{0};  // for the averaged normals
   int face_number = 0;
   for (const tinyobj::shape_t& shape : shapes) {
     std::size_t offset = 0;
@@ -165,15 +167,17 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name)
       offset += n;
       int material = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
       if (material >= int(materials.size())) material = -1;
-      for (std::size_t k = 1; k + 1 < n; ++k) {
+      if (n < 3) continue;
+      for (std::size_t k = 1; k + 1 < n; ++k)
         triangles.push_back({{corners[0], corners[k], corners[k + 1]}, material});
-        for (const Corner& c : triangles.back().c) position_indices.push_back(uint32_t(c.v));
-      }
+      for (const Corner& c : corners) polygon_corners.push_back(uint32_t(c.v));
+      polygon_start.push_back(uint32_t(polygon_corners.size()));
     }
   }
   if (triangles.empty()) throw InputError(name, "", "the file has no faces");
 
-  std::vector<Vec3> averaged = average_face_normals(positions, position_indices);
+  // Spec: the unit normals of the faces sharing an OBJ `v` index, each face once.
+  std::vector<Vec3> averaged = average_polygon_normals(positions, polygon_corners, polygon_start);
 
   LoadedModel model;
   for (const tinyobj::material_t& m : materials)

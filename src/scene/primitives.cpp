@@ -50,9 +50,9 @@ Mesh make_cube(float size) {
   struct Face {
     Vec3 n, u, v;  // normal, and the face's right and up axes (u x v = n)
   };
-  const Face faces[6] = {{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-                         {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-                         {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},   {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}}};
+  const Face faces[6] = {{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+                         {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+                         {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}}};
   for (const Face& f : faces) {
     uint32_t base = uint32_t(m.positions.size());
     const float corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
@@ -86,8 +86,8 @@ Mesh make_torus(float radius, float tube, int segments, int rings) {
     for (int j = 0; j <= segments; ++j) {
       float u = float(j) / float(segments) * 2 * kPi;
       Vec3 centre{radius * std::cos(u), radius * std::sin(u), 0};
-      Vec3 p{(radius + tube * std::cos(v)) * std::cos(u), (radius + tube * std::cos(v)) * std::sin(u),
-             tube * std::sin(v)};
+      Vec3 p{(radius + tube * std::cos(v)) * std::cos(u),
+             (radius + tube * std::cos(v)) * std::sin(u), tube * std::sin(v)};
       vertex(m, p, normalize(p - centre), {float(j) / float(segments), float(i) / float(rings)});
     }
   }

@@ -253,7 +253,8 @@ std::shared_ptr<const Mesh> with_winding_for(std::shared_ptr<const Mesh> mesh, c
 
 class SceneParser {
  public:
-  SceneParser(const std::string& file, const fs::path& base_dir) : file_(file), base_dir_(base_dir) {}
+  SceneParser(const std::string& file, const fs::path& base_dir)
+      : file_(file), base_dir_(base_dir) {}
 
   Scene parse(const json& doc) {
     JsonObject top(doc, "", file_);
@@ -327,13 +328,14 @@ class SceneParser {
     fs::path path = base_dir_ / mesh_path;
     std::string ext = path.extension().string();
     for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext == ".gltf" || ext == ".glb")
-      o.fail("mesh", "glTF files are not supported yet");
+    if (ext == ".gltf" || ext == ".glb") o.fail("mesh", "glTF files are not supported yet");
     if (ext != ".obj") o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model = load_obj(path, mesh_path);
+      LoadedModel model = load_obj(path, path.string());
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
       for (Material& m : model.materials) scene_.materials.push_back(std::move(m));
@@ -381,7 +383,8 @@ std::string line_and_column(std::string_view text, std::size_t byte) {
 }  // namespace
 
 Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir) {
-  if (json_text.size() > kMaxSceneBytes) throw InputError(file, "", "scene file larger than 64 MiB");
+  if (json_text.size() > kMaxSceneBytes)
+    throw InputError(file, "", "scene file larger than 64 MiB");
   json doc;
   try {
     doc = json::parse(json_text.begin(), json_text.end());
@@ -394,6 +397,17 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
     std::string reason = detail == std::string::npos ? what : what.substr(detail + 2);
     throw InputError(file, line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
                      "invalid JSON: " + reason);
+  } catch (const json::out_of_range& e) {
+    // A number too large for a double ("number overflow parsing '1e999'"):
+    // nlohmann gives no position, so find the literal it quotes.
+    std::string what = e.what();
+    std::size_t open = what.find('\''), close = what.rfind('\'');
+    std::string where;
+    if (open != std::string::npos && close > open) {
+      std::size_t at = json_text.find(what.substr(open + 1, close - open - 1));
+      if (at != std::string_view::npos) where = line_and_column(json_text, at);
+    }
+    throw InputError(file, where, "invalid JSON: number out of range");
   }
   SceneParser parser(file, base_dir);
   return parser.parse(doc);

@@ -34,7 +34,8 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
     const ClipVertex& a = draw.vertices[idx[0]];
     const ClipVertex& b = draw.vertices[idx[1]];
     const ClipVertex& c = draw.vertices[idx[2]];
-    unsigned ca = outcode(a.clip, planes), cb = outcode(b.clip, planes), cc = outcode(c.clip, planes);
+    unsigned ca = outcode(a.clip, planes), cb = outcode(b.clip, planes),
+             cc = outcode(c.clip, planes);
     if (ca & cb & cc) continue;  // wholly outside one plane
     if ((ca | cb | cc) == 0) {
       emit(a, b, c, uint32_t(f));

@@ -7,8 +7,12 @@ namespace illum {
 
 namespace {
 
-int64_t floor_div(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
+int64_t floor_div(int64_t a, int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+int64_t ceil_div(int64_t a, int64_t b) {
+  return -floor_div(-a, b);
+}
 
 }  // namespace
 
@@ -58,9 +62,11 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
   int64_t lo_y = std::min({t.y[0], t.y[1], t.y[2]}), hi_y = std::max({t.y[0], t.y[1], t.y[2]});
   // Sample i's centre is at i + 1/2: the first and last centres inside the box.
   int64_t min_x = std::max<int64_t>(0, ceil_div(lo_x - kSubpixelHalf, kSubpixelOne));
-  int64_t max_x = std::min<int64_t>(viewport.width - 1, floor_div(hi_x - kSubpixelHalf, kSubpixelOne));
+  int64_t max_x =
+      std::min<int64_t>(viewport.width - 1, floor_div(hi_x - kSubpixelHalf, kSubpixelOne));
   int64_t min_y = std::max<int64_t>(0, ceil_div(lo_y - kSubpixelHalf, kSubpixelOne));
-  int64_t max_y = std::min<int64_t>(viewport.height - 1, floor_div(hi_y - kSubpixelHalf, kSubpixelOne));
+  int64_t max_y =
+      std::min<int64_t>(viewport.height - 1, floor_div(hi_y - kSubpixelHalf, kSubpixelOne));
   if (min_x > max_x || min_y > max_y) return false;
   t.min_x = int32_t(min_x);
   t.max_x = int32_t(max_x);

@@ -10,8 +10,8 @@ namespace illum {
 namespace {
 
 struct Fragment {
-  int index;  // in the tile's buffers
-  int sx, sy; // sample coordinates
+  int index;   // in the tile's buffers
+  int sx, sy;  // sample coordinates
 };
 
 // Spec, flat: "the equation evaluated once with the triangle's geometric
@@ -48,8 +48,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupTriangle& t,
     switch (frame.shading) {
       case ShadingModel::phong: {
         // Phong shading: interpolated normals, renormalized per pixel.
-        Vec3 n = normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] +
-                           c.world_normal * w.b[2]);
+        Vec3 n =
+            normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
         surface.position[i] = position[i];
         surface.normal[i] = t.back_facing ? -n : n;
         surface.to_viewer[i] = normalize(frame.eye - position[i]);

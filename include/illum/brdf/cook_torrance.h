@@ -45,7 +45,7 @@ struct CookTorrance {
   static constexpr std::string_view kModel = "cook-torrance";
 
   Rgb base_color;
-  float alpha;     // roughness^2, at least 1e-3 (spec)
+  float alpha;  // roughness^2, at least 1e-3 (spec)
   float metallic;
 
   static CookTorrance from(const MaterialCoefficients& c) {

@@ -1,0 +1,135 @@
+// The command line as a user meets it: exit statuses, one clear message,
+// and no output file unless the render succeeded.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "illum/image.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  std::string cmd = std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+fs::path dir() {
+  fs::path d = fs::path(ILLUM_TEST_OUTPUT) / "cli";
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+  fs::path p = dir() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+}  // namespace
+
+TEST(Cli, RendersTheDemoSceneWithNoArguments) {
+  fs::path out = dir() / "demo.png";
+  fs::remove(out);
+  Result r = run("render --width 192 --height 108 -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out, "");
+  illum::Image8 img = illum::read_png(out);
+  EXPECT_EQ(img.width, 192);
+  EXPECT_EQ(img.height, 108);
+  // Not a blank image: the demo has lit objects of several colours.
+  std::set<int> values;
+  for (std::size_t i = 0; i < img.rgb.size(); i += 3)
+    values.insert(img.rgb[i] << 16 | img.rgb[i + 1] << 8 | img.rgb[i + 2]);
+  EXPECT_GT(values.size(), 500u);
+}
+
+TEST(Cli, RendersASceneFileWithOverrides) {
+  fs::path scene = write("plane.json", R"({"image": {"width": 50, "height": 40},
+    "objects": [{"primitive": "plane", "transform": {"rotate": [90, 0, 0]}}]})");
+  fs::path out = dir() / "plane.png";
+  Result r = run("render " + scene.string() + " -o " + out.string() +
+                 " --width 31 --height 17 --shading flat --samples 4 --threads 1");
+  ASSERT_EQ(r.status, 0) << r.out;
+  illum::Image8 img = illum::read_png(out);
+  EXPECT_EQ(img.width, 31);
+  EXPECT_EQ(img.height, 17);
+}
+
+TEST(Cli, RendersAModelFileDirectly) {
+  fs::path out = dir() / "box.png";
+  Result r =
+      run(std::string("render /usr/share/assimp/models/OBJ/box.obj --width 64 --height 48 -o ") +
+          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(illum::read_png(out).width, 64);
+}
+
+TEST(Cli, BadSceneGivesOneMessageExitOneAndKeepsTheOldOutput) {
+  fs::path scene = write("typo.json", R"({"objects": [{"primitive": "sphere", "materail": "x"}]})");
+  fs::path out = dir() / "kept.png";
+  std::ofstream(out) << "old";
+  Result r = run("render " + scene.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "illum: " + scene.string() + ": objects[0].materail: unknown key\n");
+  std::ifstream in(out);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(content, "old");
+}
+
+TEST(Cli, SyntaxErrorNamesTheLine) {
+  fs::path scene =
+      write("syntax.json", "{\n  \"objects\": [\n    { \"primitive\": \"cube\" \n  ]\n}\n");
+  fs::path out = dir() / "never.png";
+  fs::remove(out);
+  Result r = run("render " + scene.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out.rfind("illum: " + scene.string() + ": line 4, column 3: invalid JSON", 0), 0u)
+      << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, MissingSceneAndUnwritableOutput) {
+  Result missing = run("render /nonexistent/scene.json -o x.png");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_EQ(missing.out, "illum: /nonexistent/scene.json: cannot open file\n");
+  Result unwritable = run("render --width 8 --height 8 -o /nonexistent/folder/out.png");
+  EXPECT_EQ(unwritable.status, 3);
+  EXPECT_EQ(unwritable.out.rfind("illum: /nonexistent/folder/out.png: ", 0), 0u) << unwritable.out;
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("").status, 2);
+  EXPECT_EQ(run("paint").status, 2);
+  EXPECT_EQ(run("render --samples 3").status, 2);
+  EXPECT_EQ(run("render --shading smooth").status, 2);
+  EXPECT_EQ(run("render --width 0").status, 2);
+  EXPECT_EQ(run("render --threads -1").status, 2);
+}
+
+TEST(Cli, HelpAndVersion) {
+  Result help = run("render --help");
+  EXPECT_EQ(help.status, 0);
+  for (const char* flag : {"--width", "--height", "--shading", "--samples", "--threads", "-o"})
+    EXPECT_NE(help.out.find(flag), std::string::npos) << flag;
+  Result version = run("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.out.rfind("illum ", 0), 0u);
+}

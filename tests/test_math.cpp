@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include "illum/math.h"
+
+using namespace illum;
+
+namespace {
+
+void expect_near(Vec3 a, Vec3 b, float eps = 1e-5f) {
+  EXPECT_NEAR(a.x, b.x, eps);
+  EXPECT_NEAR(a.y, b.y, eps);
+  EXPECT_NEAR(a.z, b.z, eps);
+}
+
+}  // namespace
+
+TEST(Math, InverseTimesMatrixIsIdentity) {
+  Mat4 m = translation({1, -2, 3}) * rotation_y(30) * rotation_x(-70) * scaling({2, 0.5f, 3});
+  Mat4 inv;
+  ASSERT_TRUE(invert(m, inv));
+  Mat4 p = m * inv;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(p(r, c), r == c ? 1.0f : 0.0f, 1e-5f);
+}
+
+TEST(Math, SingularMatrixIsNotInverted) {
+  Mat4 inv;
+  EXPECT_FALSE(invert(scaling({1, 0, 1}), inv));
+}
+
+TEST(Math, RotationsAreCounterClockwiseAboutTheirAxis) {
+  expect_near(Transform(rotation_z(90)).point({1, 0, 0}), {0, 1, 0});
+  expect_near(Transform(rotation_x(90)).point({0, 1, 0}), {0, 0, 1});
+  expect_near(Transform(rotation_y(90)).point({0, 0, 1}), {1, 0, 0});
+}
+
+TEST(Math, LookAtPutsTheTargetOnTheNegativeZAxis) {
+  Transform eye_from_world(look_at({3, 4, 5}, {1, 1, 1}, {0, 1, 0}));
+  Vec3 t = eye_from_world.point({1, 1, 1});
+  expect_near(t, {0, 0, -length(Vec3{2, 3, 4})}, 1e-5f);
+  expect_near(eye_from_world.point({3, 4, 5}), {0, 0, 0});
+}
+
+TEST(Math, PerspectiveMapsNearAndFarToMinusOneAndOne) {
+  Mat4 p = perspective(60, 1.5f, 0.5f, 20);
+  Vec4 n = p * Vec4{0, 0, -0.5f, 1}, f = p * Vec4{0, 0, -20, 1};
+  EXPECT_NEAR(n.z / n.w, -1, 1e-6f);
+  EXPECT_NEAR(f.z / f.w, 1, 1e-5f);
+  // The top of the view at distance 1 is tan(30 degrees).
+  Vec4 top = p * Vec4{0, std::tan(radians(30)), -1, 1};
+  EXPECT_NEAR(top.y / top.w, 1, 1e-6f);
+}
+
+TEST(Math, NormalsStayPerpendicularUnderNonUniformScale) {
+  // A 45-degree slope squashed in y: the transformed tangent and the
+  // inverse-transpose normal must stay perpendicular.
+  Transform t(scaling({1, 0.25f, 1}) * rotation_z(10));
+  Vec3 tangent = t.vector(normalize(Vec3{1, 1, 0}));
+  Vec3 normal = t.normal(normalize(Vec3{-1, 1, 0}));
+  EXPECT_NEAR(dot(tangent, normal), 0, 1e-6f);
+  EXPECT_NEAR(length(normal), 1, 1e-6f);
+  // Transforming the normal like a vector would not be perpendicular.
+  EXPECT_GT(std::abs(dot(tangent, normalize(t.vector(normalize(Vec3{-1, 1, 0}))))), 0.1f);
+}
+
+TEST(Math, NormalizeOfZeroIsZero) {
+  expect_near(normalize(Vec3{}), {0, 0, 0});
+}
