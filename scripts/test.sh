@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
-# Quick start 2: install what is needed, build with warnings as errors, run
-# every test.
+# Quick start 2: install what is needed, then build and run every test three
+# times: optimized with warnings as errors, under AddressSanitizer +
+# UndefinedBehaviorSanitizer, and under ThreadSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-cmake --preset release -DILLUM_BUILD_TESTS=ON >/dev/null
-cmake --build --preset release
-ctest --preset release -j "$(nproc)"
+jobs=$(nproc)
+for preset in release asan tsan; do
+  echo "== $preset build and tests"
+  cmake --preset "$preset" -DILLUM_BUILD_TESTS=ON >/dev/null
+  cmake --build --preset "$preset"
+  ctest --preset "$preset" -j "$jobs"
+done

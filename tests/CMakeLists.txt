@@ -25,3 +25,15 @@ target_compile_definitions(test_cli PRIVATE
   ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 add_dependencies(test_cli illum_cli)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+
+# Conformance against Mesa's OpenGL through OSMesa (Debian libosmesa6-dev).
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+add_executable(test_conformance test_conformance.cpp gl_reference.cpp)
+target_include_directories(test_conformance PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_conformance PRIVATE illum illum_test_warnings GTest::gtest_main ${OSMESA_LIBRARY})
+target_compile_definitions(test_conformance PRIVATE
+  ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+# llvmpipe spreads its rasterization over threads of its own: keep it to one
+# so that two test processes do not fight for the two cores.
+gtest_discover_tests(test_conformance DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1")

@@ -13,14 +13,14 @@ std::string_view demo_scene_json() {
   "shading": "phong",
   "ambient": [0.06, 0.06, 0.07],
   "lights": [
-    { "type": "directional", "direction": [-0.5, -1.0, -0.6], "color": [1.0, 0.96, 0.9], "intensity": 0.8 },
+    { "type": "directional", "direction": [-0.5, -1.0, -0.6], "color": [1.0, 0.96, 0.9], "intensity": 0.75 },
     { "type": "point", "position": [4.5, 3.0, 3.5], "color": [0.4, 0.6, 1.0], "intensity": 6,
       "attenuation": [1, 0.0, 0.35] },
-    { "type": "spot", "position": [-3.5, 5.5, 2.5], "direction": [0.9, -1.5, -1.0], "cutoff": 28,
-      "exponent": 12, "color": [1.0, 0.75, 0.45], "intensity": 1.4 }
+    { "type": "spot", "position": [-1.0, 6.0, 3.0], "direction": [0.15, -1.5, -0.9], "cutoff": 38,
+      "exponent": 24, "color": [1.0, 0.75, 0.45], "intensity": 1.6 }
   ],
   "materials": {
-    "ground":  { "model": "lambert", "kd": [0.55, 0.55, 0.52] },
+    "ground":  { "model": "lambert", "kd": [0.32, 0.32, 0.34] },
     "chalk":   { "model": "lambert", "kd": [0.85, 0.82, 0.75] },
     "plastic": { "model": "phong", "preset": "plastic", "color": [0.8, 0.12, 0.1], "shininess": 60 },
     "gold":    { "model": "blinn-phong", "preset": "metal", "color": [0.9, 0.62, 0.18], "shininess": 120 },

@@ -1,0 +1,514 @@
+#define GL_GLEXT_PROTOTYPES
+#include "gl_reference.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace illum::test {
+
+namespace {
+
+// The spec's illumination equation and fog, written in GLSL from the spec
+// text (shared/spec/scene-format.md), not translated from illum's C++.
+const char* kLighting = R"glsl(
+uniform int model_kind;  // 0 lambert, 1 phong, 2 blinn-phong, 3 cook-torrance
+uniform vec3 ka, kd, ks, base_color;
+uniform float shininess, alpha, metallic;
+uniform vec3 ambient, eye;
+uniform int light_count;
+uniform int light_type[8];          // 0 directional, 1 point, 2 spot
+uniform vec3 light_position[8];
+uniform vec3 light_vector[8];       // directional: s; spot: the cone's axis
+uniform vec3 light_radiance[8];
+uniform vec3 light_attenuation[8];
+uniform float light_cos_cutoff[8];
+uniform float light_exponent[8];
+uniform int shading;                // 0 flat, 1 gouraud, 2 phong
+
+const float PI = 3.14159265358979;
+
+float power(float x, float p) { return p == 0.0 ? 1.0 : pow(max(x, 0.0), p); }
+
+float smith_lambda(float cos_t, float a) {
+  float c2 = max(cos_t * cos_t, 1e-8);
+  return (-1.0 + sqrt(1.0 + a * a * (1.0 - c2) / c2)) / 2.0;
+}
+
+vec3 bracket(vec3 n, vec3 s, vec3 v, float ns) {
+  if (model_kind == 3) {
+    vec3 h = normalize(s + v);
+    float nv = max(dot(n, v), 1e-4), nh = max(dot(n, h), 0.0);
+    float a2 = alpha * alpha;
+    float dd = nh * nh * (a2 - 1.0) + 1.0;
+    float D = a2 / (PI * dd * dd);
+    float G = 1.0 / (1.0 + smith_lambda(nv, alpha) + smith_lambda(ns, alpha));
+    vec3 f0 = mix(vec3(0.04), base_color, metallic);
+    vec3 F = f0 + (1.0 - f0) * pow(1.0 - clamp(dot(v, h), 0.0, 1.0), 5.0);
+    vec3 fr = (1.0 - F) * (1.0 - metallic) * base_color / PI + D * G * F / (4.0 * ns * nv);
+    return PI * fr * ns;
+  }
+  float S = 0.0;
+  if (model_kind == 1) {
+    vec3 r = 2.0 * ns * n - s;
+    S = power(dot(r, v), shininess);
+  } else if (model_kind == 2) {
+    vec3 sv = s + v;
+    S = dot(sv, sv) == 0.0 ? 0.0 : power(dot(n, normalize(sv)), shininess);
+  }
+  return kd * ns + ks * S;
+}
+
+vec3 illuminate(vec3 p, vec3 n, vec3 v) {
+  vec3 sum = ambient * ka;
+  for (int i = 0; i < light_count; ++i) {
+    vec3 s = light_vector[i];
+    float k = 1.0;
+    if (light_type[i] != 0) {
+      vec3 d = light_position[i] - p;
+      float dist = length(d);
+      s = d / dist;
+      vec3 a = light_attenuation[i];
+      k = 1.0 / (a.x + a.y * dist + a.z * dist * dist);
+      if (light_type[i] == 2) {
+        float c = dot(-s, light_vector[i]);
+        k *= c < light_cos_cutoff[i] ? 0.0 : power(c, light_exponent[i]);
+      }
+    }
+    float ns = dot(n, s);
+    if (ns > 0.0) sum += k * light_radiance[i] * bracket(n, s, v, ns);
+  }
+  return sum;
+}
+)glsl";
+
+const char* kVertex = R"glsl(
+uniform mat4 model;
+out Vertex { vec3 p; vec3 n; vec3 front; vec3 back; } vertex;
+void main() {
+  vertex.p = (model * gl_Vertex).xyz;
+  vertex.n = normalize(transpose(inverse(mat3(model))) * gl_Normal);
+  if (shading == 1) {
+    vec3 v = normalize(eye - vertex.p);
+    vertex.front = clamp(illuminate(vertex.p, vertex.n, v), 0.0, 1.0);
+    vertex.back = clamp(illuminate(vertex.p, -vertex.n, v), 0.0, 1.0);
+  }
+  gl_Position = gl_ModelViewProjectionMatrix * gl_Vertex;
+}
+)glsl";
+
+// Flat shading needs the whole triangle before clipping: its centroid and
+// geometric normal. A geometry shader sees exactly that.
+const char* kGeometry = R"glsl(
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+in Vertex { vec3 p; vec3 n; vec3 front; vec3 back; } vertex[];
+out Fragment { vec3 p; vec3 n; vec3 front; vec3 back; flat vec3 flat_front; flat vec3 flat_back; } fragment;
+void main() {
+  vec3 ff = vec3(0.0), fb = vec3(0.0);
+  if (shading == 0) {
+    vec3 c = (vertex[0].p + vertex[1].p + vertex[2].p) / 3.0;
+    vec3 n = normalize(cross(vertex[1].p - vertex[0].p, vertex[2].p - vertex[0].p));
+    vec3 v = normalize(eye - c);
+    ff = illuminate(c, n, v);
+    fb = illuminate(c, -n, v);
+  }
+  for (int i = 0; i < 3; ++i) {
+    fragment.p = vertex[i].p;
+    fragment.n = vertex[i].n;
+    fragment.front = vertex[i].front;
+    fragment.back = vertex[i].back;
+    fragment.flat_front = ff;
+    fragment.flat_back = fb;
+    gl_Position = gl_in[i].gl_Position;
+    EmitVertex();
+  }
+  EndPrimitive();
+}
+)glsl";
+
+const char* kFragment = R"glsl(
+uniform int fog_mode;  // 0 none, 1 linear, 2 exp, 3 exp2
+uniform vec3 fog_color;
+uniform float fog_start, fog_end, fog_density;
+uniform float object_id;  // > 0: write the id instead of a colour
+in Fragment { vec3 p; vec3 n; vec3 front; vec3 back; flat vec3 flat_front; flat vec3 flat_back; } fragment;
+out vec4 color;
+void main() {
+  vec3 c;
+  if (shading == 2) {
+    vec3 n = normalize(fragment.n);
+    if (!gl_FrontFacing) n = -n;
+    c = illuminate(fragment.p, n, normalize(eye - fragment.p));
+  } else if (shading == 1) {
+    c = gl_FrontFacing ? fragment.front : fragment.back;
+  } else {
+    c = gl_FrontFacing ? fragment.flat_front : fragment.flat_back;
+  }
+  float z = distance(fragment.p, eye);
+  float f = 1.0;
+  if (fog_mode == 1) f = clamp((fog_end - z) / (fog_end - fog_start), 0.0, 1.0);
+  if (fog_mode == 2) f = exp(-fog_density * z);
+  if (fog_mode == 3) f = exp(-(fog_density * z) * (fog_density * z));
+  c = f * c + (1.0 - f) * fog_color;
+  color = object_id > 0.0 ? vec4(object_id, 0.0, 0.0, 1.0) : vec4(c, 1.0);
+}
+)glsl";
+
+GLuint compile(GLenum kind, const std::string& source) {
+  GLuint s = glCreateShader(kind);
+  const char* text = source.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("GLSL: ") + log);
+  }
+  return s;
+}
+
+class GlContext {
+ public:
+  static GlContext& get() {
+    static GlContext context;
+    return context;
+  }
+
+  void make_current(int width, int height) {
+    buffer_.resize(std::size_t(width) * std::size_t(height) * 4);
+    if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width, height))
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+    if (!program_) build_program();
+  }
+  GLuint program() const { return program_; }
+
+ private:
+  GlContext() {
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_PROFILE,
+                              OSMESA_COMPAT_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              4,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              5,
+                              0};
+    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+    if (!context_) throw std::runtime_error("no OSMesa OpenGL 4.5 context");
+  }
+  ~GlContext() { OSMesaDestroyContext(context_); }
+
+  void build_program() {
+    const std::string header = std::string("#version 450 compatibility\n") + kLighting;
+    program_ = glCreateProgram();
+    glAttachShader(program_, compile(GL_VERTEX_SHADER, header + kVertex));
+    glAttachShader(program_, compile(GL_GEOMETRY_SHADER, header + kGeometry));
+    glAttachShader(program_, compile(GL_FRAGMENT_SHADER, header + kFragment));
+    glLinkProgram(program_);
+    GLint ok = 0;
+    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+    if (!ok) throw std::runtime_error("GLSL program does not link");
+  }
+
+  OSMesaContext context_ = nullptr;
+  std::vector<unsigned char> buffer_;
+  GLuint program_ = 0;
+};
+
+// gluLookAt, from its reference page, as a column-major matrix.
+void look_at(const Camera& c, float out[16]) {
+  Vec3 f = normalize(c.target - c.position);
+  Vec3 s = normalize(cross(f, c.up));
+  Vec3 u = cross(s, f);
+  const float m[16] = {s.x,
+                       u.x,
+                       -f.x,
+                       0,
+                       s.y,
+                       u.y,
+                       -f.y,
+                       0,
+                       s.z,
+                       u.z,
+                       -f.z,
+                       0,
+                       -dot(s, c.position),
+                       -dot(u, c.position),
+                       dot(f, c.position),
+                       1};
+  std::copy(m, m + 16, out);
+}
+
+void uniform3(GLuint p, const char* name, Vec3 v) {
+  glUniform3f(glGetUniformLocation(p, name), v.x, v.y, v.z);
+}
+void uniform1(GLuint p, const char* name, float v) {
+  glUniform1f(glGetUniformLocation(p, name), v);
+}
+void uniformi(GLuint p, const char* name, int v) {
+  glUniform1i(glGetUniformLocation(p, name), v);
+}
+std::string at(const char* name, std::size_t i) {
+  return std::string(name) + "[" + std::to_string(i) + "]";
+}
+
+void set_material_uniforms(GLuint p, const Material& m) {
+  uniform3(p, "ka", m.ka);
+  std::visit(
+      [&](const auto& brdf) {
+        using T = std::decay_t<decltype(brdf)>;
+        if constexpr (std::is_same_v<T, CookTorrance>) {
+          uniformi(p, "model_kind", 3);
+          uniform3(p, "base_color", brdf.base_color);
+          uniform1(p, "alpha", brdf.alpha);
+          uniform1(p, "metallic", brdf.metallic);
+        } else if constexpr (std::is_same_v<T, Lambert>) {
+          uniformi(p, "model_kind", 0);
+          uniform3(p, "kd", brdf.kd);
+          uniform3(p, "ks", {});
+        } else {
+          uniformi(p, "model_kind", std::is_same_v<T, Phong> ? 1 : 2);
+          uniform3(p, "kd", brdf.kd);
+          uniform3(p, "ks", brdf.ks);
+          uniform1(p, "shininess", brdf.shininess);
+        }
+      },
+      m.brdf);
+}
+
+void set_light_uniforms(GLuint p, const std::vector<Light>& lights) {
+  uniformi(p, "light_count", int(lights.size()));
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    std::visit(
+        [&](const auto& l) {
+          using T = std::decay_t<decltype(l)>;
+          uniform3(p, at("light_radiance", i).c_str(), l.radiance);
+          if constexpr (std::is_same_v<T, DirectionalLight>) {
+            uniformi(p, at("light_type", i).c_str(), 0);
+            uniform3(p, at("light_vector", i).c_str(), l.to_light);
+          } else {
+            uniformi(p, at("light_type", i).c_str(), std::is_same_v<T, PointLight> ? 1 : 2);
+            uniform3(p, at("light_position", i).c_str(), l.position);
+            uniform3(p, at("light_attenuation", i).c_str(),
+                     {l.attenuation.constant, l.attenuation.linear, l.attenuation.quadratic});
+            if constexpr (std::is_same_v<T, SpotLight>) {
+              uniform3(p, at("light_vector", i).c_str(), l.axis);
+              uniform1(p, at("light_cos_cutoff", i).c_str(), l.cos_cutoff);
+              uniform1(p, at("light_exponent", i).c_str(), l.exponent);
+            }
+          }
+        },
+        lights[i].kind);
+  }
+}
+
+// OpenGL 1.x lighting: glLight with the light's parameters, positions given
+// under the view matrix so that OpenGL moves them to eye space itself.
+void set_fixed_function_lights(const Scene& scene, const std::vector<Light>& lights) {
+  glEnable(GL_LIGHTING);
+  glEnable(GL_NORMALIZE);
+  glShadeModel(GL_SMOOTH);
+  glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_TRUE);
+  const float ambient[4] = {scene.ambient.x, scene.ambient.y, scene.ambient.z, 1};
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  const float black[4] = {0, 0, 0, 1};
+  for (std::size_t i = 0; i < lights.size() && i < 8; ++i) {
+    GLenum id = GL_LIGHT0 + GLenum(i);
+    glEnable(id);
+    glLightfv(id, GL_AMBIENT, black);
+    std::visit(
+        [&](const auto& l) {
+          using T = std::decay_t<decltype(l)>;
+          const float color[4] = {l.radiance.x, l.radiance.y, l.radiance.z, 1};
+          glLightfv(id, GL_DIFFUSE, color);
+          glLightfv(id, GL_SPECULAR, color);
+          if constexpr (std::is_same_v<T, DirectionalLight>) {
+            const float position[4] = {l.to_light.x, l.to_light.y, l.to_light.z, 0};
+            glLightfv(id, GL_POSITION, position);
+          } else {
+            const float position[4] = {l.position.x, l.position.y, l.position.z, 1};
+            glLightfv(id, GL_POSITION, position);
+            glLightf(id, GL_CONSTANT_ATTENUATION, l.attenuation.constant);
+            glLightf(id, GL_LINEAR_ATTENUATION, l.attenuation.linear);
+            glLightf(id, GL_QUADRATIC_ATTENUATION, l.attenuation.quadratic);
+            if constexpr (std::is_same_v<T, SpotLight>) {
+              const float axis[3] = {l.axis.x, l.axis.y, l.axis.z};
+              glLightfv(id, GL_SPOT_DIRECTION, axis);
+              glLightf(id, GL_SPOT_CUTOFF, float(std::acos(double(l.cos_cutoff)) * 180 / M_PI));
+              glLightf(id, GL_SPOT_EXPONENT, l.exponent);
+            }
+          }
+        },
+        lights[i].kind);
+  }
+}
+
+void set_fixed_function_material(const Material& m) {
+  Rgb kd{}, ks{};
+  float shininess = 0;
+  std::visit(
+      [&](const auto& brdf) {
+        using T = std::decay_t<decltype(brdf)>;
+        if constexpr (std::is_same_v<T, BlinnPhong>) {
+          kd = brdf.kd;
+          ks = brdf.ks;
+          shininess = brdf.shininess;
+        } else if constexpr (std::is_same_v<T, Lambert>) {
+          kd = brdf.kd;
+        } else {
+          throw std::runtime_error("fixed-function OpenGL has only Blinn-Phong and Lambert");
+        }
+      },
+      m.brdf);
+  const float a[4] = {m.ka.x, m.ka.y, m.ka.z, 1}, d[4] = {kd.x, kd.y, kd.z, 1},
+              s[4] = {ks.x, ks.y, ks.z, 1}, e[4] = {0, 0, 0, 1};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, a);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, d);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, s);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, e);
+  glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, shininess);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, m.double_sided ? GL_TRUE : GL_FALSE);
+}
+
+void draw_mesh(const Mesh& mesh) {
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, sizeof(Vec3), mesh.positions.data());
+  glNormalPointer(GL_FLOAT, sizeof(Vec3), mesh.normals.data());
+  glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT, mesh.indices.data());
+}
+
+std::vector<float> read_back(int width, int height) {
+  std::vector<float> rgba(std::size_t(width) * std::size_t(height) * 4);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rgba.data());
+  return rgba;
+}
+
+}  // namespace
+
+GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path) {
+  GlContext& gl = GlContext::get();
+  gl.make_current(width, height);
+
+  // A float colour target, so that GL's result is read before quantization.
+  GLuint fbo, color, depth;
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenRenderbuffers(1, &color);
+  glBindRenderbuffer(GL_RENDERBUFFER, color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("incomplete framebuffer");
+  glViewport(0, 0, width, height);
+  glDisable(GL_DITHER);
+  glClampColor(GL_CLAMP_READ_COLOR, GL_FALSE);
+
+  Camera camera = resolve_camera(scene, width, height);
+  std::vector<Light> lights = resolve_lights(scene, camera);
+  if (lights.size() > 8) throw std::runtime_error("the GL reference takes at most 8 lights");
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  double top = camera.near * std::tan(camera.fov_y * M_PI / 360), right = top * width / height;
+  glFrustum(-right, right, -top, top, camera.near, camera.far);
+  float view[16];
+  look_at(camera, view);
+
+  GlFrame frame;
+  for (int pass = 0; pass < 2; ++pass) {  // 0: colour, 1: object ids
+    const bool ids = pass == 1;
+    const Rgb bg = ids ? Rgb{} : scene.image.background;
+    glClearColor(bg.x, bg.y, bg.z, 1);
+    glClearDepth(1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glFrontFace(GL_CCW);
+    glCullFace(GL_BACK);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixf(view);
+    const bool fixed = path == GlPath::fixed_function && !ids;
+    GLuint p = gl.program();
+    if (fixed) {
+      glUseProgram(0);
+      set_fixed_function_lights(scene, lights);
+    } else {
+      glDisable(GL_LIGHTING);
+      glUseProgram(p);
+      set_light_uniforms(p, lights);
+      uniform3(p, "ambient", scene.ambient);
+      uniform3(p, "eye", camera.position);
+      uniformi(p, "shading",
+               shading == ShadingModel::flat ? 0 : (shading == ShadingModel::gouraud ? 1 : 2));
+      const Fog& fog = scene.fog;
+      uniformi(p, "fog_mode", ids ? 0 : int(fog.mode));
+      uniform3(p, "fog_color", fog.color);
+      uniform1(p, "fog_start", fog.start);
+      uniform1(p, "fog_end", fog.end);
+      uniform1(p, "fog_density", fog.density);
+    }
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+      const Instance& inst = scene.instances[i];
+      const Material& m = scene.materials[inst.material];
+      if (m.double_sided)
+        glDisable(GL_CULL_FACE);
+      else
+        glEnable(GL_CULL_FACE);
+      glPushMatrix();
+      glMultMatrixf(&inst.world_from_object.matrix().m[0][0]);
+      if (fixed) {
+        set_fixed_function_material(m);
+      } else {
+        set_material_uniforms(p, m);
+        glUniformMatrix4fv(glGetUniformLocation(p, "model"), 1, GL_FALSE,
+                           &inst.world_from_object.matrix().m[0][0]);
+        uniform1(p, "object_id", ids ? float(i + 1) : 0.0f);
+      }
+      draw_mesh(*inst.mesh);
+      glPopMatrix();
+    }
+    glFinish();
+    std::vector<float> rgba = read_back(width, height);
+    // OpenGL's row 0 is the bottom one.
+    if (!ids) {
+      frame.color.width = width;
+      frame.color.height = height;
+      frame.color.pixels.resize(std::size_t(width) * std::size_t(height));
+    } else {
+      frame.object.resize(std::size_t(width) * std::size_t(height));
+    }
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const float* px =
+            &rgba[(std::size_t(height - 1 - y) * std::size_t(width) + std::size_t(x)) * 4];
+        std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+        if (ids)
+          frame.object[i] = uint32_t(std::lround(px[0]));
+        else
+          frame.color.pixels[i] = {px[0], px[1], px[2]};
+      }
+    if (fixed)
+      for (int l = 0; l < 8; ++l) glDisable(GL_LIGHT0 + GLenum(l));
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteRenderbuffers(1, &color);
+  glDeleteRenderbuffers(1, &depth);
+  glDeleteFramebuffers(1, &fbo);
+  glUseProgram(0);
+  return frame;
+}
+
+}  // namespace illum::test

@@ -1,0 +1,30 @@
+// An independent renderer of illum scenes: Mesa's OpenGL 4.5 (compatibility
+// profile, llvmpipe) through OSMesa. OpenGL does the transforms, clipping,
+// rasterization, interpolation and depth test; the illumination is either
+// OpenGL's own fixed-function lighting or GLSL written here from the spec's
+// equation. It shares with illum only the parsed scene (meshes, materials,
+// lights, the resolved camera).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "illum/image.h"
+#include "illum/scene.h"
+
+namespace illum::test {
+
+enum class GlPath {
+  fixed_function,  // glLight / glMaterial / GL_SMOOTH: Gouraud with Blinn-Phong only
+  glsl,            // the spec's equation in shaders, any model and shading
+};
+
+struct GlFrame {
+  LinearImage color;             // linear RGB, row 0 at the top
+  std::vector<uint32_t> object;  // per pixel: 1 + index of the visible instance, 0 for none
+};
+
+// Renders `scene` at width x height, one sample per pixel.
+GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path);
+
+}  // namespace illum::test

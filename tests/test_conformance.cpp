@@ -1,0 +1,151 @@
+// Conformance with an independent implementation: every scene in
+// tests/conformance/ is drawn by illum and by Mesa's OpenGL (gl_reference.h),
+// in each shading model, and the images must agree over the pixels that are
+// not within one pixel of a silhouette. Issue 3 asks for PSNR >= 40 dB and no
+// pixel off by more than 8/255; the two agree far better than that (about
+// 80 dB, 1/255), and bounds that loose would pass a Blinn-Phong exponent that
+// is 15% off (53 dB, 10/255). So the test holds them to 60 dB and 3/255.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "gl_reference.h"
+#include "test_support.h"
+
+using namespace illum;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Case {
+  std::string scene;
+  ShadingModel shading;
+  test::GlPath path;
+};
+
+std::string name_of(const Case& c) {
+  static const char* shading[] = {"flat", "gouraud", "phong"};
+  std::string n = c.scene + "_" + shading[int(c.shading)] +
+                  (c.path == test::GlPath::fixed_function ? "_fixed_function" : "_glsl");
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+// Whether OpenGL's fixed-function lighting computes the spec's equation for
+// this scene: Blinn-Phong or Lambert only, Gouraud, GL's limits on exponents,
+// and no fog (GL fogs by a per-vertex eye-space depth, the spec by the
+// per-pixel Euclidean distance).
+bool fixed_function_applies(const Scene& s) {
+  if (s.fog.mode != FogMode::none) return false;
+  for (const Instance& i : s.instances) {
+    const Material& m = s.materials[i.material];
+    if (const auto* b = std::get_if<BlinnPhong>(&m.brdf)) {
+      if (b->shininess > 128) return false;
+    } else if (!std::holds_alternative<Lambert>(m.brdf)) {
+      return false;
+    }
+  }
+  if (s.lights)
+    for (const Light& l : *s.lights)
+      if (const auto* spot = std::get_if<SpotLight>(&l.kind))
+        if (spot->exponent > 128) return false;
+  return true;
+}
+
+std::vector<Case> all_cases() {
+  std::vector<Case> cases;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(ILLUM_CONFORMANCE_SCENES))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    Scene s = load_scene_file(f);
+    for (ShadingModel m : {ShadingModel::flat, ShadingModel::gouraud, ShadingModel::phong})
+      cases.push_back({f.stem().string(), m, test::GlPath::glsl});
+    if (fixed_function_applies(s))
+      cases.push_back({f.stem().string(), ShadingModel::gouraud, test::GlPath::fixed_function});
+  }
+  return cases;
+}
+
+// The spec's encoding, written here again: sRGB curve or clamp, then round.
+uint8_t encode_channel(float v, Encoding e) {
+  v = std::clamp(v, 0.0f, 1.0f);
+  if (e == Encoding::srgb)
+    v = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+  return uint8_t(std::floor(v * 255 + 0.5f));
+}
+
+Image8 to_bytes(const LinearImage& img, Encoding e) {
+  Image8 out;
+  out.width = img.width;
+  out.height = img.height;
+  for (const Rgb& c : img.pixels)
+    for (int ch = 0; ch < 3; ++ch) out.rgb.push_back(encode_channel(c[ch], e));
+  return out;
+}
+
+class Conformance : public testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(Conformance, MatchesMesa) {
+  const Case& c = GetParam();
+  Scene scene = load_scene_file(fs::path(ILLUM_CONFORMANCE_SCENES) / (c.scene + ".json"));
+  const int w = scene.image.width, h = scene.image.height;
+  RenderOptions options;
+  options.shading = c.shading;
+  options.samples = 1;
+  Image8 ours = to_bytes(test::render(scene, 2, options), scene.image.encoding);
+  test::GlFrame gl = test::render_gl(scene, w, h, c.shading, c.path);
+  Image8 theirs = to_bytes(gl.color, scene.image.encoding);
+
+  // Silhouettes: a pixel whose 3 x 3 neighbourhood sees more than one object
+  // (or the background) in the GL render; there the two rasterizers may
+  // legitimately cover different pixels.
+  std::vector<uint8_t> diff(ours.rgb.size(), 0);
+  double squared = 0;
+  int compared = 0, worst = 0, worst_x = 0, worst_y = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      uint32_t id = gl.object[std::size_t(y * w + x)];
+      bool edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          int nx = std::clamp(x + dx, 0, w - 1), ny = std::clamp(y + dy, 0, h - 1);
+          edge |= gl.object[std::size_t(ny * w + nx)] != id;
+        }
+      if (edge) continue;
+      ++compared;
+      for (int ch = 0; ch < 3; ++ch) {
+        std::size_t i = std::size_t(y * w + x) * 3 + std::size_t(ch);
+        int d = std::abs(int(ours.rgb[i]) - int(theirs.rgb[i]));
+        diff[i] = uint8_t(std::min(255, d * 16));
+        squared += double(d) * d;
+        if (d > worst) {
+          worst = d;
+          worst_x = x;
+          worst_y = y;
+        }
+      }
+    }
+  double mse = squared / (3.0 * compared);
+  double psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+  fs::path dir = test::output_dir() / "conformance";
+  fs::create_directories(dir);
+  std::string name = name_of(c);
+  write_png(dir / (name + "_illum.png"), ours);
+  write_png(dir / (name + "_mesa.png"), theirs);
+  write_png(dir / (name + "_diff16x.png"), Image8{w, h, diff});
+  RecordProperty("psnr", std::to_string(psnr));
+  EXPECT_GT(compared, w * h / 4) << "too few pixels compared";
+  EXPECT_GE(psnr, 60.0) << name;
+  EXPECT_LE(worst, 3) << name << ": worst pixel at " << worst_x << "," << worst_y;
+  std::printf("%-40s PSNR %6.2f dB, worst %d/255, %d pixels compared\n", name.c_str(), psnr, worst,
+              compared);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, testing::ValuesIn(all_cases()),
+                         [](const testing::TestParamInfo<Case>& p) { return name_of(p.param); });
