@@ -1,7 +1,9 @@
 // The illum command line: a thin layer over libillum (CLI11, Debian libcli11-dev).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -30,6 +32,52 @@ Scene load_input(const std::string& path) {
   if (path.empty()) return demo_scene();
   if (is_model_file(path)) return model_scene(path);
   return load_scene_file(path);
+}
+
+struct BenchCommand {
+  std::string scene;
+  int frames = 10;
+  int threads = 0;
+  std::optional<int> width, height, samples;
+  std::optional<ShadingModel> shading;
+};
+
+long peak_resident_kib() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return 0;
+}
+
+// Whole frames, file writing excluded: one warm-up frame, then `frames`
+// timed ones. Prints the median and minimum, and the rates they imply.
+int run_bench(const BenchCommand& cmd) {
+  Scene scene = load_input(cmd.scene);
+  RenderOptions options{cmd.width, cmd.height, cmd.samples, cmd.shading};
+  Renderer renderer(cmd.threads);
+  RenderStats stats;
+  renderer.render(scene, options, &stats);
+  std::vector<double> ms;
+  for (int i = 0; i < cmd.frames; ++i) {
+    auto start = std::chrono::steady_clock::now();
+    renderer.render(scene, options);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                     .count());
+  }
+  std::sort(ms.begin(), ms.end());
+  double median = ms[ms.size() / 2], fastest = ms.front();
+  std::printf("scene       %s\n", cmd.scene.empty() ? "(demo)" : cmd.scene.c_str());
+  std::printf("threads     %d\n", renderer.threads());
+  std::printf("frames      %d (after 1 warm-up)\n", cmd.frames);
+  std::printf("median      %.2f ms\n", median);
+  std::printf("minimum     %.2f ms\n", fastest);
+  std::printf("triangles   %zu submitted, %zu rasterized, %.1f M/s\n", stats.triangles_submitted,
+              stats.triangles_rasterized, double(stats.triangles_submitted) / median / 1e3);
+  std::printf("samples     %zu shaded, %.1f M/s\n", stats.samples_shaded,
+              double(stats.samples_shaded) / median / 1e3);
+  std::printf("peak RSS    %.1f MiB\n", double(peak_resident_kib()) / 1024);
+  return kExitOk;
 }
 
 int run_render(const RenderCommand& cmd) {
@@ -70,6 +118,24 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
 
+  BenchCommand bench;
+  CLI::App* bench_cmd =
+      app.add_subcommand("bench", "Time whole frames of a scene (no file is written)");
+  bench_cmd->add_option("scene", bench.scene, "Scene file (.json) or model; none: the demo scene");
+  bench_cmd->add_option("--frames", bench.frames, "Timed frames")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  bench_cmd->add_option("--threads", bench.threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 256));
+  bench_cmd->add_option("--width", bench.width, "Image width in pixels")
+      ->check(CLI::Range(1, 16384));
+  bench_cmd->add_option("--height", bench.height, "Image height in pixels")
+      ->check(CLI::Range(1, 16384));
+  bench_cmd->add_option("--shading", bench.shading, "flat, gouraud or phong")
+      ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
+  bench_cmd->add_option("--samples", bench.samples, "Samples per pixel: 1, 4 or 16")
+      ->check(CLI::IsMember({1, 4, 16}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -79,6 +145,7 @@ int main(int argc, char** argv) {
 
   try {
     if (render_cmd->parsed()) return run_render(render);
+    if (bench_cmd->parsed()) return run_bench(bench);
   } catch (const InputError& e) {
     std::fprintf(stderr, "illum: %s\n", e.what());
     return kExitBadInput;

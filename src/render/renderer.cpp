@@ -53,6 +53,7 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
   image.pixels.resize(std::size_t(width) * std::size_t(height));
   struct Scratch {
     TileBuffer tile;
+    ShadingScratch shading;
     Rgb colors[kTileSize * kTileSize];
   };
   std::vector<std::unique_ptr<Scratch>> scratch(std::size_t(pool_->size()));
@@ -62,7 +63,7 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
     Scratch& s = *scratch[std::size_t(worker)];
     int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);
-    shade_tile(frame, draws, setup, s.tile, s.colors);
+    shade_tile(frame, draws, setup, s.tile, s.shading, s.colors);
     resolve_tile(s.tile, s.colors, frame.samples_per_side, image);
     if (stats)
       for (int y = 0; y < s.tile.height; ++y)

@@ -76,10 +76,10 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupTriangle& t,
 }  // namespace
 
 void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupFrame& setup,
-                const TileBuffer& tile, Rgb* colors) {
+                const TileBuffer& tile, ShadingScratch& scratch, Rgb* colors) {
   // Group the visible samples by triangle: sort (triangle id, sample index).
-  std::vector<uint64_t> keys;
-  keys.reserve(std::size_t(tile.width) * std::size_t(tile.height));
+  std::vector<uint64_t>& keys = scratch.keys;
+  keys.clear();
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
       int i = y * kTileSize + x;

@@ -10,9 +10,15 @@
 
 namespace illum {
 
+// Per-thread working memory of shade_tile, kept between tiles so that the
+// frame allocates nothing per tile.
+struct ShadingScratch {
+  std::vector<uint64_t> keys;  // (triangle id << 32 | sample index) of the visible samples
+};
+
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:
 // the background where no triangle is visible.
 void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupFrame& setup,
-                const TileBuffer& tile, Rgb* colors);
+                const TileBuffer& tile, ShadingScratch& scratch, Rgb* colors);
 
 }  // namespace illum
