@@ -133,3 +133,16 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(version.status, 0);
   EXPECT_EQ(version.out.rfind("illum ", 0), 0u);
 }
+
+TEST(Cli, BenchTimesFramesAndCountsTheScene) {
+  fs::path scene = write("bench.json", R"({"image": {"width": 64, "height": 48},
+    "objects": [{"primitive": "cube", "transform": {"rotate": [30, 40, 0]}}]})");
+  Result r = run("bench " + scene.string() + " --frames 3 --threads 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("frames      3 (after 1 warm-up)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("threads     2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("triangles   12 submitted, 6 rasterized"), std::string::npos)
+      << r.out;  // 3 faces culled
+  EXPECT_NE(r.out.find("median      "), std::string::npos);
+  EXPECT_EQ(run("bench " + scene.string() + " --frames 0").status, 2);
+}

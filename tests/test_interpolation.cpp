@@ -18,8 +18,10 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
                  "transform": {"rotate": [5, 10, 0]}}]})");
   Frame frame = make_frame(scene, 160, 120, 1, ShadingModel::phong);
   ThreadPool pool(2);
-  std::vector<Draw> draws = process_vertices(scene, frame, pool);
-  SetupFrame setup = setup_frame(draws, frame, pool);
+  std::vector<Draw> draws;
+  process_vertices(scene, frame, pool, draws);
+  SetupFrame setup;
+  setup_frame(draws, frame, pool, setup);
 
   Mat4 world_from_clip;
   ASSERT_TRUE(invert(frame.clip_from_world, world_from_clip));

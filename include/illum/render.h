@@ -12,6 +12,7 @@
 namespace illum {
 
 class ThreadPool;
+struct FrameMemory;
 
 // Command-line overrides of the scene file (spec, "The command line").
 struct RenderOptions {
@@ -39,6 +40,9 @@ class Renderer {
 
  private:
   std::unique_ptr<ThreadPool> pool_;
+  // Every stage's buffers, kept from frame to frame so that a frame of the
+  // same scene allocates nothing.
+  std::unique_ptr<FrameMemory> memory_;
 };
 
 }  // namespace illum

@@ -31,7 +31,23 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
   return f;
 }
 
-Renderer::Renderer(int threads) : pool_(std::make_unique<ThreadPool>(threads)) {}
+struct TileScratch {
+  TileBuffer tile;
+  ShadingScratch shading;
+  Rgb colors[kTileSize * kTileSize];
+};
+
+struct FrameMemory {
+  std::vector<Draw> draws;
+  SetupFrame setup;
+  std::vector<std::unique_ptr<TileScratch>> tiles;  // one per worker
+  std::vector<std::size_t> visible;                 // per tile, for the stats
+};
+
+Renderer::Renderer(int threads)
+    : pool_(std::make_unique<ThreadPool>(threads)), memory_(std::make_unique<FrameMemory>()) {
+  for (int i = 0; i < pool_->size(); ++i) memory_->tiles.push_back(std::make_unique<TileScratch>());
+}
 Renderer::~Renderer() = default;
 int Renderer::threads() const {
   return pool_->size();
@@ -44,23 +60,19 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
       make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
                  options.shading.value_or(scene.shading));
 
-  std::vector<Draw> draws = process_vertices(scene, frame, *pool_);
-  SetupFrame setup = setup_frame(draws, frame, *pool_);
+  std::vector<Draw>& draws = memory_->draws;
+  process_vertices(scene, frame, *pool_, draws);
+  SetupFrame& setup = memory_->setup;
+  setup_frame(draws, frame, *pool_, setup);
 
   LinearImage image;
   image.width = width;
   image.height = height;
   image.pixels.resize(std::size_t(width) * std::size_t(height));
-  struct Scratch {
-    TileBuffer tile;
-    ShadingScratch shading;
-    Rgb colors[kTileSize * kTileSize];
-  };
-  std::vector<std::unique_ptr<Scratch>> scratch(std::size_t(pool_->size()));
-  for (auto& s : scratch) s = std::make_unique<Scratch>();
-  std::vector<std::size_t> visible(std::size_t(setup.grid.count()), 0);
+  std::vector<std::size_t>& visible = memory_->visible;
+  visible.assign(std::size_t(setup.grid.count()), 0);
   pool_->parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
-    Scratch& s = *scratch[std::size_t(worker)];
+    TileScratch& s = *memory_->tiles[std::size_t(worker)];
     int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);
     shade_tile(frame, draws, setup, s.tile, s.shading, s.colors);

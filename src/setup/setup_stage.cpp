@@ -17,7 +17,8 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
                  SetupChunk& chunk) {
   const Draw& draw = draws[range.draw];
   const bool double_sided = draw.material->double_sided;
-  std::vector<std::pair<uint32_t, uint32_t>> binned;  // (tile, triangle)
+  chunk.clear();
+  auto& binned = chunk.binned;
   auto emit = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, uint32_t face) {
     SetupTriangle t;
     if (!setup_triangle(a, b, c, double_sided, viewport, t)) return;
@@ -51,15 +52,23 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
            chunk.clipped_vertices[base + i + 1], uint32_t(f));
   }
   // Counting sort by tile; stable, so each tile's list stays in submission order.
-  chunk.tile_start.assign(grid.count() + 1, 0);
+  chunk.tile_start.assign(std::size_t(grid.count()) + 1, 0);
   for (auto& [tile, id] : binned) ++chunk.tile_start[tile + 1];
   for (int t = 0; t < grid.count(); ++t) chunk.tile_start[t + 1] += chunk.tile_start[t];
   chunk.tile_triangles.resize(binned.size());
-  std::vector<uint32_t> fill(chunk.tile_start.begin(), chunk.tile_start.end() - 1);
-  for (auto& [tile, id] : binned) chunk.tile_triangles[fill[tile]++] = id;
+  // tile_start[t] serves as tile t's write position, then is shifted back.
+  for (auto& [tile, id] : binned) chunk.tile_triangles[chunk.tile_start[tile]++] = id;
+  for (int t = grid.count(); t > 0; --t) chunk.tile_start[t] = chunk.tile_start[t - 1];
+  chunk.tile_start[0] = 0;
 }
 
 }  // namespace
+
+void SetupChunk::clear() {
+  triangles.clear();
+  clipped_vertices.clear();
+  binned.clear();
+}
 
 const SetupTriangle& SetupFrame::triangle(uint32_t id) const {
   auto it = std::upper_bound(chunks.begin(), chunks.end(), id,
@@ -68,8 +77,8 @@ const SetupTriangle& SetupFrame::triangle(uint32_t id) const {
   return chunk.triangles[id - chunk.first_id];
 }
 
-SetupFrame setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool) {
-  SetupFrame out;
+void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool,
+                 SetupFrame& out) {
   out.viewport = {frame.sample_width(), frame.sample_height()};
   out.grid = TileGrid::covering(out.viewport);
   // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
@@ -90,7 +99,6 @@ SetupFrame setup_frame(const std::vector<Draw>& draws, const Frame& frame, Threa
     c.first_id = next_id;
     next_id += uint32_t(c.triangles.size());
   }
-  return out;
 }
 
 }  // namespace illum

@@ -31,6 +31,9 @@ struct SetupChunk {
   // Triangles overlapping tile t: tile_triangles[tile_start[t] .. tile_start[t+1]).
   std::vector<uint32_t> tile_start;
   std::vector<uint32_t> tile_triangles;
+  std::vector<std::pair<uint32_t, uint32_t>> binned;  // (tile, triangle), before sorting
+
+  void clear();
 };
 
 struct SetupFrame {
@@ -42,6 +45,8 @@ struct SetupFrame {
   const SetupTriangle& triangle(uint32_t id) const;
 };
 
-SetupFrame setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool);
+// Fills `out`, reusing the memory it already holds.
+void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool,
+                 SetupFrame& out);
 
 }  // namespace illum

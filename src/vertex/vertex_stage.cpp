@@ -35,8 +35,9 @@ void light_vertices(const Frame& frame, const Material& material, ClipVertex* v,
 
 }  // namespace
 
-std::vector<Draw> process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool) {
-  std::vector<Draw> draws(scene.instances.size());
+void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
+                      std::vector<Draw>& draws) {
+  draws.resize(scene.instances.size());
   std::vector<WorkItem> items;
   for (std::size_t d = 0; d < draws.size(); ++d) {
     const Instance& inst = scene.instances[d];
@@ -66,7 +67,6 @@ std::vector<Draw> process_vertices(const Scene& scene, const Frame& frame, Threa
         light_vertices(frame, *draw.material, &draw.vertices[b],
                        int(std::min<std::size_t>(kBatchSize, w.end - b)));
   });
-  return draws;
 }
 
 }  // namespace illum

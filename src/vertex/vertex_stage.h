@@ -44,6 +44,8 @@ struct Draw {
   const uint32_t* triangle(std::size_t t) const { return &instance->mesh->indices[3 * t]; }
 };
 
-std::vector<Draw> process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool);
+// Fills `draws` (one per instance), reusing the memory it already holds.
+void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
+                      std::vector<Draw>& draws);
 
 }  // namespace illum
