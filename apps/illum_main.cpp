@@ -25,6 +25,7 @@ struct RenderCommand {
   std::optional<int> width, height, samples;
   std::optional<ShadingModel> shading;
   int threads = 0;
+  std::vector<std::string> aovs;
 };
 
 // A scene file, or a model file placed in a scene of its own.
@@ -90,6 +91,15 @@ int run_render(const RenderCommand& cmd) {
   Renderer renderer(cmd.threads);
   LinearImage image = renderer.render(scene, options);
   write_png(cmd.output, encode(image, scene.image.encoding));
+  // Each shadow map beside the image: OUT.png -> OUT.shadow-light0.png, ...
+  if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end()) {
+    std::filesystem::path out(cmd.output);
+    for (const NamedImage& map : renderer.shadow_map_images()) {
+      std::filesystem::path file = out;
+      file.replace_filename(out.stem().string() + ".shadow-" + map.name + ".png");
+      write_png(file, map.image);
+    }
+  }
   return kExitOk;
 }
 
@@ -114,6 +124,11 @@ int main(int argc, char** argv) {
       ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
   render_cmd->add_option("--samples", render.samples, "Samples per pixel: 1, 4 or 16")
       ->check(CLI::IsMember({1, 4, 16}));
+  render_cmd
+      ->add_option("--aov", render.aovs,
+                   "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
+                   "OUT.shadow-light<i>[_<face>].png")
+      ->check(CLI::IsMember({"shadowmap"}));
   render_cmd->add_option("--threads", render.threads, "Worker threads (0: one per core)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();

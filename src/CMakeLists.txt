@@ -24,6 +24,7 @@ add_library(illum
   raster/rasterizer.cpp
   shade/illumination.cpp
   shade/fragment_stage.cpp
+  shadow/shadow_map.cpp
   resolve/resolve.cpp
   resolve/encode.cpp
   resolve/png_file.cpp

@@ -29,6 +29,35 @@ uniform vec3 light_attenuation[8];
 uniform float light_cos_cutoff[8];
 uniform float light_exponent[8];
 uniform int shading;                // 0 flat, 1 gouraud, 2 phong
+uniform int light_shadow[8];        // index into the shadow maps, or -1
+uniform sampler2D shadow_map[2];    // window depths, rendered by OpenGL
+uniform sampler2D shadow_slope[2];  // the depth slope per texel of what was drawn there
+uniform mat4 shadow_matrix[2];      // clip from world of each map
+uniform int shadow_radius[2];       // PCF kernel half-width in texels (0: one compare)
+
+// Percentage-closer filtering (Reeves et al. 1987) over (2r+1)^2 texels.
+float lit_fraction(int k, vec3 p) {
+  vec4 c = shadow_matrix[k] * vec4(p, 1.0);
+  if (c.w <= 0.0) return 1.0;
+  vec3 ndc = c.xyz / c.w;
+  float z = ndc.z * 0.5 + 0.5;
+  if (z > 1.0) return 1.0;
+  ivec2 size = textureSize(shadow_map[k], 0);
+  vec2 texel = (ndc.xy * 0.5 + 0.5) * vec2(size);
+  if (any(lessThan(texel, vec2(0.0))) || any(greaterThanEqual(texel, vec2(size)))) return 1.0;
+  ivec2 centre = ivec2(floor(texel));
+  float own_slope = texelFetch(shadow_slope[k], centre, 0).r;
+  int r = shadow_radius[k];
+  float lit = 0.0;
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      ivec2 t = clamp(centre + ivec2(dx, dy), ivec2(0), size - 1);
+      // A tap farther out may see the caster's plane deeper by slope * distance.
+      float reach = float(abs(dx) + abs(dy)) * max(own_slope, texelFetch(shadow_slope[k], t, 0).r);
+      lit += z <= texelFetch(shadow_map[k], t, 0).r + reach ? 1.0 : 0.0;
+    }
+  return lit / float((2 * r + 1) * (2 * r + 1));
+}
 
 const float PI = 3.14159265358979;
 
@@ -80,7 +109,9 @@ vec3 illuminate(vec3 p, vec3 n, vec3 v) {
       }
     }
     float ns = dot(n, s);
-    if (ns > 0.0) sum += k * light_radiance[i] * bracket(n, s, v, ns);
+    if (ns <= 0.0) continue;
+    if (light_shadow[i] >= 0) k *= lit_fraction(light_shadow[i], p);
+    sum += k * light_radiance[i] * bracket(n, s, v, ns);
   }
   return sum;
 }
@@ -159,6 +190,23 @@ void main() {
 }
 )glsl";
 
+// The shadow pass: depth only, offset like glPolygonOffset but with the
+// spec's units: bias + slope_bias * the larger depth slope per texel.
+const char* kDepthVertex = R"glsl(#version 450 compatibility
+uniform mat4 light_from_object;
+void main() { gl_Position = light_from_object * gl_Vertex; }
+)glsl";
+const char* kDepthFragment = R"glsl(#version 450 compatibility
+uniform float bias, slope_bias;
+out float slope_out;
+void main() {
+  float z = gl_FragCoord.z;
+  float slope = max(abs(dFdx(z)), abs(dFdy(z)));
+  gl_FragDepth = z + bias + slope_bias * slope;
+  slope_out = slope;
+}
+)glsl";
+
 GLuint compile(GLenum kind, const std::string& source) {
   GLuint s = glCreateShader(kind);
   const char* text = source.c_str();
@@ -188,6 +236,7 @@ class GlContext {
     if (!program_) build_program();
   }
   GLuint program() const { return program_; }
+  GLuint depth_program() const { return depth_program_; }
 
  private:
   GlContext() {
@@ -217,12 +266,68 @@ class GlContext {
     GLint ok = 0;
     glGetProgramiv(program_, GL_LINK_STATUS, &ok);
     if (!ok) throw std::runtime_error("GLSL program does not link");
+    depth_program_ = glCreateProgram();
+    glAttachShader(depth_program_, compile(GL_VERTEX_SHADER, kDepthVertex));
+    glAttachShader(depth_program_, compile(GL_FRAGMENT_SHADER, kDepthFragment));
+    glLinkProgram(depth_program_);
+    glGetProgramiv(depth_program_, GL_LINK_STATUS, &ok);
+    if (!ok) throw std::runtime_error("depth program does not link");
   }
 
   OSMesaContext context_ = nullptr;
   std::vector<unsigned char> buffer_;
   GLuint program_ = 0;
+  GLuint depth_program_ = 0;
 };
+
+Mat4 times(const Mat4& a, const Mat4& b) {
+  return a * b;
+}
+
+// Renders one shadow map with OpenGL: a depth texture and a slope texture.
+std::pair<GLuint, GLuint> render_shadow_map(const Scene& scene, const Mat4& light_clip_from_world,
+                                            const ShadowSettings& settings, GLuint program) {
+  GLuint texture, slope, fbo;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, settings.resolution, settings.resolution, 0,
+               GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, texture, 0);
+  glGenTextures(1, &slope);
+  glBindTexture(GL_TEXTURE_2D, slope);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, settings.resolution, settings.resolution, 0, GL_RED,
+               GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, slope, 0);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glViewport(0, 0, settings.resolution, settings.resolution);
+  glClearDepth(1);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);  // both sides of every face cast
+  glUseProgram(program);
+  glUniform1f(glGetUniformLocation(program, "bias"), settings.bias);
+  glUniform1f(glGetUniformLocation(program, "slope_bias"), settings.slope_bias);
+  for (const Instance& inst : scene.instances) {
+    Mat4 m = times(light_clip_from_world, inst.world_from_object.matrix());
+    glUniformMatrix4fv(glGetUniformLocation(program, "light_from_object"), 1, GL_FALSE, &m.m[0][0]);
+    const Mesh& mesh = *inst.mesh;
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glVertexPointer(3, GL_FLOAT, sizeof(Vec3), mesh.positions.data());
+    glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT,
+                   mesh.indices.data());
+  }
+  glFinish();
+  glDeleteFramebuffers(1, &fbo);
+  return {texture, slope};
+}
 
 // gluLookAt, from its reference page, as a column-major matrix.
 void look_at(const Camera& c, float out[16]) {
@@ -395,9 +500,22 @@ std::vector<float> read_back(int width, int height) {
 
 }  // namespace
 
-GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path) {
+GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,
+                  const std::vector<std::pair<std::size_t, Mat4>>& shadow_views) {
   GlContext& gl = GlContext::get();
   gl.make_current(width, height);
+  if (!shadow_views.empty() && (path != GlPath::glsl || shading != ShadingModel::phong))
+    throw std::runtime_error("the GL reference draws shadows with GLSL Phong shading only");
+  if (shadow_views.size() > 2)
+    throw std::runtime_error("the GL reference takes at most 2 shadow maps");
+  std::vector<std::pair<GLuint, GLuint>> shadow_textures;
+  {
+    Camera cam = resolve_camera(scene, width, height);
+    std::vector<Light> all = resolve_lights(scene, cam);
+    for (const auto& [light, matrix] : shadow_views)
+      shadow_textures.push_back(
+          render_shadow_map(scene, matrix, *all[light].shadow, gl.depth_program()));
+  }
 
   // A float colour target, so that GL's result is read before quantization.
   GLuint fbo, color, depth;
@@ -449,6 +567,22 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
       glDisable(GL_LIGHTING);
       glUseProgram(p);
       set_light_uniforms(p, lights);
+      for (int i = 0; i < 8; ++i) uniformi(p, at("light_shadow", std::size_t(i)).c_str(), -1);
+      for (std::size_t k = 0; k < shadow_views.size(); ++k) {
+        const auto& [light, matrix] = shadow_views[k];
+        glActiveTexture(GL_TEXTURE0 + GLenum(2 * k));
+        glBindTexture(GL_TEXTURE_2D, shadow_textures[k].first);
+        uniformi(p, at("shadow_map", k).c_str(), int(2 * k));
+        glActiveTexture(GL_TEXTURE0 + GLenum(2 * k + 1));
+        glBindTexture(GL_TEXTURE_2D, shadow_textures[k].second);
+        uniformi(p, at("shadow_slope", k).c_str(), int(2 * k + 1));
+        glUniformMatrix4fv(glGetUniformLocation(p, at("shadow_matrix", k).c_str()), 1, GL_FALSE,
+                           &matrix.m[0][0]);
+        const ShadowSettings& settings = *lights[light].shadow;
+        uniformi(p, at("shadow_radius", k).c_str(),
+                 settings.filter == ShadowSettings::Filter::none ? 0 : settings.kernel / 2);
+        uniformi(p, at("light_shadow", light).c_str(), ids ? -1 : int(k));
+      }
       uniform3(p, "ambient", scene.ambient);
       uniform3(p, "eye", camera.position);
       uniformi(p, "shading",
@@ -504,6 +638,10 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
       for (int l = 0; l < 8; ++l) glDisable(GL_LIGHT0 + GLenum(l));
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  for (auto [depth_texture, slope_texture] : shadow_textures) {
+    glDeleteTextures(1, &depth_texture);
+    glDeleteTextures(1, &slope_texture);
+  }
   glDeleteRenderbuffers(1, &color);
   glDeleteRenderbuffers(1, &depth);
   glDeleteFramebuffers(1, &fbo);

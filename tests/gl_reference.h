@@ -24,7 +24,11 @@ struct GlFrame {
   std::vector<uint32_t> object;  // per pixel: 1 + index of the visible instance, 0 for none
 };
 
-// Renders `scene` at width x height, one sample per pixel.
-GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path);
+// Renders `scene` at width x height, one sample per pixel. Each entry of
+// `shadow_views` gives a light (an index into the resolved lights) a shadow
+// map drawn by OpenGL with the given clip-from-world matrix (at most two; GLSL
+// Phong shading only).
+GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,
+                  const std::vector<std::pair<std::size_t, Mat4>>& shadow_views = {});
 
 }  // namespace illum::test

@@ -146,3 +146,19 @@ TEST(Cli, BenchTimesFramesAndCountsTheScene) {
   EXPECT_NE(r.out.find("median      "), std::string::npos);
   EXPECT_EQ(run("bench " + scene.string() + " --frames 0").status, 2);
 }
+
+TEST(Cli, AovShadowmapWritesEachLightsDepthMap) {
+  fs::path scene = write("shadowed.json", R"({"image": {"width": 64, "height": 48},
+    "lights": [{"type": "directional", "direction": [-1, -1, -1], "shadow": {"resolution": 128}},
+               {"type": "point", "position": [0, 3, 0]},
+               {"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "shadow": {"resolution": 64}}],
+    "objects": [{"primitive": "plane", "size": 4}, {"primitive": "cube", "transform": {"translate": [0, 0.5, 0]}}]})");
+  fs::path out = dir() / "shadowed.png";
+  fs::remove(dir() / "shadowed.shadow-light0.png");
+  Result r = run("render " + scene.string() + " -o " + out.string() + " --aov shadowmap");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(illum::read_png(dir() / "shadowed.shadow-light0.png").width, 128);
+  EXPECT_EQ(illum::read_png(dir() / "shadowed.shadow-light2.png").width, 64);
+  EXPECT_FALSE(fs::exists(dir() / "shadowed.shadow-light1.png"));  // the point light casts none
+  EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --aov normals").status, 2);
+}

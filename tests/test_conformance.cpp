@@ -11,6 +11,8 @@
 #include <filesystem>
 
 #include "gl_reference.h"
+#include "render/frame.h"
+#include "shadow/shadow_map.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -145,6 +147,55 @@ TEST_P(Conformance, MatchesMesa) {
   EXPECT_LE(worst, 3) << name << ": worst pixel at " << worst_x << "," << worst_y;
   std::printf("%-40s PSNR %6.2f dB, worst %d/255, %d pixels compared\n", name.c_str(), psnr, worst,
               compared);
+}
+
+// Shadow buffering against OpenGL (issue 4): the maps are drawn by OpenGL
+// from the light projections illum fits, with OpenGL's rasterizer and depth,
+// and the GLSL does its own compares. Shadow edges may fall on different
+// pixels, so the bar is the issue's 30 dB rather than 60.
+TEST(ShadowConformance, MatchesMesa) {
+  for (const char* name : {"directional", "spot"}) {
+    Scene scene = load_scene_file(fs::path(ILLUM_CONFORMANCE_SCENES) / "shadows" /
+                                  (std::string(name) + ".json"));
+    const int w = scene.image.width, h = scene.image.height;
+    RenderOptions options;
+    options.shading = ShadingModel::phong;
+    Image8 ours = to_bytes(test::render(scene, 2, options), scene.image.encoding);
+    Frame frame = make_frame(scene, w, h, 1, ShadingModel::phong);
+    std::vector<std::pair<std::size_t, Mat4>> views;
+    for (std::size_t l = 0; l < frame.lights.size(); ++l)
+      if (frame.lights[l].shadow)
+        views.push_back({l, shadow_projections(frame.lights[l], scene, scene.world_bounds(), frame,
+                                               nullptr)[0]});
+    ASSERT_EQ(views.size(), 1u);
+    test::GlFrame gl = test::render_gl(scene, w, h, ShadingModel::phong, test::GlPath::glsl, views);
+    Image8 theirs = to_bytes(gl.color, scene.image.encoding);
+    double squared = 0;
+    int compared = 0;
+    for (int y = 1; y < h - 1; ++y)
+      for (int x = 1; x < w - 1; ++x) {
+        bool edge = false;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+            edge |=
+                gl.object[std::size_t((y + dy) * w + x + dx)] != gl.object[std::size_t(y * w + x)];
+        if (edge) continue;
+        ++compared;
+        for (int ch = 0; ch < 3; ++ch) {
+          std::size_t i = std::size_t(y * w + x) * 3 + std::size_t(ch);
+          double d = double(ours.rgb[i]) - double(theirs.rgb[i]);
+          squared += d * d;
+        }
+      }
+    double mse = squared / (3.0 * compared);
+    double psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+    fs::path dir = test::output_dir() / "conformance";
+    fs::create_directories(dir);
+    write_png(dir / (std::string("shadow_") + name + "_illum.png"), ours);
+    write_png(dir / (std::string("shadow_") + name + "_mesa.png"), theirs);
+    std::printf("shadow %-12s PSNR %6.2f dB over %d pixels\n", name, psnr, compared);
+    EXPECT_GE(psnr, 30.0) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, testing::ValuesIn(all_cases()),

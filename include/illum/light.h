@@ -23,6 +23,10 @@ struct ShadowSettings {
   float slope_bias = 1.5f;
   Filter filter = Filter::pcf;
   int kernel = 3;
+  // An illum extension: receivers are looked up this many map texels along
+  // their normal, which removes acne on steep slopes without pushing the
+  // shadow away from the caster's base.
+  float normal_offset = 0;
 };
 
 struct Light {

@@ -172,6 +172,8 @@ Mat4 rotation_z(float degrees);
 Mat4 look_at(Vec3 eye, Vec3 target, Vec3 up);
 // gluPerspective: eye -> clip space, z_ndc in [-1, 1].
 Mat4 perspective(float fov_y_degrees, float aspect, float near, float far);
+// glOrtho: the box [l, r] x [b, t] x [-n, -f] of eye space -> the clip cube.
+Mat4 orthographic(float l, float r, float b, float t, float n, float f);
 
 // An affine transform with its normal matrix (inverse transpose), so that
 // points, directions and normals each go through the right matrix by name.

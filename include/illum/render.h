@@ -5,6 +5,8 @@
 
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "illum/image.h"
 #include "illum/scene.h"
@@ -20,7 +22,13 @@ struct RenderOptions {
   std::optional<ShadingModel> shading;
 };
 
+struct NamedImage {
+  std::string name;
+  Image8 image;
+};
+
 struct RenderStats {
+  std::size_t shadow_views = 0;  // depth images rendered for shadows (a cube map counts 6)
   std::size_t triangles_submitted = 0;
   std::size_t triangles_rasterized = 0;  // after culling and clipping
   std::size_t samples_shaded = 0;
@@ -37,6 +45,11 @@ class Renderer {
   int threads() const;
   LinearImage render(const Scene& scene, const RenderOptions& options = {},
                      RenderStats* stats = nullptr);
+
+  // The shadow maps of the last render (the lecture's "scene as seen from
+  // the light source") as grey images, near black and far white, named
+  // "light<i>" or, for cube maps, "light<i>_<face>" (px, nx, py, ny, pz, nz).
+  std::vector<NamedImage> shadow_map_images() const;
 
  private:
   std::unique_ptr<ThreadPool> pool_;

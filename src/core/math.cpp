@@ -111,6 +111,18 @@ Mat4 perspective(float fov_y_degrees, float aspect, float near, float far) {
   return r;
 }
 
+Mat4 orthographic(float l, float r, float b, float t, float n, float f) {
+  // glOrtho (OpenGL 2.1 reference pages).
+  Mat4 m = Mat4::identity();
+  m(0, 0) = 2 / (r - l);
+  m(1, 1) = 2 / (t - b);
+  m(2, 2) = -2 / (f - n);
+  m(0, 3) = -(r + l) / (r - l);
+  m(1, 3) = -(t + b) / (t - b);
+  m(2, 3) = -(f + n) / (f - n);
+  return m;
+}
+
 Transform::Transform(const Mat4& matrix) : matrix_(matrix) {
   Mat4 inverse;
   // Only the linear 3x3 part matters for normals; the translation column of

@@ -1,6 +1,7 @@
 #include "raster/rasterizer.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace illum {
 
@@ -13,7 +14,8 @@ void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
   std::fill(std::begin(triangle), std::end(triangle), kNoTriangle);
 }
 
-void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile) {
+void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
+               float depth_slope_bias) {
   const int x_begin = std::max(t.min_x, tile.x0),
             x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
   const int y_begin = std::max(t.min_y, tile.y0),
@@ -37,8 +39,10 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile) {
   const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
   const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
   const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
+  const double offset = depth_bias + depth_slope_bias * std::max(std::abs(dzdx), std::abs(dzdy));
   const double z_origin =
-      t.z[0] + (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) / double(kSubpixelOne);
+      t.z[0] + offset +
+      (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) / double(kSubpixelOne);
 
   for (int y = y_begin; y <= y_end; ++y) {
     int64_t e0 = row[0], e1 = row[1], e2 = row[2];
@@ -62,13 +66,24 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile) {
   }
 }
 
+float depth_slope(const SetupTriangle& t) {
+  const double area = double(t.area);
+  const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
+  const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
+  const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
+  const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
+  const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
+  return float(std::max(std::abs(dzdx), std::abs(dzdy)));
+}
+
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
   tile.reset(tile_x, tile_y, setup.viewport);
   const int t = tile_y * setup.grid.tiles_x + tile_x;
   for (const SetupChunk& chunk : setup.chunks)
     for (uint32_t k = chunk.tile_start[t]; k < chunk.tile_start[t + 1]; ++k) {
       uint32_t local = chunk.tile_triangles[k];
-      rasterize(chunk.triangles[local], chunk.first_id + local, tile);
+      rasterize(chunk.triangles[local], chunk.first_id + local, tile, setup.depth_bias,
+                setup.depth_slope_bias);
     }
 }
 

@@ -23,7 +23,13 @@ struct TileBuffer {
   void reset(int tile_x, int tile_y, Viewport viewport);
 };
 
-void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile);
+// `depth_bias` + `depth_slope_bias` * (the largest of |dz/dx|, |dz/dy|) is
+// added to every depth of the triangle (glPolygonOffset's units and factor).
+void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias = 0,
+               float depth_slope_bias = 0);
+
+// The larger of |dz/dx| and |dz/dy| of the triangle's window depth, per sample.
+float depth_slope(const SetupTriangle& t);
 
 // Rasterizes every triangle binned to tile (tile_x, tile_y).
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);

@@ -3,12 +3,14 @@
 #include <memory>
 
 #include "core/thread_pool.h"
+#include "illum/error.h"
 #include "illum/render.h"
 #include "raster/rasterizer.h"
 #include "render/frame.h"
 #include "resolve/resolve.h"
 #include "setup/setup_stage.h"
 #include "shade/fragment_stage.h"
+#include "shadow/shadow_map.h"
 #include "vertex/vertex_stage.h"
 
 namespace illum {
@@ -24,6 +26,8 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
       perspective(f.camera.fov_y, float(width) / float(height), f.camera.near, f.camera.far) *
       look_at(f.camera.position, f.camera.target, f.camera.up);
   f.lights = resolve_lights(scene, f.camera);
+  f.unshadowed_lights = f.lights;
+  f.shadows.assign(f.lights.size(), nullptr);
   f.ambient = scene.ambient;
   f.fog = scene.fog;
   f.shading = shading;
@@ -38,6 +42,8 @@ struct TileScratch {
 };
 
 struct FrameMemory {
+  ShadowRenderer shadow_renderer;
+  std::vector<ShadowMap> shadow_maps;
   std::vector<Draw> draws;
   SetupFrame setup;
   std::vector<std::unique_ptr<TileScratch>> tiles;  // one per worker
@@ -56,9 +62,27 @@ int Renderer::threads() const {
 LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
   const int width = options.width.value_or(scene.image.width);
   const int height = options.height.value_or(scene.image.height);
-  const Frame frame =
-      make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
-                 options.shading.value_or(scene.shading));
+  Frame frame = make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
+                           options.shading.value_or(scene.shading));
+
+  // Shadow pass: every shadowed light's depth map, before the main pass.
+  std::vector<ShadowMap>& maps = memory_->shadow_maps;
+  memory_->shadow_renderer.render(scene, frame, *pool_, maps);
+  frame.unshadowed_lights.clear();
+  for (std::size_t l = 0; l < frame.lights.size(); ++l) {
+    if (maps[l].views.empty()) {
+      frame.unshadowed_lights.push_back(frame.lights[l]);
+      continue;
+    }
+    frame.shadows[l] = &maps[l];
+    frame.shadowed_lights.push_back(frame.lights[l]);
+    frame.shadowed_maps.push_back(&maps[l]);
+  }
+  if (frame.shading == ShadingModel::gouraud &&
+      frame.shadowed_lights.size() > std::size_t(kMaxGouraudShadowedLights))
+    throw InputError(scene.source, "lights",
+                     "Gouraud shading takes at most " + std::to_string(kMaxGouraudShadowedLights) +
+                         " lights with shadows");
 
   std::vector<Draw>& draws = memory_->draws;
   process_vertices(scene, frame, *pool_, draws);
@@ -85,11 +109,42 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
 
   if (stats) {
     *stats = {};
+    for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
     for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();
     for (std::size_t v : visible) stats->samples_shaded += v;
   }
   return image;
+}
+
+std::vector<NamedImage> Renderer::shadow_map_images() const {
+  // Depth as grey: the nearest texel black, the farthest white, texels
+  // nothing covered (depth 1) white as well.
+  std::vector<NamedImage> out;
+  static const char* kFaces[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+  for (std::size_t l = 0; l < memory_->shadow_maps.size(); ++l) {
+    const ShadowMap& map = memory_->shadow_maps[l];
+    for (std::size_t v = 0; v < map.views.size(); ++v) {
+      const std::vector<float>& depth = map.views[v].depth;
+      float lo = 1, hi = 0;
+      for (float d : depth)
+        if (d < 1) {
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      NamedImage img;
+      img.name =
+          "light" + std::to_string(l) + (map.views.size() == 6 ? std::string("_") + kFaces[v] : "");
+      img.image.width = img.image.height = map.resolution;
+      img.image.rgb.resize(depth.size() * 3);
+      for (std::size_t i = 0; i < depth.size(); ++i) {
+        float g = depth[i] >= 1 || hi <= lo ? 1.0f : (depth[i] - lo) / (hi - lo);
+        std::fill_n(&img.image.rgb[3 * i], 3, quantize(g));
+      }
+      out.push_back(std::move(img));
+    }
+  }
+  return out;
 }
 
 }  // namespace illum

@@ -13,11 +13,13 @@ std::string_view demo_scene_json() {
   "shading": "phong",
   "ambient": [0.06, 0.06, 0.07],
   "lights": [
-    { "type": "directional", "direction": [-0.5, -1.0, -0.6], "color": [1.0, 0.96, 0.9], "intensity": 0.75 },
+    { "type": "directional", "direction": [-0.5, -1.0, -0.6], "color": [1.0, 0.96, 0.9], "intensity": 0.75,
+      "shadow": { "resolution": 2048 } },
     { "type": "point", "position": [4.5, 3.0, 3.5], "color": [0.4, 0.6, 1.0], "intensity": 6,
-      "attenuation": [1, 0.0, 0.35] },
+      "attenuation": [1, 0.0, 0.35], "shadow": { "resolution": 1024 } },
     { "type": "spot", "position": [-1.0, 6.0, 3.0], "direction": [0.15, -1.5, -0.9], "cutoff": 38,
-      "exponent": 24, "color": [1.0, 0.75, 0.45], "intensity": 1.6 }
+      "exponent": 24, "color": [1.0, 0.75, 0.45], "intensity": 1.6,
+      "shadow": { "resolution": 2048 } }
   ],
   "materials": {
     "ground":  { "model": "lambert", "kd": [0.32, 0.32, 0.34] },
@@ -39,7 +41,7 @@ std::string_view demo_scene_json() {
     { "primitive": "sphere", "radius": 0.9, "segments": 64, "rings": 32, "material": "copper",
       "transform": { "translate": [3.6, 0.9, 0] } },
     { "primitive": "torus", "radius": 0.8, "tube": 0.3, "segments": 96, "rings": 32, "material": "glaze",
-      "transform": { "translate": [-2.2, 0.8, -2.8], "rotate": [0, 20, 0] } },
+      "transform": { "translate": [-2.2, 1.1, -2.8], "rotate": [0, 20, 0] } },
     { "primitive": "cube", "size": 1.3, "material": "rubber",
       "transform": { "translate": [0.6, 0.65, -3.0], "rotate": [0, 35, 0] } },
     { "primitive": "cylinder", "radius": 0.55, "height": 1.8, "segments": 64, "material": "plastic",

@@ -105,6 +105,8 @@ ShadowSettings parse_shadow(JsonObject& o, bool& enabled) {
   else
     o.fail("filter", "must be \"none\" or \"pcf\"");
   s.kernel = o.integer("kernel", s.kernel, 1, 15);
+  if (s.kernel % 2 == 0) o.fail("kernel", "must be odd, so that the kernel centres on the texel");
+  s.normal_offset = o.number("normal_offset", s.normal_offset, 0, 16);
   o.finish();
   return s;
 }

@@ -14,9 +14,9 @@ struct ChunkRange {
 
 void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32_t draw_index,
                  const ClipPlanes& planes, Viewport viewport, const TileGrid& grid,
-                 SetupChunk& chunk) {
+                 bool cull_back_faces, SetupChunk& chunk) {
   const Draw& draw = draws[range.draw];
-  const bool double_sided = draw.material->double_sided;
+  const bool double_sided = draw.material->double_sided || !cull_back_faces;
   chunk.clear();
   auto& binned = chunk.binned;
   auto emit = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, uint32_t face) {
@@ -81,6 +81,8 @@ void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool&
                  SetupFrame& out) {
   out.viewport = {frame.sample_width(), frame.sample_height()};
   out.grid = TileGrid::covering(out.viewport);
+  out.depth_bias = frame.depth_bias;
+  out.depth_slope_bias = frame.depth_slope_bias;
   // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
   int side = std::max(out.viewport.width, out.viewport.height);
   ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};
@@ -92,7 +94,7 @@ void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool&
   out.chunks.resize(ranges.size());
   pool.parallel_for(ranges.size(), [&](std::size_t i, int) {
     setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), planes, out.viewport, out.grid,
-                out.chunks[i]);
+                frame.cull_back_faces, out.chunks[i]);
   });
   uint32_t next_id = 0;
   for (SetupChunk& c : out.chunks) {

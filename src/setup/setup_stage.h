@@ -39,6 +39,7 @@ struct SetupChunk {
 struct SetupFrame {
   Viewport viewport;
   TileGrid grid;
+  float depth_bias = 0, depth_slope_bias = 0;  // Frame's polygon offset, for the rasterizer
   std::vector<SetupChunk> chunks;
 
   // The triangle with frame-wide id `id`.

@@ -4,6 +4,7 @@
 
 #include "scene/normals.h"
 #include "shade/illumination.h"
+#include "shadow/shadow_map.h"
 
 namespace illum {
 
@@ -15,8 +16,11 @@ struct Fragment {
 };
 
 // Spec, flat: "the equation evaluated once with the triangle's geometric
-// normal, at the triangle's centroid" (of the whole triangle, before clipping).
-Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t) {
+// normal, at the triangle's centroid" (of the whole triangle, before
+// clipping). Returns I_a k_a plus the unshadowed lights; each shadowed light's
+// term goes to `terms`, for the per-pixel shadow test to scale.
+Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t, Vec3& face,
+               std::vector<Rgb>& terms) {
   const uint32_t* idx = draw.triangle(t.face);
   Vec3 p0 = draw.vertices[idx[0]].varyings.world_position;
   Vec3 p1 = draw.vertices[idx[1]].varyings.world_position;
@@ -25,48 +29,95 @@ Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t) {
   surface.count = 1;
   surface.position[0] = (p0 + p1 + p2) / 3.0f;
   Vec3 n = face_normal(p0, p1, p2);
-  surface.normal[0] = t.back_facing ? -n : n;
+  face = t.back_facing ? -n : n;
+  surface.normal[0] = face;
   surface.to_viewer[0] = normalize(frame.eye - surface.position[0]);
   Rgb color;
-  illuminate(frame.lights, frame.ambient, *draw.material, surface, &color);
+  illuminate(frame.unshadowed_lights, frame.ambient, *draw.material, surface, &color);
+  terms.resize(frame.shadowed_lights.size());
+  for (std::size_t j = 0; j < terms.size(); ++j) {
+    LightSums sums;
+    sum_lights(std::span(&frame.shadowed_lights[j], 1), draw.material->brdf, surface, sums);
+    terms[j] = sums.diffuse[0] + sums.specular[0];
+  }
   return color;
 }
 
 void shade_batch(const Frame& frame, const Draw& draw, const SetupTriangle& t,
-                 const Fragment* fragments, int count, const Rgb& flat, Rgb* colors) {
+                 const Fragment* fragments, int count, Rgb flat, Vec3 flat_normal,
+                 ShadingScratch& scratch, Rgb* colors) {
   Vec3 position[kBatchSize];
-  Rgb lit[kBatchSize];
-  SurfaceBatch surface;
-  const bool phong = frame.shading == ShadingModel::phong;
-  const int side = t.back_facing ? 1 : 0;
+  Vec3 normal[kBatchSize];
+  Weights weights[kBatchSize];
+  const Varyings& a = t.vertex[0]->varyings;
+  const Varyings& b = t.vertex[1]->varyings;
+  const Varyings& c = t.vertex[2]->varyings;
+  const std::size_t shadowed = frame.shadowed_maps.size();
   for (int i = 0; i < count; ++i) {
     Weights w = perspective_weights(t, fragments[i].sx, fragments[i].sy);
-    const Varyings& a = t.vertex[0]->varyings;
-    const Varyings& b = t.vertex[1]->varyings;
-    const Varyings& c = t.vertex[2]->varyings;
+    weights[i] = w;
     position[i] = a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
-    switch (frame.shading) {
-      case ShadingModel::phong: {
-        // Phong shading: interpolated normals, renormalized per pixel.
-        Vec3 n =
-            normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
-        surface.position[i] = position[i];
-        surface.normal[i] = t.back_facing ? -n : n;
-        surface.to_viewer[i] = normalize(frame.eye - position[i]);
-        break;
-      }
-      case ShadingModel::gouraud:
-        lit[i] = a.gouraud_color[side] * w.b[0] + b.gouraud_color[side] * w.b[1] +
-                 c.gouraud_color[side] * w.b[2];
-        break;
-      case ShadingModel::flat:
-        lit[i] = flat;
-        break;
+    if (frame.shading == ShadingModel::flat) {
+      normal[i] = flat_normal;
+    } else if (frame.shading == ShadingModel::phong || shadowed > 0) {
+      // Phong shading: interpolated normals, renormalized per pixel.
+      Vec3 n =
+          normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
+      normal[i] = t.back_facing ? -n : n;
     }
   }
-  if (phong) {
-    surface.count = count;
-    illuminate(frame.lights, frame.ambient, *draw.material, surface, lit);
+  // The shadow test is per pixel in every shading model.
+  scratch.visibility.resize(shadowed * kBatchSize);
+  for (std::size_t j = 0; j < shadowed; ++j)
+    for (int i = 0; i < count; ++i)
+      scratch.visibility[j * kBatchSize + std::size_t(i)] =
+          frame.shadowed_maps[j]->lit_fraction(position[i], normal[i]);
+  auto visibility = [&](std::size_t j, int i) {
+    return scratch.visibility[j * kBatchSize + std::size_t(i)];
+  };
+
+  Rgb lit[kBatchSize];
+  switch (frame.shading) {
+    case ShadingModel::phong: {
+      SurfaceBatch surface;
+      surface.count = count;
+      for (int i = 0; i < count; ++i) {
+        surface.position[i] = position[i];
+        surface.normal[i] = normal[i];
+        surface.to_viewer[i] = normalize(frame.eye - position[i]);
+      }
+      scratch.light_visibility.assign(frame.lights.size(), nullptr);
+      for (std::size_t l = 0, j = 0; l < frame.lights.size(); ++l)
+        if (frame.shadows[l]) scratch.light_visibility[l] = &scratch.visibility[j++ * kBatchSize];
+      illuminate(frame.lights, frame.ambient, *draw.material, surface, lit,
+                 scratch.light_visibility);
+      break;
+    }
+    case ShadingModel::gouraud: {
+      const int side = t.back_facing ? 1 : 0;
+      for (int i = 0; i < count; ++i) {
+        const Weights& w = weights[i];
+        auto interpolate = [&](int k) {
+          return a.gouraud[side][k] * w.b[0] + b.gouraud[side][k] * w.b[1] +
+                 c.gouraud[side][k] * w.b[2];
+        };
+        Rgb color = interpolate(0);
+        // Spec: each shadowed light's vertex terms, interpolated on their own,
+        // scaled by the pixel's lit fraction.
+        for (std::size_t j = 0; j < shadowed; ++j)
+          color += interpolate(1 + int(j)) * visibility(j, i);
+        lit[i] = shadowed ? clamp01(color) : color;
+      }
+      break;
+    }
+    case ShadingModel::flat:
+      for (int i = 0; i < count; ++i) {
+        Rgb color = flat;
+        for (std::size_t j = 0; j < shadowed; ++j)
+          color += scratch.flat_terms[j] * visibility(j, i);
+        lit[i] = color;
+      }
+      break;
   }
   // Fog is per pixel in every shading model, from the eye-to-surface distance.
   for (int i = 0; i < count; ++i)
@@ -97,14 +148,17 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupF
     while (end < keys.size() && uint32_t(keys[end] >> 32) == id) ++end;
     const SetupTriangle& t = setup.triangle(id);
     const Draw& draw = draws[t.draw];
-    Rgb flat = frame.shading == ShadingModel::flat ? flat_color(frame, draw, t) : Rgb{};
+    Rgb flat{};
+    Vec3 flat_normal{};
+    if (frame.shading == ShadingModel::flat)
+      flat = flat_color(frame, draw, t, flat_normal, scratch.flat_terms);
     for (std::size_t b = begin; b < end; b += kBatchSize) {
       int count = int(std::min<std::size_t>(kBatchSize, end - b));
       for (int k = 0; k < count; ++k) {
         int i = int(keys[b + std::size_t(k)] & 0xffffffffu);
         fragments[k] = {i, tile.x0 + i % kTileSize, tile.y0 + i / kTileSize};
       }
-      shade_batch(frame, draw, t, fragments, count, flat, colors);
+      shade_batch(frame, draw, t, fragments, count, flat, flat_normal, scratch, colors);
     }
     begin = end;
   }

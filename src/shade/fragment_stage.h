@@ -13,7 +13,10 @@ namespace illum {
 // Per-thread working memory of shade_tile, kept between tiles so that the
 // frame allocates nothing per tile.
 struct ShadingScratch {
-  std::vector<uint64_t> keys;  // (triangle id << 32 | sample index) of the visible samples
+  std::vector<uint64_t> keys;     // (triangle id << 32 | sample index) of the visible samples
+  std::vector<float> visibility;  // [shadowed light][sample of the batch]
+  std::vector<const float*> light_visibility;  // per light: its row of `visibility`, or null
+  std::vector<Rgb> flat_terms;                 // per shadowed light, at the centroid
 };
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:

@@ -6,15 +6,17 @@
 namespace illum {
 
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
-                LightSums& out) {
+                LightSums& out, std::span<const float* const> visibility) {
   const int n = surface.count;
   for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
   std::visit(
       [&](const auto& model) {
         IncidentBatch incident;
-        for (const Light& light : lights) {
+        for (std::size_t l = 0; l < lights.size(); ++l) {
           std::visit([&](const auto& kind) { kind.incident(surface.position, n, incident); },
-                     light.kind);
+                     lights[l].kind);
+          if (l < visibility.size() && visibility[l])
+            for (int i = 0; i < n; ++i) incident.arriving[i] *= visibility[l][i];
           for (int i = 0; i < n; ++i) {
             Reflectance r =
                 model.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
@@ -27,9 +29,9 @@ void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBa
 }
 
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
-                const SurfaceBatch& surface, Rgb* out) {
+                const SurfaceBatch& surface, Rgb* out, std::span<const float* const> visibility) {
   LightSums sums;
-  sum_lights(lights, material.brdf, surface, sums);
+  sum_lights(lights, material.brdf, surface, sums, visibility);
   Rgb ambient_term = ambient * material.ka;  // contributes once, however many lights
   for (int i = 0; i < surface.count; ++i)
     out[i] = ambient_term + sums.diffuse[i] + sums.specular[i];

@@ -26,13 +26,15 @@ struct LightSums {
 };
 
 // Dispatches once per light and once on the material's model for the whole
-// batch: no per-pixel switch on types.
+// batch: no per-pixel switch on types. visibility[i], when given and not
+// null, scales light i's light at each point: its lit fraction (shadows).
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
-                LightSums& out);
+                LightSums& out, std::span<const float* const> visibility = {});
 
 // I for each point of the batch, unclamped.
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
-                const SurfaceBatch& surface, Rgb* out);
+                const SurfaceBatch& surface, Rgb* out,
+                std::span<const float* const> visibility = {});
 
 // Atmospheric attenuation (lecture; spec "Then fog"): the fraction f of the
 // surface colour that survives the eye-to-surface distance.

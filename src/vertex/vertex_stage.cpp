@@ -22,15 +22,22 @@ void light_vertices(const Frame& frame, const Material& material, ClipVertex* v,
     surface.normal[i] = v[i].varyings.world_normal;
     surface.to_viewer[i] = normalize(frame.eye - surface.position[i]);
   }
-  Rgb lit[kBatchSize];
-  // Spec, Gouraud: the vertex colours are clamped to [0,1], then interpolated.
-  illuminate(frame.lights, frame.ambient, material, surface, lit);
-  for (int i = 0; i < count; ++i) v[i].varyings.gouraud_color[0] = clamp01(lit[i]);
-  if (!material.double_sided) return;
-  // Two-sided lighting: the back face is lit with the flipped normal.
-  for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
-  illuminate(frame.lights, frame.ambient, material, surface, lit);
-  for (int i = 0; i < count; ++i) v[i].varyings.gouraud_color[1] = clamp01(lit[i]);
+  const int sides = material.double_sided ? 2 : 1;
+  for (int side = 0; side < sides; ++side) {
+    // Two-sided lighting: the back face is lit with the flipped normal.
+    if (side == 1)
+      for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
+    // Spec, Gouraud: the vertex colours are clamped to [0,1], then interpolated.
+    Rgb lit[kBatchSize];
+    illuminate(frame.unshadowed_lights, frame.ambient, material, surface, lit);
+    for (int i = 0; i < count; ++i) v[i].varyings.gouraud[side][0] = clamp01(lit[i]);
+    for (std::size_t j = 0; j < frame.shadowed_lights.size(); ++j) {
+      LightSums sums;
+      sum_lights(std::span(&frame.shadowed_lights[j], 1), material.brdf, surface, sums);
+      for (int i = 0; i < count; ++i)
+        v[i].varyings.gouraud[side][1 + j] = clamp01(sums.diffuse[i] + sums.specular[i]);
+    }
+  }
 }
 
 }  // namespace

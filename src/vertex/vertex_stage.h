@@ -10,12 +10,18 @@
 
 namespace illum {
 
+// Gouraud shading keeps this many shadowed lights' vertex terms apart.
+inline constexpr int kMaxGouraudShadowedLights = 4;
+
 // The attributes interpolated across a triangle (perspective-correct).
 struct Varyings {
   Vec3 world_position;
   Vec3 world_normal;
   Vec2 uv;
-  Rgb gouraud_color[2];  // [0] lit from the front, [1] from the back; clamped to [0,1]
+  // Gouraud colours, clamped to [0,1]; [side][0] is I_a k_a plus every light
+  // without shadows, [side][1 + j] the term of shadowed light j. Side 0 is
+  // lit from the front, side 1 from the back (double-sided materials).
+  Rgb gouraud[2][1 + kMaxGouraudShadowedLights];
 };
 
 struct ClipVertex {
@@ -31,7 +37,8 @@ inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
   r.varyings.uv = {a.varyings.uv.x + (b.varyings.uv.x - a.varyings.uv.x) * t,
                    a.varyings.uv.y + (b.varyings.uv.y - a.varyings.uv.y) * t};
   for (int s = 0; s < 2; ++s)
-    r.varyings.gouraud_color[s] = lerp(a.varyings.gouraud_color[s], b.varyings.gouraud_color[s], t);
+    for (int k = 0; k <= kMaxGouraudShadowedLights; ++k)
+      r.varyings.gouraud[s][k] = lerp(a.varyings.gouraud[s][k], b.varyings.gouraud[s][k], t);
   return r;
 }
 

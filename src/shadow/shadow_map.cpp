@@ -1,0 +1,321 @@
+#include "shadow/shadow_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "raster/rasterizer.h"
+#include "setup/setup_stage.h"
+#include "vertex/vertex_stage.h"
+
+namespace illum {
+
+namespace {
+
+// Cube faces in OpenGL's order, with OpenGL's up vectors (GL 4.6, table 8.19).
+struct CubeFace {
+  Vec3 axis, up;
+};
+constexpr CubeFace kCubeFaces[6] = {{{1, 0, 0}, {0, -1, 0}}, {{-1, 0, 0}, {0, -1, 0}},
+                                    {{0, 1, 0}, {0, 0, 1}},  {{0, -1, 0}, {0, 0, -1}},
+                                    {{0, 0, 1}, {0, -1, 0}}, {{0, 0, -1}, {0, -1, 0}}};
+
+// Spot cones wider than this are mapped with a cube, as point lights are:
+// one perspective map cannot reach 180 degrees.
+constexpr float kWidestSpotMap = 80;
+
+std::array<Vec3, 8> corners(const Scene::Bounds& b) {
+  std::array<Vec3, 8> c;
+  for (int i = 0; i < 8; ++i)
+    c[i] = {i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z};
+  return c;
+}
+
+Vec3 any_perpendicular_up(Vec3 forward) {
+  return std::abs(forward.y) < 0.99f ? Vec3{0, 1, 0} : Vec3{1, 0, 0};
+}
+
+// Near and far planes of a perspective view from `eye` that hold the box.
+void depth_range(Vec3 eye, const Scene::Bounds& box, float& near, float& far) {
+  far = 0;
+  for (Vec3 c : corners(box)) far = std::max(far, length(c - eye));
+  far = far * 1.01f + 1e-4f;
+  Vec3 outside = max(max(box.lo - eye, eye - box.hi), Vec3{});
+  near = std::max(far / 2000, length(outside) * 0.99f);
+}
+
+void append_cube(Vec3 position, const Scene::Bounds& box, int resolution, std::vector<Mat4>& out,
+                 std::vector<float>* texel_sizes) {
+  float near, far;
+  depth_range(position, box, near, far);
+  // Two texels of margin, so that a kernel near a face's edge stays on the face.
+  float half = std::atan(1.0f + 4.0f / float(resolution));
+  float fov = 2 * half * 180 / kPi;
+  for (const CubeFace& face : kCubeFaces) {
+    out.push_back(perspective(fov, 1, near, far) *
+                  look_at(position, position + face.axis, face.up));
+    if (texel_sizes) texel_sizes->push_back(2 * std::tan(half) / float(resolution));
+  }
+}
+
+// Each instance's bounding box in light space, its world-space corners and,
+// for a flat instance (no extent along one of its own axes), its plane.
+struct InstanceBox {
+  Scene::Bounds box;
+  std::array<Vec3, 8> world_corners;
+  bool flat = false;
+  Vec3 plane_normal, plane_point;
+};
+
+std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& to_light) {
+  std::vector<InstanceBox> out;
+  for (const Instance& inst : scene.instances) {
+    Scene::Bounds object;
+    for (Vec3 p : inst.mesh->positions) {
+      object.lo = min(object.lo, p);
+      object.hi = max(object.hi, p);
+    }
+    if (object.empty()) continue;
+    InstanceBox b;
+    Vec3 size = object.hi - object.lo;
+    float largest = std::max({size.x, size.y, size.z});
+    int thin = size.x <= size.y && size.x <= size.z ? 0 : (size.y <= size.z ? 1 : 2);
+    b.flat = size[thin] <= largest * 1e-6f;
+    Vec3 axis{};
+    axis[thin] = 1;
+    b.plane_normal = inst.world_from_object.normal(axis);
+    b.plane_point = inst.world_from_object.point((object.lo + object.hi) * 0.5f);
+    std::array<Vec3, 8> c = corners(object);
+    for (int k = 0; k < 8; ++k) {
+      b.world_corners[k] = inst.world_from_object.point(c[k]);
+      Vec3 q = to_light.point(b.world_corners[k]);
+      b.box.lo = min(b.box.lo, q);
+      b.box.hi = max(b.box.hi, q);
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+// The light-space x-y box of everything that can cast a shadow onto
+// something: an instance that is not flat (it may shadow itself), or a flat
+// one with part of another instance on its far side from the light, under it.
+Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Vec3 to_light_dir) {
+  std::vector<InstanceBox> boxes = light_space_boxes(scene, to_light);
+  Scene::Bounds out;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const InstanceBox& a = boxes[i];
+    bool casts = !a.flat;
+    float lit_side = dot(a.plane_normal, to_light_dir) >= 0 ? 1.0f : -1.0f;
+    float eps = 1e-4f * (length(a.box.hi - a.box.lo) + 1e-6f);
+    for (std::size_t j = 0; j < boxes.size() && !casts; ++j) {
+      const Scene::Bounds& b = boxes[j].box;
+      if (j == i || a.box.lo.x > b.hi.x || b.lo.x > a.box.hi.x || a.box.lo.y > b.hi.y ||
+          b.lo.y > a.box.hi.y)
+        continue;
+      for (Vec3 c : boxes[j].world_corners)
+        casts |= lit_side * dot(c - a.plane_point, a.plane_normal) < -eps;
+    }
+    if (casts) {
+      out.lo = min(out.lo, a.box.lo);
+      out.hi = max(out.hi, a.box.hi);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
+                                     const Scene::Bounds& box, const Frame& camera,
+                                     std::vector<float>* texel_sizes) {
+  std::vector<Mat4> out;
+  const int resolution = light.shadow->resolution;
+  std::visit(
+      [&](const auto& l) {
+        using T = std::decay_t<decltype(l)>;
+        if constexpr (std::is_same_v<T, DirectionalLight>) {
+          // Light space: looking along the rays from the origin.
+          Vec3 forward = -l.to_light;
+          Mat4 light_from_world = look_at({}, forward, any_perpendicular_up(forward));
+          Transform to_light(light_from_world);
+          Vec3 scene_lo{1e30f, 1e30f, 1e30f}, scene_hi = -scene_lo;
+          for (Vec3 c : corners(box)) {
+            Vec3 q = to_light.point(c);
+            scene_lo = min(scene_lo, q);
+            scene_hi = max(scene_hi, q);
+          }
+          // A receiver can only be shadowed where a caster lies over it along
+          // the rays, so the map need only cover the casters' footprint.
+          Scene::Bounds casters = caster_footprint(scene, to_light, l.to_light);
+          if (!casters.empty()) {
+            scene_lo.x = std::max(scene_lo.x, casters.lo.x);
+            scene_lo.y = std::max(scene_lo.y, casters.lo.y);
+            scene_hi.x = std::min(scene_hi.x, casters.hi.x);
+            scene_hi.y = std::min(scene_hi.y, casters.hi.y);
+          }
+          // The part of the scene the camera sees: its frustum's box in light
+          // space, cut by the scene's. Every caster along the rays is kept:
+          // depth spans the whole scene.
+          Mat4 world_from_clip;
+          Vec3 view_lo = scene_lo, view_hi = scene_hi;
+          if (invert(camera.clip_from_world, world_from_clip)) {
+            Vec3 lo{1e30f, 1e30f, 1e30f}, hi = -lo;
+            for (int i = 0; i < 8; ++i) {
+              Vec4 c = world_from_clip *
+                       Vec4{i & 1 ? 1.f : -1.f, i & 2 ? 1.f : -1.f, i & 4 ? 1.f : -1.f, 1};
+              Vec3 q = to_light.point(c.xyz() / c.w);
+              lo = min(lo, q);
+              hi = max(hi, q);
+            }
+            view_lo = max(lo, scene_lo);
+            view_hi = min(hi, scene_hi);
+            if (view_lo.x >= view_hi.x || view_lo.y >= view_hi.y) {
+              view_lo = scene_lo;
+              view_hi = scene_hi;
+            }
+          }
+          float extent = std::max({view_hi.x - view_lo.x, view_hi.y - view_lo.y, 1e-4f});
+          float pad = extent * 4.0f / float(resolution);  // room for the filter kernel
+          float depth_pad = (scene_hi.z - scene_lo.z) * 0.01f + 1e-4f;
+          out.push_back(orthographic(view_lo.x - pad, view_hi.x + pad, view_lo.y - pad,
+                                     view_hi.y + pad, -scene_hi.z - depth_pad,
+                                     -scene_lo.z + depth_pad) *
+                        light_from_world);
+          if (texel_sizes) texel_sizes->push_back((extent + 2 * pad) / float(resolution));
+        } else if constexpr (std::is_same_v<T, SpotLight>) {
+          float cutoff = std::acos(std::clamp(l.cos_cutoff, -1.0f, 1.0f)) * 180 / kPi;
+          if (cutoff > kWidestSpotMap) {
+            append_cube(l.position, box, resolution, out, texel_sizes);
+            return;
+          }
+          float near, far;
+          depth_range(l.position, box, near, far);
+          float half = std::atan(std::tan(radians(cutoff)) * (1.0f + 4.0f / float(resolution)));
+          out.push_back(perspective(2 * half * 180 / kPi, 1, near, far) *
+                        look_at(l.position, l.position + l.axis, any_perpendicular_up(l.axis)));
+          if (texel_sizes) texel_sizes->push_back(2 * std::tan(half) / float(resolution));
+        } else {
+          append_cube(l.position, box, resolution, out, texel_sizes);
+        }
+      },
+      light.kind);
+  return out;
+}
+
+float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
+  std::size_t face = 0;
+  if (views.size() == 6) {
+    // The cube face of the major axis of the direction from the light.
+    Vec3 d = p - light_position;
+    Vec3 a{std::abs(d.x), std::abs(d.y), std::abs(d.z)};
+    if (a.x >= a.y && a.x >= a.z)
+      face = d.x >= 0 ? 0 : 1;
+    else if (a.y >= a.z)
+      face = d.y >= 0 ? 2 : 3;
+    else
+      face = d.z >= 0 ? 4 : 5;
+  }
+  const ShadowView& view = views[face];
+  if (settings.normal_offset > 0) {
+    float texel = view.texel_world_size;
+    if (view.perspective) {
+      // A perspective texel grows with the distance along the view axis.
+      Vec4 c = view.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+      texel *= c.w;
+    }
+    p += normal * (settings.normal_offset * texel);
+  }
+  Vec4 c = view.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+  if (c.w <= 0) return 1;
+  float x = c.x / c.w, y = c.y / c.w, z = c.z / c.w * 0.5f + 0.5f;
+  if (z > 1) return 1;
+  // Map coordinates as the rasterizer drew them: row 0 at the top.
+  float u = (x * 0.5f + 0.5f) * float(resolution), v = (0.5f - y * 0.5f) * float(resolution);
+  if (u < 0 || v < 0 || u >= float(resolution) || v >= float(resolution)) return 1;
+  const int i = int(u), j = int(v);
+  // The receiver's own surface, as drawn into the texel it falls in.
+  const float receiver_slope =
+      view.slope[std::size_t(j) * std::size_t(resolution) + std::size_t(i)];
+  const int radius = settings.filter == ShadowSettings::Filter::none ? 0 : settings.kernel / 2;
+  int lit = 0;
+  for (int dj = -radius; dj <= radius; ++dj)
+    for (int di = -radius; di <= radius; ++di) {
+      int ti = std::clamp(i + di, 0, resolution - 1), tj = std::clamp(j + dj, 0, resolution - 1);
+      std::size_t texel = std::size_t(tj) * std::size_t(resolution) + std::size_t(ti);
+      float reach =
+          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, view.slope[texel]);
+      // Lecture: "if depth is equal: point is not in shadow".
+      lit += z <= view.depth[texel] + reach;
+    }
+  int taps = (2 * radius + 1) * (2 * radius + 1);
+  return float(lit) / float(taps);
+}
+
+struct ShadowPassMemory {
+  std::vector<Draw> draws;
+  SetupFrame setup;
+  std::vector<std::unique_ptr<TileBuffer>> tiles;
+};
+
+ShadowRenderer::ShadowRenderer() : memory_(std::make_unique<ShadowPassMemory>()) {}
+ShadowRenderer::~ShadowRenderer() = default;
+
+void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool& pool,
+                            std::vector<ShadowMap>& maps) {
+  maps.resize(camera.lights.size());
+  while (memory_->tiles.size() < std::size_t(pool.size()))
+    memory_->tiles.push_back(std::make_unique<TileBuffer>());
+  const Scene::Bounds box = scene.world_bounds();
+  for (std::size_t l = 0; l < camera.lights.size(); ++l) {
+    const Light& light = camera.lights[l];
+    ShadowMap& map = maps[l];
+    map.views.clear();
+    if (!light.shadow || box.empty()) continue;
+    map.settings = *light.shadow;
+    map.resolution = light.shadow->resolution;
+    if (const auto* point = std::get_if<PointLight>(&light.kind))
+      map.light_position = point->position;
+    if (const auto* spot = std::get_if<SpotLight>(&light.kind)) map.light_position = spot->position;
+    std::vector<float> texel_sizes;
+    std::vector<Mat4> projections = shadow_projections(light, scene, box, camera, &texel_sizes);
+    map.views.resize(projections.size());
+
+    // The same pipeline with a depth-only target: no lighting at the
+    // vertices, both sides of every face, depths offset by the bias.
+    Frame pass;
+    pass.clip_from_world = Mat4::identity();
+    pass.shading = ShadingModel::phong;
+    pass.width = pass.height = map.resolution;
+    pass.cull_back_faces = false;
+    pass.depth_bias = light.shadow->bias;
+    pass.depth_slope_bias = light.shadow->slope_bias;
+    for (std::size_t v = 0; v < projections.size(); ++v) {
+      ShadowView& view = map.views[v];
+      view.clip_from_world = projections[v];
+      view.texel_world_size = texel_sizes[v];
+      view.perspective = !std::holds_alternative<DirectionalLight>(light.kind);
+      pass.clip_from_world = projections[v];
+      process_vertices(scene, pass, pool, memory_->draws);
+      setup_frame(memory_->draws, pass, pool, memory_->setup);
+      const SetupFrame& setup = memory_->setup;
+      const int res = map.resolution;
+      view.depth.resize(std::size_t(res) * std::size_t(res));
+      view.slope.resize(view.depth.size());
+      pool.parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
+        TileBuffer& tile = *memory_->tiles[std::size_t(worker)];
+        rasterize_tile(setup, int(t) % setup.grid.tiles_x, int(t) / setup.grid.tiles_x, tile);
+        for (int y = 0; y < tile.height; ++y) {
+          std::size_t row = std::size_t(tile.y0 + y) * std::size_t(res) + std::size_t(tile.x0);
+          std::copy_n(&tile.depth[y * kTileSize], tile.width, &view.depth[row]);
+          for (int x = 0; x < tile.width; ++x) {
+            uint32_t id = tile.triangle[y * kTileSize + x];
+            view.slope[row + std::size_t(x)] =
+                id == kNoTriangle ? 0.0f : depth_slope(setup.triangle(id));
+          }
+        }
+      });
+    }
+  }
+}
+
+}  // namespace illum

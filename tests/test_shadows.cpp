@@ -1,0 +1,242 @@
+// Shadow buffering against exact shadows (rays traced to the light), and the
+// two classic failures of shadow maps: acne on lit surfaces, and shadows
+// that float away from their caster's base.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "ray_tracer.h"
+#include "render/frame.h"
+#include "test_support.h"
+
+using namespace illum;
+using test::scene_from;
+
+namespace {
+
+// A ground plane with three casters, lit by `light` alone (no ambient), in
+// white Lambert: a pixel is dark exactly where the light does not reach it.
+std::string caster_scene(const std::string& light, int width = 320, int height = 240) {
+  return R"({"image": {"width": )" + std::to_string(width) + R"(, "height": )" +
+         std::to_string(height) + R"(, "encoding": "linear"},
+    "camera": {"position": [1, 5, 7], "target": [0, 0, 0], "fov_y": 45, "near": 1, "far": 30},
+    "ambient": [0, 0, 0],
+    "lights": [)" +
+         light + R"(],
+    "materials": {"white": {"model": "lambert", "kd": [1, 1, 1]}},
+    "objects": [
+      {"primitive": "plane", "size": 8, "material": "white"},
+      {"primitive": "sphere", "radius": 0.8, "material": "white", "transform": {"translate": [-1, 1.2, 0]}},
+      {"primitive": "cube", "size": 1.1, "material": "white", "transform": {"translate": [1, 0.55, 0.5], "rotate": [0, 30, 0]}},
+      {"primitive": "torus", "radius": 0.6, "tube": 0.2, "material": "white", "transform": {"translate": [0, 1.5, -1.2], "rotate": [80, 0, 0]}}]})";
+}
+
+struct Agreement {
+  int compared = 0, agree = 0, shadowed = 0;
+  double fraction() const { return compared ? double(agree) / compared : 0; }
+};
+
+// Casts a ray through every pixel centre; where it hits a surface that faces
+// the light clearly (so that shading, not shadowing, cannot darken it), the
+// exact visibility of the light decides lit or shadowed, and the render must
+// say the same.
+Agreement compare_with_traced_shadows(const Scene& scene, const LinearImage& img) {
+  Frame frame = make_frame(scene, img.width, img.height, 1, ShadingModel::phong);
+  Mat4 world_from_clip;
+  invert(frame.clip_from_world, world_from_clip);
+  test::RayTracer tracer(scene);
+  const Light& light = frame.lights[0];
+  Agreement a;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      float nx = (x + 0.5f) / img.width * 2 - 1, ny = 1 - (y + 0.5f) / img.height * 2;
+      Vec4 p0 = world_from_clip * Vec4{nx, ny, -1, 1}, p1 = world_from_clip * Vec4{nx, ny, 1, 1};
+      Vec3 origin = p0.xyz() / p0.w, dir = normalize(p1.xyz() / p1.w - origin);
+      test::RayTracer::Hit hit;
+      if (!tracer.intersect(origin, dir, 1e30f, &hit)) continue;
+      Vec3 n = dot(hit.normal, dir) > 0 ? -hit.normal : hit.normal;
+      IncidentBatch in;
+      std::visit([&](const auto& l) { l.incident(&hit.point, 1, in); }, light.kind);
+      float n_dot_s = dot(n, in.to_light[0]);
+      float expected = in.arriving[0].x * n_dot_s;  // white Lambert, unshadowed
+      if (n_dot_s < 0.15f || expected < 0.05f) continue;
+      float distance = 1e30f;
+      if (const auto* p = std::get_if<PointLight>(&light.kind))
+        distance = length(p->position - hit.point);
+      if (const auto* s = std::get_if<SpotLight>(&light.kind))
+        distance = length(s->position - hit.point);
+      bool lit = !tracer.intersect(hit.point + n * 1e-3f, in.to_light[0], distance, nullptr);
+      bool rendered_lit = img.at(x, y).x > 0.5f * expected;
+      ++a.compared;
+      a.agree += lit == rendered_lit;
+      a.shadowed += !lit;
+    }
+  return a;
+}
+
+}  // namespace
+
+TEST(Shadows, AgreeWithTracedShadowRays) {
+  const char* lights[] = {
+      R"({"type": "directional", "direction": [-1, -0.8, -0.6], "shadow": {"resolution": 2048, "filter": "none"}})",
+      R"({"type": "spot", "position": [2.5, 3, 2], "direction": [-0.6, -1, -0.5], "cutoff": 60, "intensity": 3,
+          "shadow": {"resolution": 2048, "filter": "none"}})",
+      R"({"type": "point", "position": [0.3, 2.5, 1.2], "intensity": 4, "attenuation": [1, 0, 0.1],
+          "shadow": {"resolution": 2048, "filter": "none"}})"};
+  for (const char* light : lights) {
+    Scene scene = scene_from(caster_scene(light));
+    LinearImage img = test::render(scene);
+    Agreement a = compare_with_traced_shadows(scene, img);
+    EXPECT_GT(a.compared, 20000) << light;
+    EXPECT_GE(a.fraction(), 0.995) << light << ": " << a.agree << " of " << a.compared;
+    // Measured against the shadows alone, too: they are a tenth of the image.
+    EXPECT_GT(a.shadowed, 2000) << light;
+    EXPECT_LT(a.compared - a.agree, a.shadowed / 20) << light;
+    std::printf("%d of %d pixels agree (%.3f%%), %d in traced shadow\n", a.agree, a.compared,
+                100 * a.fraction(), a.shadowed);
+    write_png(test::output_dir() / ("shadow_traced_" + std::to_string(a.compared) + ".png"),
+              encode(img, Encoding::srgb));
+  }
+}
+
+TEST(Shadows, WithoutShadowMapsTheComparisonFails) {
+  // The same check on a render without shadows: the casters' shadows are
+  // missing, so agreement drops well below the bar. (Keeps the test above honest.)
+  Scene scene =
+      scene_from(caster_scene(R"({"type": "directional", "direction": [-1, -0.8, -0.6]})"));
+  Agreement a = compare_with_traced_shadows(scene, test::render(scene));
+  EXPECT_LT(a.fraction(), 0.97);
+}
+
+TEST(Shadows, NoAcneOnAnUnoccludedPlaneAtAnyIncidence) {
+  for (int degrees = 0; degrees <= 80; degrees += 10) {
+    float a = radians(float(degrees));
+    for (const char* kind : {"directional", "spot"}) {
+      char light[512];
+      if (std::string(kind) == "directional")
+        std::snprintf(light, sizeof light,
+                      R"({"type": "directional", "direction": [%f, %f, 0], "shadow": {}})",
+                      std::sin(a), -std::cos(a));
+      else
+        std::snprintf(
+            light, sizeof light,
+            R"({"type": "spot", "position": [%f, %f, 0], "direction": [%f, %f, 0], "cutoff": 60, "shadow": {}})",
+            -6 * std::sin(a), 6 * std::cos(a), std::sin(a), -std::cos(a));
+      std::string json = R"({"image": {"width": 200, "height": 150, "encoding": "linear"},
+        "camera": {"position": [0, 6, 6], "target": [0, 0, 0]}, "ambient": [0, 0, 0], "lights": [)" +
+                         std::string(light) + R"(],
+        "objects": [{"primitive": "plane", "size": 6, "subdivisions": 4}]})";
+      Scene with = scene_from(json);
+      std::string plain = json;
+      plain.replace(plain.find(", \"shadow\": {}"), 14, "");
+      LinearImage shadowed = test::render(with), reference = test::render(scene_from(plain));
+      int plane = 0, dark = 0;
+      for (std::size_t i = 0; i < reference.pixels.size(); ++i) {
+        if (reference.pixels[i].x <= 0.01f) continue;
+        ++plane;
+        dark += shadowed.pixels[i].x < reference.pixels[i].x * 0.99f;
+      }
+      ASSERT_GT(plane, 5000) << kind << " " << degrees;
+      EXPECT_LT(double(dark) / plane, 0.001)
+          << kind << " at " << degrees << " degrees: " << dark << " of " << plane;
+    }
+  }
+}
+
+TEST(Shadows, NoAcneOnCurvedSurfacesUnderAWideKernel) {
+  // Lone convex shapes cannot shadow their own lit side; the outer taps of a
+  // wide PCF kernel must not find them in shadow either, across a faceted
+  // sphere's edges or a cylinder's rim included.
+  for (
+      const char* light :
+      {R"({"type": "spot", "position": [1.5, 4, 2], "direction": [-0.4, -1, -0.5], "cutoff": 45, "shadow": {"kernel": 5}})",
+       R"({"type": "directional", "direction": [-1, -0.5, -0.7], "shadow": {"kernel": 7}})"}) {
+    std::string json = R"({"image": {"width": 320, "height": 240, "encoding": "linear"},
+      "camera": {"position": [0, 1.5, 3], "target": [0, 0.5, 0]}, "ambient": [0, 0, 0], "lights": [)" +
+                       std::string(light) + R"(],
+      "objects": [{"primitive": "cylinder", "radius": 0.4, "height": 1.5, "transform": {"translate": [-0.6, 0.75, 0]}},
+                  {"primitive": "sphere", "radius": 0.5, "segments": 12, "rings": 8, "transform": {"translate": [0.7, 0.5, 0]}}]})";
+    Scene with = scene_from(json);
+    std::string plain = json;
+    plain.replace(plain.find(", \"shadow\""), std::string(", \"shadow\": {\"kernel\": 5}").size(),
+                  "");
+    LinearImage shadowed = test::render(with), reference = test::render(scene_from(plain));
+    int lit = 0, dark = 0;
+    for (std::size_t i = 0; i < reference.pixels.size(); ++i) {
+      if (reference.pixels[i].x <= 0.2f) continue;  // well inside the lit side
+      ++lit;
+      dark += shadowed.pixels[i].x < reference.pixels[i].x * 0.99f;
+    }
+    ASSERT_GT(lit, 3000) << light;
+    EXPECT_LT(double(dark) / lit, 0.001) << light << ": " << dark << " of " << lit;
+  }
+}
+
+TEST(Shadows, ShadowTouchesTheBaseOfItsCaster) {
+  // A red cube on a white floor, lit from -x at 45 degrees: its shadow lies on
+  // +x. Seen from above on that side, the floor right of the cube's base must
+  // be dark (ambient only) from the first pixel on.
+  Scene scene = scene_from(R"({"image": {"width": 400, "height": 400, "encoding": "linear"},
+    "camera": {"position": [2.5, 6, 0], "target": [1, 0, 0], "up": [0, 0, -1], "fov_y": 40},
+    "ambient": [0.2, 0.2, 0.2],
+    "lights": [{"type": "directional", "direction": [1, -1, 0], "shadow": {}}],
+    "materials": {"red": {"model": "lambert", "kd": [1, 0, 0]}, "white": {"model": "lambert", "kd": [1, 1, 1]}},
+    "objects": [{"primitive": "plane", "size": 10, "material": "white"},
+                {"primitive": "cube", "size": 1, "material": "red", "transform": {"translate": [0, 0.5, 0]}}]})");
+  LinearImage img = test::render(scene);
+  write_png(test::output_dir() / "shadow_contact.png", encode(img, Encoding::srgb));
+  Frame frame = make_frame(scene, 400, 400, 1, ShadingModel::phong);
+  for (float z : {-0.3f, 0.0f, 0.3f}) {
+    Vec4 c = frame.clip_from_world * Vec4{1, 0, z, 1};
+    int row = int((1 - c.y / c.w) / 2 * 400);
+    // Walk right from the cube (red: green channel 0) across the floor.
+    int x = 0;
+    while (x < 400 && !(img.at(x, row).x > 0.1f && img.at(x, row).y == 0)) ++x;
+    while (x < 400 && img.at(x, row).y == 0) ++x;
+    ASSERT_LT(x, 400) << "no cube in row " << row;
+    int gap = 0;
+    while (x + gap < 400 && img.at(x + gap, row).y > 0.5f) ++gap;  // lit floor: 0.2 + cos 45
+    int shadow = 0;
+    while (x + gap + shadow < 400 && std::abs(img.at(x + gap + shadow, row).y - 0.2f) < 0.02f)
+      ++shadow;
+    EXPECT_LE(gap, 2) << "row " << row;
+    EXPECT_GT(shadow, 30) << "row " << row;  // the shadow is about a cube long
+  }
+}
+
+TEST(Shadows, ShadowedPointsKeepAmbientAndOtherLights) {
+  // A floor under a roof, seen from between them; of two lights from above
+  // only the first casts shadows.
+  Scene scene = scene_from(R"({"image": {"width": 64, "height": 64, "encoding": "linear"},
+    "camera": {"position": [0, 0.5, 0], "target": [0, 0, 0], "up": [0, 0, -1]},
+    "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"type": "directional", "direction": [0, -1, 0], "intensity": 0.5, "shadow": {}},
+               {"type": "directional", "direction": [0, -1, 0], "intensity": 0.25}],
+    "materials": {"floor": {"model": "lambert", "kd": [1, 1, 1]}},
+    "objects": [{"primitive": "plane", "size": 20, "material": "floor"},
+                {"primitive": "plane", "size": 20, "transform": {"translate": [0, 1, 0]}}]})");
+  for (ShadingModel m : {ShadingModel::flat, ShadingModel::gouraud, ShadingModel::phong}) {
+    RenderOptions o;
+    o.shading = m;
+    LinearImage img = test::render(scene, 2, o);
+    // I = 0.1 ambient + 0.25 from the unshadowed light; the shadowed one adds nothing.
+    EXPECT_NEAR(img.at(32, 32).x, 0.1f + 0.25f, 1e-4f) << int(m);
+  }
+}
+
+TEST(Shadows, DepthMapsAreAvailableAsImages) {
+  Scene scene = scene_from(caster_scene(
+      R"({"type": "point", "position": [0.5, 3, 1], "shadow": {"resolution": 256}})", 64, 48));
+  Renderer r(2);
+  RenderStats stats;
+  r.render(scene, {}, &stats);
+  EXPECT_EQ(stats.shadow_views, 6u);  // a cube map
+  std::vector<NamedImage> maps = r.shadow_map_images();
+  ASSERT_EQ(maps.size(), 6u);
+  EXPECT_EQ(maps[3].name, "light0_ny");
+  EXPECT_EQ(maps[3].image.width, 256);
+  // Looking down from the light, the -y face sees the floor and the casters:
+  // not a blank image.
+  std::set<uint8_t> levels(maps[3].image.rgb.begin(), maps[3].image.rgb.end());
+  EXPECT_GT(levels.size(), 20u);
+}
