@@ -59,14 +59,17 @@ int run_bench(const BenchCommand& cmd) {
   Renderer renderer(cmd.threads);
   RenderStats stats;
   renderer.render(scene, options, &stats);
-  std::vector<double> ms;
+  std::vector<double> ms, shadow_share;
   for (int i = 0; i < cmd.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
-    renderer.render(scene, options);
+    RenderStats frame;
+    renderer.render(scene, options, &frame);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count());
+    shadow_share.push_back(frame.shadow_pass_ms / frame.frame_ms);
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(shadow_share.begin(), shadow_share.end());
   double median = ms[ms.size() / 2], fastest = ms.front();
   std::printf("scene       %s\n", cmd.scene.empty() ? "(demo)" : cmd.scene.c_str());
   std::printf("threads     %d\n", renderer.threads());
@@ -77,6 +80,9 @@ int run_bench(const BenchCommand& cmd) {
               stats.triangles_rasterized, double(stats.triangles_submitted) / median / 1e3);
   std::printf("samples     %zu shaded, %.1f M/s\n", stats.samples_shaded,
               double(stats.samples_shaded) / median / 1e3);
+  if (stats.shadow_views)
+    std::printf("shadows     %zu maps, %.0f%% of the frame (median)\n", stats.shadow_views,
+                100 * shadow_share[shadow_share.size() / 2]);
   std::printf("peak RSS    %.1f MiB\n", double(peak_resident_kib()) / 1024);
   return kExitOk;
 }

@@ -17,20 +17,20 @@ struct ScreenPoint {
   double x, y;  // in samples, y down
 };
 
-ClipVertex at(ScreenPoint p) {
-  ClipVertex v;
-  v.clip = {float(p.x / kViewport.width * 2 - 1), float(1 - p.y / kViewport.height * 2), 0.5f, 1};
-  return v;
+Vec4 at(ScreenPoint p) {
+  return {float(p.x / kViewport.width * 2 - 1), float(1 - p.y / kViewport.height * 2), 0.5f, 1};
 }
+
+const uint32_t kRefs[3] = {0, 1, 2};
 
 // How many of the triangles cover each sample of the viewport.
 std::vector<int> coverage(const std::vector<std::array<ScreenPoint, 3>>& triangles) {
   std::vector<int> count(kTileSize * kTileSize, 0);
   SetupFrame none;
   for (const auto& tri : triangles) {
-    ClipVertex a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
+    const Vec4 clip[3] = {at(tri[0]), at(tri[1]), at(tri[2])};
     SetupTriangle t;
-    if (!setup_triangle(a, b, c, /*double_sided=*/true, kViewport, t)) continue;
+    if (!setup_triangle(clip, kRefs, /*double_sided=*/true, kViewport, t)) continue;
     auto tile = std::make_unique<TileBuffer>();
     tile->reset(0, 0, kViewport);
     rasterize(t, 0, *tile);
@@ -164,14 +164,12 @@ TEST(FillRule, PixelAlignedSquareCoversExactlyItsPixels) {
 
 TEST(FillRule, BackFacesAreCulledUnlessDoubleSided) {
   // Counter-clockwise in the camera's (y-up) view is front-facing.
-  ClipVertex a, b, c;
-  a.clip = {-0.5f, -0.5f, 0, 1};
-  b.clip = {0.5f, -0.5f, 0, 1};
-  c.clip = {0, 0.5f, 0, 1};
+  const Vec4 a{-0.5f, -0.5f, 0, 1}, b{0.5f, -0.5f, 0, 1}, c{0, 0.5f, 0, 1};
+  const Vec4 ccw[3] = {a, b, c}, cw[3] = {a, c, b};
   SetupTriangle t;
-  EXPECT_TRUE(setup_triangle(a, b, c, false, kViewport, t));
+  EXPECT_TRUE(setup_triangle(ccw, kRefs, false, kViewport, t));
   EXPECT_FALSE(t.back_facing);
-  EXPECT_FALSE(setup_triangle(a, c, b, false, kViewport, t));
-  EXPECT_TRUE(setup_triangle(a, c, b, true, kViewport, t));
+  EXPECT_FALSE(setup_triangle(cw, kRefs, false, kViewport, t));
+  EXPECT_TRUE(setup_triangle(cw, kRefs, true, kViewport, t));
   EXPECT_TRUE(t.back_facing);
 }

@@ -29,6 +29,8 @@ struct NamedImage {
 
 struct RenderStats {
   std::size_t shadow_views = 0;  // depth images rendered for shadows (a cube map counts 6)
+  double shadow_pass_ms = 0;     // wall time of the shadow pass
+  double frame_ms = 0;           // wall time of the whole frame
   std::size_t triangles_submitted = 0;
   std::size_t triangles_rasterized = 0;  // after culling and clipping
   std::size_t samples_shaded = 0;

@@ -12,10 +12,12 @@ void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
   height = std::min(kTileSize, viewport.height - y0);
   std::fill(std::begin(depth), std::end(depth), 1.0f);  // glClearDepth(1)
   std::fill(std::begin(triangle), std::end(triangle), kNoTriangle);
+  // `slope` needs no clearing: where no triangle is drawn the depth is 1, and
+  // no compare against it can fail whatever slope it is given.
 }
 
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
-               float depth_slope_bias) {
+               float depth_slope_bias, bool record_slope) {
   const int x_begin = std::max(t.min_x, tile.x0),
             x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
   const int y_begin = std::max(t.min_y, tile.y0),
@@ -39,7 +41,8 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
   const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
   const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
   const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
-  const double offset = depth_bias + depth_slope_bias * std::max(std::abs(dzdx), std::abs(dzdy));
+  const double slope = std::max(std::abs(dzdx), std::abs(dzdy));
+  const double offset = depth_bias + depth_slope_bias * slope;
   const double z_origin =
       t.z[0] + offset +
       (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) / double(kSubpixelOne);
@@ -56,6 +59,7 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
         if (z < depth[i]) {
           depth[i] = z;
           visible[i] = id;
+          if (record_slope) tile.slope[(y - tile.y0) * kTileSize + i] = float(slope);
         }
       }
       e0 += step_x[0];
@@ -83,7 +87,7 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
     for (uint32_t k = chunk.tile_start[t]; k < chunk.tile_start[t + 1]; ++k) {
       uint32_t local = chunk.tile_triangles[k];
       rasterize(chunk.triangles[local], chunk.first_id + local, tile, setup.depth_bias,
-                setup.depth_slope_bias);
+                setup.depth_slope_bias, setup.record_slopes);
     }
 }
 

@@ -24,6 +24,7 @@ struct Frame {
   // Rasterization state: the shadow pass draws both sides of every face and
   // offsets depths as glPolygonOffset does.
   bool cull_back_faces = true;
+  bool depth_only = false;     // a shadow pass: positions only, no varyings
   float depth_bias = 0;        // added to every depth
   float depth_slope_bias = 0;  // times the triangle's largest depth slope per sample
   // One entry per light: its shadow map, or nullptr.

@@ -1,5 +1,6 @@
 // One frame through the pipeline. Each stage is a function over the previous
 // stage's output; the only shared mutable state is each tile's own output.
+#include <chrono>
 #include <memory>
 
 #include "core/thread_pool.h"
@@ -60,6 +61,7 @@ int Renderer::threads() const {
 }
 
 LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  const auto frame_start = std::chrono::steady_clock::now();
   const int width = options.width.value_or(scene.image.width);
   const int height = options.height.value_or(scene.image.height);
   Frame frame = make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
@@ -68,6 +70,7 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
   memory_->shadow_renderer.render(scene, frame, *pool_, maps);
+  const auto shadow_end = std::chrono::steady_clock::now();
   frame.unshadowed_lights.clear();
   for (std::size_t l = 0; l < frame.lights.size(); ++l) {
     if (maps[l].views.empty()) {
@@ -109,6 +112,9 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
 
   if (stats) {
     *stats = {};
+    using ms = std::chrono::duration<double, std::milli>;
+    stats->shadow_pass_ms = ms(shadow_end - frame_start).count();
+    stats->frame_ms = ms(std::chrono::steady_clock::now() - frame_start).count();
     for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
     for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();

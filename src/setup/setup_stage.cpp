@@ -19,9 +19,9 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   const bool double_sided = draw.material->double_sided || !cull_back_faces;
   chunk.clear();
   auto& binned = chunk.binned;
-  auto emit = [&](const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, uint32_t face) {
+  auto emit = [&](const Vec4(&clip)[3], const uint32_t(&refs)[3], uint32_t face) {
     SetupTriangle t;
-    if (!setup_triangle(a, b, c, double_sided, viewport, t)) return;
+    if (!setup_triangle(clip, refs, double_sided, viewport, t)) return;
     t.draw = draw_index;
     t.face = face;
     uint32_t id = uint32_t(chunk.triangles.size());
@@ -32,24 +32,26 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   };
   for (std::size_t f = range.begin; f < range.end; ++f) {
     const uint32_t* idx = draw.triangle(f);
-    const ClipVertex& a = draw.vertices[idx[0]];
-    const ClipVertex& b = draw.vertices[idx[1]];
-    const ClipVertex& c = draw.vertices[idx[2]];
-    unsigned ca = outcode(a.clip, planes), cb = outcode(b.clip, planes),
-             cc = outcode(c.clip, planes);
+    const Vec4 clip[3] = {draw.clip[idx[0]], draw.clip[idx[1]], draw.clip[idx[2]]};
+    unsigned ca = outcode(clip[0], planes), cb = outcode(clip[1], planes),
+             cc = outcode(clip[2], planes);
     if (ca & cb & cc) continue;  // wholly outside one plane
     if ((ca | cb | cc) == 0) {
-      emit(a, b, c, uint32_t(f));
+      const uint32_t refs[3] = {idx[0], idx[1], idx[2]};
+      emit(clip, refs, uint32_t(f));
       continue;
     }
     ClipVertex polygon[kMaxClippedVertices];
-    int n = clip_triangle(a, b, c, planes, polygon);
+    int n = clip_triangle(draw.vertex(idx[0]), draw.vertex(idx[1]), draw.vertex(idx[2]), planes,
+                          polygon);
     if (n == 0) continue;
-    std::size_t base = chunk.clipped_vertices.size();
+    const uint32_t base = uint32_t(chunk.clipped_vertices.size()) | kClippedVertex;
     for (int i = 0; i < n; ++i) chunk.clipped_vertices.push_back(polygon[i]);
-    for (int i = 1; i + 1 < n; ++i)
-      emit(chunk.clipped_vertices[base], chunk.clipped_vertices[base + i],
-           chunk.clipped_vertices[base + i + 1], uint32_t(f));
+    for (int i = 1; i + 1 < n; ++i) {
+      const Vec4 piece[3] = {polygon[0].clip, polygon[i].clip, polygon[i + 1].clip};
+      const uint32_t refs[3] = {base, base + uint32_t(i), base + uint32_t(i) + 1};
+      emit(piece, refs, uint32_t(f));
+    }
   }
   // Counting sort by tile; stable, so each tile's list stays in submission order.
   chunk.tile_start.assign(std::size_t(grid.count()) + 1, 0);
@@ -70,10 +72,14 @@ void SetupChunk::clear() {
   binned.clear();
 }
 
-const SetupTriangle& SetupFrame::triangle(uint32_t id) const {
+const SetupChunk& SetupFrame::chunk_of(uint32_t id) const {
   auto it = std::upper_bound(chunks.begin(), chunks.end(), id,
                              [](uint32_t v, const SetupChunk& c) { return v < c.first_id; });
-  const SetupChunk& chunk = *(it - 1);
+  return *(it - 1);
+}
+
+const SetupTriangle& SetupFrame::triangle(uint32_t id) const {
+  const SetupChunk& chunk = chunk_of(id);
   return chunk.triangles[id - chunk.first_id];
 }
 
@@ -83,6 +89,7 @@ void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool&
   out.grid = TileGrid::covering(out.viewport);
   out.depth_bias = frame.depth_bias;
   out.depth_slope_bias = frame.depth_slope_bias;
+  out.record_slopes = frame.depth_only;
   // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
   int side = std::max(out.viewport.width, out.viewport.height);
   ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};

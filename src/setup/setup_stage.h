@@ -6,7 +6,6 @@
 // submission order whatever thread built which chunk.
 #pragma once
 
-#include <deque>
 #include <vector>
 
 #include "clip/clip.h"
@@ -27,7 +26,7 @@ struct TileGrid {
 struct SetupChunk {
   uint32_t first_id = 0;  // frame-wide id of triangles[0]
   std::vector<SetupTriangle> triangles;
-  std::deque<ClipVertex> clipped_vertices;  // new vertices made by clipping (stable addresses)
+  std::vector<ClipVertex> clipped_vertices;  // new vertices made by clipping
   // Triangles overlapping tile t: tile_triangles[tile_start[t] .. tile_start[t+1]).
   std::vector<uint32_t> tile_start;
   std::vector<uint32_t> tile_triangles;
@@ -40,10 +39,27 @@ struct SetupFrame {
   Viewport viewport;
   TileGrid grid;
   float depth_bias = 0, depth_slope_bias = 0;  // Frame's polygon offset, for the rasterizer
+  bool record_slopes = false;                  // a depth-only pass keeps each sample's slope
   std::vector<SetupChunk> chunks;
 
-  // The triangle with frame-wide id `id`.
+  // The triangle with frame-wide id `id`, and the chunk that holds it.
   const SetupTriangle& triangle(uint32_t id) const;
+  const SetupChunk& chunk_of(uint32_t id) const;
+};
+
+// A set-up triangle's vertex attributes, wherever they live: in the draw's
+// streams or, for a vertex that clipping made, in the chunk.
+struct TriangleVertices {
+  const Draw& draw;
+  const SetupChunk& chunk;
+  const Varyings& varyings(uint32_t ref) const {
+    return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].varyings
+                                : draw.varyings[ref];
+  }
+  const GouraudColors& gouraud(uint32_t ref) const {
+    return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].gouraud
+                                : draw.gouraud[ref];
+  }
 };
 
 // Fills `out`, reusing the memory it already holds.

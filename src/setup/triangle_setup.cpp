@@ -16,12 +16,11 @@ int64_t ceil_div(int64_t a, int64_t b) {
 
 }  // namespace
 
-bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
-                    bool double_sided, Viewport viewport, SetupTriangle& t) {
-  const ClipVertex* v[3] = {&a, &b, &c};
+bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool double_sided,
+                    Viewport viewport, SetupTriangle& t) {
   int64_t fx[3], fy[3];
   for (int i = 0; i < 3; ++i) {
-    const Vec4& p = v[i]->clip;
+    const Vec4& p = clip[i];
     double inv_w = 1.0 / double(p.w);
     // Viewport transform (GL 2.1, 2.11.1) with y flipped: row 0 is the top.
     double sx = (double(p.x) * inv_w * 0.5 + 0.5) * viewport.width;
@@ -48,7 +47,7 @@ bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& 
     t.y[i] = int32_t(fy[order[i]]);
     t.z[i] = z[order[i]];
     t.inv_w[i] = inv_w[order[i]];
-    t.vertex[i] = v[order[i]];
+    t.vertex[i] = refs[order[i]];
   }
   t.area = area;
   for (int i = 0; i < 3; ++i) {

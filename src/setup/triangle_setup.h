@@ -19,6 +19,9 @@ inline constexpr int64_t kSubpixelHalf = kSubpixelOne / 2;
 // (products of two coordinate differences) fit in 64 bits.
 inline constexpr double kMaxScreenCoordinate = double(1 << 20);
 
+// Marks a SetupTriangle vertex that clipping made.
+inline constexpr uint32_t kClippedVertex = 1u << 31;
+
 // Fixed-point coordinate of the centre of sample column/row i.
 constexpr int64_t sample_centre(int i) {
   return int64_t(i) * kSubpixelOne + kSubpixelHalf;
@@ -33,7 +36,8 @@ struct SetupTriangle {
   float z[3];                          // window depth in [0, 1]
   float inv_w[3];                      // 1 / w_clip, for perspective-correct interpolation
   int32_t min_x, min_y, max_x, max_y;  // samples to visit, inclusive, inside the viewport
-  const ClipVertex* vertex[3];
+  // The draw's vertex index, or kClippedVertex | index into the chunk's clipped_vertices.
+  uint32_t vertex[3];
   uint32_t draw;     // index into the frame's draws
   uint32_t face;     // triangle index within the draw's mesh
   bool back_facing;  // a double-sided material's back face
@@ -55,10 +59,11 @@ struct Viewport {
   int width, height;  // in samples
 };
 
-// Sets up the (already clipped) triangle (a, b, c), counter-clockwise when
-// front-facing. Returns false when it is culled, degenerate after snapping,
-// or covers no sample centre of the viewport.
-bool setup_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
-                    bool double_sided, Viewport viewport, SetupTriangle& out);
+// Sets up the (already clipped) triangle with clip-space positions clip[0..2]
+// and vertex references refs[0..2], counter-clockwise when front-facing.
+// Returns false when it is culled, degenerate after snapping, or covers no
+// sample centre of the viewport.
+bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool double_sided,
+                    Viewport viewport, SetupTriangle& out);
 
 }  // namespace illum

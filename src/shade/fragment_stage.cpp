@@ -22,9 +22,9 @@ struct Fragment {
 Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t, Vec3& face,
                std::vector<Rgb>& terms) {
   const uint32_t* idx = draw.triangle(t.face);
-  Vec3 p0 = draw.vertices[idx[0]].varyings.world_position;
-  Vec3 p1 = draw.vertices[idx[1]].varyings.world_position;
-  Vec3 p2 = draw.vertices[idx[2]].varyings.world_position;
+  Vec3 p0 = draw.varyings[idx[0]].world_position;
+  Vec3 p1 = draw.varyings[idx[1]].world_position;
+  Vec3 p2 = draw.varyings[idx[2]].world_position;
   SurfaceBatch surface;
   surface.count = 1;
   surface.position[0] = (p0 + p1 + p2) / 3.0f;
@@ -43,15 +43,16 @@ Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t, Vec
   return color;
 }
 
-void shade_batch(const Frame& frame, const Draw& draw, const SetupTriangle& t,
-                 const Fragment* fragments, int count, Rgb flat, Vec3 flat_normal,
-                 ShadingScratch& scratch, Rgb* colors) {
+void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
+                 const SetupTriangle& t, const Fragment* fragments, int count, Rgb flat,
+                 Vec3 flat_normal, ShadingScratch& scratch, Rgb* colors) {
   Vec3 position[kBatchSize];
   Vec3 normal[kBatchSize];
   Weights weights[kBatchSize];
-  const Varyings& a = t.vertex[0]->varyings;
-  const Varyings& b = t.vertex[1]->varyings;
-  const Varyings& c = t.vertex[2]->varyings;
+  const TriangleVertices vertices{draw, chunk};
+  const Varyings& a = vertices.varyings(t.vertex[0]);
+  const Varyings& b = vertices.varyings(t.vertex[1]);
+  const Varyings& c = vertices.varyings(t.vertex[2]);
   const std::size_t shadowed = frame.shadowed_maps.size();
   for (int i = 0; i < count; ++i) {
     Weights w = perspective_weights(t, fragments[i].sx, fragments[i].sy);
@@ -67,7 +68,6 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupTriangle& t,
     }
   }
   // The shadow test is per pixel in every shading model.
-  scratch.visibility.resize(shadowed * kBatchSize);
   for (std::size_t j = 0; j < shadowed; ++j)
     for (int i = 0; i < count; ++i)
       scratch.visibility[j * kBatchSize + std::size_t(i)] =
@@ -86,21 +86,19 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupTriangle& t,
         surface.normal[i] = normal[i];
         surface.to_viewer[i] = normalize(frame.eye - position[i]);
       }
-      scratch.light_visibility.assign(frame.lights.size(), nullptr);
-      for (std::size_t l = 0, j = 0; l < frame.lights.size(); ++l)
-        if (frame.shadows[l]) scratch.light_visibility[l] = &scratch.visibility[j++ * kBatchSize];
       illuminate(frame.lights, frame.ambient, *draw.material, surface, lit,
-                 scratch.light_visibility);
+                 shadowed ? std::span<const float* const>(scratch.light_visibility)
+                          : std::span<const float* const>());
       break;
     }
     case ShadingModel::gouraud: {
       const int side = t.back_facing ? 1 : 0;
+      const Rgb* ga = vertices.gouraud(t.vertex[0]).side[side];
+      const Rgb* gb = vertices.gouraud(t.vertex[1]).side[side];
+      const Rgb* gc = vertices.gouraud(t.vertex[2]).side[side];
       for (int i = 0; i < count; ++i) {
         const Weights& w = weights[i];
-        auto interpolate = [&](int k) {
-          return a.gouraud[side][k] * w.b[0] + b.gouraud[side][k] * w.b[1] +
-                 c.gouraud[side][k] * w.b[2];
-        };
+        auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
         Rgb color = interpolate(0);
         // Spec: each shadowed light's vertex terms, interpolated on their own,
         // scaled by the pixel's lit fraction.
@@ -131,6 +129,13 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupF
   // Group the visible samples by triangle: sort (triangle id, sample index).
   std::vector<uint64_t>& keys = scratch.keys;
   keys.clear();
+  // Each shadowed light's row of lit fractions, and for Phong shading the
+  // same rows by light index (null for lights without shadows).
+  const std::size_t shadowed = frame.shadowed_maps.size();
+  scratch.visibility.resize(shadowed * kBatchSize);
+  scratch.light_visibility.assign(frame.lights.size(), nullptr);
+  for (std::size_t l = 0, j = 0; l < frame.lights.size(); ++l)
+    if (frame.shadows[l]) scratch.light_visibility[l] = &scratch.visibility[j++ * kBatchSize];
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
       int i = y * kTileSize + x;
@@ -146,7 +151,8 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupF
     uint32_t id = uint32_t(keys[begin] >> 32);
     std::size_t end = begin;
     while (end < keys.size() && uint32_t(keys[end] >> 32) == id) ++end;
-    const SetupTriangle& t = setup.triangle(id);
+    const SetupChunk& chunk = setup.chunk_of(id);
+    const SetupTriangle& t = chunk.triangles[id - chunk.first_id];
     const Draw& draw = draws[t.draw];
     Rgb flat{};
     Vec3 flat_normal{};
@@ -158,7 +164,7 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupF
         int i = int(keys[b + std::size_t(k)] & 0xffffffffu);
         fragments[k] = {i, tile.x0 + i % kTileSize, tile.y0 + i / kTileSize};
       }
-      shade_batch(frame, draw, t, fragments, count, flat, flat_normal, scratch, colors);
+      shade_batch(frame, draw, chunk, t, fragments, count, flat, flat_normal, scratch, colors);
     }
     begin = end;
   }

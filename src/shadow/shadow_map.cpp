@@ -269,8 +269,10 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   for (std::size_t l = 0; l < camera.lights.size(); ++l) {
     const Light& light = camera.lights[l];
     ShadowMap& map = maps[l];
-    map.views.clear();
-    if (!light.shadow || box.empty()) continue;
+    if (!light.shadow || box.empty()) {
+      map.views.clear();
+      continue;
+    }
     map.settings = *light.shadow;
     map.resolution = light.shadow->resolution;
     if (const auto* point = std::get_if<PointLight>(&light.kind))
@@ -281,12 +283,15 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
     map.views.resize(projections.size());
 
     // The same pipeline with a depth-only target: no lighting at the
-    // vertices, both sides of every face, depths offset by the bias.
+    // vertices, depths offset by the bias, and the faces that face the light
+    // (both sides for double-sided materials): a surface the camera cannot
+    // see from behind does not stop light from behind either.
     Frame pass;
     pass.clip_from_world = Mat4::identity();
     pass.shading = ShadingModel::phong;
     pass.width = pass.height = map.resolution;
-    pass.cull_back_faces = false;
+    pass.cull_back_faces = true;
+    pass.depth_only = true;
     pass.depth_bias = light.shadow->bias;
     pass.depth_slope_bias = light.shadow->slope_bias;
     for (std::size_t v = 0; v < projections.size(); ++v) {
@@ -307,11 +312,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
         for (int y = 0; y < tile.height; ++y) {
           std::size_t row = std::size_t(tile.y0 + y) * std::size_t(res) + std::size_t(tile.x0);
           std::copy_n(&tile.depth[y * kTileSize], tile.width, &view.depth[row]);
-          for (int x = 0; x < tile.width; ++x) {
-            uint32_t id = tile.triangle[y * kTileSize + x];
-            view.slope[row + std::size_t(x)] =
-                id == kNoTriangle ? 0.0f : depth_slope(setup.triangle(id));
-          }
+          std::copy_n(&tile.slope[y * kTileSize], tile.width, &view.slope[row]);
         }
       });
     }

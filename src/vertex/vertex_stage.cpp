@@ -14,12 +14,13 @@ struct WorkItem {
   std::size_t draw, begin, end;
 };
 
-void light_vertices(const Frame& frame, const Material& material, ClipVertex* v, int count) {
+void light_vertices(const Frame& frame, const Material& material, const Varyings* v,
+                    GouraudColors* out, int count) {
   SurfaceBatch surface;
   surface.count = count;
   for (int i = 0; i < count; ++i) {
-    surface.position[i] = v[i].varyings.world_position;
-    surface.normal[i] = v[i].varyings.world_normal;
+    surface.position[i] = v[i].world_position;
+    surface.normal[i] = v[i].world_normal;
     surface.to_viewer[i] = normalize(frame.eye - surface.position[i]);
   }
   const int sides = material.double_sided ? 2 : 1;
@@ -30,12 +31,12 @@ void light_vertices(const Frame& frame, const Material& material, ClipVertex* v,
     // Spec, Gouraud: the vertex colours are clamped to [0,1], then interpolated.
     Rgb lit[kBatchSize];
     illuminate(frame.unshadowed_lights, frame.ambient, material, surface, lit);
-    for (int i = 0; i < count; ++i) v[i].varyings.gouraud[side][0] = clamp01(lit[i]);
+    for (int i = 0; i < count; ++i) out[i].side[side][0] = clamp01(lit[i]);
     for (std::size_t j = 0; j < frame.shadowed_lights.size(); ++j) {
       LightSums sums;
       sum_lights(std::span(&frame.shadowed_lights[j], 1), material.brdf, surface, sums);
       for (int i = 0; i < count; ++i)
-        v[i].varyings.gouraud[side][1 + j] = clamp01(sums.diffuse[i] + sums.specular[i]);
+        out[i].side[side][1 + j] = clamp01(sums.diffuse[i] + sums.specular[i]);
     }
   }
 }
@@ -45,33 +46,36 @@ void light_vertices(const Frame& frame, const Material& material, ClipVertex* v,
 void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
                       std::vector<Draw>& draws) {
   draws.resize(scene.instances.size());
+  const bool gouraud = frame.shading == ShadingModel::gouraud && !frame.depth_only;
   std::vector<WorkItem> items;
   for (std::size_t d = 0; d < draws.size(); ++d) {
     const Instance& inst = scene.instances[d];
     draws[d].instance = &inst;
     draws[d].material = &scene.materials[inst.material];
     std::size_t n = inst.mesh->positions.size();
-    draws[d].vertices.resize(n);
+    draws[d].clip.resize(n);
+    draws[d].varyings.resize(frame.depth_only ? 0 : n);
+    draws[d].gouraud.resize(gouraud ? n : 0);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
       items.push_back({d, b, std::min(n, b + kVerticesPerItem)});
   }
-  const bool gouraud = frame.shading == ShadingModel::gouraud;
   pool.parallel_for(items.size(), [&](std::size_t item, int) {
     const WorkItem& w = items[item];
     Draw& draw = draws[w.draw];
     const Mesh& mesh = *draw.instance->mesh;
     const Transform& world_from_object = draw.instance->world_from_object;
     for (std::size_t i = w.begin; i < w.end; ++i) {
-      ClipVertex& out = draw.vertices[i];
       Vec3 p = world_from_object.point(mesh.positions[i]);
-      out.varyings.world_position = p;
-      out.varyings.world_normal = world_from_object.normal(mesh.normals[i]);
-      out.varyings.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
-      out.clip = frame.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+      draw.clip[i] = frame.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+      if (frame.depth_only) continue;
+      Varyings& out = draw.varyings[i];
+      out.world_position = p;
+      out.world_normal = world_from_object.normal(mesh.normals[i]);
+      out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
     }
     if (gouraud)
       for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
-        light_vertices(frame, *draw.material, &draw.vertices[b],
+        light_vertices(frame, *draw.material, &draw.varyings[b], &draw.gouraud[b],
                        int(std::min<std::size_t>(kBatchSize, w.end - b)));
   });
 }

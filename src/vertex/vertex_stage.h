@@ -18,37 +18,56 @@ struct Varyings {
   Vec3 world_position;
   Vec3 world_normal;
   Vec2 uv;
-  // Gouraud colours, clamped to [0,1]; [side][0] is I_a k_a plus every light
-  // without shadows, [side][1 + j] the term of shadowed light j. Side 0 is
-  // lit from the front, side 1 from the back (double-sided materials).
-  Rgb gouraud[2][1 + kMaxGouraudShadowedLights];
 };
 
+// Gouraud shading's vertex colours, clamped to [0,1]: side[s][0] is I_a k_a
+// plus every light without shadows, side[s][1 + j] the term of shadowed
+// light j. Side 0 is lit from the front, side 1 from the back (double-sided
+// materials).
+struct GouraudColors {
+  Rgb side[2][1 + kMaxGouraudShadowedLights];
+};
+
+// A whole vertex, as clipping makes new ones.
 struct ClipVertex {
   Vec4 clip;  // clip-space position
   Varyings varyings;
+  GouraudColors gouraud;
 };
+
+inline Varyings lerp(const Varyings& a, const Varyings& b, float t) {
+  return {lerp(a.world_position, b.world_position, t),
+          lerp(a.world_normal, b.world_normal, t),
+          {a.uv.x + (b.uv.x - a.uv.x) * t, a.uv.y + (b.uv.y - a.uv.y) * t}};
+}
 
 inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
   ClipVertex r;
   r.clip = lerp(a.clip, b.clip, t);
-  r.varyings.world_position = lerp(a.varyings.world_position, b.varyings.world_position, t);
-  r.varyings.world_normal = lerp(a.varyings.world_normal, b.varyings.world_normal, t);
-  r.varyings.uv = {a.varyings.uv.x + (b.varyings.uv.x - a.varyings.uv.x) * t,
-                   a.varyings.uv.y + (b.varyings.uv.y - a.varyings.uv.y) * t};
+  r.varyings = lerp(a.varyings, b.varyings, t);
   for (int s = 0; s < 2; ++s)
     for (int k = 0; k <= kMaxGouraudShadowedLights; ++k)
-      r.varyings.gouraud[s][k] = lerp(a.varyings.gouraud[s][k], b.varyings.gouraud[s][k], t);
+      r.gouraud.side[s][k] = lerp(a.gouraud.side[s][k], b.gouraud.side[s][k], t);
   return r;
 }
 
-// One instance after vertex processing.
+// One instance after vertex processing, as parallel streams: triangle setup
+// reads only the clip positions, shading only the varyings (and under Gouraud
+// the colours), and a depth-only pass writes only the positions.
 struct Draw {
   const Instance* instance = nullptr;
   const Material* material = nullptr;
-  std::vector<ClipVertex> vertices;
+  std::vector<Vec4> clip;
+  std::vector<Varyings> varyings;      // empty in a depth-only pass
+  std::vector<GouraudColors> gouraud;  // filled under Gouraud shading only
+
   std::size_t triangle_count() const { return instance->mesh->triangle_count(); }
   const uint32_t* triangle(std::size_t t) const { return &instance->mesh->indices[3 * t]; }
+  ClipVertex vertex(uint32_t i) const {
+    ClipVertex v{clip[i], varyings.empty() ? Varyings{} : varyings[i], {}};
+    if (!gouraud.empty()) v.gouraud = gouraud[i];
+    return v;
+  }
 };
 
 // Fills `draws` (one per instance), reusing the memory it already holds.
