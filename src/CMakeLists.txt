@@ -25,6 +25,7 @@ add_library(illum
   shade/illumination.cpp
   shade/fragment_stage.cpp
   shadow/shadow_map.cpp
+  texture/texture.cpp
   resolve/resolve.cpp
   resolve/encode.cpp
   resolve/png_file.cpp

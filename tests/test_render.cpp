@@ -181,3 +181,31 @@ TEST(Render, StatsCountTrianglesAndSamples) {
   EXPECT_EQ(stats.triangles_rasterized, 2u);
   EXPECT_EQ(stats.samples_shaded, 14u * 14u);
 }
+
+TEST(Render, TextureMultipliesDiffuseAndAmbientButNotSpecular) {
+  // A one-texel map of linear 0.25 (sRGB 137) on a plane facing the camera,
+  // a light along the normal at intensity 2: n.s = 1, and S = 1 everywhere
+  // (shininess 0), whichever point the model evaluates.
+  std::filesystem::path dir = test::output_dir() / "texture_split";
+  std::filesystem::create_directories(dir);
+  write_png(dir / "quarter.png", Image8{1, 1, {137, 137, 137}});
+  const float t = linear_from_srgb(137.0f / 255);
+  Scene s = parse_scene(R"({"image": {"width": 16, "height": 16, "encoding": "linear"},
+    "camera": {"position": [0, 0, 3], "target": [0, 0, 0]}, "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 2}],
+    "materials": {"m": {"kd": [0.6, 0.6, 0.6], "ks": [0.3, 0.3, 0.3], "shininess": 0, "texture": "quarter.png"}},
+    "objects": [{"primitive": "plane", "size": 4, "material": "m", "transform": {"rotate": [90, 0, 0]}}]})",
+                        "t.json", dir);
+  // Phong and flat: T (I_a k_a + 2 k_d) + 2 k_s, unclamped before encoding.
+  const float lit = t * (0.1f * 0.6f + 2 * 0.6f) + 2 * 0.3f;
+  // Gouraud clamps primary and secondary at the vertices first (spec).
+  const float gouraud =
+      std::min(1.0f, t * std::min(1.0f, 0.1f * 0.6f + 2 * 0.6f) + std::min(1.0f, 2 * 0.3f));
+  for (ShadingModel m : {ShadingModel::flat, ShadingModel::gouraud, ShadingModel::phong}) {
+    RenderOptions o;
+    o.shading = m;
+    EXPECT_NEAR(test::render(s, 2, o).at(8, 8).x, m == ShadingModel::gouraud ? gouraud : lit, 1e-5f)
+        << int(m);
+  }
+  EXPECT_GT(lit - gouraud, 0.05f);  // the two rules really differ here
+}

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "illum/error.h"
+#include "illum/image.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -149,7 +150,11 @@ TEST(SceneJson, SpotDefaults) {
 }
 
 TEST(SceneJson, MaterialsPresetsAndOverrides) {
-  Scene s = scene_from(R"({
+  // A real image for the texture key, beside the scene.
+  std::filesystem::path dir = test::output_dir() / "scene_json";
+  std::filesystem::create_directories(dir);
+  write_png(dir / "wood.png", Image8{2, 1, {255, 0, 0, 0, 0, 255}});
+  Scene s = parse_scene(R"({
     "materials": {
       "metal": {"preset": "metal", "color": [0.9, 0.6, 0.2]},
       "plastic": {"model": "phong", "preset": "plastic", "color": [0.2, 0.3, 0.4], "ks": [0.5, 0.5, 0.5], "shininess": 7},
@@ -160,7 +165,8 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
     },
     "objects": [{"primitive": "sphere", "material": "metal"}, {"primitive": "sphere", "material": "plastic"},
                 {"primitive": "sphere", "material": "matte"}, {"primitive": "sphere", "material": "dull"},
-                {"primitive": "sphere", "material": "pbr"}, {"primitive": "sphere", "material": "mapped"}]})");
+                {"primitive": "sphere", "material": "pbr"}, {"primitive": "sphere", "material": "mapped"}]})",
+                        "test.json", dir);
   auto mat = [&](int i) -> const Material& {
     return s.materials[s.instances[std::size_t(i)].material];
   };
@@ -186,10 +192,16 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   EXPECT_FLOAT_EQ(pbr.metallic, 1);
   expect_vec(mat(4).ka, {0.9f, 0.1f, 0.1f});
   // Paths resolve against the scene's folder.
-  EXPECT_EQ(mat(5).texture, "./wood.png");
-  EXPECT_EQ(mat(5).bump, "./h.png");
+  EXPECT_EQ(mat(5).texture, (dir / "wood.png").string());
+  EXPECT_EQ(mat(5).bump, (dir / "h.png").string());
   EXPECT_FLOAT_EQ(mat(5).bump_scale, 2);
-  EXPECT_EQ(mat(5).normal_map, "./n.png");
+  EXPECT_EQ(mat(5).normal_map, (dir / "n.png").string());
+  // The colour map is loaded, sRGB-decoded: 255 -> 1.
+  ASSERT_TRUE(mat(5).texture_map);
+  EXPECT_EQ(mat(5).texture_map->width(), 2);
+  EXPECT_FLOAT_EQ(mat(5).texture_map->levels()[0].at(0, 0).x, 1);
+  EXPECT_EQ(mat(5).texture_sampler.filter, TextureFilter::trilinear);
+  EXPECT_EQ(mat(5).texture_sampler.wrap, WrapMode::repeat);
 }
 
 TEST(SceneJson, CookTorranceRoughnessHasAFloor) {
@@ -376,6 +388,12 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
                "objects[0].radius: must be > 0");
   EXPECT_ERROR(R"({"objects": [{"primitive": "cube", "transform": {"scale": 0}}]})",
                "objects[0].transform.scale: must not be zero");
+  EXPECT_ERROR(R"({"materials": {"m": {"texture": "none.png"}}, "objects": []})",
+               "materials.m.texture: ./none.png: cannot read image: can't fopen");
+  EXPECT_ERROR(R"({"materials": {"m": {"texture_filter": "aniso"}}, "objects": []})",
+               "materials.m.texture_filter: must be \"nearest\", \"bilinear\" or \"trilinear\"");
+  EXPECT_ERROR(R"({"materials": {"m": {"texture_wrap": "tile"}}, "objects": []})",
+               "materials.m.texture_wrap: must be \"repeat\", \"clamp\" or \"mirror\"");
   EXPECT_ERROR(R"({"objects": [{"mesh": "missing.obj"}]})",
                "objects[0].mesh: cannot open \"./missing.obj\"");
   EXPECT_ERROR(R"({"objects": [{"mesh": "model.fbx"}]})",

@@ -12,6 +12,7 @@
 #include "illum/brdf.h"
 #include "illum/light.h"
 #include "illum/math.h"
+#include "illum/texture.h"
 
 namespace illum {
 
@@ -51,9 +52,12 @@ struct Material {
   Rgb ka{0.8f, 0.8f, 0.8f};  // ambient reflectance
   Brdf brdf = BlinnPhong{{0.8f, 0.8f, 0.8f}, {0, 0, 0}, 32};
   bool double_sided = false;
-  // Image maps, paths resolved against the scene file's folder (texture
-  // sampling is issue 5; the keys are accepted and kept).
+  // Image maps, paths resolved against the scene file's folder. `texture`
+  // is loaded (sRGB-decoded) into texture_map when the scene is; bump and
+  // normal maps are kept as paths for now.
   std::string texture;
+  std::shared_ptr<const Texture> texture_map;
+  Sampler texture_sampler;
   std::string bump;
   float bump_scale = 1;
   std::string normal_map;

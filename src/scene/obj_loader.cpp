@@ -93,8 +93,10 @@ Material convert(const tinyobj::material_t& m, const MtlReader& reader,
   out.ka = reader.states_ambient(m.name) ? check(rgb(m.ambient), "Ka") : kd;
   float ns = std::isfinite(m.shininess) ? std::clamp(float(m.shininess), 0.0f, 1000.0f) : 0.0f;
   out.brdf = BlinnPhong{kd, ks, ns};
-  auto map_path = [&](const std::string& tex) {
-    return tex.empty() ? std::string() : (folder / tex).string();
+  auto map_path = [&](std::string tex) {
+    // MTL files written on Windows name maps with backslashes (".\\wood.jpg").
+    std::replace(tex.begin(), tex.end(), '\\', '/');
+    return tex.empty() ? std::string() : (folder / tex).lexically_normal().string();
   };
   out.texture = map_path(m.diffuse_texname);
   out.bump = map_path(m.bump_texname);

@@ -179,6 +179,25 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   m.bump = path_key("bump");
   m.bump_scale = o.number("bump_scale", 1);
   m.normal_map = path_key("normal_map");
+  // Extensions: the colour map's sampler. Defaults as glTF's "auto" sampler.
+  std::string filter = o.string("texture_filter", "trilinear");
+  if (filter == "nearest")
+    m.texture_sampler.filter = TextureFilter::nearest;
+  else if (filter == "bilinear")
+    m.texture_sampler.filter = TextureFilter::bilinear;
+  else if (filter == "trilinear")
+    m.texture_sampler.filter = TextureFilter::trilinear;
+  else
+    o.fail("texture_filter", "must be \"nearest\", \"bilinear\" or \"trilinear\"");
+  std::string wrap = o.string("texture_wrap", "repeat");
+  if (wrap == "repeat")
+    m.texture_sampler.wrap = WrapMode::repeat;
+  else if (wrap == "clamp")
+    m.texture_sampler.wrap = WrapMode::clamp;
+  else if (wrap == "mirror")
+    m.texture_sampler.wrap = WrapMode::mirror;
+  else
+    o.fail("texture_wrap", "must be \"repeat\", \"clamp\" or \"mirror\"");
   o.finish();
   return m;
 }
@@ -300,7 +319,23 @@ class SceneParser {
       material_index_[name] = uint32_t(scene_.materials.size());
       scene_.materials.push_back(
           parse_material(JsonObject(it.value(), "materials." + name, file_), name, base_dir_));
+      load_maps(scene_.materials.back(), file_, "materials." + name + ".texture");
     }
+  }
+
+  // Loads the material's colour map, once per file for the whole scene.
+  // Errors name `where` (a JSON path, or the MTL material) and the image.
+  void load_maps(Material& m, const std::string& file, const std::string& where) {
+    if (m.texture.empty()) return;
+    auto cached = textures_.find(m.texture);
+    if (cached == textures_.end()) {
+      try {
+        cached = textures_.emplace(m.texture, load_texture(m.texture, /*srgb=*/true)).first;
+      } catch (const InputError& e) {
+        throw InputError(file, where, e.what());
+      }
+    }
+    m.texture_map = cached->second;
   }
 
   void parse_object(JsonObject o) {
@@ -340,7 +375,10 @@ class SceneParser {
       LoadedModel model = load_obj(path, path.string());
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
-      for (Material& m : model.materials) scene_.materials.push_back(std::move(m));
+      for (Material& m : model.materials) {
+        load_maps(m, path.string(), "material '" + m.name + "': map_Kd");
+        scene_.materials.push_back(std::move(m));
+      }
       for (LoadedModel::Part& part : model.parts)
         entry.parts.push_back({std::make_shared<const Mesh>(std::move(part.mesh)),
                                part.material < 0 ? 0u : first_material + uint32_t(part.material)});
@@ -367,6 +405,7 @@ class SceneParser {
   Scene scene_;
   std::map<std::string, uint32_t> material_index_;
   std::map<std::string, Cached> models_;
+  std::map<std::string, std::shared_ptr<const Texture>> textures_;
 };
 
 std::string line_and_column(std::string_view text, std::size_t byte) {

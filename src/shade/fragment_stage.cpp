@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "illum/texture.h"
 #include "scene/normals.h"
 #include "shade/illumination.h"
 #include "shadow/shadow_map.h"
@@ -17,10 +18,11 @@ struct Fragment {
 
 // Spec, flat: "the equation evaluated once with the triangle's geometric
 // normal, at the triangle's centroid" (of the whole triangle, before
-// clipping). Returns I_a k_a plus the unshadowed lights; each shadowed light's
-// term goes to `terms`, for the per-pixel shadow test to scale.
-Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t, Vec3& face,
-               std::vector<Rgb>& terms) {
+// clipping). Fills scratch.flat_diffuse / flat_specular: [0] I_a k_a and the
+// unshadowed lights, [1 + j] shadowed light j, for the per-pixel texel and
+// shadow test to scale. Returns the (possibly flipped) geometric normal.
+Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriangle& t,
+                         ShadingScratch& scratch) {
   const uint32_t* idx = draw.triangle(t.face);
   Vec3 p0 = draw.varyings[idx[0]].world_position;
   Vec3 p1 = draw.varyings[idx[1]].world_position;
@@ -29,33 +31,44 @@ Rgb flat_color(const Frame& frame, const Draw& draw, const SetupTriangle& t, Vec
   surface.count = 1;
   surface.position[0] = (p0 + p1 + p2) / 3.0f;
   Vec3 n = face_normal(p0, p1, p2);
-  face = t.back_facing ? -n : n;
-  surface.normal[0] = face;
+  surface.normal[0] = t.back_facing ? -n : n;
   surface.to_viewer[0] = normalize(frame.eye - surface.position[0]);
-  Rgb color;
-  illuminate(frame.unshadowed_lights, frame.ambient, *draw.material, surface, &color);
-  terms.resize(frame.shadowed_lights.size());
-  for (std::size_t j = 0; j < terms.size(); ++j) {
+  const std::size_t groups = 1 + frame.shadowed_lights.size();
+  scratch.flat_diffuse.resize(groups);
+  scratch.flat_specular.resize(groups);
+  illuminate_split(frame.unshadowed_lights, frame.ambient, *draw.material, surface,
+                   &scratch.flat_diffuse[0], &scratch.flat_specular[0]);
+  for (std::size_t j = 1; j < groups; ++j) {
     LightSums sums;
-    sum_lights(std::span(&frame.shadowed_lights[j], 1), draw.material->brdf, surface, sums);
-    terms[j] = sums.diffuse[0] + sums.specular[0];
+    sum_lights(std::span(&frame.shadowed_lights[j - 1], 1), draw.material->brdf, surface, sums);
+    scratch.flat_diffuse[j] = sums.diffuse[0];
+    scratch.flat_specular[j] = sums.specular[0];
   }
-  return color;
+  return surface.normal[0];
+}
+
+Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w) {
+  return {a.uv.x * w.b[0] + b.uv.x * w.b[1] + c.uv.x * w.b[2],
+          a.uv.y * w.b[0] + b.uv.y * w.b[1] + c.uv.y * w.b[2]};
 }
 
 void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
-                 const SetupTriangle& t, const Fragment* fragments, int count, Rgb flat,
-                 Vec3 flat_normal, ShadingScratch& scratch, Rgb* colors) {
+                 const SetupTriangle& t, const Fragment* fragments, int count, Vec3 flat_normal,
+                 ShadingScratch& scratch, Rgb* colors) {
   Vec3 position[kBatchSize];
   Vec3 normal[kBatchSize];
   Weights weights[kBatchSize];
+  Rgb texel[kBatchSize];
   const TriangleVertices vertices{draw, chunk};
   const Varyings& a = vertices.varyings(t.vertex[0]);
   const Varyings& b = vertices.varyings(t.vertex[1]);
   const Varyings& c = vertices.varyings(t.vertex[2]);
   const std::size_t shadowed = frame.shadowed_maps.size();
+  const Material& material = *draw.material;
+  const Texture* texture = material.texture_map.get();
   for (int i = 0; i < count; ++i) {
-    Weights w = perspective_weights(t, fragments[i].sx, fragments[i].sy);
+    const int sx = fragments[i].sx, sy = fragments[i].sy;
+    Weights w = perspective_weights(t, sx, sy);
     weights[i] = w;
     position[i] = a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
     if (frame.shading == ShadingModel::flat) {
@@ -65,6 +78,17 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       Vec3 n =
           normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
       normal[i] = t.back_facing ? -n : n;
+    }
+    if (texture) {
+      // The level of detail from the change of uv to the next sample right
+      // and down, evaluated on the triangle's plane (GL 4.6, section 8.14.1).
+      Vec2 uv = interpolate_uv(a, b, c, w);
+      Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy));
+      Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1));
+      float lod = texture->lod({right.x - uv.x, right.y - uv.y}, {down.x - uv.x, down.y - uv.y});
+      texel[i] = texture->sample(uv, lod, material.texture_sampler);
+    } else {
+      texel[i] = {1, 1, 1};
     }
   }
   // The shadow test is per pixel in every shading model.
@@ -86,33 +110,45 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
         surface.normal[i] = normal[i];
         surface.to_viewer[i] = normalize(frame.eye - position[i]);
       }
-      illuminate(frame.lights, frame.ambient, *draw.material, surface, lit,
-                 shadowed ? std::span<const float* const>(scratch.light_visibility)
-                          : std::span<const float* const>());
+      Rgb diffuse[kBatchSize], specular[kBatchSize];
+      illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
+                       shadowed ? std::span<const float* const>(scratch.light_visibility)
+                                : std::span<const float* const>());
+      // Spec: the texel multiplies k_d and k_a.
+      for (int i = 0; i < count; ++i) lit[i] = texel[i] * diffuse[i] + specular[i];
       break;
     }
     case ShadingModel::gouraud: {
       const int side = t.back_facing ? 1 : 0;
-      const Rgb* ga = vertices.gouraud(t.vertex[0]).side[side];
-      const Rgb* gb = vertices.gouraud(t.vertex[1]).side[side];
-      const Rgb* gc = vertices.gouraud(t.vertex[2]).side[side];
+      const GouraudColors& ga = vertices.gouraud(t.vertex[0]);
+      const GouraudColors& gb = vertices.gouraud(t.vertex[1]);
+      const GouraudColors& gc = vertices.gouraud(t.vertex[2]);
       for (int i = 0; i < count; ++i) {
         const Weights& w = weights[i];
-        auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
-        Rgb color = interpolate(0);
-        // Spec: each shadowed light's vertex terms, interpolated on their own,
-        // scaled by the pixel's lit fraction.
-        for (std::size_t j = 0; j < shadowed; ++j)
-          color += interpolate(1 + int(j)) * visibility(j, i);
-        lit[i] = shadowed ? clamp01(color) : color;
+        // Spec: per pixel I = clamp(T * primary + secondary); each shadowed
+        // light's vertex terms interpolated on their own and scaled by the
+        // pixel's lit fraction.
+        auto term = [&](int k) {
+          Rgb d = ga.diffuse[side][k] * w.b[0] + gb.diffuse[side][k] * w.b[1] +
+                  gc.diffuse[side][k] * w.b[2];
+          Rgb s = ga.specular[side][k] * w.b[0] + gb.specular[side][k] * w.b[1] +
+                  gc.specular[side][k] * w.b[2];
+          return texel[i] * d + s;
+        };
+        Rgb color = term(0);
+        for (std::size_t j = 0; j < shadowed; ++j) color += term(1 + int(j)) * visibility(j, i);
+        lit[i] = shadowed || texture ? clamp01(color) : color;
       }
       break;
     }
     case ShadingModel::flat:
+      // Spec: "the colour is lit at the centroid; the texel, the shadow test
+      // and fog are per pixel".
       for (int i = 0; i < count; ++i) {
-        Rgb color = flat;
-        for (std::size_t j = 0; j < shadowed; ++j)
-          color += scratch.flat_terms[j] * visibility(j, i);
+        Rgb color = texel[i] * scratch.flat_diffuse[0] + scratch.flat_specular[0];
+        for (std::size_t j = 1; j <= shadowed; ++j)
+          color += (texel[i] * scratch.flat_diffuse[j] + scratch.flat_specular[j]) *
+                   visibility(j - 1, i);
         lit[i] = color;
       }
       break;
@@ -154,17 +190,16 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupF
     const SetupChunk& chunk = setup.chunk_of(id);
     const SetupTriangle& t = chunk.triangles[id - chunk.first_id];
     const Draw& draw = draws[t.draw];
-    Rgb flat{};
     Vec3 flat_normal{};
     if (frame.shading == ShadingModel::flat)
-      flat = flat_color(frame, draw, t, flat_normal, scratch.flat_terms);
+      flat_normal = light_flat_triangle(frame, draw, t, scratch);
     for (std::size_t b = begin; b < end; b += kBatchSize) {
       int count = int(std::min<std::size_t>(kBatchSize, end - b));
       for (int k = 0; k < count; ++k) {
         int i = int(keys[b + std::size_t(k)] & 0xffffffffu);
         fragments[k] = {i, tile.x0 + i % kTileSize, tile.y0 + i / kTileSize};
       }
-      shade_batch(frame, draw, chunk, t, fragments, count, flat, flat_normal, scratch, colors);
+      shade_batch(frame, draw, chunk, t, fragments, count, flat_normal, scratch, colors);
     }
     begin = end;
   }

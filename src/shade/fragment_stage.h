@@ -16,7 +16,9 @@ struct ShadingScratch {
   std::vector<uint64_t> keys;     // (triangle id << 32 | sample index) of the visible samples
   std::vector<float> visibility;  // [shadowed light][sample of the batch]
   std::vector<const float*> light_visibility;  // per light: its row of `visibility`, or null
-  std::vector<Rgb> flat_terms;                 // per shadowed light, at the centroid
+  // Flat shading's colour at the centroid, split for texturing: [0] ambient
+  // and the unshadowed lights, [1 + j] shadowed light j.
+  std::vector<Rgb> flat_diffuse, flat_specular;
 };
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:

@@ -28,6 +28,18 @@ void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBa
       brdf);
 }
 
+void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
+                      const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
+                      std::span<const float* const> visibility) {
+  LightSums sums;
+  sum_lights(lights, material.brdf, surface, sums, visibility);
+  Rgb ambient_term = ambient * material.ka;
+  for (int i = 0; i < surface.count; ++i) {
+    diffuse[i] = ambient_term + sums.diffuse[i];
+    specular[i] = sums.specular[i];
+  }
+}
+
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
                 const SurfaceBatch& surface, Rgb* out, std::span<const float* const> visibility) {
   LightSums sums;

@@ -31,6 +31,13 @@ struct LightSums {
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
                 LightSums& out, std::span<const float* const> visibility = {});
 
+// The equation split as texturing needs it (spec, "Gouraud with a texture"):
+// diffuse = I_a k_a + the lights' diffuse terms, which a texel multiplies, and
+// specular = the lights' specular terms, added after. Unclamped.
+void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
+                      const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
+                      std::span<const float* const> visibility = {});
+
 // I for each point of the batch, unclamped.
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
                 const SurfaceBatch& surface, Rgb* out,

@@ -28,15 +28,22 @@ void light_vertices(const Frame& frame, const Material& material, const Varyings
     // Two-sided lighting: the back face is lit with the flipped normal.
     if (side == 1)
       for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
-    // Spec, Gouraud: the vertex colours are clamped to [0,1], then interpolated.
-    Rgb lit[kBatchSize];
-    illuminate(frame.unshadowed_lights, frame.ambient, material, surface, lit);
-    for (int i = 0; i < count; ++i) out[i].side[side][0] = clamp01(lit[i]);
+    // Spec, Gouraud: the vertex colours are clamped to [0,1], then
+    // interpolated; with a texture, the diffuse and specular parts apart.
+    const bool textured = material.texture_map != nullptr;
+    auto store = [&](int k, const Rgb* diffuse, const Rgb* specular) {
+      for (int i = 0; i < count; ++i) {
+        out[i].diffuse[side][k] = clamp01(textured ? diffuse[i] : diffuse[i] + specular[i]);
+        out[i].specular[side][k] = textured ? clamp01(specular[i]) : Rgb{};
+      }
+    };
+    Rgb diffuse[kBatchSize], specular[kBatchSize];
+    illuminate_split(frame.unshadowed_lights, frame.ambient, material, surface, diffuse, specular);
+    store(0, diffuse, specular);
     for (std::size_t j = 0; j < frame.shadowed_lights.size(); ++j) {
       LightSums sums;
       sum_lights(std::span(&frame.shadowed_lights[j], 1), material.brdf, surface, sums);
-      for (int i = 0; i < count; ++i)
-        out[i].side[side][1 + j] = clamp01(sums.diffuse[i] + sums.specular[i]);
+      store(1 + int(j), sums.diffuse, sums.specular);
     }
   }
 }

@@ -20,12 +20,15 @@ struct Varyings {
   Vec2 uv;
 };
 
-// Gouraud shading's vertex colours, clamped to [0,1]: side[s][0] is I_a k_a
-// plus every light without shadows, side[s][1 + j] the term of shadowed
-// light j. Side 0 is lit from the front, side 1 from the back (double-sided
-// materials).
+// Gouraud shading's vertex colours, each clamped to [0,1] (spec, "Gouraud
+// with a texture"): diffuse[s][0] is I_a k_a plus the diffuse terms of every
+// light without shadows, diffuse[s][1 + j] shadowed light j's diffuse term;
+// specular[s][k] likewise. An untextured material keeps the whole clamped
+// colour in `diffuse` and zero specular. Side 0 is lit from the front, side 1
+// from the back (double-sided materials).
 struct GouraudColors {
-  Rgb side[2][1 + kMaxGouraudShadowedLights];
+  Rgb diffuse[2][1 + kMaxGouraudShadowedLights];
+  Rgb specular[2][1 + kMaxGouraudShadowedLights];
 };
 
 // A whole vertex, as clipping makes new ones.
@@ -46,8 +49,10 @@ inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
   r.clip = lerp(a.clip, b.clip, t);
   r.varyings = lerp(a.varyings, b.varyings, t);
   for (int s = 0; s < 2; ++s)
-    for (int k = 0; k <= kMaxGouraudShadowedLights; ++k)
-      r.gouraud.side[s][k] = lerp(a.gouraud.side[s][k], b.gouraud.side[s][k], t);
+    for (int k = 0; k <= kMaxGouraudShadowedLights; ++k) {
+      r.gouraud.diffuse[s][k] = lerp(a.gouraud.diffuse[s][k], b.gouraud.diffuse[s][k], t);
+      r.gouraud.specular[s][k] = lerp(a.gouraud.specular[s][k], b.gouraud.specular[s][k], t);
+    }
   return r;
 }
 

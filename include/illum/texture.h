@@ -1,0 +1,66 @@
+// Image textures (lecture: "the color of a point can be specified by a
+// pre-defined image-map"): a mip pyramid of linear RGB texels and the
+// sampling of OpenGL 4.6, chapter 8 (wrap modes, nearest / bilinear /
+// trilinear filtering, the level of detail from screen-space derivatives).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "illum/math.h"
+
+namespace illum {
+
+enum class WrapMode { repeat, clamp, mirror };
+enum class TextureFilter { nearest, bilinear, trilinear };
+
+struct Sampler {
+  WrapMode wrap = WrapMode::repeat;
+  TextureFilter filter = TextureFilter::trilinear;
+};
+
+class Texture {
+ public:
+  struct Level {
+    int width = 0, height = 0;
+    std::vector<Rgb> texels;  // row 0 is the top row of the image
+    Rgb at(int i, int j) const {
+      return texels[std::size_t(j) * std::size_t(width) + std::size_t(i)];
+    }
+  };
+
+  // Builds the pyramid from a level-0 image: each level halves the one
+  // before (rounding down, at least 1) with a 2x2 box filter in linear light.
+  Texture(int width, int height, std::vector<Rgb> texels);
+
+  const std::vector<Level>& levels() const { return levels_; }
+  int width() const { return levels_[0].width; }
+  int height() const { return levels_[0].height; }
+
+  // The filtered colour at uv, (0,0) the bottom-left corner of the image and
+  // texel centres at ((i + 1/2) / W, (j + 1/2) / H) (OpenGL's convention), at
+  // level of detail `lod` (0: the full image).
+  Rgb sample(Vec2 uv, float lod, const Sampler& sampler) const;
+
+  // OpenGL's level of detail (GL 4.6, eq. 8.4-8.6): log2 of the larger of the
+  // lengths of the texel-space derivatives of uv along x and y.
+  float lod(Vec2 duv_dx, Vec2 duv_dy) const;
+
+ private:
+  Rgb nearest(const Level& level, Vec2 uv, WrapMode wrap) const;
+  Rgb bilinear(const Level& level, Vec2 uv, WrapMode wrap) const;
+
+  std::vector<Level> levels_;
+};
+
+// Loads a PNG or JPEG (8 or 16 bits; grey, grey + alpha, RGB or RGBA; alpha
+// ignored) through stb_image. Colour maps are sRGB-decoded to linear (`srgb`),
+// data maps (heights, normals) are not. Throws InputError naming the file.
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb);
+
+// The largest texture side accepted, checked before decoding.
+inline constexpr int kMaxTextureSide = 16384;
+
+}  // namespace illum

@@ -1,0 +1,129 @@
+#include "illum/texture.h"
+
+#include <stb_image.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "illum/error.h"
+#include "illum/image.h"
+
+namespace illum {
+
+namespace {
+
+// Texel index i folded into [0, n) by the wrap mode (GL 4.6, table 8.20).
+int wrap_index(int i, int n, WrapMode mode) {
+  switch (mode) {
+    case WrapMode::repeat:
+      return ((i % n) + n) % n;
+    case WrapMode::clamp:
+      return std::clamp(i, 0, n - 1);
+    case WrapMode::mirror: {
+      int m = ((i % (2 * n)) + 2 * n) % (2 * n);
+      return m < n ? m : 2 * n - 1 - m;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+Texture::Texture(int width, int height, std::vector<Rgb> texels) {
+  levels_.push_back({width, height, std::move(texels)});
+  while (levels_.back().width > 1 || levels_.back().height > 1) {
+    const Level& src = levels_.back();
+    Level dst{std::max(1, src.width / 2), std::max(1, src.height / 2), {}};
+    dst.texels.resize(std::size_t(dst.width) * std::size_t(dst.height));
+    for (int j = 0; j < dst.height; ++j)
+      for (int i = 0; i < dst.width; ++i) {
+        int i0 = std::min(2 * i, src.width - 1), i1 = std::min(2 * i + 1, src.width - 1);
+        int j0 = std::min(2 * j, src.height - 1), j1 = std::min(2 * j + 1, src.height - 1);
+        dst.texels[std::size_t(j) * std::size_t(dst.width) + std::size_t(i)] =
+            (src.at(i0, j0) + src.at(i1, j0) + src.at(i0, j1) + src.at(i1, j1)) * 0.25f;
+      }
+    levels_.push_back(std::move(dst));
+  }
+}
+
+Rgb Texture::nearest(const Level& level, Vec2 uv, WrapMode wrap) const {
+  // v runs up the image, rows down it.
+  int i = int(std::floor(uv.x * float(level.width)));
+  int j = int(std::floor((1 - uv.y) * float(level.height)));
+  return level.at(wrap_index(i, level.width, wrap), wrap_index(j, level.height, wrap));
+}
+
+Rgb Texture::bilinear(const Level& level, Vec2 uv, WrapMode wrap) const {
+  float x = uv.x * float(level.width) - 0.5f, y = (1 - uv.y) * float(level.height) - 0.5f;
+  float fx = std::floor(x), fy = std::floor(y);
+  int i0 = int(fx), j0 = int(fy);
+  float a = x - fx, b = y - fy;
+  int ia = wrap_index(i0, level.width, wrap), ib = wrap_index(i0 + 1, level.width, wrap);
+  int ja = wrap_index(j0, level.height, wrap), jb = wrap_index(j0 + 1, level.height, wrap);
+  return (level.at(ia, ja) * (1 - a) + level.at(ib, ja) * a) * (1 - b) +
+         (level.at(ia, jb) * (1 - a) + level.at(ib, jb) * a) * b;
+}
+
+Rgb Texture::sample(Vec2 uv, float lod, const Sampler& sampler) const {
+  switch (sampler.filter) {
+    case TextureFilter::nearest:
+      return nearest(levels_[0], uv, sampler.wrap);
+    case TextureFilter::bilinear:
+      return bilinear(levels_[0], uv, sampler.wrap);
+    case TextureFilter::trilinear:
+      break;
+  }
+  // GL_LINEAR_MIPMAP_LINEAR, with GL_LINEAR for magnification (lod <= 0).
+  const float top = float(levels_.size() - 1);
+  if (!(lod > 0)) return bilinear(levels_[0], uv, sampler.wrap);
+  float l = std::min(lod, top);
+  int l0 = int(std::floor(l));
+  int l1 = std::min(l0 + 1, int(top));
+  float f = l - float(l0);
+  Rgb c0 = bilinear(levels_[std::size_t(l0)], uv, sampler.wrap);
+  if (f == 0 || l1 == l0) return c0;
+  return c0 * (1 - f) + bilinear(levels_[std::size_t(l1)], uv, sampler.wrap) * f;
+}
+
+float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
+  float w = float(width()), h = float(height());
+  float rx = std::hypot(duv_dx.x * w, duv_dx.y * h), ry = std::hypot(duv_dy.x * w, duv_dy.y * h);
+  float rho = std::max(rx, ry);
+  return rho > 0 ? std::log2(rho) : -128.0f;
+}
+
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
+  const std::string name = path.string();
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info(name.c_str(), &w, &h, &channels))
+    throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
+    throw InputError(name, "",
+                     "image of " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
+  const std::size_t count = std::size_t(w) * std::size_t(h);
+  std::vector<Rgb> texels(count);
+  auto decode = [&](float v) { return srgb ? linear_from_srgb(v) : v; };
+  if (stbi_is_16_bit(name.c_str())) {
+    stbi_us* data = stbi_load_16(name.c_str(), &w, &h, &channels, 3);
+    if (!data)
+      throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < 3; ++c)
+        texels[i][c] = decode(float(data[3 * i + std::size_t(c)]) / 65535.0f);
+    stbi_image_free(data);
+  } else {
+    stbi_uc* data = stbi_load(name.c_str(), &w, &h, &channels, 3);
+    if (!data)
+      throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+    std::array<float, 256> table;
+    for (int v = 0; v < 256; ++v) table[std::size_t(v)] = decode(float(v) / 255.0f);
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < 3; ++c) texels[i][c] = table[data[3 * i + std::size_t(c)]];
+    stbi_image_free(data);
+  }
+  return std::make_shared<const Texture>(w, h, std::move(texels));
+}
+
+}  // namespace illum

@@ -1,0 +1,220 @@
+// Texture sampling against OpenGL's definitions, image loading of every
+// pixel format, and the grazing-angle checkerboard against a 16 x 16
+// supersampled reference (issue 5, proof 1).
+#include <gtest/gtest.h>
+#include <png.h>
+#include <stb_image_write.h>
+
+#include <fstream>
+
+#include "illum/error.h"
+#include "illum/texture.h"
+#include "render/frame.h"
+#include "test_support.h"
+
+using namespace illum;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 4 x 1 texture whose texels are 0, 1, 2, 3 (in red).
+Texture ramp() {
+  return Texture(4, 1, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}});
+}
+
+float red_at(const Texture& t, float u, float v, WrapMode wrap, TextureFilter filter,
+             float lod = 0) {
+  return t.sample({u, v}, lod, {wrap, filter}).x;
+}
+
+}  // namespace
+
+TEST(Texture, NearestTexelAndWrapModes) {
+  Texture t = ramp();
+  EXPECT_EQ(red_at(t, 0.1f, 0.5f, WrapMode::repeat, TextureFilter::nearest), 0);
+  EXPECT_EQ(red_at(t, 0.9f, 0.5f, WrapMode::repeat, TextureFilter::nearest), 3);
+  // Below 0: repeat wraps to the last texel, clamp stays on the first, mirror reflects.
+  EXPECT_EQ(red_at(t, -0.1f, 0.5f, WrapMode::repeat, TextureFilter::nearest), 3);
+  EXPECT_EQ(red_at(t, -0.1f, 0.5f, WrapMode::clamp, TextureFilter::nearest), 0);
+  EXPECT_EQ(red_at(t, -0.1f, 0.5f, WrapMode::mirror, TextureFilter::nearest), 0);
+  EXPECT_EQ(red_at(t, -0.3f, 0.5f, WrapMode::mirror, TextureFilter::nearest), 1);
+  EXPECT_EQ(red_at(t, 1.1f, 0.5f, WrapMode::repeat, TextureFilter::nearest), 0);
+  EXPECT_EQ(red_at(t, 1.1f, 0.5f, WrapMode::clamp, TextureFilter::nearest), 3);
+  EXPECT_EQ(red_at(t, 1.1f, 0.5f, WrapMode::mirror, TextureFilter::nearest), 3);
+}
+
+TEST(Texture, BilinearIsExactAtTexelCentresAndLinearBetween) {
+  Texture t = ramp();
+  // Texel i's centre is at u = (i + 1/2) / 4.
+  EXPECT_FLOAT_EQ(red_at(t, 0.375f, 0.5f, WrapMode::clamp, TextureFilter::bilinear), 1);
+  EXPECT_FLOAT_EQ(red_at(t, 0.5f, 0.5f, WrapMode::clamp, TextureFilter::bilinear), 1.5f);
+  EXPECT_FLOAT_EQ(red_at(t, 0.4375f, 0.5f, WrapMode::clamp, TextureFilter::bilinear), 1.25f);
+  // At u = 0, repeat blends the first texel with the last; clamp does not.
+  EXPECT_FLOAT_EQ(red_at(t, 0, 0.5f, WrapMode::repeat, TextureFilter::bilinear), 1.5f);
+  EXPECT_FLOAT_EQ(red_at(t, 0, 0.5f, WrapMode::clamp, TextureFilter::bilinear), 0);
+}
+
+TEST(Texture, VRunsUpTheImage) {
+  // Row 0 (the top of the image) red, row 1 blue: v near 1 is the top (OBJ, OpenGL).
+  Texture t(1, 2, {{1, 0, 0}, {0, 0, 1}});
+  EXPECT_EQ(t.sample({0.5f, 0.9f}, 0, {WrapMode::clamp, TextureFilter::nearest}).x, 1);
+  EXPECT_EQ(t.sample({0.5f, 0.1f}, 0, {WrapMode::clamp, TextureFilter::nearest}).z, 1);
+}
+
+TEST(Texture, MipPyramidAveragesAndLevelOfDetailFollowsTheDerivatives) {
+  std::vector<Rgb> checker(8 * 8);
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i) checker[std::size_t(j * 8 + i)] = Rgb{1, 1, 1} * float((i + j) % 2);
+  Texture t(8, 8, checker);
+  ASSERT_EQ(t.levels().size(), 4u);  // 8, 4, 2, 1
+  for (const Rgb& c : t.levels()[1].texels) EXPECT_FLOAT_EQ(c.x, 0.5f);
+  EXPECT_EQ(t.levels()[3].width, 1);
+  // One texel per pixel: lod 0; four texels per pixel: lod 2 (log2 of the larger).
+  EXPECT_FLOAT_EQ(t.lod({1.0f / 8, 0}, {0, 1.0f / 8}), 0);
+  EXPECT_FLOAT_EQ(t.lod({4.0f / 8, 0}, {0, 1.0f / 8}), 2);
+  // Trilinear at lod 0.5 is halfway between level 0 and level 1 (0.5).
+  Sampler tri{WrapMode::repeat, TextureFilter::trilinear};
+  float l0 = t.sample({1.5f / 8, 0.5f / 8}, 0, tri).x;
+  EXPECT_FLOAT_EQ(t.sample({1.5f / 8, 0.5f / 8}, 0.5f, tri).x, (l0 + 0.5f) / 2);
+  EXPECT_FLOAT_EQ(t.sample({0.3f, 0.6f}, 10, tri).x, 0.5f);  // the 1 x 1 level
+}
+
+TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {
+  fs::path dir = test::output_dir() / "textures";
+  fs::create_directories(dir);
+  const unsigned char grey[2] = {128, 255};
+  ASSERT_TRUE(stbi_write_png((dir / "grey.png").c_str(), 2, 1, 1, grey, 2));
+  const unsigned char grey_alpha[4] = {128, 0, 255, 10};
+  ASSERT_TRUE(stbi_write_png((dir / "ga.png").c_str(), 2, 1, 2, grey_alpha, 4));
+  const unsigned char rgba[8] = {255, 0, 0, 0, 0, 128, 0, 255};
+  ASSERT_TRUE(stbi_write_png((dir / "rgba.png").c_str(), 2, 1, 4, rgba, 8));
+  const unsigned char rgb[6] = {255, 255, 255, 0, 0, 0};
+  ASSERT_TRUE(stbi_write_jpg((dir / "rgb.jpg").c_str(), 2, 1, 3, rgb, 100));
+  // A 16-bit PNG through libpng's simplified API.
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = 2;
+  image.height = 1;
+  image.format = PNG_FORMAT_LINEAR_RGB;  // 16-bit channels
+  const png_uint_16 deep[6] = {65535, 32768, 0, 0, 0, 65535};
+  ASSERT_TRUE(png_image_write_to_file(&image, (dir / "deep.png").c_str(), 0, deep, 0, nullptr));
+
+  const float mid = linear_from_srgb(128.0f / 255);
+  EXPECT_NEAR(mid, 0.2158605f, 1e-6f);
+  auto texel = [](const std::shared_ptr<const Texture>& t, int i) {
+    return t->levels()[0].at(i, 0);
+  };
+  auto g = load_texture(dir / "grey.png", true);
+  EXPECT_FLOAT_EQ(texel(g, 0).x, mid);  // grey replicated to RGB
+  EXPECT_FLOAT_EQ(texel(g, 0).z, mid);
+  EXPECT_FLOAT_EQ(texel(g, 1).y, 1);
+  EXPECT_FLOAT_EQ(texel(load_texture(dir / "ga.png", true), 0).y, mid);  // alpha ignored
+  auto c = load_texture(dir / "rgba.png", true);
+  EXPECT_FLOAT_EQ(texel(c, 0).x, 1);
+  EXPECT_FLOAT_EQ(texel(c, 1).y, mid);
+  // Data maps are not decoded.
+  EXPECT_FLOAT_EQ(texel(load_texture(dir / "grey.png", false), 0).x, 128.0f / 255);
+  auto j = load_texture(dir / "rgb.jpg", true);
+  EXPECT_GT(texel(j, 0).x, 0.9f);
+  EXPECT_LT(texel(j, 1).x, 0.1f);
+  auto d = load_texture(dir / "deep.png", false);
+  EXPECT_FLOAT_EQ(texel(d, 0).x, 1);
+  EXPECT_NEAR(texel(d, 0).y, 32768.0f / 65535, 1e-6f);
+  EXPECT_FLOAT_EQ(texel(d, 1).z, 1);
+  EXPECT_THROW(load_texture(dir / "missing.png", true), InputError);
+  std::ofstream(dir / "garbage.png") << "not an image at all";
+  EXPECT_THROW(load_texture(dir / "garbage.png", true), InputError);
+}
+
+TEST(Texture, GrazingCheckerboardMatchesASupersampledReference) {
+  // A checkerboard of 64 x 64 squares on a 40 x 40 floor, seen at a grazing
+  // angle: trilinear filtering at one sample per pixel against 16 x 16
+  // samples per pixel of the full-resolution image, box filtered.
+  fs::path dir = test::output_dir() / "textures";
+  fs::create_directories(dir);
+  const int n = 1024, square = 16;
+  std::vector<unsigned char> checker(std::size_t(n) * n * 3);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      std::fill_n(&checker[(std::size_t(j) * n + i) * 3], 3,
+                  ((i / square + j / square) % 2) ? 230 : 25);
+  ASSERT_TRUE(stbi_write_png((dir / "checker.png").c_str(), n, n, 3, checker.data(), n * 3));
+  // A 200 x 200 floor with the checker repeated 50 times across: squares of
+  // 200 / (50 * 64) = 1/16 world units.
+  std::ofstream(dir / "floor.obj") << "v -100 0 100\nv 100 0 100\nv 100 0 -100\nv -100 0 -100\n"
+                                      "vt 0 0\nvt 50 0\nvt 50 50\nvt 0 50\nf 1/1 2/2 3/3 4/4\n";
+  const float square_size = 200.0f / (50 * 64);
+  const int w = 256, h = 192, k = 16;
+  std::string json = R"({"image": {"width": 256, "height": 192, "background": [0.3, 0.5, 0.8]},
+    "camera": {"position": [0, 1.2, 0], "target": [0, 0.4, -10], "fov_y": 40, "near": 0.5, "far": 300},
+    "ambient": [1, 1, 1], "lights": [],
+    "materials": {"board": {"model": "lambert", "kd": [1, 1, 1], "texture": "checker.png", "texture_filter": "FILTER"}},
+    "objects": [{"mesh": "floor.obj", "material": "board"}]})";
+  auto with_filter = [&](const char* f) {
+    std::string t = json;
+    t.replace(t.find("FILTER"), 6, f);
+    return parse_scene(t, "checker.json", dir);
+  };
+  Scene trilinear = with_filter("trilinear");
+  Image8 ours = encode(test::render(trilinear), Encoding::srgb);
+  RenderOptions big;
+  big.width = w * k;
+  big.height = h * k;
+  LinearImage fine = test::render(with_filter("bilinear"), 2, big);
+  LinearImage reference;
+  reference.width = w;
+  reference.height = h;
+  reference.pixels.resize(std::size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      Rgb sum{};
+      for (int j = 0; j < k; ++j)
+        for (int i = 0; i < k; ++i) sum += fine.at(x * k + i, y * k + j);
+      reference.pixels[std::size_t(y) * w + x] = sum / float(k * k);
+    }
+  Image8 truth = encode(reference, Encoding::srgb);
+  write_png(dir / "checker_trilinear.png", ours);
+  write_png(dir / "checker_reference.png", truth);
+
+  // Where a checker square is smaller than a pixel:
+  // the floor distance between neighbouring pixels' view rays exceeds it.
+  Frame frame = make_frame(trilinear, w, h, 1, ShadingModel::phong);
+  Mat4 world_from_clip;
+  ASSERT_TRUE(invert(frame.clip_from_world, world_from_clip));
+  auto floor_point = [&](float px, float py, Vec3& p) {
+    float nx = px / w * 2 - 1, ny = 1 - py / h * 2;
+    Vec4 a = world_from_clip * Vec4{nx, ny, -1, 1}, b = world_from_clip * Vec4{nx, ny, 1, 1};
+    Vec3 o = a.xyz() / a.w, d = b.xyz() / b.w - o;
+    if (d.y >= 0) return false;
+    p = o + d * (-o.y / d.y);
+    return std::abs(p.x) < 99.5f && std::abs(p.z) < 99.5f;
+  };
+  // Mean absolute error against the reference, in bytes, over that region.
+  auto distant_error = [&](const Image8& img, int& counted) {
+    double error = 0;
+    counted = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        Vec3 p, right, down;
+        if (!floor_point(x + 0.5f, y + 0.5f, p) || !floor_point(x + 1.5f, y + 0.5f, right) ||
+            !floor_point(x + 0.5f, y + 1.5f, down))
+          continue;
+        // Squares smaller than the pixel both across and along the view.
+        if (std::min(length(right - p), length(down - p)) < square_size) continue;
+        for (int c = 0; c < 3; ++c)
+          error += std::abs(int(img.at(x, y)[c]) - int(truth.at(x, y)[c]));
+        ++counted;
+      }
+    return error / (3.0 * std::max(counted, 1));
+  };
+  int counted = 0;
+  double mae = distant_error(ours, counted);
+  ASSERT_GT(counted, 2000);
+  std::printf("mean absolute error %.3f / 255 over %d pixels\n", mae, counted);
+  EXPECT_LT(mae, 3.0);
+  // Without mip-mapping (bilinear at one sample per pixel) the distance aliases.
+  double aliased =
+      distant_error(encode(test::render(with_filter("bilinear")), Encoding::srgb), counted);
+  std::printf("without mip-maps: %.3f / 255\n", aliased);
+  EXPECT_GT(aliased, 3 * mae);
+}
