@@ -60,6 +60,9 @@ float lit_fraction(int k, vec3 p) {
 }
 
 const float PI = 3.14159265358979;
+// The colour map's texel at the point being lit (1 without a map): the spec's
+// texture multiplies k_d and k_a (base_color for Cook-Torrance).
+vec3 texel = vec3(1.0);
 
 float power(float x, float p) { return p == 0.0 ? 1.0 : pow(max(x, 0.0), p); }
 
@@ -78,7 +81,7 @@ vec3 bracket(vec3 n, vec3 s, vec3 v, float ns) {
     float G = 1.0 / (1.0 + smith_lambda(nv, alpha) + smith_lambda(ns, alpha));
     vec3 f0 = mix(vec3(0.04), base_color, metallic);
     vec3 F = f0 + (1.0 - f0) * pow(1.0 - clamp(dot(v, h), 0.0, 1.0), 5.0);
-    vec3 fr = (1.0 - F) * (1.0 - metallic) * base_color / PI + D * G * F / (4.0 * ns * nv);
+    vec3 fr = (1.0 - F) * (1.0 - metallic) * base_color * texel / PI + D * G * F / (4.0 * ns * nv);
     return PI * fr * ns;
   }
   float S = 0.0;
@@ -89,11 +92,11 @@ vec3 bracket(vec3 n, vec3 s, vec3 v, float ns) {
     vec3 sv = s + v;
     S = dot(sv, sv) == 0.0 ? 0.0 : power(dot(n, normalize(sv)), shininess);
   }
-  return kd * ns + ks * S;
+  return kd * texel * ns + ks * S;
 }
 
 vec3 illuminate(vec3 p, vec3 n, vec3 v) {
-  vec3 sum = ambient * ka;
+  vec3 sum = ambient * ka * texel;
   for (int i = 0; i < light_count; ++i) {
     vec3 s = light_vector[i];
     float k = 1.0;
@@ -119,10 +122,11 @@ vec3 illuminate(vec3 p, vec3 n, vec3 v) {
 
 const char* kVertex = R"glsl(
 uniform mat4 model;
-out Vertex { vec3 p; vec3 n; vec3 front; vec3 back; } vertex;
+out Vertex { vec3 p; vec3 n; vec3 front; vec3 back; vec2 uv; } vertex;
 void main() {
   vertex.p = (model * gl_Vertex).xyz;
   vertex.n = normalize(transpose(inverse(mat3(model))) * gl_Normal);
+  vertex.uv = gl_MultiTexCoord0.xy;
   if (shading == 1) {
     vec3 v = normalize(eye - vertex.p);
     vertex.front = clamp(illuminate(vertex.p, vertex.n, v), 0.0, 1.0);
@@ -137,8 +141,8 @@ void main() {
 const char* kGeometry = R"glsl(
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
-in Vertex { vec3 p; vec3 n; vec3 front; vec3 back; } vertex[];
-out Fragment { vec3 p; vec3 n; vec3 front; vec3 back; flat vec3 flat_front; flat vec3 flat_back; } fragment;
+in Vertex { vec3 p; vec3 n; vec3 front; vec3 back; vec2 uv; } vertex[];
+out Fragment { vec3 p; vec3 n; vec3 front; vec3 back; vec2 uv; flat vec3 flat_front; flat vec3 flat_back; } fragment;
 void main() {
   vec3 ff = vec3(0.0), fb = vec3(0.0);
   if (shading == 0) {
@@ -153,6 +157,7 @@ void main() {
     fragment.n = vertex[i].n;
     fragment.front = vertex[i].front;
     fragment.back = vertex[i].back;
+    fragment.uv = vertex[i].uv;
     fragment.flat_front = ff;
     fragment.flat_back = fb;
     gl_Position = gl_in[i].gl_Position;
@@ -167,13 +172,16 @@ uniform int fog_mode;  // 0 none, 1 linear, 2 exp, 3 exp2
 uniform vec3 fog_color;
 uniform float fog_start, fog_end, fog_density;
 uniform float object_id;  // > 0: write the id instead of a colour
-in Fragment { vec3 p; vec3 n; vec3 front; vec3 back; flat vec3 flat_front; flat vec3 flat_back; } fragment;
+in Fragment { vec3 p; vec3 n; vec3 front; vec3 back; vec2 uv; flat vec3 flat_front; flat vec3 flat_back; } fragment;
+uniform int has_color_map;
+uniform sampler2D color_map;  // rows uploaded top first: t = 1 - v
 out vec4 color;
 void main() {
   vec3 c;
   if (shading == 2) {
     vec3 n = normalize(fragment.n);
     if (!gl_FrontFacing) n = -n;
+    if (has_color_map != 0) texel = texture(color_map, vec2(fragment.uv.x, 1.0 - fragment.uv.y)).rgb;
     c = illuminate(fragment.p, n, normalize(eye - fragment.p));
   } else if (shading == 1) {
     c = gl_FrontFacing ? fragment.front : fragment.back;
@@ -489,6 +497,12 @@ void draw_mesh(const Mesh& mesh) {
   glEnableClientState(GL_NORMAL_ARRAY);
   glVertexPointer(3, GL_FLOAT, sizeof(Vec3), mesh.positions.data());
   glNormalPointer(GL_FLOAT, sizeof(Vec3), mesh.normals.data());
+  if (!mesh.uvs.empty()) {
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glTexCoordPointer(2, GL_FLOAT, sizeof(Vec2), mesh.uvs.data());
+  } else {
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+  }
   glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT, mesh.indices.data());
 }
 
@@ -611,7 +625,31 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
                            &inst.world_from_object.matrix().m[0][0]);
         uniform1(p, "object_id", ids ? float(i + 1) : 0.0f);
       }
+      GLuint color_map = 0;
+      if (!fixed && m.texture_map) {
+        // The decoded level 0 in linear float, filtered by OpenGL: bilinear,
+        // no mip-maps (the cross-check the issue asks for).
+        if (m.texture_sampler.filter == TextureFilter::trilinear)
+          throw std::runtime_error("the GL reference samples textures without mip-maps");
+        const Texture::Level& level = m.texture_map->levels()[0];
+        glActiveTexture(GL_TEXTURE7);
+        glGenTextures(1, &color_map);
+        glBindTexture(GL_TEXTURE_2D, color_map);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, level.width, level.height, 0, GL_RGB, GL_FLOAT,
+                     level.texels.data());
+        GLint filter = m.texture_sampler.filter == TextureFilter::nearest ? GL_NEAREST : GL_LINEAR;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+        GLint wrap = m.texture_sampler.wrap == WrapMode::repeat  ? GL_REPEAT
+                     : m.texture_sampler.wrap == WrapMode::clamp ? GL_CLAMP_TO_EDGE
+                                                                 : GL_MIRRORED_REPEAT;
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+        uniformi(p, "color_map", 7);
+      }
+      if (!fixed) uniformi(p, "has_color_map", color_map ? 1 : 0);
       draw_mesh(*inst.mesh);
+      if (color_map) glDeleteTextures(1, &color_map);
       glPopMatrix();
     }
     glFinish();

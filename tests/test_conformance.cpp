@@ -198,5 +198,44 @@ TEST(ShadowConformance, MatchesMesa) {
   }
 }
 
+// Texture mapping against OpenGL (issue 5): the same decoded texels, sampled
+// by OpenGL's own bilinear filter (no mip-maps) in the GLSL Phong path.
+TEST(TextureConformance, MatchesMesa) {
+  Scene scene = load_scene_file(fs::path(ILLUM_CONFORMANCE_SCENES) / "textures" / "plane.json");
+  const int w = scene.image.width, h = scene.image.height;
+  RenderOptions options;
+  options.shading = ShadingModel::phong;
+  Image8 ours = to_bytes(test::render(scene, 2, options), scene.image.encoding);
+  test::GlFrame gl = test::render_gl(scene, w, h, ShadingModel::phong, test::GlPath::glsl);
+  Image8 theirs = to_bytes(gl.color, scene.image.encoding);
+  double squared = 0;
+  int compared = 0, worst = 0;
+  for (int y = 1; y < h - 1; ++y)
+    for (int x = 1; x < w - 1; ++x) {
+      bool edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          edge |=
+              gl.object[std::size_t((y + dy) * w + x + dx)] != gl.object[std::size_t(y * w + x)];
+      if (edge || gl.object[std::size_t(y * w + x)] == 0) continue;
+      ++compared;
+      for (int ch = 0; ch < 3; ++ch) {
+        std::size_t i = std::size_t(y * w + x) * 3 + std::size_t(ch);
+        int d = std::abs(int(ours.rgb[i]) - int(theirs.rgb[i]));
+        squared += double(d) * d;
+        worst = std::max(worst, d);
+      }
+    }
+  double mse = squared / (3.0 * compared);
+  double psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+  fs::path dir = test::output_dir() / "conformance";
+  fs::create_directories(dir);
+  write_png(dir / "texture_plane_illum.png", ours);
+  write_png(dir / "texture_plane_mesa.png", theirs);
+  std::printf("textured plane PSNR %6.2f dB, worst %d/255 over %d pixels\n", psnr, worst, compared);
+  EXPECT_GT(compared, w * h / 3);
+  EXPECT_GE(psnr, 40.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, testing::ValuesIn(all_cases()),
                          [](const testing::TestParamInfo<Case>& p) { return name_of(p.param); });
