@@ -154,6 +154,8 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   std::filesystem::path dir = test::output_dir() / "scene_json";
   std::filesystem::create_directories(dir);
   write_png(dir / "wood.png", Image8{2, 1, {255, 0, 0, 0, 0, 255}});
+  write_png(dir / "h.png", Image8{1, 1, {128, 128, 128}});
+  write_png(dir / "n.png", Image8{1, 1, {128, 128, 255}});
   Scene s = parse_scene(R"({
     "materials": {
       "metal": {"preset": "metal", "color": [0.9, 0.6, 0.2]},
@@ -202,6 +204,10 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   EXPECT_FLOAT_EQ(mat(5).texture_map->levels()[0].at(0, 0).x, 1);
   EXPECT_EQ(mat(5).texture_sampler.filter, TextureFilter::trilinear);
   EXPECT_EQ(mat(5).texture_sampler.wrap, WrapMode::repeat);
+  // Height and normal maps are data: not sRGB-decoded.
+  ASSERT_TRUE(mat(5).bump_map && mat(5).normal_map_image);
+  EXPECT_FLOAT_EQ(mat(5).bump_map->levels()[0].at(0, 0).x, 128.0f / 255);
+  EXPECT_FLOAT_EQ(mat(5).normal_map_image->levels()[0].at(0, 0).z, 1);
 }
 
 TEST(SceneJson, CookTorranceRoughnessHasAFloor) {

@@ -218,3 +218,111 @@ TEST(Texture, GrazingCheckerboardMatchesASupersampledReference) {
   std::printf("without mip-maps: %.3f / 255\n", aliased);
   EXPECT_GT(aliased, 3 * mae);
 }
+
+namespace {
+
+// Writes a 16-bit grey or RGB PNG (libpng's simplified API): exact values.
+void write_png16(const fs::path& path, int w, int h, int channels,
+                 const std::vector<png_uint_16>& data) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = png_uint_32(w);
+  image.height = png_uint_32(h);
+  image.format = channels == 1 ? PNG_FORMAT_LINEAR_Y : PNG_FORMAT_LINEAR_RGB;
+  ASSERT_TRUE(png_image_write_to_file(&image, path.c_str(), 0, data.data(), 0, nullptr));
+}
+
+// A 2 x 2 floor at y = 0 seen from straight above, lit by a directional
+// light from (1, 1, 0): white Lambert, no ambient, linear output.
+std::string floor_scene(const std::string& maps) {
+  return R"({"image": {"width": 200, "height": 200, "encoding": "linear"},
+    "camera": {"position": [0, 3, 0], "target": [0, 0, 0], "up": [0, 0, -1], "fov_y": 40},
+    "ambient": [0, 0, 0], "lights": [{"type": "directional", "direction": [-1, -1, 0]}],
+    "materials": {"m": {"model": "lambert", "kd": [1, 1, 1])" +
+         maps + R"(}},
+    "objects": [{"primitive": "plane", "size": 2, "material": "m"}]})";
+}
+
+// World x of pixel column px on the floor, from the camera's projection.
+float floor_x(float px) {
+  return (px / 200 * 2 - 1) * 3 * std::tan(radians(20));
+}
+
+}  // namespace
+
+TEST(BumpMapping, SinusoidalHeightFieldMatchesTheDisplacedSurfacesShading) {
+  fs::path dir = test::output_dir() / "bump";
+  fs::create_directories(dir);
+  // H(u) = 1/2 + 1/2 sin(2 pi 4 u), 2048 texels across; height = 0.05 H.
+  const int n = 2048;
+  std::vector<png_uint_16> heights(std::size_t(n) * 4);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < n; ++i)
+      heights[std::size_t(j) * n + i] =
+          png_uint_16(std::lround((0.5 + 0.5 * std::sin(2 * M_PI * 4 * (i + 0.5) / n)) * 65535));
+  write_png16(dir / "sine.png", n, 4, 1, heights);
+  Scene bumped =
+      parse_scene(floor_scene(R"(, "bump": "sine.png", "bump_scale": 0.05)"), "b.json", dir);
+  LinearImage img = test::render(bumped);
+  write_png(dir / "bumped.png", encode(img, Encoding::srgb));
+  const Vec3 s = normalize(Vec3{1, 1, 0});
+  int compared = 0, worst = 0;
+  for (int y = 20; y < 180; y += 3)
+    for (int x = 0; x < 200; ++x) {
+      float wx = floor_x(x + 0.5f);
+      float u = wx / 2 + 0.5f;               // the plane's u runs along +x over its size of 2
+      if (u < 0.05f || u > 0.95f) continue;  // away from the map's edges
+      // The displaced surface y = 0.05 H(u): dh/dx = 0.05 * 0.5 * 2 pi 4 cos(2 pi 4 u) / 2.
+      float dh_dx = 0.05f * 0.5f * 2 * kPi * 4 * std::cos(2 * kPi * 4 * u) / 2;
+      Vec3 normal = normalize(Vec3{-dh_dx, 1, 0});
+      float expected = std::max(dot(normal, s), 0.0f);
+      int diff = std::abs(int(quantize(img.at(x, y).x)) - int(quantize(expected)));
+      worst = std::max(worst, diff);
+      ++compared;
+    }
+  EXPECT_GT(compared, 5000);
+  EXPECT_LE(worst, 2) << "off by " << worst << "/255";
+  // The bumps are really there: the flat floor's shading is far from it.
+  LinearImage flat = test::render(parse_scene(floor_scene(""), "f.json", dir));
+  float spread = 0;
+  for (int x = 20; x < 180; ++x)
+    spread = std::max(spread, std::abs(img.at(x, 100).x - flat.at(x, 100).x));
+  EXPECT_GT(spread, 0.2f);
+}
+
+TEST(NormalMapping, FlatAndTiltedNormalMaps) {
+  fs::path dir = test::output_dir() / "normal_map";
+  fs::create_directories(dir);
+  // The flat normal (0, 0, 1), exactly: 32768/65535 is 0.5 + 2^-17.
+  std::vector<png_uint_16> flat_texels;
+  for (int i = 0; i < 16; ++i) flat_texels.insert(flat_texels.end(), {32768, 32768, 65535});
+  write_png16(dir / "flat.png", 4, 4, 3, flat_texels);
+  // A known tilt: n_t = normalize(0.3, 0, 1) toward +u.
+  Vec3 tilt = normalize(Vec3{0.3f, 0, 1});
+  std::vector<png_uint_16> tilted;
+  for (int i = 0; i < 16; ++i)
+    for (int c = 0; c < 3; ++c)
+      tilted.push_back(png_uint_16(std::lround((tilt[c] * 0.5 + 0.5) * 65535)));
+  write_png16(dir / "tilt.png", 4, 4, 3, tilted);
+
+  LinearImage plain = test::render(parse_scene(floor_scene(""), "p.json", dir));
+  LinearImage flat =
+      test::render(parse_scene(floor_scene(R"(, "normal_map": "flat.png")"), "n.json", dir));
+  LinearImage tilt_img =
+      test::render(parse_scene(floor_scene(R"(, "normal_map": "tilt.png")"), "t.json", dir));
+  // The tangent frame of the floor: +u along +x, +v along -z, normal +y.
+  const Vec3 expected_normal = normalize(Vec3{tilt.x, tilt.z, -tilt.y});
+  const float expected = std::max(dot(expected_normal, normalize(Vec3{1, 1, 0})), 0.0f);
+  int covered = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      if (plain.at(x, y).x <= 0) continue;  // background
+      ++covered;
+      ASSERT_LE(std::abs(int(quantize(flat.at(x, y).x)) - int(quantize(plain.at(x, y).x))), 1)
+          << x << "," << y;
+      ASSERT_LE(std::abs(int(quantize(tilt_img.at(x, y).x)) - int(quantize(expected))), 1)
+          << x << "," << y;
+    }
+  EXPECT_GT(covered, 20000);
+  EXPECT_GT(std::abs(expected - plain.at(100, 100).x), 0.1f);  // the tilt shows
+}

@@ -52,15 +52,18 @@ struct Material {
   Rgb ka{0.8f, 0.8f, 0.8f};  // ambient reflectance
   Brdf brdf = BlinnPhong{{0.8f, 0.8f, 0.8f}, {0, 0, 0}, 32};
   bool double_sided = false;
-  // Image maps, paths resolved against the scene file's folder. `texture`
-  // is loaded (sRGB-decoded) into texture_map when the scene is; bump and
-  // normal maps are kept as paths for now.
+  // Image maps, paths resolved against the scene file's folder, loaded with
+  // the scene: the colour map sRGB-decoded, the height and normal maps as
+  // data. The bump height is bump_scale times the map's grey value, in world
+  // units along the normal.
   std::string texture;
   std::shared_ptr<const Texture> texture_map;
   Sampler texture_sampler;
   std::string bump;
+  std::shared_ptr<const Texture> bump_map;
   float bump_scale = 1;
   std::string normal_map;
+  std::shared_ptr<const Texture> normal_map_image;
 };
 
 // An indexed triangle mesh with one material. Vertex attributes are parallel

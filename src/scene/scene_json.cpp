@@ -319,23 +319,30 @@ class SceneParser {
       material_index_[name] = uint32_t(scene_.materials.size());
       scene_.materials.push_back(
           parse_material(JsonObject(it.value(), "materials." + name, file_), name, base_dir_));
-      load_maps(scene_.materials.back(), file_, "materials." + name + ".texture");
+      load_maps(scene_.materials.back(), file_, "materials." + name + ".");
     }
   }
 
-  // Loads the material's colour map, once per file for the whole scene.
-  // Errors name `where` (a JSON path, or the MTL material) and the image.
+  // Loads the material's maps, each file once for the whole scene. Errors
+  // name `where` (a JSON path prefix, or the MTL material) and the image.
   void load_maps(Material& m, const std::string& file, const std::string& where) {
-    if (m.texture.empty()) return;
-    auto cached = textures_.find(m.texture);
-    if (cached == textures_.end()) {
-      try {
-        cached = textures_.emplace(m.texture, load_texture(m.texture, /*srgb=*/true)).first;
-      } catch (const InputError& e) {
-        throw InputError(file, where, e.what());
+    auto load = [&](const std::string& path, bool srgb, const char* key) {
+      std::shared_ptr<const Texture> out;
+      if (path.empty()) return out;
+      std::string cache_key = path + (srgb ? "#srgb" : "#data");
+      auto cached = textures_.find(cache_key);
+      if (cached == textures_.end()) {
+        try {
+          cached = textures_.emplace(cache_key, load_texture(path, srgb)).first;
+        } catch (const InputError& e) {
+          throw InputError(file, where + key, e.what());
+        }
       }
-    }
-    m.texture_map = cached->second;
+      return cached->second;
+    };
+    m.texture_map = load(m.texture, true, "texture");
+    m.bump_map = load(m.bump, false, "bump");
+    m.normal_map_image = load(m.normal_map, false, "normal_map");
   }
 
   void parse_object(JsonObject o) {
@@ -376,7 +383,7 @@ class SceneParser {
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
       for (Material& m : model.materials) {
-        load_maps(m, path.string(), "material '" + m.name + "': map_Kd");
+        load_maps(m, path.string(), "material '" + m.name + "': ");
         scene_.materials.push_back(std::move(m));
       }
       for (LoadedModel::Part& part : model.parts)

@@ -47,6 +47,52 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
   return surface.normal[0];
 }
 
+// The surface's derivatives along the texture coordinates, dP/du and dP/dv,
+// from the whole (unclipped) triangle: the tangent frame of bump and normal
+// mapping. Zero where the triangle's uv are degenerate.
+struct TangentFrame {
+  Vec3 dp_du, dp_dv;
+  bool valid = false;
+};
+
+TangentFrame tangent_frame(const Draw& draw, const SetupTriangle& t) {
+  const uint32_t* idx = draw.triangle(t.face);
+  const Varyings& a = draw.varyings[idx[0]];
+  const Varyings& b = draw.varyings[idx[1]];
+  const Varyings& c = draw.varyings[idx[2]];
+  Vec3 e1 = b.world_position - a.world_position, e2 = c.world_position - a.world_position;
+  float du1 = b.uv.x - a.uv.x, dv1 = b.uv.y - a.uv.y, du2 = c.uv.x - a.uv.x, dv2 = c.uv.y - a.uv.y;
+  float det = du1 * dv2 - du2 * dv1;
+  if (std::abs(det) < 1e-20f) return {};
+  float r = 1 / det;
+  return {(e1 * dv2 - e2 * dv1) * r, (e2 * du1 - e1 * du2) * r, true};
+}
+
+// Blinn 1978: the surface displaced by h(u, v) along its normal n has the
+// normal P'_u x P'_v = P_u x P_v + h_u (n x P_v) + h_v (P_u x n), with h's
+// derivatives taken by central differences of the height map.
+Vec3 bump_normal(Vec3 n, const TangentFrame& f, const Texture& heights, float scale, Vec2 uv) {
+  const Texture::Level& top = heights.levels()[0];
+  const Sampler bilinear{WrapMode::repeat, TextureFilter::bilinear};
+  float du = 1.0f / float(top.width), dv = 1.0f / float(top.height);
+  auto h = [&](float u, float v) { return heights.sample({u, v}, 0, bilinear).x * scale; };
+  float h_u = (h(uv.x + du, uv.y) - h(uv.x - du, uv.y)) / (2 * du);
+  float h_v = (h(uv.x, uv.y + dv) - h(uv.x, uv.y - dv)) / (2 * dv);
+  Vec3 base = n * length(cross(f.dp_du, f.dp_dv));
+  return normalize(base + cross(n, f.dp_dv) * h_u + cross(f.dp_du, n) * h_v);
+}
+
+// A tangent-space normal map (glTF 2.0, 3.9.3: +x along increasing u, +y
+// along increasing v - up the image -, +z the surface normal), the frame made
+// orthonormal around the shading normal n.
+Vec3 mapped_normal(Vec3 n, const TangentFrame& f, Rgb texel) {
+  Vec3 tangent = normalize(f.dp_du - n * dot(n, f.dp_du));
+  Vec3 bitangent = cross(n, tangent);
+  if (dot(bitangent, f.dp_dv) < 0) bitangent = -bitangent;  // mirrored uv
+  Vec3 t = texel * 2.0f - Rgb{1, 1, 1};
+  return normalize(tangent * t.x + bitangent * t.y + n * t.z);
+}
+
 Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w) {
   return {a.uv.x * w.b[0] + b.uv.x * w.b[1] + c.uv.x * w.b[2],
           a.uv.y * w.b[0] + b.uv.y * w.b[1] + c.uv.y * w.b[2]};
@@ -66,6 +112,12 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
   const std::size_t shadowed = frame.shadowed_maps.size();
   const Material& material = *draw.material;
   const Texture* texture = material.texture_map.get();
+  // Bump and normal maps change the normal where the equation is evaluated
+  // per pixel: Phong shading (Gouraud and flat light vertices and faces).
+  TangentFrame frame_uv;
+  if (frame.shading == ShadingModel::phong && (material.bump_map || material.normal_map_image))
+    frame_uv = tangent_frame(draw, t);
+  const bool perturbs = frame_uv.valid;
   for (int i = 0; i < count; ++i) {
     const int sx = fragments[i].sx, sy = fragments[i].sy;
     Weights w = perspective_weights(t, sx, sy);
@@ -79,16 +131,27 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
           normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
       normal[i] = t.back_facing ? -n : n;
     }
-    if (texture) {
+    texel[i] = {1, 1, 1};
+    if (texture || perturbs) {
       // The level of detail from the change of uv to the next sample right
       // and down, evaluated on the triangle's plane (GL 4.6, section 8.14.1).
       Vec2 uv = interpolate_uv(a, b, c, w);
       Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy));
       Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1));
-      float lod = texture->lod({right.x - uv.x, right.y - uv.y}, {down.x - uv.x, down.y - uv.y});
-      texel[i] = texture->sample(uv, lod, material.texture_sampler);
-    } else {
-      texel[i] = {1, 1, 1};
+      Vec2 du{right.x - uv.x, right.y - uv.y}, dv{down.x - uv.x, down.y - uv.y};
+      if (texture) texel[i] = texture->sample(uv, texture->lod(du, dv), material.texture_sampler);
+      if (perturbs) {
+        // Bump and normal maps act on the front side's normal, then the side
+        // being lit is chosen again.
+        Vec3 n = t.back_facing ? -normal[i] : normal[i];
+        if (material.normal_map_image) {
+          const Texture& map = *material.normal_map_image;
+          n = mapped_normal(n, frame_uv, map.sample(uv, map.lod(du, dv), material.texture_sampler));
+        }
+        if (material.bump_map)
+          n = bump_normal(n, frame_uv, *material.bump_map, material.bump_scale, uv);
+        normal[i] = t.back_facing ? -n : n;
+      }
     }
   }
   // The shadow test is per pixel in every shading model.
