@@ -208,4 +208,24 @@ TEST(Render, TextureMultipliesDiffuseAndAmbientButNotSpecular) {
         << int(m);
   }
   EXPECT_GT(lit - gouraud, 0.05f);  // the two rules really differ here
+
+  // A specular map multiplies k_s alone (and joins the separate specular colour).
+  write_png(dir / "half.png", Image8{1, 1, {188, 188, 188}});
+  const float t_s = linear_from_srgb(188.0f / 255);
+  Scene spec = parse_scene(R"({"image": {"width": 16, "height": 16, "encoding": "linear"},
+    "camera": {"position": [0, 0, 3], "target": [0, 0, 0]}, "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 2}],
+    "materials": {"m": {"kd": [0.3, 0.3, 0.3], "ks": [0.3, 0.3, 0.3], "shininess": 0, "specular_map": "half.png"}},
+    "objects": [{"primitive": "plane", "size": 4, "material": "m", "transform": {"rotate": [90, 0, 0]}}]})",
+                           "s.json", dir);
+  const float spec_lit = 0.1f * 0.3f + 2 * 0.3f + t_s * 2 * 0.3f;
+  const float spec_gouraud =
+      std::min(1.0f, std::min(1.0f, 0.1f * 0.3f + 2 * 0.3f) + t_s * std::min(1.0f, 2 * 0.3f));
+  for (ShadingModel m : {ShadingModel::flat, ShadingModel::gouraud, ShadingModel::phong}) {
+    RenderOptions o;
+    o.shading = m;
+    EXPECT_NEAR(test::render(spec, 2, o).at(8, 8).x,
+                m == ShadingModel::gouraud ? spec_gouraud : spec_lit, 1e-5f)
+        << int(m);
+  }
 }

@@ -64,6 +64,12 @@ struct Material {
   float bump_scale = 1;
   std::string normal_map;
   std::shared_ptr<const Texture> normal_map_image;
+  // A specular colour map (MTL map_Ks; the scene key `specular_map` is an
+  // extension): sRGB-decoded, it multiplies k_s.
+  std::string specular_map;
+  std::shared_ptr<const Texture> specular_map_image;
+
+  bool has_colour_maps() const { return texture_map || specular_map_image; }
 };
 
 // An indexed triangle mesh with one material. Vertex attributes are parallel

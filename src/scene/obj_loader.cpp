@@ -102,6 +102,7 @@ Material convert(const tinyobj::material_t& m, const MtlReader& reader,
   out.bump = map_path(m.bump_texname);
   out.bump_scale = float(m.bump_texopt.bump_multiplier);
   out.normal_map = map_path(m.normal_texname);
+  out.specular_map = map_path(m.specular_texname);
   return out;
 }
 

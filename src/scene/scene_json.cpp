@@ -179,6 +179,7 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   m.bump = path_key("bump");
   m.bump_scale = o.number("bump_scale", 1);
   m.normal_map = path_key("normal_map");
+  m.specular_map = path_key("specular_map");
   // Extensions: the colour map's sampler. Defaults as glTF's "auto" sampler.
   std::string filter = o.string("texture_filter", "trilinear");
   if (filter == "nearest")
@@ -343,6 +344,7 @@ class SceneParser {
     m.texture_map = load(m.texture, true, "texture");
     m.bump_map = load(m.bump, false, "bump");
     m.normal_map_image = load(m.normal_map, false, "normal_map");
+    m.specular_map_image = load(m.specular_map, true, "specular_map");
   }
 
   void parse_object(JsonObject o) {

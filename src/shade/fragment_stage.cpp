@@ -104,7 +104,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
   Vec3 position[kBatchSize];
   Vec3 normal[kBatchSize];
   Weights weights[kBatchSize];
-  Rgb texel[kBatchSize];
+  Rgb texel[kBatchSize];           // multiplies the diffuse part (k_d, k_a)
+  Rgb specular_texel[kBatchSize];  // multiplies the specular part (k_s)
   const TriangleVertices vertices{draw, chunk};
   const Varyings& a = vertices.varyings(t.vertex[0]);
   const Varyings& b = vertices.varyings(t.vertex[1]);
@@ -112,6 +113,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
   const std::size_t shadowed = frame.shadowed_maps.size();
   const Material& material = *draw.material;
   const Texture* texture = material.texture_map.get();
+  const Texture* specular_map = material.specular_map_image.get();
   // Bump and normal maps change the normal where the equation is evaluated
   // per pixel: Phong shading (Gouraud and flat light vertices and faces).
   TangentFrame frame_uv;
@@ -131,8 +133,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
           normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
       normal[i] = t.back_facing ? -n : n;
     }
-    texel[i] = {1, 1, 1};
-    if (texture || perturbs) {
+    texel[i] = specular_texel[i] = {1, 1, 1};
+    if (texture || specular_map || perturbs) {
       // The level of detail from the change of uv to the next sample right
       // and down, evaluated on the triangle's plane (GL 4.6, section 8.14.1).
       Vec2 uv = interpolate_uv(a, b, c, w);
@@ -140,6 +142,9 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1));
       Vec2 du{right.x - uv.x, right.y - uv.y}, dv{down.x - uv.x, down.y - uv.y};
       if (texture) texel[i] = texture->sample(uv, texture->lod(du, dv), material.texture_sampler);
+      if (specular_map)
+        specular_texel[i] =
+            specular_map->sample(uv, specular_map->lod(du, dv), material.texture_sampler);
       if (perturbs) {
         // Bump and normal maps act on the front side's normal, then the side
         // being lit is chosen again.
@@ -178,7 +183,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
                        shadowed ? std::span<const float* const>(scratch.light_visibility)
                                 : std::span<const float* const>());
       // Spec: the texel multiplies k_d and k_a.
-      for (int i = 0; i < count; ++i) lit[i] = texel[i] * diffuse[i] + specular[i];
+      for (int i = 0; i < count; ++i)
+        lit[i] = texel[i] * diffuse[i] + specular_texel[i] * specular[i];
       break;
     }
     case ShadingModel::gouraud: {
@@ -196,11 +202,11 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
                   gc.diffuse[side][k] * w.b[2];
           Rgb s = ga.specular[side][k] * w.b[0] + gb.specular[side][k] * w.b[1] +
                   gc.specular[side][k] * w.b[2];
-          return texel[i] * d + s;
+          return texel[i] * d + specular_texel[i] * s;
         };
         Rgb color = term(0);
         for (std::size_t j = 0; j < shadowed; ++j) color += term(1 + int(j)) * visibility(j, i);
-        lit[i] = shadowed || texture ? clamp01(color) : color;
+        lit[i] = shadowed || material.has_colour_maps() ? clamp01(color) : color;
       }
       break;
     }
@@ -208,10 +214,12 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       // Spec: "the colour is lit at the centroid; the texel, the shadow test
       // and fog are per pixel".
       for (int i = 0; i < count; ++i) {
-        Rgb color = texel[i] * scratch.flat_diffuse[0] + scratch.flat_specular[0];
+        Rgb color =
+            texel[i] * scratch.flat_diffuse[0] + specular_texel[i] * scratch.flat_specular[0];
         for (std::size_t j = 1; j <= shadowed; ++j)
-          color += (texel[i] * scratch.flat_diffuse[j] + scratch.flat_specular[j]) *
-                   visibility(j - 1, i);
+          color +=
+              (texel[i] * scratch.flat_diffuse[j] + specular_texel[i] * scratch.flat_specular[j]) *
+              visibility(j - 1, i);
         lit[i] = color;
       }
       break;

@@ -30,7 +30,7 @@ void light_vertices(const Frame& frame, const Material& material, const Varyings
       for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
     // Spec, Gouraud: the vertex colours are clamped to [0,1], then
     // interpolated; with a texture, the diffuse and specular parts apart.
-    const bool textured = material.texture_map != nullptr;
+    const bool textured = material.has_colour_maps();
     auto store = [&](int k, const Rgb* diffuse, const Rgb* specular) {
       for (int i = 0; i < count; ++i) {
         out[i].diffuse[side][k] = clamp01(textured ? diffuse[i] : diffuse[i] + specular[i]);
