@@ -12,6 +12,7 @@ option(ILLUM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   g++ cmake ninja-build pkg-config
-  nlohmann-json3-dev libtinyobjloader-dev libcli11-dev libstb-dev
+  nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libstb-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev assimp-testmodels
 )

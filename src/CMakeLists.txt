@@ -7,6 +7,7 @@ add_library(illum
   scene/scene_json.cpp
   scene/scene.cpp
   scene/obj_loader.cpp
+  scene/gltf_loader.cpp
   scene/primitives.cpp
   scene/normals.cpp
   scene/demo_scene.cpp
@@ -36,5 +37,5 @@ target_include_directories(illum
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(illum
   PUBLIC Threads::Threads
-  PRIVATE illum_warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader PkgConfig::STB)
+  PRIVATE illum_warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB)
 target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")

@@ -21,7 +21,7 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  std::string cmd = std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+  std::string cmd = "timeout 20 " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -161,4 +161,50 @@ TEST(Cli, AovShadowmapWritesEachLightsDepthMap) {
   EXPECT_EQ(illum::read_png(dir() / "shadowed.shadow-light2.png").width, 64);
   EXPECT_FALSE(fs::exists(dir() / "shadowed.shadow-light1.png"));  // the point light casts none
   EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --aov normals").status, 2);
+}
+
+TEST(Cli, EveryGltfTestModelRendersOrFailsWithOneMessage) {
+  // Every .gltf and .glb of Debian's assimp-testmodels: a picture, or one
+  // line and exit status 1; never a crash or a hang (the timeout kills at 20 s).
+  std::vector<fs::path> files;
+  for (const char* folder : {"/usr/share/assimp/models/glTF2", "/usr/share/assimp/models/glTF"})
+    for (const auto& e : fs::recursive_directory_iterator(folder))
+      if (e.path().extension() == ".gltf" || e.path().extension() == ".glb")
+        files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GT(files.size(), 40u);
+  int rendered = 0;
+  for (const fs::path& f : files) {
+    fs::path out = dir() / "gltf.png";
+    fs::remove(out);
+    Result r = run("render '" + f.string() + "' --width 64 --height 48 -o " + out.string());
+    if (r.status == 0) {
+      ++rendered;
+      EXPECT_EQ(illum::read_png(out).width, 64) << f;
+    } else {
+      EXPECT_EQ(r.status, 1) << f << ": " << r.out;
+      EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << f << ": " << r.out;
+      EXPECT_EQ(r.out.rfind("illum: " + f.string() + ": ", 0), 0u) << r.out;
+      EXPECT_FALSE(fs::exists(out)) << f;
+    }
+  }
+  EXPECT_GE(rendered, 20);  // the well-formed models draw
+}
+
+TEST(Cli, GltfTexturedBoxShowsItsTexture) {
+  fs::path out = dir() / "box_textured.png";
+  Result r =
+      run("render /usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb --width "
+          "96 --height 72 -o " +
+          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  illum::Image8 img = illum::read_png(out);
+  // The Cesium logo is green and blue on white: a textured face has both.
+  int green = 0, blue = 0;
+  for (std::size_t i = 0; i < img.rgb.size(); i += 3) {
+    green += img.rgb[i + 1] > img.rgb[i] + 30 && img.rgb[i + 1] > img.rgb[i + 2];
+    blue += img.rgb[i + 2] > img.rgb[i] + 30 && img.rgb[i + 2] > img.rgb[i + 1];
+  }
+  EXPECT_GT(green, 50);
+  EXPECT_GT(blue, 50);
 }

@@ -60,6 +60,12 @@ class Texture {
 // data maps (heights, normals) are not. Throws InputError naming the file.
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb);
 
+// The same for an image already in memory (a glTF buffer or data URI);
+// `name` is used in messages.
+std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* bytes,
+                                                        std::size_t size, const std::string& name,
+                                                        bool srgb);
+
 // The largest texture side accepted, checked before decoding.
 inline constexpr int kMaxTextureSide = 16384;
 

@@ -9,6 +9,7 @@
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
+#include "scene/gltf_loader.h"
 #include "scene/json_object.h"
 #include "scene/obj_loader.h"
 #include "scene/primitives.h"
@@ -328,8 +329,6 @@ class SceneParser {
   // name `where` (a JSON path prefix, or the MTL material) and the image.
   void load_maps(Material& m, const std::string& file, const std::string& where) {
     auto load = [&](const std::string& path, bool srgb, const char* key) {
-      std::shared_ptr<const Texture> out;
-      if (path.empty()) return out;
       std::string cache_key = path + (srgb ? "#srgb" : "#data");
       auto cached = textures_.find(cache_key);
       if (cached == textures_.end()) {
@@ -341,10 +340,11 @@ class SceneParser {
       }
       return cached->second;
     };
-    m.texture_map = load(m.texture, true, "texture");
-    m.bump_map = load(m.bump, false, "bump");
-    m.normal_map_image = load(m.normal_map, false, "normal_map");
-    m.specular_map_image = load(m.specular_map, true, "specular_map");
+    // Maps the file named by path; a glTF loader's maps (no path) are kept.
+    if (!m.texture.empty()) m.texture_map = load(m.texture, true, "texture");
+    if (!m.bump.empty()) m.bump_map = load(m.bump, false, "bump");
+    if (!m.normal_map.empty()) m.normal_map_image = load(m.normal_map, false, "normal_map");
+    if (!m.specular_map.empty()) m.specular_map_image = load(m.specular_map, true, "specular_map");
   }
 
   void parse_object(JsonObject o) {
@@ -374,14 +374,15 @@ class SceneParser {
     fs::path path = base_dir_ / mesh_path;
     std::string ext = path.extension().string();
     for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext == ".gltf" || ext == ".glb") o.fail("mesh", "glTF files are not supported yet");
-    if (ext != ".obj") o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
+    if (ext != ".obj" && ext != ".gltf" && ext != ".glb")
+      o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model = load_obj(path, path.string());
+      LoadedModel model =
+          ext == ".obj" ? load_obj(path, path.string()) : load_gltf(path, path.string());
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
       for (Material& m : model.materials) {

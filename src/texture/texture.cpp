@@ -93,10 +93,37 @@ float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
   return rho > 0 ? std::log2(rho) : -128.0f;
 }
 
-std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
-  const std::string name = path.string();
+namespace {
+
+// Decodes through stb_image from a file or from memory alike.
+struct ImageSource {
+  const std::string& name;
+  const unsigned char* bytes = nullptr;  // null: read the file `name`
+  std::size_t size = 0;
+
+  bool info(int& w, int& h, int& c) const {
+    return bytes ? stbi_info_from_memory(bytes, int(size), &w, &h, &c) != 0
+                 : stbi_info(name.c_str(), &w, &h, &c) != 0;
+  }
+  bool is_16_bit() const {
+    return bytes ? stbi_is_16_bit_from_memory(bytes, int(size)) != 0
+                 : stbi_is_16_bit(name.c_str()) != 0;
+  }
+  stbi_us* load_16(int& w, int& h, int& c) const {
+    return bytes ? stbi_load_16_from_memory(bytes, int(size), &w, &h, &c, 3)
+                 : stbi_load_16(name.c_str(), &w, &h, &c, 3);
+  }
+  stbi_uc* load_8(int& w, int& h, int& c) const {
+    return bytes ? stbi_load_from_memory(bytes, int(size), &w, &h, &c, 3)
+                 : stbi_load(name.c_str(), &w, &h, &c, 3);
+  }
+};
+
+std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
+  const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
-  if (!stbi_info(name.c_str(), &w, &h, &channels))
+  if (src.bytes && src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
+  if (!src.info(w, h, channels))
     throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
   if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
     throw InputError(name, "",
@@ -104,26 +131,39 @@ std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, b
                          " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
   const std::size_t count = std::size_t(w) * std::size_t(h);
   std::vector<Rgb> texels(count);
-  auto decode = [&](float v) { return srgb ? linear_from_srgb(v) : v; };
-  if (stbi_is_16_bit(name.c_str())) {
-    stbi_us* data = stbi_load_16(name.c_str(), &w, &h, &channels, 3);
+  auto decode_channel = [&](float v) { return srgb ? linear_from_srgb(v) : v; };
+  if (src.is_16_bit()) {
+    stbi_us* data = src.load_16(w, h, channels);
     if (!data)
       throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
     for (std::size_t i = 0; i < count; ++i)
       for (int c = 0; c < 3; ++c)
-        texels[i][c] = decode(float(data[3 * i + std::size_t(c)]) / 65535.0f);
+        texels[i][c] = decode_channel(float(data[3 * i + std::size_t(c)]) / 65535.0f);
     stbi_image_free(data);
   } else {
-    stbi_uc* data = stbi_load(name.c_str(), &w, &h, &channels, 3);
+    stbi_uc* data = src.load_8(w, h, channels);
     if (!data)
       throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
     std::array<float, 256> table;
-    for (int v = 0; v < 256; ++v) table[std::size_t(v)] = decode(float(v) / 255.0f);
+    for (int v = 0; v < 256; ++v) table[std::size_t(v)] = decode_channel(float(v) / 255.0f);
     for (std::size_t i = 0; i < count; ++i)
       for (int c = 0; c < 3; ++c) texels[i][c] = table[data[3 * i + std::size_t(c)]];
     stbi_image_free(data);
   }
   return std::make_shared<const Texture>(w, h, std::move(texels));
+}
+
+}  // namespace
+
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
+  const std::string name = path.string();
+  return decode(ImageSource{name}, srgb);
+}
+
+std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* bytes,
+                                                        std::size_t size, const std::string& name,
+                                                        bool srgb) {
+  return decode(ImageSource{name, bytes, size}, srgb);
 }
 
 }  // namespace illum
