@@ -89,6 +89,39 @@ Image8 to_bytes(const LinearImage& img, Encoding e) {
   return out;
 }
 
+// PSNR and the worst difference over the pixels whose 3 x 3 neighbourhood
+// sees one object only in the GL render (none of the background either).
+struct Agreement {
+  double psnr = 0;
+  int worst = 0, compared = 0;
+};
+
+Agreement compare_inside_objects(const Image8& ours, const Image8& theirs,
+                                 const test::GlFrame& gl) {
+  const int w = ours.width, h = ours.height;
+  double squared = 0;
+  Agreement a;
+  for (int y = 1; y < h - 1; ++y)
+    for (int x = 1; x < w - 1; ++x) {
+      uint32_t id = gl.object[std::size_t(y * w + x)];
+      bool edge = id == 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          edge |= gl.object[std::size_t((y + dy) * w + x + dx)] != id;
+      if (edge) continue;
+      ++a.compared;
+      for (int ch = 0; ch < 3; ++ch) {
+        std::size_t i = std::size_t(y * w + x) * 3 + std::size_t(ch);
+        int d = std::abs(int(ours.rgb[i]) - int(theirs.rgb[i]));
+        squared += double(d) * d;
+        a.worst = std::max(a.worst, d);
+      }
+    }
+  double mse = squared / (3.0 * std::max(a.compared, 1));
+  a.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+  return a;
+}
+
 class Conformance : public testing::TestWithParam<Case> {};
 
 }  // namespace
@@ -170,31 +203,14 @@ TEST(ShadowConformance, MatchesMesa) {
     ASSERT_EQ(views.size(), 1u);
     test::GlFrame gl = test::render_gl(scene, w, h, ShadingModel::phong, test::GlPath::glsl, views);
     Image8 theirs = to_bytes(gl.color, scene.image.encoding);
-    double squared = 0;
-    int compared = 0;
-    for (int y = 1; y < h - 1; ++y)
-      for (int x = 1; x < w - 1; ++x) {
-        bool edge = false;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx)
-            edge |=
-                gl.object[std::size_t((y + dy) * w + x + dx)] != gl.object[std::size_t(y * w + x)];
-        if (edge) continue;
-        ++compared;
-        for (int ch = 0; ch < 3; ++ch) {
-          std::size_t i = std::size_t(y * w + x) * 3 + std::size_t(ch);
-          double d = double(ours.rgb[i]) - double(theirs.rgb[i]);
-          squared += d * d;
-        }
-      }
-    double mse = squared / (3.0 * compared);
-    double psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+    Agreement a = compare_inside_objects(ours, theirs, gl);
     fs::path dir = test::output_dir() / "conformance";
     fs::create_directories(dir);
     write_png(dir / (std::string("shadow_") + name + "_illum.png"), ours);
     write_png(dir / (std::string("shadow_") + name + "_mesa.png"), theirs);
-    std::printf("shadow %-12s PSNR %6.2f dB over %d pixels\n", name, psnr, compared);
-    EXPECT_GE(psnr, 30.0) << name;
+    std::printf("shadow %-12s PSNR %6.2f dB over %d pixels\n", name, a.psnr, a.compared);
+    EXPECT_GT(a.compared, w * h / 4) << name;
+    EXPECT_GE(a.psnr, 30.0) << name;
   }
 }
 
@@ -208,33 +224,15 @@ TEST(TextureConformance, MatchesMesa) {
   Image8 ours = to_bytes(test::render(scene, 2, options), scene.image.encoding);
   test::GlFrame gl = test::render_gl(scene, w, h, ShadingModel::phong, test::GlPath::glsl);
   Image8 theirs = to_bytes(gl.color, scene.image.encoding);
-  double squared = 0;
-  int compared = 0, worst = 0;
-  for (int y = 1; y < h - 1; ++y)
-    for (int x = 1; x < w - 1; ++x) {
-      bool edge = false;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          edge |=
-              gl.object[std::size_t((y + dy) * w + x + dx)] != gl.object[std::size_t(y * w + x)];
-      if (edge || gl.object[std::size_t(y * w + x)] == 0) continue;
-      ++compared;
-      for (int ch = 0; ch < 3; ++ch) {
-        std::size_t i = std::size_t(y * w + x) * 3 + std::size_t(ch);
-        int d = std::abs(int(ours.rgb[i]) - int(theirs.rgb[i]));
-        squared += double(d) * d;
-        worst = std::max(worst, d);
-      }
-    }
-  double mse = squared / (3.0 * compared);
-  double psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+  Agreement a = compare_inside_objects(ours, theirs, gl);
   fs::path dir = test::output_dir() / "conformance";
   fs::create_directories(dir);
   write_png(dir / "texture_plane_illum.png", ours);
   write_png(dir / "texture_plane_mesa.png", theirs);
-  std::printf("textured plane PSNR %6.2f dB, worst %d/255 over %d pixels\n", psnr, worst, compared);
-  EXPECT_GT(compared, w * h / 3);
-  EXPECT_GE(psnr, 40.0);
+  std::printf("textured plane PSNR %6.2f dB, worst %d/255 over %d pixels\n", a.psnr, a.worst,
+              a.compared);
+  EXPECT_GT(a.compared, w * h / 3);
+  EXPECT_GE(a.psnr, 40.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Conformance, testing::ValuesIn(all_cases()),

@@ -70,16 +70,6 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
   }
 }
 
-float depth_slope(const SetupTriangle& t) {
-  const double area = double(t.area);
-  const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
-  const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
-  const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
-  const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
-  const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
-  return float(std::max(std::abs(dzdx), std::abs(dzdy)));
-}
-
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
   tile.reset(tile_x, tile_y, setup.viewport);
   const int t = tile_y * setup.grid.tiles_x + tile_x;

@@ -19,8 +19,8 @@ struct TileBuffer {
   int width = 0, height = 0;  // samples in this tile (smaller at the screen's edge)
   float depth[kTileSize * kTileSize];
   uint32_t triangle[kTileSize * kTileSize];  // frame-wide triangle id, or kNoTriangle
-  // Depth slope of the visible triangle (see depth_slope), written only when
-  // the frame records slopes (shadow passes).
+  // The visible triangle's depth slope (the larger of |dz/dx|, |dz/dy| per
+  // sample), written only when the frame records slopes (shadow passes).
   float slope[kTileSize * kTileSize];
 
   void reset(int tile_x, int tile_y, Viewport viewport);
@@ -30,9 +30,6 @@ struct TileBuffer {
 // added to every depth of the triangle (glPolygonOffset's units and factor).
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias = 0,
                float depth_slope_bias = 0, bool record_slope = false);
-
-// The larger of |dz/dx| and |dz/dy| of the triangle's window depth, per sample.
-float depth_slope(const SetupTriangle& t);
 
 // Rasterizes every triangle binned to tile (tile_x, tile_y).
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);
