@@ -25,8 +25,9 @@ bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool doubl
     // Viewport transform (GL 2.1, 2.11.1) with y flipped: row 0 is the top.
     double sx = (double(p.x) * inv_w * 0.5 + 0.5) * viewport.width;
     double sy = (0.5 - double(p.y) * inv_w * 0.5) * viewport.height;
-    fx[i] = std::llround(sx * double(kSubpixelOne));
-    fy[i] = std::llround(sy * double(kSubpixelOne));
+    // Round to nearest (ties to even): one instruction, where llround is a call.
+    fx[i] = std::llrint(sx * double(kSubpixelOne));
+    fy[i] = std::llrint(sy * double(kSubpixelOne));
     t.z[i] = std::clamp(float(double(p.z) * inv_w * 0.5 + 0.5), 0.0f, 1.0f);
     t.inv_w[i] = float(inv_w);
   }

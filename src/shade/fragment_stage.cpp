@@ -101,11 +101,11 @@ Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, con
 void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
                  const SetupTriangle& t, const Fragment* fragments, int count, Vec3 flat_normal,
                  ShadingScratch& scratch, Rgb* colors) {
-  Vec3 position[kBatchSize];
-  Vec3 normal[kBatchSize];
+  BatchArray<Vec3> position;
+  BatchArray<Vec3> normal;
   Weights weights[kBatchSize];
-  Rgb texel[kBatchSize];           // multiplies the diffuse part (k_d, k_a)
-  Rgb specular_texel[kBatchSize];  // multiplies the specular part (k_s)
+  BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
+  BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
   const TriangleVertices vertices{draw, chunk};
   const Varyings& a = vertices.varyings(t.vertex[0]);
   const Varyings& b = vertices.varyings(t.vertex[1]);
@@ -168,7 +168,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
     return scratch.visibility[j * kBatchSize + std::size_t(i)];
   };
 
-  Rgb lit[kBatchSize];
+  BatchArray<Rgb> lit;
   switch (frame.shading) {
     case ShadingModel::phong: {
       SurfaceBatch surface;
@@ -178,7 +178,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
         surface.normal[i] = normal[i];
         surface.to_viewer[i] = normalize(frame.eye - position[i]);
       }
-      Rgb diffuse[kBatchSize], specular[kBatchSize];
+      BatchArray<Rgb> diffuse, specular;
       illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
                        shadowed ? std::span<const float* const>(scratch.light_visibility)
                                 : std::span<const float* const>());

@@ -14,15 +14,15 @@ namespace illum {
 
 struct SurfaceBatch {
   int count = 0;
-  Vec3 position[kBatchSize];
-  Vec3 normal[kBatchSize];     // unit, facing the side being lit
-  Vec3 to_viewer[kBatchSize];  // v, unit
+  BatchArray<Vec3> position;
+  BatchArray<Vec3> normal;     // unit, facing the side being lit
+  BatchArray<Vec3> to_viewer;  // v, unit
 };
 
 // The sums over the lights, kept apart for OpenGL's separate specular colour.
 struct LightSums {
-  Rgb diffuse[kBatchSize];
-  Rgb specular[kBatchSize];
+  BatchArray<Rgb> diffuse;
+  BatchArray<Rgb> specular;
 };
 
 // Dispatches once per light and once on the material's model for the whole

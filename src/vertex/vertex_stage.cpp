@@ -37,7 +37,7 @@ void light_vertices(const Frame& frame, const Material& material, const Varyings
         out[i].specular[side][k] = textured ? clamp01(specular[i]) : Rgb{};
       }
     };
-    Rgb diffuse[kBatchSize], specular[kBatchSize];
+    BatchArray<Rgb> diffuse, specular;
     illuminate_split(frame.unshadowed_lights, frame.ambient, material, surface, diffuse, specular);
     store(0, diffuse, specular);
     for (std::size_t j = 0; j < frame.shadowed_lights.size(); ++j) {

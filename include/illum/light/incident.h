@@ -21,9 +21,31 @@ struct Attenuation {
 // Upper bound of the batches that lights and BRDFs work on at once.
 inline constexpr int kBatchSize = 64;
 
+// A batch's worth of T, left uninitialized: the batch loops write every
+// element before they read it, and zero-filling these arrays (Vec3's members
+// default to 0) cost kilobytes per batch, a visible share of the profile when
+// a triangle covers two samples.
+template <class T>
+struct BatchArray {
+  union {
+    T items[kBatchSize];
+  };
+  BatchArray() {}
+  template <class I>
+  T& operator[](I i) {
+    return items[i];
+  }
+  template <class I>
+  const T& operator[](I i) const {
+    return items[i];
+  }
+  operator T*() { return items; }
+  operator const T*() const { return items; }
+};
+
 struct IncidentBatch {
-  Vec3 to_light[kBatchSize];  // s
-  Rgb arriving[kBatchSize];   // f_att * spot * I_light
+  BatchArray<Vec3> to_light;  // s
+  BatchArray<Rgb> arriving;   // f_att * spot * I_light
 };
 
 }  // namespace illum
