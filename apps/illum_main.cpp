@@ -22,8 +22,7 @@ const std::map<std::string, ShadingModel> kShadingNames = {{"flat", ShadingModel
 struct RenderCommand {
   std::string scene;
   std::string output = "illum.png";
-  std::optional<int> width, height, samples;
-  std::optional<ShadingModel> shading;
+  RenderOptions options;
   int threads = 0;
   std::vector<std::string> aovs;
 };
@@ -38,9 +37,8 @@ Scene load_input(const std::string& path) {
 struct BenchCommand {
   std::string scene;
   int frames = 10;
+  RenderOptions options;
   int threads = 0;
-  std::optional<int> width, height, samples;
-  std::optional<ShadingModel> shading;
 };
 
 long peak_resident_kib() {
@@ -55,7 +53,7 @@ long peak_resident_kib() {
 // timed ones. Prints the median and minimum, and the rates they imply.
 int run_bench(const BenchCommand& cmd) {
   Scene scene = load_input(cmd.scene);
-  RenderOptions options{cmd.width, cmd.height, cmd.samples, cmd.shading};
+  const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   RenderStats stats;
   renderer.render(scene, options, &stats);
@@ -89,11 +87,7 @@ int run_bench(const BenchCommand& cmd) {
 
 int run_render(const RenderCommand& cmd) {
   Scene scene = load_input(cmd.scene);
-  RenderOptions options;
-  options.width = cmd.width;
-  options.height = cmd.height;
-  options.samples = cmd.samples;
-  options.shading = cmd.shading;
+  const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   LinearImage image = renderer.render(scene, options);
   write_png(cmd.output, encode(image, scene.image.encoding));
@@ -109,6 +103,21 @@ int run_render(const RenderCommand& cmd) {
   return kExitOk;
 }
 
+// What both commands take: the scene, the spec's overrides, the threads.
+void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, int& threads) {
+  cmd->add_option("scene", scene,
+                  "Scene file (.json), or a model (.obj, .gltf, .glb); none: the demo");
+  cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 16384));
+  cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 16384));
+  cmd->add_option("--shading", o.shading, "flat, gouraud or phong")
+      ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
+  cmd->add_option("--samples", o.samples, "Samples per pixel: 1, 4 or 16")
+      ->check(CLI::IsMember({1, 4, 16}));
+  cmd->add_option("--threads", threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,43 +128,21 @@ int main(int argc, char** argv) {
   RenderCommand render;
   CLI::App* render_cmd =
       app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
-  render_cmd->add_option("scene", render.scene,
-                         "Scene file (.json), or a model (.obj); none: the demo scene");
+  add_scene_options(render_cmd, render.scene, render.options, render.threads);
   render_cmd->add_option("-o,--output", render.output, "Output PNG file")->capture_default_str();
-  render_cmd->add_option("--width", render.width, "Image width in pixels")
-      ->check(CLI::Range(1, 16384));
-  render_cmd->add_option("--height", render.height, "Image height in pixels")
-      ->check(CLI::Range(1, 16384));
-  render_cmd->add_option("--shading", render.shading, "flat, gouraud or phong")
-      ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
-  render_cmd->add_option("--samples", render.samples, "Samples per pixel: 1, 4 or 16")
-      ->check(CLI::IsMember({1, 4, 16}));
   render_cmd
       ->add_option("--aov", render.aovs,
                    "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
                    "OUT.shadow-light<i>[_<face>].png")
       ->check(CLI::IsMember({"shadowmap"}));
-  render_cmd->add_option("--threads", render.threads, "Worker threads (0: one per core)")
-      ->check(CLI::Range(0, 256))
-      ->capture_default_str();
 
   BenchCommand bench;
   CLI::App* bench_cmd =
       app.add_subcommand("bench", "Time whole frames of a scene (no file is written)");
-  bench_cmd->add_option("scene", bench.scene, "Scene file (.json) or model; none: the demo scene");
+  add_scene_options(bench_cmd, bench.scene, bench.options, bench.threads);
   bench_cmd->add_option("--frames", bench.frames, "Timed frames")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  bench_cmd->add_option("--threads", bench.threads, "Worker threads (0: one per core)")
-      ->check(CLI::Range(0, 256));
-  bench_cmd->add_option("--width", bench.width, "Image width in pixels")
-      ->check(CLI::Range(1, 16384));
-  bench_cmd->add_option("--height", bench.height, "Image height in pixels")
-      ->check(CLI::Range(1, 16384));
-  bench_cmd->add_option("--shading", bench.shading, "flat, gouraud or phong")
-      ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
-  bench_cmd->add_option("--samples", bench.samples, "Samples per pixel: 1, 4 or 16")
-      ->check(CLI::IsMember({1, 4, 16}));
 
   try {
     app.parse(argc, argv);

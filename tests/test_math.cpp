@@ -1,18 +1,11 @@
 #include <gtest/gtest.h>
 
 #include "illum/math.h"
+#include "test_support.h"
 
 using namespace illum;
 
-namespace {
-
-void expect_near(Vec3 a, Vec3 b, float eps = 1e-5f) {
-  EXPECT_NEAR(a.x, b.x, eps);
-  EXPECT_NEAR(a.y, b.y, eps);
-  EXPECT_NEAR(a.z, b.z, eps);
-}
-
-}  // namespace
+using illum::test::expect_near;
 
 TEST(Math, InverseTimesMatrixIsIdentity) {
   Mat4 m = translation({1, -2, 3}) * rotation_y(30) * rotation_x(-70) * scaling({2, 0.5f, 3});

@@ -22,12 +22,6 @@ std::string facing_plane(
     "objects": [{"primitive": "plane", "size": 2, "material": "m", "transform": {"rotate": [90, 0, 0]}}]})";
 }
 
-void expect_rgb(Rgb a, Rgb b, float eps = 1e-5f) {
-  EXPECT_NEAR(a.x, b.x, eps);
-  EXPECT_NEAR(a.y, b.y, eps);
-  EXPECT_NEAR(a.z, b.z, eps);
-}
-
 }  // namespace
 
 TEST(Render, LambertPlaneHasTheHandComputedColour) {
@@ -36,15 +30,15 @@ TEST(Render, LambertPlaneHasTheHandComputedColour) {
   Scene s = scene_from(facing_plane(R"("ambient": [0.1, 0.1, 0.1],
     "lights": [{"type": "directional", "direction": [0, -0.8660254, -0.5], "intensity": 2}],)"));
   LinearImage img = test::render(s);
-  expect_rgb(img.at(20, 15), Rgb{0.5f, 0.25f, 1} * 1.1f);
-  expect_rgb(img.at(0, 0), {0.2f, 0.1f, 0});  // the background, exactly
+  test::expect_near(img.at(20, 15), Rgb{0.5f, 0.25f, 1} * 1.1f);
+  test::expect_near(img.at(0, 0), {0.2f, 0.1f, 0});  // the background, exactly
   for (ShadingModel m : {ShadingModel::flat, ShadingModel::gouraud}) {
     RenderOptions o;
     o.shading = m;
     // Gouraud clamps per vertex: 1.1 clamps to 1.
     Rgb expected = Rgb{0.5f, 0.25f, 1} * 1.1f;
     if (m == ShadingModel::gouraud) expected = clamp01(expected);
-    expect_rgb(test::render(s, 2, o).at(20, 15), expected);
+    test::expect_near(test::render(s, 2, o).at(20, 15), expected);
   }
 }
 
@@ -122,8 +116,8 @@ TEST(Render, FogBlendsByEyeDistanceButNotTheBackground) {
                                     R"({"model": "lambert", "kd": [1, 0, 0]})"));
   LinearImage img = test::render(s);
   // At the centre z_eye = 5: halfway between start and end.
-  expect_rgb(img.at(20, 15), {0.5f, 0.5f, 0}, 1e-3f);
-  expect_rgb(img.at(0, 0), {0.2f, 0.1f, 0});
+  test::expect_near(img.at(20, 15), {0.5f, 0.5f, 0}, 1e-3f);
+  test::expect_near(img.at(0, 0), {0.2f, 0.1f, 0});
   // Off centre the eye distance is larger: more fog.
   EXPECT_LT(img.at(14, 9).x, img.at(20, 15).x);
 }
