@@ -288,10 +288,6 @@ class GlContext {
   GLuint depth_program_ = 0;
 };
 
-Mat4 times(const Mat4& a, const Mat4& b) {
-  return a * b;
-}
-
 // Renders one shadow map with OpenGL: a depth texture and a slope texture.
 std::pair<GLuint, GLuint> render_shadow_map(const Scene& scene, const Mat4& light_clip_from_world,
                                             const ShadowSettings& settings, GLuint program) {
@@ -324,7 +320,7 @@ std::pair<GLuint, GLuint> render_shadow_map(const Scene& scene, const Mat4& ligh
   glUniform1f(glGetUniformLocation(program, "bias"), settings.bias);
   glUniform1f(glGetUniformLocation(program, "slope_bias"), settings.slope_bias);
   for (const Instance& inst : scene.instances) {
-    Mat4 m = times(light_clip_from_world, inst.world_from_object.matrix());
+    Mat4 m = light_clip_from_world * inst.world_from_object.matrix();
     glUniformMatrix4fv(glGetUniformLocation(program, "light_from_object"), 1, GL_FALSE, &m.m[0][0]);
     const Mesh& mesh = *inst.mesh;
     glEnableClientState(GL_VERTEX_ARRAY);

@@ -26,7 +26,6 @@ const uint32_t kRefs[3] = {0, 1, 2};
 // How many of the triangles cover each sample of the viewport.
 std::vector<int> coverage(const std::vector<std::array<ScreenPoint, 3>>& triangles) {
   std::vector<int> count(kTileSize * kTileSize, 0);
-  SetupFrame none;
   for (const auto& tri : triangles) {
     const Vec4 clip[3] = {at(tri[0]), at(tri[1]), at(tri[2])};
     SetupTriangle t;

@@ -26,17 +26,32 @@ constexpr int kMaxImageSide = 16384;
 constexpr int kMaxSegments = 4096;
 constexpr std::size_t kMaxSceneBytes = 64u << 20;
 
+// The value of a key that names one of `choices` (the fallback when the key is
+// absent), or the error that lists them: must be "a", "b" or "c".
+template <class E>
+E choice(JsonObject& o, const std::string& key, E fallback,
+         std::initializer_list<std::pair<std::string_view, E>> choices) {
+  std::optional<std::string> name = o.optional_string(key);
+  if (!name) return fallback;
+  std::string list;
+  std::size_t i = 0;
+  for (const auto& [text, value] : choices) {
+    if (*name == text) return value;
+    if (i > 0) list += i + 1 == choices.size() ? " or " : ", ";
+    list += '"';
+    list += text;
+    list += '"';
+    ++i;
+  }
+  o.fail(key, "must be " + list);
+}
+
 void parse_image(JsonObject o, ImageSettings& image) {
   image.width = o.integer("width", image.width, 1, kMaxImageSide);
   image.height = o.integer("height", image.height, 1, kMaxImageSide);
   image.background = o.color("background", image.background);
-  std::string enc = o.string("encoding", "srgb");
-  if (enc == "srgb")
-    image.encoding = Encoding::srgb;
-  else if (enc == "linear")
-    image.encoding = Encoding::linear;
-  else
-    o.fail("encoding", "must be \"srgb\" or \"linear\"");
+  image.encoding = choice(o, "encoding", Encoding::srgb,
+                          {{"srgb", Encoding::srgb}, {"linear", Encoding::linear}});
   image.samples = o.integer("samples", 1, 1, 16);
   if (image.samples != 1 && image.samples != 4 && image.samples != 16)
     o.fail("samples", "must be 1, 4 or 16");
@@ -62,27 +77,10 @@ Camera parse_camera(JsonObject o) {
   return c;
 }
 
-ShadingModel parse_shading(const json& v, const std::string& path, const std::string& file) {
-  if (v.is_string()) {
-    std::string s = v.get<std::string>();
-    if (s == "flat") return ShadingModel::flat;
-    if (s == "gouraud") return ShadingModel::gouraud;
-    if (s == "phong") return ShadingModel::phong;
-  }
-  throw InputError(file, path, "must be \"flat\", \"gouraud\" or \"phong\"");
-}
-
 Fog parse_fog(JsonObject o) {
   Fog fog;
-  std::string mode = o.string("mode", "linear");
-  if (mode == "linear")
-    fog.mode = FogMode::linear;
-  else if (mode == "exp")
-    fog.mode = FogMode::exp;
-  else if (mode == "exp2")
-    fog.mode = FogMode::exp2;
-  else
-    o.fail("mode", "must be \"linear\", \"exp\" or \"exp2\"");
+  fog.mode = choice(o, "mode", FogMode::linear,
+                    {{"linear", FogMode::linear}, {"exp", FogMode::exp}, {"exp2", FogMode::exp2}});
   fog.color = o.color("color", fog.color);
   fog.start = o.number("start", fog.start);
   fog.end = o.number("end", fog.end);
@@ -98,13 +96,8 @@ ShadowSettings parse_shadow(JsonObject& o, bool& enabled) {
   s.resolution = o.integer("resolution", s.resolution, 16, kMaxImageSide);
   s.bias = o.number("bias", s.bias, 0);
   s.slope_bias = o.number("slope_bias", s.slope_bias, 0);
-  std::string filter = o.string("filter", "pcf");
-  if (filter == "none")
-    s.filter = ShadowSettings::Filter::none;
-  else if (filter == "pcf")
-    s.filter = ShadowSettings::Filter::pcf;
-  else
-    o.fail("filter", "must be \"none\" or \"pcf\"");
+  s.filter = choice(o, "filter", ShadowSettings::Filter::pcf,
+                    {{"none", ShadowSettings::Filter::none}, {"pcf", ShadowSettings::Filter::pcf}});
   s.kernel = o.integer("kernel", s.kernel, 1, 15);
   if (s.kernel % 2 == 0) o.fail("kernel", "must be odd, so that the kernel centres on the texel");
   s.normal_offset = o.number("normal_offset", s.normal_offset, 0, 16);
@@ -182,24 +175,13 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   m.normal_map = path_key("normal_map");
   m.specular_map = path_key("specular_map");
   // Extensions: the colour map's sampler. Defaults as glTF's "auto" sampler.
-  std::string filter = o.string("texture_filter", "trilinear");
-  if (filter == "nearest")
-    m.texture_sampler.filter = TextureFilter::nearest;
-  else if (filter == "bilinear")
-    m.texture_sampler.filter = TextureFilter::bilinear;
-  else if (filter == "trilinear")
-    m.texture_sampler.filter = TextureFilter::trilinear;
-  else
-    o.fail("texture_filter", "must be \"nearest\", \"bilinear\" or \"trilinear\"");
-  std::string wrap = o.string("texture_wrap", "repeat");
-  if (wrap == "repeat")
-    m.texture_sampler.wrap = WrapMode::repeat;
-  else if (wrap == "clamp")
-    m.texture_sampler.wrap = WrapMode::clamp;
-  else if (wrap == "mirror")
-    m.texture_sampler.wrap = WrapMode::mirror;
-  else
-    o.fail("texture_wrap", "must be \"repeat\", \"clamp\" or \"mirror\"");
+  m.texture_sampler.filter = choice(o, "texture_filter", TextureFilter::trilinear,
+                                    {{"nearest", TextureFilter::nearest},
+                                     {"bilinear", TextureFilter::bilinear},
+                                     {"trilinear", TextureFilter::trilinear}});
+  m.texture_sampler.wrap = choice(
+      o, "texture_wrap", WrapMode::repeat,
+      {{"repeat", WrapMode::repeat}, {"clamp", WrapMode::clamp}, {"mirror", WrapMode::mirror}});
   o.finish();
   return m;
 }
@@ -286,7 +268,10 @@ class SceneParser {
       if (*format != "illum/1") top.fail("format", "must be \"illum/1\"");
     if (auto image = top.optional_object("image")) parse_image(*image, scene_.image);
     if (auto camera = top.optional_object("camera")) scene_.camera = parse_camera(*camera);
-    if (const json* s = top.find("shading")) scene_.shading = parse_shading(*s, "shading", file_);
+    scene_.shading = choice(top, "shading", scene_.shading,
+                            {{"flat", ShadingModel::flat},
+                             {"gouraud", ShadingModel::gouraud},
+                             {"phong", ShadingModel::phong}});
     scene_.ambient = top.color("ambient", scene_.ambient);
     if (auto fog = top.optional_object("fog")) scene_.fog = parse_fog(*fog);
     if (const json* lights = top.find("lights")) parse_lights(*lights);

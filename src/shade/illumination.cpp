@@ -42,11 +42,9 @@ void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material
 
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
                 const SurfaceBatch& surface, Rgb* out, std::span<const float* const> visibility) {
-  LightSums sums;
-  sum_lights(lights, material.brdf, surface, sums, visibility);
-  Rgb ambient_term = ambient * material.ka;  // contributes once, however many lights
-  for (int i = 0; i < surface.count; ++i)
-    out[i] = ambient_term + sums.diffuse[i] + sums.specular[i];
+  BatchArray<Rgb> diffuse, specular;
+  illuminate_split(lights, ambient, material, surface, diffuse, specular, visibility);
+  for (int i = 0; i < surface.count; ++i) out[i] = diffuse[i] + specular[i];
 }
 
 float fog_factor(const Fog& fog, float z) {
