@@ -10,6 +10,7 @@ add_library(illum
   scene/gltf_loader.cpp
   scene/primitives.cpp
   scene/normals.cpp
+  scene/tangents.cpp
   scene/demo_scene.cpp
   light/light_registry.cpp
   light/attenuation.cpp

@@ -622,25 +622,27 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
         uniform1(p, "object_id", ids ? float(i + 1) : 0.0f);
       }
       GLuint color_map = 0;
-      if (!fixed && m.texture_map) {
+      if (!fixed && m.texture) {
         // The decoded level 0 in linear float, filtered by OpenGL: bilinear,
         // no mip-maps (the cross-check the issue asks for).
-        if (m.texture_sampler.filter == TextureFilter::trilinear)
+        if (m.texture.sampler.filter == TextureFilter::trilinear)
           throw std::runtime_error("the GL reference samples textures without mip-maps");
-        const Texture::Level& level = m.texture_map->levels()[0];
+        const Texture::Level& level = m.texture.image->levels()[0];
         glActiveTexture(GL_TEXTURE7);
         glGenTextures(1, &color_map);
         glBindTexture(GL_TEXTURE_2D, color_map);
         glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, level.width, level.height, 0, GL_RGB, GL_FLOAT,
                      level.texels.data());
-        GLint filter = m.texture_sampler.filter == TextureFilter::nearest ? GL_NEAREST : GL_LINEAR;
+        GLint filter = m.texture.sampler.filter == TextureFilter::nearest ? GL_NEAREST : GL_LINEAR;
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-        GLint wrap = m.texture_sampler.wrap == WrapMode::repeat  ? GL_REPEAT
-                     : m.texture_sampler.wrap == WrapMode::clamp ? GL_CLAMP_TO_EDGE
-                                                                 : GL_MIRRORED_REPEAT;
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+        auto gl_wrap = [](WrapMode w) {
+          return w == WrapMode::repeat  ? GL_REPEAT
+                 : w == WrapMode::clamp ? GL_CLAMP_TO_EDGE
+                                        : GL_MIRRORED_REPEAT;
+        };
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(m.texture.sampler.wrap_u));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(m.texture.sampler.wrap_v));
         uniformi(p, "color_map", 7);
       }
       if (!fixed) uniformi(p, "has_color_map", color_map ? 1 : 0);

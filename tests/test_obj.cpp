@@ -91,7 +91,7 @@ TEST(Obj, RealModelsLoad) {
   EXPECT_EQ(triangles(spider), 1368u);  // all its faces are triangles
   EXPECT_GE(spider.materials.size(), 5u);
   bool textured = false;
-  for (const Material& mat : spider.materials) textured |= !mat.texture.empty();
+  for (const Material& mat : spider.materials) textured |= !mat.texture.path.empty();
   EXPECT_TRUE(textured);  // map_Kd is kept for texturing
   for (const auto& part : spider.parts) EXPECT_EQ(part.mesh.uvs.size(), part.mesh.positions.size());
   LoadedModel wuson = load_obj(model("OBJ/WusonOBJ.obj"), "WusonOBJ.obj");

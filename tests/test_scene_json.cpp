@@ -194,20 +194,21 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   EXPECT_FLOAT_EQ(pbr.metallic, 1);
   expect_vec(mat(4).ka, {0.9f, 0.1f, 0.1f});
   // Paths resolve against the scene's folder.
-  EXPECT_EQ(mat(5).texture, (dir / "wood.png").string());
-  EXPECT_EQ(mat(5).bump, (dir / "h.png").string());
+  EXPECT_EQ(mat(5).texture.path, (dir / "wood.png").string());
+  EXPECT_EQ(mat(5).bump.path, (dir / "h.png").string());
   EXPECT_FLOAT_EQ(mat(5).bump_scale, 2);
-  EXPECT_EQ(mat(5).normal_map, (dir / "n.png").string());
+  EXPECT_EQ(mat(5).normal_map.path, (dir / "n.png").string());
   // The colour map is loaded, sRGB-decoded: 255 -> 1.
-  ASSERT_TRUE(mat(5).texture_map);
-  EXPECT_EQ(mat(5).texture_map->width(), 2);
-  EXPECT_FLOAT_EQ(mat(5).texture_map->levels()[0].at(0, 0).x, 1);
-  EXPECT_EQ(mat(5).texture_sampler.filter, TextureFilter::trilinear);
-  EXPECT_EQ(mat(5).texture_sampler.wrap, WrapMode::repeat);
+  ASSERT_TRUE(mat(5).texture);
+  EXPECT_EQ(mat(5).texture.image->width(), 2);
+  EXPECT_FLOAT_EQ(mat(5).texture.image->levels()[0].at(0, 0).x, 1);
+  EXPECT_EQ(mat(5).texture.sampler.filter, TextureFilter::trilinear);
+  EXPECT_EQ(mat(5).texture.sampler.wrap_u, WrapMode::repeat);
+  EXPECT_EQ(mat(5).texture.sampler.wrap_v, WrapMode::repeat);
   // Height and normal maps are data: not sRGB-decoded.
-  ASSERT_TRUE(mat(5).bump_map && mat(5).normal_map_image);
-  EXPECT_FLOAT_EQ(mat(5).bump_map->levels()[0].at(0, 0).x, 128.0f / 255);
-  EXPECT_FLOAT_EQ(mat(5).normal_map_image->levels()[0].at(0, 0).z, 1);
+  ASSERT_TRUE(mat(5).bump && mat(5).normal_map);
+  EXPECT_FLOAT_EQ(mat(5).bump.image->levels()[0].at(0, 0).x, 128.0f / 255);
+  EXPECT_FLOAT_EQ(mat(5).normal_map.image->levels()[0].at(0, 0).z, 1);
 }
 
 TEST(SceneJson, CookTorranceRoughnessHasAFloor) {

@@ -24,7 +24,7 @@ Texture ramp() {
 
 float red_at(const Texture& t, float u, float v, WrapMode wrap, TextureFilter filter,
              float lod = 0) {
-  return t.sample({u, v}, lod, {wrap, filter}).x;
+  return t.sample({u, v}, lod, {wrap, wrap, filter}).x;
 }
 
 }  // namespace
@@ -57,8 +57,10 @@ TEST(Texture, BilinearIsExactAtTexelCentresAndLinearBetween) {
 TEST(Texture, VRunsUpTheImage) {
   // Row 0 (the top of the image) red, row 1 blue: v near 1 is the top (OBJ, OpenGL).
   Texture t(1, 2, {{1, 0, 0}, {0, 0, 1}});
-  EXPECT_EQ(t.sample({0.5f, 0.9f}, 0, {WrapMode::clamp, TextureFilter::nearest}).x, 1);
-  EXPECT_EQ(t.sample({0.5f, 0.1f}, 0, {WrapMode::clamp, TextureFilter::nearest}).z, 1);
+  EXPECT_EQ(t.sample({0.5f, 0.9f}, 0, {WrapMode::clamp, WrapMode::clamp, TextureFilter::nearest}).x,
+            1);
+  EXPECT_EQ(t.sample({0.5f, 0.1f}, 0, {WrapMode::clamp, WrapMode::clamp, TextureFilter::nearest}).z,
+            1);
 }
 
 TEST(Texture, MipPyramidAveragesAndLevelOfDetailFollowsTheDerivatives) {
@@ -73,7 +75,7 @@ TEST(Texture, MipPyramidAveragesAndLevelOfDetailFollowsTheDerivatives) {
   EXPECT_FLOAT_EQ(t.lod({1.0f / 8, 0}, {0, 1.0f / 8}), 0);
   EXPECT_FLOAT_EQ(t.lod({4.0f / 8, 0}, {0, 1.0f / 8}), 2);
   // Trilinear at lod 0.5 is halfway between level 0 and level 1 (0.5).
-  Sampler tri{WrapMode::repeat, TextureFilter::trilinear};
+  Sampler tri{WrapMode::repeat, WrapMode::repeat, TextureFilter::trilinear};
   float l0 = t.sample({1.5f / 8, 0.5f / 8}, 0, tri).x;
   EXPECT_FLOAT_EQ(t.sample({1.5f / 8, 0.5f / 8}, 0.5f, tri).x, (l0 + 0.5f) / 2);
   EXPECT_FLOAT_EQ(t.sample({0.3f, 0.6f}, 10, tri).x, 0.5f);  // the 1 x 1 level

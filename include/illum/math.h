@@ -184,6 +184,9 @@ class Transform {
 
   const Mat4& matrix() const { return matrix_; }
   bool invertible() const { return invertible_; }
+  // Whether the transform mirrors (a negative determinant): it turns
+  // counter-clockwise triangles clockwise and flips tangent frames.
+  bool mirrors() const { return mirrors_; }
 
   Vec3 point(Vec3 p) const { return (matrix_ * Vec4{p.x, p.y, p.z, 1}).xyz(); }
   Vec3 vector(Vec3 v) const { return (matrix_ * Vec4{v.x, v.y, v.z, 0}).xyz(); }
@@ -195,6 +198,7 @@ class Transform {
   Mat4 matrix_ = Mat4::identity();
   Mat4 normal_matrix_ = Mat4::identity();
   bool invertible_ = true;
+  bool mirrors_ = false;
 };
 
 }  // namespace illum

@@ -56,29 +56,30 @@ struct Material {
   // the scene: the colour map sRGB-decoded, the height and normal maps as
   // data. The bump height is bump_scale times the map's grey value, in world
   // units along the normal.
-  std::string texture;
-  std::shared_ptr<const Texture> texture_map;
-  Sampler texture_sampler;
-  std::string bump;
-  std::shared_ptr<const Texture> bump_map;
+  TextureMap texture;
+  TextureMap bump;
   float bump_scale = 1;
-  std::string normal_map;
-  std::shared_ptr<const Texture> normal_map_image;
+  TextureMap normal_map;
   // A specular colour map (MTL map_Ks; the scene key `specular_map` is an
   // extension): sRGB-decoded, it multiplies k_s.
-  std::string specular_map;
-  std::shared_ptr<const Texture> specular_map_image;
+  TextureMap specular_map;
+  // glTF's metallicRoughnessTexture: green scales Cook-Torrance's roughness,
+  // blue its metallic (glTF 2.0, 3.9.2), per pixel under Phong shading.
+  TextureMap metallic_roughness;
 
-  bool has_colour_maps() const { return texture_map || specular_map_image; }
+  bool has_colour_maps() const { return texture || specular_map; }
 };
 
 // An indexed triangle mesh with one material. Vertex attributes are parallel
 // arrays; `normals` always has one entry per position once loaded; `uvs` is
-// empty or has one entry per position.
+// empty or has one entry per position, as has `tangents` (xyz the unit
+// tangent along increasing u, w = +-1 the handedness: cross(normal, xyz) * w
+// points along increasing v, glTF 2.0 3.7.2.1), which normal maps need.
 struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
+  std::vector<Vec4> tangents;
   std::vector<uint32_t> indices;  // three per triangle, counter-clockwise front
 
   std::size_t triangle_count() const { return indices.size() / 3; }

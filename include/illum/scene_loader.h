@@ -23,7 +23,8 @@ Scene parse_scene(std::string_view json_text, const std::string& file,
 bool is_model_file(const std::filesystem::path& path);
 
 // A scene of just that model, with the spec's defaults: auto-framed camera,
-// default light and material.
+// default light and material; a glTF file's own first perspective camera and
+// KHR_lights_punctual lights replace the defaults when it has them.
 Scene model_scene(const std::filesystem::path& model);
 
 // The scene `illum render` draws when it is given none.

@@ -16,8 +16,11 @@ namespace illum {
 enum class WrapMode { repeat, clamp, mirror };
 enum class TextureFilter { nearest, bilinear, trilinear };
 
+// Wrap modes per axis, as OpenGL's GL_TEXTURE_WRAP_S and _T (and glTF's
+// sampler wrapS, wrapT).
 struct Sampler {
-  WrapMode wrap = WrapMode::repeat;
+  WrapMode wrap_u = WrapMode::repeat;
+  WrapMode wrap_v = WrapMode::repeat;
   TextureFilter filter = TextureFilter::trilinear;
 };
 
@@ -49,10 +52,44 @@ class Texture {
   float lod(Vec2 duv_dx, Vec2 duv_dy) const;
 
  private:
-  Rgb nearest(const Level& level, Vec2 uv, WrapMode wrap) const;
-  Rgb bilinear(const Level& level, Vec2 uv, WrapMode wrap) const;
+  Rgb nearest(const Level& level, Vec2 uv, const Sampler& sampler) const;
+  Rgb bilinear(const Level& level, Vec2 uv, const Sampler& sampler) const;
 
   std::vector<Level> levels_;
+};
+
+// An affine map of texture coordinates, uv' = A uv + b: glTF's
+// KHR_texture_transform (offset, rotation, scale), already converted to
+// illum's convention of v up the image.
+struct UvTransform {
+  float a[2][2] = {{1, 0}, {0, 1}};
+  Vec2 b{0, 0};
+
+  Vec2 apply(Vec2 uv) const {
+    Vec2 l = linear(uv);
+    return {l.x + b.x, l.y + b.y};
+  }
+  // Derivatives of uv go through the linear part only.
+  Vec2 linear(Vec2 d) const {
+    return {a[0][0] * d.x + a[0][1] * d.y, a[1][0] * d.x + a[1][1] * d.y};
+  }
+};
+
+// An image map as a material holds it: where it came from, the texels, how
+// they are sampled and where the mesh's texture coordinates land on it.
+struct TextureMap {
+  std::string path;  // the file (scene, MTL); empty for images inside a glTF file
+  std::shared_ptr<const Texture> image;
+  Sampler sampler;
+  UvTransform transform;
+
+  explicit operator bool() const { return image != nullptr; }
+  // The filtered texel at the mesh's uv, the level of detail from uv's
+  // change toward the next sample right (duv_dx) and down (duv_dy).
+  Rgb sample(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
+    return image->sample(transform.apply(uv),
+                         image->lod(transform.linear(duv_dx), transform.linear(duv_dy)), sampler);
+  }
 };
 
 // Loads a PNG or JPEG (8 or 16 bits; grey, grey + alpha, RGB or RGBA; alpha

@@ -129,6 +129,11 @@ Transform::Transform(const Mat4& matrix) : matrix_(matrix) {
   // the inverse transpose lands in the bottom row and meets w = 0.
   invertible_ = invert(matrix, inverse);
   normal_matrix_ = invertible_ ? transpose(inverse) : Mat4::identity();
+  const Mat4& m = matrix;
+  float det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+              m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+              m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+  mirrors_ = det < 0;
 }
 
 }  // namespace illum

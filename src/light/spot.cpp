@@ -19,6 +19,11 @@ SpotLight SpotLight::parse(JsonObject& keys, Rgb radiance) {
   if (cutoff <= 0) keys.fail("cutoff", "must be in (0, 90]");
   light.cos_cutoff = std::cos(radians(cutoff));
   light.exponent = keys.number("exponent", 0, 0);
+  if (keys.has("inner_cutoff")) {
+    float inner = keys.number("inner_cutoff", 0, 0, 90);
+    if (inner >= cutoff) keys.fail("inner_cutoff", "must be less than cutoff");
+    light.cos_inner_cutoff = std::cos(radians(inner));
+  }
   return light;
 }
 

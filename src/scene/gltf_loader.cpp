@@ -105,6 +105,11 @@ class GltfReader {
       if (node.mesh >= int(model_.meshes.size())) fail(where + ".mesh", "no such mesh");
       mesh(node.mesh, world);
     }
+    if (node.camera >= 0) camera(node.camera, world, where + ".camera");
+    auto punctual = node.extensions.find("KHR_lights_punctual");
+    if (punctual != node.extensions.end() && punctual->second.Has("light"))
+      light(punctual->second.Get("light").GetNumberAsInt(), world,
+            where + ".extensions.KHR_lights_punctual.light");
     for (int child : node.children) visit(child, world, depth + 1);
     on_path_.erase(index);
   }
@@ -261,12 +266,28 @@ class GltfReader {
         // Vertex normals from the faces sharing each index (spec).
         mesh.normals = average_face_normals(mesh.positions, mesh.indices);
       }
+      auto tangent = prim.attributes.find("TANGENT");
+      if (tangent != prim.attributes.end()) {
+        std::vector<float> tan = read_floats(tangent->second, 4, where + ".attributes.TANGENT");
+        if (tan.size() / 4 != n) fail(where + ".attributes.TANGENT", "count differs from POSITION");
+        mesh.tangents.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          Vec3 t = normalize(to_world.vector({tan[4 * i], tan[4 * i + 1], tan[4 * i + 2]}));
+          float w = (tan[4 * i + 3] < 0) != to_world.mirrors() ? -1.0f : 1.0f;
+          mesh.tangents[i] = {t.x, t.y, t.z, w};
+          // A tangent that is zero or along the normal spans no frame (seen
+          // in AnimatedMorphCube): generate them all (MikkTSpace) instead.
+          Vec3 across = t - mesh.normals[i] * dot(mesh.normals[i], t);
+          if (!(dot(across, across) > 1e-4f)) {
+            mesh.tangents.clear();
+            break;
+          }
+        }
+      }
       int material = prim.material;
       if (material >= int(out_.materials.size())) fail(where + ".material", "no such material");
-      int uv_set = material >= 0 ? model_.materials[std::size_t(material)]
-                                       .pbrMetallicRoughness.baseColorTexture.texCoord
-                                 : 0;
-      auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(std::max(uv_set, 0)));
+      int uv_set = material >= 0 ? uv_sets_[std::size_t(material)] : 0;
+      auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(uv_set));
       if (uv != prim.attributes.end()) {
         std::vector<float> t = read_floats(uv->second, 2, where + ".attributes.TEXCOORD");
         if (t.size() / 2 != n) fail(where + ".attributes.TEXCOORD", "count differs from POSITION");
@@ -275,26 +296,19 @@ class GltfReader {
         for (std::size_t i = 0; i < n; ++i) mesh.uvs[i] = {t[2 * i], 1 - t[2 * i + 1]};
       }
       // The world transform is baked in; a mirroring one reverses the winding (glTF 2.0, 3.7.4).
-      const Mat4& w = world;
-      float det = w(0, 0) * (w(1, 1) * w(2, 2) - w(1, 2) * w(2, 1)) -
-                  w(0, 1) * (w(1, 0) * w(2, 2) - w(1, 2) * w(2, 0)) +
-                  w(0, 2) * (w(1, 0) * w(2, 1) - w(1, 1) * w(2, 0));
-      if (det < 0)
+      if (to_world.mirrors())
         for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3)
           std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
       out_.parts.push_back({std::move(mesh), material});
     }
   }
 
-  std::shared_ptr<const Texture> texture(int index, bool srgb, const std::string& where) {
-    if (index < 0) return nullptr;
-    if (index >= int(model_.textures.size())) fail(where, "no such texture");
-    int source = model_.textures[std::size_t(index)].source;
+  std::shared_ptr<const Texture> image(int source, bool srgb, const std::string& where) {
     if (source < 0 || source >= int(model_.images.size())) fail(where, "texture has no image");
-    const tinygltf::Image& image = model_.images[std::size_t(source)];
     auto key = std::make_pair(source, srgb);
     auto cached = images_.find(key);
     if (cached != images_.end()) return cached->second;
+    const tinygltf::Image& image = model_.images[std::size_t(source)];
     if (image.image.empty()) fail(where, "image " + std::to_string(source) + " has no data");
     std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
     auto t = load_texture_from_memory(image.image.data(), image.image.size(), image_name, srgb);
@@ -302,7 +316,80 @@ class GltfReader {
     return t;
   }
 
-  // pbrMetallicRoughness as the spec's Cook-Torrance (glTF 2.0, appendix B).
+  // glTF 2.0, 5.26: a sampler's filters and wraps. A minification filter
+  // without mip-maps gives the magnification filter's nearest or bilinear;
+  // any mip-mapped one (or none: "auto") trilinear.
+  Sampler sampler(int index, const std::string& where) const {
+    Sampler out;
+    if (index < 0) return out;
+    if (index >= int(model_.samplers.size())) fail(where, "no such sampler");
+    const tinygltf::Sampler& s = model_.samplers[std::size_t(index)];
+    if (s.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ||
+        s.minFilter == TINYGLTF_TEXTURE_FILTER_LINEAR)
+      out.filter = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? TextureFilter::nearest
+                                                                  : TextureFilter::bilinear;
+    auto wrap = [](int mode) {
+      return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? WrapMode::clamp
+             : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? WrapMode::mirror
+                                                             : WrapMode::repeat;
+    };
+    out.wrap_u = wrap(s.wrapS);
+    out.wrap_v = wrap(s.wrapT);
+    return out;
+  }
+
+  // KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv in glTF's
+  // uv space (v down), conjugated by the flip v -> 1 - v into illum's.
+  UvTransform uv_transform(const tinygltf::ExtensionMap& extensions, int& tex_coord) const {
+    UvTransform out;
+    auto it = extensions.find("KHR_texture_transform");
+    if (it == extensions.end()) return out;
+    const tinygltf::Value& e = it->second;
+    auto number = [&](const tinygltf::Value& v, double fallback) {
+      return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+    };
+    auto pair = [&](const char* key, double fallback, double& x, double& y) {
+      x = y = fallback;
+      if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() != 2) return;
+      x = number(e.Get(key).Get(0), fallback);
+      y = number(e.Get(key).Get(1), fallback);
+    };
+    double ox, oy, sx, sy;
+    pair("offset", 0, ox, oy);
+    pair("scale", 1, sx, sy);
+    double r = e.Has("rotation") ? number(e.Get("rotation"), 0) : 0;
+    if (e.Has("texCoord") && e.Get("texCoord").IsInt())
+      tex_coord = e.Get("texCoord").GetNumberAsInt();
+    double c = std::cos(r), s = std::sin(r);
+    // M = R S with R = [[c, s], [-s, c]] (the extension's matrix).
+    double m00 = c * sx, m01 = s * sy, m10 = -s * sx, m11 = c * sy;
+    out.a[0][0] = float(m00);
+    out.a[0][1] = float(-m01);
+    out.a[1][0] = float(-m10);
+    out.a[1][1] = float(m11);
+    out.b = {float(m01 + ox), float(1 - m11 - oy)};
+    return out;
+  }
+
+  // A texture reference (TextureInfo, NormalTextureInfo) as a map, noting the
+  // texture-coordinate set it reads.
+  template <class Info>
+  TextureMap texture_map(const Info& info, bool srgb, const std::string& where, int& uv_set) {
+    TextureMap out;
+    if (info.index < 0) return out;
+    if (info.index >= int(model_.textures.size())) fail(where, "no such texture");
+    const tinygltf::Texture& texture = model_.textures[std::size_t(info.index)];
+    out.image = image(texture.source, srgb, where);
+    out.sampler = sampler(texture.sampler, where + ".sampler");
+    int tex_coord = info.texCoord;
+    out.transform = uv_transform(info.extensions, tex_coord);
+    if (tex_coord < 0 || tex_coord > 31) fail(where + ".texCoord", "must be in [0, 31]");
+    if (uv_set < 0) uv_set = tex_coord;
+    return out;
+  }
+
+  // pbrMetallicRoughness as the spec's Cook-Torrance (glTF 2.0, appendix B),
+  // or KHR_materials_pbrSpecularGlossiness converted to it.
   Material material(int index) {
     const tinygltf::Material& m = model_.materials[std::size_t(index)];
     std::string where = "materials[" + std::to_string(index) + "]";
@@ -311,20 +398,143 @@ class GltfReader {
     if (pbr.baseColorFactor.size() >= 3)
       base = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]),
               float(pbr.baseColorFactor[2])};
-    if (!is_finite(base) || base.x < 0 || base.y < 0 || base.z < 0)
-      fail(where + ".baseColorFactor", "must be finite and >= 0");
     MaterialCoefficients c;
-    c.base_color = base;
     c.metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
     c.roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
     Material out;
+    int uv_set = -1;  // the first map's set
+    out.texture = texture_map(pbr.baseColorTexture, true, where + ".baseColorTexture", uv_set);
+    out.metallic_roughness = texture_map(pbr.metallicRoughnessTexture, false,
+                                         where + ".metallicRoughnessTexture", uv_set);
+    auto gloss = m.extensions.find("KHR_materials_pbrSpecularGlossiness");
+    if (gloss != m.extensions.end())
+      specular_glossiness(gloss->second, where + ".extensions.KHR_materials_pbrSpecularGlossiness",
+                          base, c, out, uv_set);
+    if (!is_finite(base) || base.x < 0 || base.y < 0 || base.z < 0)
+      fail(where + ".baseColorFactor", "must be finite and >= 0");
+    c.base_color = base;
     out.name = m.name.empty() ? where : m.name;
     out.brdf = CookTorrance::from(c);
     out.ka = base;  // spec: Cook-Torrance's ka defaults to base_color
     out.double_sided = m.doubleSided;
-    out.texture_map = texture(pbr.baseColorTexture.index, true, where + ".baseColorTexture");
-    out.normal_map_image = texture(m.normalTexture.index, false, where + ".normalTexture");
+    out.normal_map = texture_map(m.normalTexture, false, where + ".normalTexture", uv_set);
+    uv_sets_.push_back(std::max(uv_set, 0));
     return out;
+  }
+
+  // KHR_materials_pbrSpecularGlossiness as metallic-roughness, by the
+  // conversion in Khronos's glTF-Sample-Viewer and gltf-pipeline: roughness
+  // = 1 - glossiness; metallic solved from the perceived brightness of the
+  // diffuse and specular colours (with dielectric F0 = 0.04); base colour
+  // blended from both. The diffuse texture is the colour map;
+  // specularGlossinessTexture is not read (documented).
+  void specular_glossiness(const tinygltf::Value& e, const std::string& where, Rgb& base,
+                           MaterialCoefficients& c, Material& out, int& uv_set) {
+    auto colour = [&](const char* key, Rgb fallback) {
+      if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() < 3) return fallback;
+      const tinygltf::Value& v = e.Get(key);
+      return Rgb{float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()),
+                 float(v.Get(2).GetNumberAsDouble())};
+    };
+    Rgb diffuse = colour("diffuseFactor", {1, 1, 1});
+    Rgb specular = colour("specularFactor", {1, 1, 1});
+    float glossiness =
+        e.Has("glossinessFactor") ? float(e.Get("glossinessFactor").GetNumberAsDouble()) : 1.0f;
+    if (!is_finite(diffuse) || !is_finite(specular) || !std::isfinite(glossiness))
+      fail(where, "factors must be finite");
+    auto brightness = [](Rgb v) {
+      return std::sqrt(0.299f * v.x * v.x + 0.587f * v.y * v.y + 0.114f * v.z * v.z);
+    };
+    constexpr float kDielectric = 0.04f;
+    float max_specular = std::max({specular.x, specular.y, specular.z});
+    float d = brightness(diffuse), s = brightness(specular);
+    float metallic = 0;
+    if (s >= kDielectric) {
+      float a = kDielectric;
+      float b = d * (1 - max_specular) / (1 - kDielectric) + s - 2 * kDielectric;
+      float cc = kDielectric - s;
+      metallic =
+          std::clamp((-b + std::sqrt(std::max(b * b - 4 * a * cc, 0.0f))) / (2 * a), 0.0f, 1.0f);
+    }
+    Rgb from_diffuse =
+        diffuse * ((1 - max_specular) / (1 - kDielectric) / std::max(1 - metallic, 1e-4f));
+    Rgb from_specular = (specular - Rgb{1, 1, 1} * (kDielectric * (1 - metallic))) *
+                        (1 / std::max(metallic, 1e-4f));
+    base = clamp01(lerp(from_diffuse, from_specular, metallic * metallic));
+    c.metallic = metallic;
+    c.roughness = std::clamp(1 - glossiness, 0.0f, 1.0f);
+    out.metallic_roughness = {};
+    if (e.Has("diffuseTexture") && e.Get("diffuseTexture").Has("index")) {
+      tinygltf::TextureInfo info;
+      const tinygltf::Value& t = e.Get("diffuseTexture");
+      info.index = t.Get("index").GetNumberAsInt();
+      if (t.Has("texCoord")) info.texCoord = t.Get("texCoord").GetNumberAsInt();
+      out.texture = texture_map(info, true, where + ".diffuseTexture", uv_set);
+    }
+  }
+
+  // glTF 2.0, 3.10: the first perspective camera, looking down the node's -z
+  // with +y up. Its aspect ratio gives way to the image's; no zfar (an
+  // infinite projection) leaves the far plane to the scene's framing.
+  void camera(int index, const Mat4& world, const std::string& where) {
+    if (index >= int(model_.cameras.size())) fail(where, "no such camera");
+    const tinygltf::Camera& cam = model_.cameras[std::size_t(index)];
+    if (out_.camera || cam.type != "perspective") return;
+    const auto& p = cam.perspective;
+    if (!(p.yfov > 0 && p.yfov < kPi) || !(p.znear > 0))
+      fail(where, "a perspective camera needs yfov in (0, pi) and znear > 0");
+    Transform t(world);
+    Camera c;
+    c.position = t.point({0, 0, 0});
+    c.target = c.position + normalize(t.vector({0, 0, -1}));
+    c.up = normalize(t.vector({0, 1, 0}));
+    c.fov_y = float(p.yfov * 180 / kPi);
+    c.near = float(p.znear);
+    c.far = p.zfar > p.znear ? float(p.zfar) : c.near * 1e5f;
+    if (!is_finite(c.target) || !is_finite(c.up) || dot(c.up, c.up) == 0)
+      fail(where, "the camera's node transform is degenerate");
+    out_.camera = c;
+  }
+
+  // KHR_lights_punctual: a light at the node, shining down its -z. Intensity
+  // scales the colour as the spec's I_light (candela for point and spot,
+  // lux for directional, read as plain multipliers); point and spot lights
+  // fall off with 1/d^2 and the range window; the spot's inner and outer
+  // cone angles are its inner_cutoff and cutoff.
+  void light(int index, const Mat4& world, const std::string& where) {
+    if (index < 0 || index >= int(model_.lights.size())) fail(where, "no such light");
+    const tinygltf::Light& l = model_.lights[std::size_t(index)];
+    Rgb colour{1, 1, 1};
+    if (l.color.size() >= 3) colour = {float(l.color[0]), float(l.color[1]), float(l.color[2])};
+    Rgb radiance = colour * float(l.intensity);
+    if (!is_finite(radiance) || radiance.x < 0 || radiance.y < 0 || radiance.z < 0)
+      fail(where, "color and intensity must be finite and >= 0");
+    Transform t(world);
+    Vec3 position = t.point({0, 0, 0});
+    Vec3 direction = normalize(t.vector({0, 0, -1}));
+    if (!(dot(direction, direction) > 0)) fail(where, "the light's node transform is degenerate");
+    Attenuation inverse_square{0, 0, 1, std::max(float(l.range), 0.0f)};
+    Light out;
+    if (l.type == "directional") {
+      out.kind = DirectionalLight{-direction, radiance};
+    } else if (l.type == "point") {
+      out.kind = PointLight{position, radiance, inverse_square};
+    } else if (l.type == "spot") {
+      float outer = float(l.spot.outerConeAngle), inner = float(l.spot.innerConeAngle);
+      if (!(outer > 0 && outer <= kPi / 2) || !(inner >= 0 && inner < outer))
+        fail(where, "spot cones need 0 <= innerConeAngle < outerConeAngle <= pi/2");
+      SpotLight spot;
+      spot.position = position;
+      spot.axis = direction;
+      spot.radiance = radiance;
+      spot.attenuation = inverse_square;
+      spot.cos_cutoff = std::cos(outer);
+      spot.cos_inner_cutoff = std::cos(inner);
+      out.kind = spot;
+    } else {
+      fail(where, "unknown light type \"" + l.type + "\"");
+    }
+    out_.lights.push_back(out);
   }
 
   const tinygltf::Model& model_;
@@ -332,6 +542,7 @@ class GltfReader {
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
+  std::vector<int> uv_sets_;  // per material: the TEXCOORD_n its maps read
 };
 
 }  // namespace

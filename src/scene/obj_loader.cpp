@@ -98,11 +98,11 @@ Material convert(const tinyobj::material_t& m, const MtlReader& reader,
     std::replace(tex.begin(), tex.end(), '\\', '/');
     return tex.empty() ? std::string() : (folder / tex).lexically_normal().string();
   };
-  out.texture = map_path(m.diffuse_texname);
-  out.bump = map_path(m.bump_texname);
+  out.texture.path = map_path(m.diffuse_texname);
+  out.bump.path = map_path(m.bump_texname);
   out.bump_scale = float(m.bump_texopt.bump_multiplier);
-  out.normal_map = map_path(m.normal_texname);
-  out.specular_map = map_path(m.specular_texname);
+  out.normal_map.path = map_path(m.normal_texname);
+  out.specular_map.path = map_path(m.specular_texname);
   return out;
 }
 

@@ -16,6 +16,10 @@ struct LoadedModel {
   };
   std::vector<Part> parts;  // one per material, in order of first use
   std::vector<Material> materials;
+  // What a glTF file can also hold: its first perspective camera and its
+  // KHR_lights_punctual lights, used when the file is rendered on its own.
+  std::optional<Camera> camera;
+  std::vector<Light> lights;
 };
 
 // Polygons are fan-triangulated (v0, vk, vk+1); missing vertex normals are

@@ -13,6 +13,7 @@
 #include "scene/json_object.h"
 #include "scene/obj_loader.h"
 #include "scene/primitives.h"
+#include "scene/tangents.h"
 
 namespace illum {
 
@@ -169,19 +170,21 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
     std::optional<std::string> p = o.optional_string(key);
     return p ? (base_dir / *p).string() : std::string();
   };
-  m.texture = path_key("texture");
-  m.bump = path_key("bump");
-  m.bump_scale = o.number("bump_scale", 1);
-  m.normal_map = path_key("normal_map");
-  m.specular_map = path_key("specular_map");
-  // Extensions: the colour map's sampler. Defaults as glTF's "auto" sampler.
-  m.texture_sampler.filter = choice(o, "texture_filter", TextureFilter::trilinear,
-                                    {{"nearest", TextureFilter::nearest},
-                                     {"bilinear", TextureFilter::bilinear},
-                                     {"trilinear", TextureFilter::trilinear}});
-  m.texture_sampler.wrap = choice(
+  // Extensions: the maps' sampler. Defaults as glTF's "auto" sampler.
+  Sampler sampler;
+  sampler.filter = choice(o, "texture_filter", TextureFilter::trilinear,
+                          {{"nearest", TextureFilter::nearest},
+                           {"bilinear", TextureFilter::bilinear},
+                           {"trilinear", TextureFilter::trilinear}});
+  sampler.wrap_u = sampler.wrap_v = choice(
       o, "texture_wrap", WrapMode::repeat,
       {{"repeat", WrapMode::repeat}, {"clamp", WrapMode::clamp}, {"mirror", WrapMode::mirror}});
+  auto map_key = [&](const char* key) { return TextureMap{path_key(key), nullptr, sampler, {}}; };
+  m.texture = map_key("texture");
+  m.bump = map_key("bump");
+  m.bump_scale = o.number("bump_scale", 1);
+  m.normal_map = map_key("normal_map");
+  m.specular_map = map_key("specular_map");
   o.finish();
   return m;
 }
@@ -240,16 +243,8 @@ Mesh parse_primitive(JsonObject& o, const std::string& kind) {
 
 // Reverses every triangle: a mirroring transform (negative determinant) turns
 // counter-clockwise faces clockwise, and glTF 2.0 (section 3.7.4) flips them back.
-bool mirrors(const Transform& t) {
-  const Mat4& m = t.matrix();
-  float det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
-              m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
-              m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-  return det < 0;
-}
-
 std::shared_ptr<const Mesh> with_winding_for(std::shared_ptr<const Mesh> mesh, const Transform& t) {
-  if (!mirrors(t)) return mesh;
+  if (!t.mirrors()) return mesh;
   auto flipped = std::make_shared<Mesh>(*mesh);
   for (std::size_t i = 0; i + 2 < flipped->indices.size(); i += 3)
     std::swap(flipped->indices[i + 1], flipped->indices[i + 2]);
@@ -326,10 +321,13 @@ class SceneParser {
       return cached->second;
     };
     // Maps the file named by path; a glTF loader's maps (no path) are kept.
-    if (!m.texture.empty()) m.texture_map = load(m.texture, true, "texture");
-    if (!m.bump.empty()) m.bump_map = load(m.bump, false, "bump");
-    if (!m.normal_map.empty()) m.normal_map_image = load(m.normal_map, false, "normal_map");
-    if (!m.specular_map.empty()) m.specular_map_image = load(m.specular_map, true, "specular_map");
+    auto load_map = [&](TextureMap& map, bool srgb, const char* key) {
+      if (!map.path.empty()) map.image = load(map.path, srgb, key);
+    };
+    load_map(m.texture, true, "texture");
+    load_map(m.bump, false, "bump");
+    load_map(m.normal_map, false, "normal_map");
+    load_map(m.specular_map, true, "specular_map");
   }
 
   void parse_object(JsonObject o) {
@@ -368,6 +366,10 @@ class SceneParser {
     if (cached == models_.end()) {
       LoadedModel model =
           ext == ".obj" ? load_obj(path, path.string()) : load_gltf(path, path.string());
+      if (models_.empty()) {
+        first_model_camera_ = model.camera;
+        first_model_lights_ = model.lights;
+      }
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
       for (Material& m : model.materials) {
@@ -384,7 +386,17 @@ class SceneParser {
   }
 
   void add(std::shared_ptr<const Mesh> mesh, uint32_t material, const Transform& transform) {
+    if (scene_.materials[material].normal_map && mesh->tangents.empty() && !mesh->uvs.empty())
+      mesh = with_tangents(mesh);
     scene_.instances.push_back({with_winding_for(std::move(mesh), transform), material, transform});
+  }
+
+  // The mesh with MikkTSpace tangents for normal maps, made once per mesh
+  // (in object space, before a mirroring transform reverses its winding).
+  std::shared_ptr<const Mesh> with_tangents(const std::shared_ptr<const Mesh>& mesh) {
+    auto& cached = tangent_meshes_[mesh.get()];
+    if (!cached) cached = std::make_shared<const Mesh>(with_generated_tangents(*mesh));
+    return cached;
   }
 
   struct Cached {
@@ -401,6 +413,13 @@ class SceneParser {
   std::map<std::string, uint32_t> material_index_;
   std::map<std::string, Cached> models_;
   std::map<std::string, std::shared_ptr<const Texture>> textures_;
+  std::map<const Mesh*, std::shared_ptr<const Mesh>> tangent_meshes_;
+
+ public:
+  // The first model file's own camera and lights (glTF), for a model
+  // rendered on its own.
+  std::optional<Camera> first_model_camera_;
+  std::vector<Light> first_model_lights_;
 };
 
 std::string line_and_column(std::string_view text, std::size_t byte) {
@@ -458,7 +477,10 @@ bool is_model_file(const fs::path& path) {
 Scene model_scene(const fs::path& model) {
   json doc = {{"format", "illum/1"}, {"objects", {{{"mesh", model.filename().string()}}}}};
   SceneParser parser(model.string(), model.parent_path());
-  return parser.parse(doc);
+  Scene scene = parser.parse(doc);
+  scene.camera = parser.first_model_camera_;
+  if (!parser.first_model_lights_.empty()) scene.lights = parser.first_model_lights_;
+  return scene;
 }
 
 Scene load_scene_file(const fs::path& path) {

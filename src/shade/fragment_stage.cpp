@@ -71,10 +71,10 @@ TangentFrame tangent_frame(const Draw& draw, const SetupTriangle& t) {
 // Blinn 1978: the surface displaced by h(u, v) along its normal n has the
 // normal P'_u x P'_v = P_u x P_v + h_u (n x P_v) + h_v (P_u x n), with h's
 // derivatives taken by central differences of the height map.
-Vec3 bump_normal(Vec3 n, const TangentFrame& f, const Texture& heights, float scale, Vec2 uv) {
-  const Texture::Level& top = heights.levels()[0];
-  const Sampler bilinear{WrapMode::repeat, TextureFilter::bilinear};
-  float du = 1.0f / float(top.width), dv = 1.0f / float(top.height);
+Vec3 bump_normal(Vec3 n, const TangentFrame& f, const TextureMap& map, float scale, Vec2 uv) {
+  const Texture& heights = *map.image;
+  const Sampler bilinear{map.sampler.wrap_u, map.sampler.wrap_v, TextureFilter::bilinear};
+  float du = 1.0f / float(heights.width()), dv = 1.0f / float(heights.height());
   auto h = [&](float u, float v) { return heights.sample({u, v}, 0, bilinear).x * scale; };
   float h_u = (h(uv.x + du, uv.y) - h(uv.x - du, uv.y)) / (2 * du);
   float h_v = (h(uv.x, uv.y + dv) - h(uv.x, uv.y - dv)) / (2 * dv);
@@ -82,15 +82,25 @@ Vec3 bump_normal(Vec3 n, const TangentFrame& f, const Texture& heights, float sc
   return normalize(base + cross(n, f.dp_dv) * h_u + cross(f.dp_du, n) * h_v);
 }
 
-// A tangent-space normal map (glTF 2.0, 3.9.3: +x along increasing u, +y
-// along increasing v - up the image -, +z the surface normal), the frame made
-// orthonormal around the shading normal n.
-Vec3 mapped_normal(Vec3 n, const TangentFrame& f, Rgb texel) {
-  Vec3 tangent = normalize(f.dp_du - n * dot(n, f.dp_du));
-  Vec3 bitangent = cross(n, tangent);
-  if (dot(bitangent, f.dp_dv) < 0) bitangent = -bitangent;  // mirrored uv
+// A tangent-space normal map (glTF 2.0, 3.9.3: +x along the tangent, +y
+// along cross(n, tangent) * handedness - up the image -, +z the surface
+// normal), the interpolated tangent made orthogonal to the shading normal n
+// (Gram-Schmidt), as MikkTSpace's per-pixel reconstruction does.
+Vec3 mapped_normal(Vec3 n, Vec4 tangent, Rgb texel) {
+  Vec3 t_axis = normalize(tangent.xyz() - n * dot(n, tangent.xyz()));
+  Vec3 b_axis = cross(n, t_axis) * tangent.w;
   Vec3 t = texel * 2.0f - Rgb{1, 1, 1};
-  return normalize(tangent * t.x + bitangent * t.y + n * t.z);
+  return normalize(t_axis * t.x + b_axis * t.y + n * t.z);
+}
+
+// The tangent at a pixel: the vertices' interpolated, or for a mesh without
+// tangents the triangle's dP/du with its handedness.
+Vec4 pixel_tangent(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w,
+                   const TangentFrame& f, Vec3 n, bool has_vertex_tangents) {
+  if (has_vertex_tangents)
+    return a.world_tangent * w.b[0] + b.world_tangent * w.b[1] + c.world_tangent * w.b[2];
+  float handedness = dot(cross(n, f.dp_du), f.dp_dv) < 0 ? -1.0f : 1.0f;
+  return {f.dp_du.x, f.dp_du.y, f.dp_du.z, handedness};
 }
 
 Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w) {
@@ -112,14 +122,18 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
   const Varyings& c = vertices.varyings(t.vertex[2]);
   const std::size_t shadowed = frame.shadowed_maps.size();
   const Material& material = *draw.material;
-  const Texture* texture = material.texture_map.get();
-  const Texture* specular_map = material.specular_map_image.get();
   // Bump and normal maps change the normal where the equation is evaluated
   // per pixel: Phong shading (Gouraud and flat light vertices and faces).
   TangentFrame frame_uv;
-  if (frame.shading == ShadingModel::phong && (material.bump_map || material.normal_map_image))
+  if (frame.shading == ShadingModel::phong && (material.bump || material.normal_map))
     frame_uv = tangent_frame(draw, t);
   const bool perturbs = frame_uv.valid;
+  // A textured Cook-Torrance material is evaluated per pixel with its texels
+  // (the base colour tints metals' F0 too); elsewhere texels scale the parts.
+  const bool per_pixel_brdf = frame.shading == ShadingModel::phong &&
+                              std::holds_alternative<CookTorrance>(material.brdf) &&
+                              (material.texture || material.metallic_roughness);
+  CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
   for (int i = 0; i < count; ++i) {
     const int sx = fragments[i].sx, sy = fragments[i].sy;
     Weights w = perspective_weights(t, sx, sy);
@@ -134,27 +148,33 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       normal[i] = t.back_facing ? -n : n;
     }
     texel[i] = specular_texel[i] = {1, 1, 1};
-    if (texture || specular_map || perturbs) {
+    if (material.has_colour_maps() || perturbs || per_pixel_brdf) {
       // The level of detail from the change of uv to the next sample right
       // and down, evaluated on the triangle's plane (GL 4.6, section 8.14.1).
       Vec2 uv = interpolate_uv(a, b, c, w);
       Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy));
       Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1));
       Vec2 du{right.x - uv.x, right.y - uv.y}, dv{down.x - uv.x, down.y - uv.y};
-      if (texture) texel[i] = texture->sample(uv, texture->lod(du, dv), material.texture_sampler);
-      if (specular_map)
-        specular_texel[i] =
-            specular_map->sample(uv, specular_map->lod(du, dv), material.texture_sampler);
+      if (material.texture) texel[i] = material.texture.sample(uv, du, dv);
+      if (material.specular_map) specular_texel[i] = material.specular_map.sample(uv, du, dv);
+      if (brdf_texels) {
+        brdf_texels->base_color[i] = texel[i];
+        texel[i] = {1, 1, 1};
+        Rgb mr = material.metallic_roughness ? material.metallic_roughness.sample(uv, du, dv)
+                                             : Rgb{1, 1, 1};
+        brdf_texels->roughness[i] = mr.y;
+        brdf_texels->metallic[i] = mr.z;
+      }
       if (perturbs) {
         // Bump and normal maps act on the front side's normal, then the side
         // being lit is chosen again.
         Vec3 n = t.back_facing ? -normal[i] : normal[i];
-        if (material.normal_map_image) {
-          const Texture& map = *material.normal_map_image;
-          n = mapped_normal(n, frame_uv, map.sample(uv, map.lod(du, dv), material.texture_sampler));
+        if (material.normal_map) {
+          Vec4 tangent =
+              pixel_tangent(a, b, c, w, frame_uv, n, !draw.instance->mesh->tangents.empty());
+          n = mapped_normal(n, tangent, material.normal_map.sample(uv, du, dv));
         }
-        if (material.bump_map)
-          n = bump_normal(n, frame_uv, *material.bump_map, material.bump_scale, uv);
+        if (material.bump) n = bump_normal(n, frame_uv, material.bump, material.bump_scale, uv);
         normal[i] = t.back_facing ? -n : n;
       }
     }
@@ -181,7 +201,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       BatchArray<Rgb> diffuse, specular;
       illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
                        shadowed ? std::span<const float* const>(scratch.light_visibility)
-                                : std::span<const float* const>());
+                                : std::span<const float* const>(),
+                       brdf_texels);
       // Spec: the texel multiplies k_d and k_a.
       for (int i = 0; i < count; ++i)
         lit[i] = texel[i] * diffuse[i] + specular_texel[i] * specular[i];

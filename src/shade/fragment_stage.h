@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "raster/rasterizer.h"
+#include "shade/illumination.h"
 
 namespace illum {
 
@@ -19,6 +20,7 @@ struct ShadingScratch {
   // Flat shading's colour at the centroid, split for texturing: [0] ambient
   // and the unshadowed lights, [1 + j] shadowed light j.
   std::vector<Rgb> flat_diffuse, flat_specular;
+  CookTorranceTexels brdf_texels;  // a textured Cook-Torrance material's, per pixel
 };
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace illum {
 
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
-                LightSums& out, std::span<const float* const> visibility) {
+                LightSums& out, std::span<const float* const> visibility,
+                const CookTorranceTexels* texels) {
   const int n = surface.count;
   for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
   std::visit(
@@ -17,12 +19,22 @@ void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBa
                      lights[l].kind);
           if (l < visibility.size() && visibility[l])
             for (int i = 0; i < n; ++i) incident.arriving[i] *= visibility[l][i];
-          for (int i = 0; i < n; ++i) {
+          auto add = [&](const auto& at_point, int i) {
             Reflectance r =
-                model.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
+                at_point.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
             out.diffuse[i] += incident.arriving[i] * r.diffuse;
             out.specular[i] += incident.arriving[i] * r.specular;
+          };
+          if constexpr (std::is_same_v<std::decay_t<decltype(model)>, CookTorrance>) {
+            if (texels) {
+              for (int i = 0; i < n; ++i)
+                add(model.textured(texels->base_color[i], texels->roughness[i],
+                                   texels->metallic[i]),
+                    i);
+              continue;
+            }
           }
+          for (int i = 0; i < n; ++i) add(model, i);
         }
       },
       brdf);
@@ -30,12 +42,12 @@ void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBa
 
 void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
                       const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
-                      std::span<const float* const> visibility) {
+                      std::span<const float* const> visibility, const CookTorranceTexels* texels) {
   LightSums sums;
-  sum_lights(lights, material.brdf, surface, sums, visibility);
+  sum_lights(lights, material.brdf, surface, sums, visibility, texels);
   Rgb ambient_term = ambient * material.ka;
   for (int i = 0; i < surface.count; ++i) {
-    diffuse[i] = ambient_term + sums.diffuse[i];
+    diffuse[i] = (texels ? ambient_term * texels->base_color[i] : ambient_term) + sums.diffuse[i];
     specular[i] = sums.specular[i];
   }
 }

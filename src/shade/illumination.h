@@ -25,18 +25,32 @@ struct LightSums {
   BatchArray<Rgb> specular;
 };
 
+// The texels a textured Cook-Torrance material reads at each point, for
+// per-pixel evaluation (CookTorrance::textured): base colour, and the
+// metallic-roughness map's roughness (green) and metallic (blue).
+struct CookTorranceTexels {
+  BatchArray<Rgb> base_color;
+  BatchArray<float> roughness;
+  BatchArray<float> metallic;
+};
+
 // Dispatches once per light and once on the material's model for the whole
 // batch: no per-pixel switch on types. visibility[i], when given and not
 // null, scales light i's light at each point: its lit fraction (shadows).
+// With `texels`, a Cook-Torrance model is evaluated with each point's texels.
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
-                LightSums& out, std::span<const float* const> visibility = {});
+                LightSums& out, std::span<const float* const> visibility = {},
+                const CookTorranceTexels* texels = nullptr);
 
 // The equation split as texturing needs it (spec, "Gouraud with a texture"):
 // diffuse = I_a k_a + the lights' diffuse terms, which a texel multiplies, and
-// specular = the lights' specular terms, added after. Unclamped.
+// specular = the lights' specular terms, added after. Unclamped. With
+// `texels` (a Cook-Torrance material), they are already in both parts: the
+// base-colour texel multiplies k_a and the model.
 void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
                       const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
-                      std::span<const float* const> visibility = {});
+                      std::span<const float* const> visibility = {},
+                      const CookTorranceTexels* texels = nullptr);
 
 // I for each point of the batch, unclamped.
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,

@@ -47,20 +47,23 @@ Texture::Texture(int width, int height, std::vector<Rgb> texels) {
   }
 }
 
-Rgb Texture::nearest(const Level& level, Vec2 uv, WrapMode wrap) const {
+Rgb Texture::nearest(const Level& level, Vec2 uv, const Sampler& sampler) const {
   // v runs up the image, rows down it.
   int i = int(std::floor(uv.x * float(level.width)));
   int j = int(std::floor((1 - uv.y) * float(level.height)));
-  return level.at(wrap_index(i, level.width, wrap), wrap_index(j, level.height, wrap));
+  return level.at(wrap_index(i, level.width, sampler.wrap_u),
+                  wrap_index(j, level.height, sampler.wrap_v));
 }
 
-Rgb Texture::bilinear(const Level& level, Vec2 uv, WrapMode wrap) const {
+Rgb Texture::bilinear(const Level& level, Vec2 uv, const Sampler& sampler) const {
   float x = uv.x * float(level.width) - 0.5f, y = (1 - uv.y) * float(level.height) - 0.5f;
   float fx = std::floor(x), fy = std::floor(y);
   int i0 = int(fx), j0 = int(fy);
   float a = x - fx, b = y - fy;
-  int ia = wrap_index(i0, level.width, wrap), ib = wrap_index(i0 + 1, level.width, wrap);
-  int ja = wrap_index(j0, level.height, wrap), jb = wrap_index(j0 + 1, level.height, wrap);
+  int ia = wrap_index(i0, level.width, sampler.wrap_u);
+  int ib = wrap_index(i0 + 1, level.width, sampler.wrap_u);
+  int ja = wrap_index(j0, level.height, sampler.wrap_v);
+  int jb = wrap_index(j0 + 1, level.height, sampler.wrap_v);
   return (level.at(ia, ja) * (1 - a) + level.at(ib, ja) * a) * (1 - b) +
          (level.at(ia, jb) * (1 - a) + level.at(ib, jb) * a) * b;
 }
@@ -68,22 +71,22 @@ Rgb Texture::bilinear(const Level& level, Vec2 uv, WrapMode wrap) const {
 Rgb Texture::sample(Vec2 uv, float lod, const Sampler& sampler) const {
   switch (sampler.filter) {
     case TextureFilter::nearest:
-      return nearest(levels_[0], uv, sampler.wrap);
+      return nearest(levels_[0], uv, sampler);
     case TextureFilter::bilinear:
-      return bilinear(levels_[0], uv, sampler.wrap);
+      return bilinear(levels_[0], uv, sampler);
     case TextureFilter::trilinear:
       break;
   }
   // GL_LINEAR_MIPMAP_LINEAR, with GL_LINEAR for magnification (lod <= 0).
   const float top = float(levels_.size() - 1);
-  if (!(lod > 0)) return bilinear(levels_[0], uv, sampler.wrap);
+  if (!(lod > 0)) return bilinear(levels_[0], uv, sampler);
   float l = std::min(lod, top);
   int l0 = int(std::floor(l));
   int l1 = std::min(l0 + 1, int(top));
   float f = l - float(l0);
-  Rgb c0 = bilinear(levels_[std::size_t(l0)], uv, sampler.wrap);
+  Rgb c0 = bilinear(levels_[std::size_t(l0)], uv, sampler);
   if (f == 0 || l1 == l0) return c0;
-  return c0 * (1 - f) + bilinear(levels_[std::size_t(l1)], uv, sampler.wrap) * f;
+  return c0 * (1 - f) + bilinear(levels_[std::size_t(l1)], uv, sampler) * f;
 }
 
 float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {

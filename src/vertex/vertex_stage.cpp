@@ -79,6 +79,13 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
       out.world_position = p;
       out.world_normal = world_from_object.normal(mesh.normals[i]);
       out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
+      if (!mesh.tangents.empty()) {
+        // Tangents go by the matrix (they lie in the surface); a mirror
+        // reverses the frame's handedness.
+        const Vec4& t = mesh.tangents[i];
+        Vec3 world = normalize(world_from_object.vector(t.xyz()));
+        out.world_tangent = {world.x, world.y, world.z, world_from_object.mirrors() ? -t.w : t.w};
+      }
     }
     if (gouraud)
       for (std::size_t b = w.begin; b < w.end; b += kBatchSize)

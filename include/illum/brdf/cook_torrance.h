@@ -52,6 +52,15 @@ struct CookTorrance {
     return {c.base_color, std::max(c.roughness * c.roughness, 1e-3f), c.metallic};
   }
 
+  // The model at a point of a textured material (glTF 2.0, 3.9.2): the
+  // base-colour texel times base_color, the metallic-roughness texel's green
+  // times roughness and blue times metallic.
+  CookTorrance textured(Rgb base_texel, float roughness_texel, float metallic_texel) const {
+    float roughness = std::sqrt(alpha) * roughness_texel;
+    return {base_color * base_texel, std::max(roughness * roughness, 1e-3f),
+            metallic * metallic_texel};
+  }
+
   Rgb f0() const { return lerp(Rgb{0.04f, 0.04f, 0.04f}, base_color, metallic); }
 
   Reflectance reflect(Vec3 n, Vec3 s, Vec3 v) const {

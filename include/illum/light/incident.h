@@ -4,18 +4,30 @@
 // illumination equation in docs/../spec: scene-format.md).
 #pragma once
 
+#include <algorithm>
+
 #include "illum/math.h"
 
 namespace illum {
 
 class JsonObject;
 
-// Shared keys of the positioned lights. attenuation = [k_c, k_l, k_q].
+// Shared keys of the positioned lights. attenuation = [k_c, k_l, k_q]; the
+// extension `range` (glTF's KHR_lights_punctual) fades the light to 0 there.
 struct Attenuation {
   float constant = 1, linear = 0, quadratic = 0;
+  float range = 0;  // 0: unbounded
 
-  // Lecture: f_att ~ 1/d; spec: f_att = 1 / (k_c + k_l d + k_q d^2).
-  float factor(float d) const { return 1.0f / (constant + linear * d + quadratic * d * d); }
+  // Lecture: f_att ~ 1/d; spec: f_att = 1 / (k_c + k_l d + k_q d^2); with a
+  // range, times KHR_lights_punctual's window clamp(1 - (d / range)^4, 0, 1).
+  float factor(float d) const {
+    float f = 1.0f / (constant + linear * d + quadratic * d * d);
+    if (range > 0) {
+      float r = d / range, r2 = r * r;
+      f *= std::clamp(1 - r2 * r2, 0.0f, 1.0f);
+    }
+    return f;
+  }
 };
 
 // Upper bound of the batches that lights and BRDFs work on at once.

@@ -1,0 +1,248 @@
+// glTF 2.0 import beyond geometry: tangents, samplers, KHR_texture_transform,
+// cameras, KHR_lights_punctual, specular-glossiness; on Debian's
+// assimp-testmodels and on small files written here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "illum/error.h"
+#include "illum/scene_loader.h"
+#include "scene/gltf_loader.h"
+#include "test_support.h"
+
+namespace illum {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kModels = fs::path(ILLUM_ASSIMP_MODELS) / "glTF2";
+
+// RFC 4648 base64, for the data URI of a buffer written by a test.
+std::string base64(const std::vector<float>& floats) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string bytes(floats.size() * 4, '\0');
+  std::memcpy(bytes.data(), floats.data(), bytes.size());
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    uint32_t n = uint32_t(uint8_t(bytes[i])) << 16;
+    if (i + 1 < bytes.size()) n |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+    if (i + 2 < bytes.size()) n |= uint32_t(uint8_t(bytes[i + 2]));
+    out += digits[n >> 18 & 63];
+    out += digits[n >> 12 & 63];
+    out += i + 1 < bytes.size() ? digits[n >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? digits[n & 63] : '=';
+  }
+  return out;
+}
+
+// One triangle in the x-y plane at node 0, facing +z, with normals and the
+// given tangents (4 per vertex) and `extra` spliced into the top-level
+// object (cameras, lights, nodes, extensions).
+fs::path write_triangle_gltf(const std::string& name, const std::string& nodes,
+                             const std::string& extra,
+                             std::vector<float> tangents = {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}) {
+  std::vector<float> data = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  data.insert(data.end(), tangents.begin(), tangents.end());
+  std::string json = R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 120, "uri": "data:application/octet-stream;base64,)" +
+                     base64(data) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 72, "byteLength": 48}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+                  {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC4"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2}}]}],
+    "scenes": [{"nodes": [0)" +
+                     (nodes.empty() ? "" : ", " + nodes) + R"(]}],
+    )" + extra + "}";
+  fs::path path = test::output_dir() / "gltf" / name;
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << json;
+  return path;
+}
+
+TEST(Gltf, TangentsGoToWorldSpaceAndAMirrorFlipsTheirHandedness) {
+  // Node 0 swaps x and y (a mirror): the tangent +x goes to +y and the
+  // handedness flips.
+  fs::path path = write_triangle_gltf(
+      "tangents.gltf", "",
+      R"("nodes": [{"mesh": 0, "matrix": [0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}])",
+      {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, -1});
+  LoadedModel model = load_gltf(path, "t");
+  const Mesh& mesh = model.parts.at(0).mesh;
+  ASSERT_EQ(mesh.tangents.size(), 3u);
+  test::expect_near(mesh.tangents[0].xyz(), {0, 1, 0});
+  EXPECT_EQ(mesh.tangents[0].w, -1);
+  EXPECT_EQ(mesh.tangents[2].w, 1);
+}
+
+TEST(Gltf, TangentsAlongTheNormalAreDroppedForGeneratedOnes) {
+  // AnimatedMorphCube's file gives 8 of its 24 tangents parallel to their
+  // normals: no frame, so the loader leaves tangents to MikkTSpace.
+  LoadedModel model = load_gltf(
+      kModels / "glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf", "cube");
+  ASSERT_FALSE(model.parts.empty());
+  EXPECT_TRUE(model.parts[0].mesh.tangents.empty());
+  fs::path path = write_triangle_gltf("parallel.gltf", "", R"("nodes": [{"mesh": 0}])",
+                                      {0, 0, 1, 1, 1, 0, 0, 1, 1, 0, 0, 1});
+  EXPECT_TRUE(load_gltf(path, "p").parts.at(0).mesh.tangents.empty());
+}
+
+TEST(Gltf, SamplersMapToFiltersAndPerAxisWraps) {
+  // BoxTextured: NEAREST_MIPMAP_LINEAR, wrapS mirrored, wrapT clamp.
+  LoadedModel box = load_gltf(kModels / "BoxTextured-glTF/BoxTextured.gltf", "box");
+  const Sampler& s = box.materials.at(0).texture.sampler;
+  EXPECT_EQ(s.filter, TextureFilter::trilinear);
+  EXPECT_EQ(s.wrap_u, WrapMode::mirror);
+  EXPECT_EQ(s.wrap_v, WrapMode::clamp);
+  // TextureTransformTest: LINEAR without mip-maps, clamp both ways.
+  LoadedModel arrows =
+      load_gltf(kModels / "textureTransform/TextureTransformTest.gltf", "transforms");
+  const Sampler& t = arrows.materials.at(0).texture.sampler;
+  EXPECT_EQ(t.filter, TextureFilter::bilinear);
+  EXPECT_EQ(t.wrap_u, WrapMode::clamp);
+  EXPECT_EQ(t.wrap_v, WrapMode::clamp);
+}
+
+TEST(Gltf, TextureTransformFollowsTheExtensionInGltfUvSpace) {
+  LoadedModel model =
+      load_gltf(kModels / "textureTransform/TextureTransformTest.gltf", "transforms");
+  // The extension's formula in glTF's uv space (v down), written out here;
+  // illum's uv is (u, 1 - v).
+  auto expected = [](Vec2 uv_illum, double ox, double oy, double r, double sx, double sy) {
+    double u = uv_illum.x, v = 1 - uv_illum.y;
+    double su = u * sx, sv = v * sy;
+    double ru = std::cos(r) * su + std::sin(r) * sv, rv = -std::sin(r) * su + std::cos(r) * sv;
+    return Vec2{float(ru + ox), float(1 - (rv + oy))};
+  };
+  struct Case {
+    std::string name;
+    double ox, oy, r, sx, sy;
+  };
+  std::vector<Case> cases = {{"Offset U", 0.5, 0, 0, 1, 1},
+                             {"Offset V", 0, 0.5, 0, 1, 1},
+                             {"Rotation", 0, 0, 0.39269908169872414, 1, 1},
+                             {"Scale", 0, 0, 0, 1.5, 1.5},
+                             {"All", -0.2, -0.1, 0.3, 1.5, 1.5}};
+  for (const Case& c : cases) {
+    const Material* m = nullptr;
+    for (const Material& candidate : model.materials)
+      if (candidate.name == c.name) m = &candidate;
+    ASSERT_NE(m, nullptr) << c.name;
+    for (Vec2 uv : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0.3f, 0.8f}, Vec2{1, 1}}) {
+      Vec2 got = m->texture.transform.apply(uv), want = expected(uv, c.ox, c.oy, c.r, c.sx, c.sy);
+      EXPECT_NEAR(got.x, want.x, 1e-5) << c.name;
+      EXPECT_NEAR(got.y, want.y, 1e-5) << c.name;
+    }
+  }
+}
+
+TEST(Gltf, TheFirstPerspectiveCameraFramesAModelOfItsOwn) {
+  // Cameras.gltf: node 1 holds camera 0 (perspective, yfov 0.7) at (0.5, 0.5, 3).
+  Scene scene = model_scene(kModels / "cameras/Cameras.gltf");
+  ASSERT_TRUE(scene.camera);
+  test::expect_near(scene.camera->position, {0.5f, 0.5f, 3});
+  test::expect_near(scene.camera->target, {0.5f, 0.5f, 2});
+  test::expect_near(scene.camera->up, {0, 1, 0});
+  EXPECT_NEAR(scene.camera->fov_y, 0.7 * 180 / kPi, 1e-4);
+  EXPECT_NEAR(scene.camera->near, 0.01, 1e-6);
+  EXPECT_NEAR(scene.camera->far, 100, 1e-4);
+}
+
+TEST(Gltf, PunctualLightsBecomeTheSpecsLights) {
+  fs::path path = write_triangle_gltf("lights.gltf", "1, 2, 3",
+                                      R"("extensionsUsed": ["KHR_lights_punctual"],
+    "extensions": {"KHR_lights_punctual": {"lights": [
+      {"type": "directional", "color": [1, 0.5, 0.25], "intensity": 2},
+      {"type": "point", "intensity": 3, "range": 10},
+      {"type": "spot", "intensity": 4, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}}]}},
+    "nodes": [{"mesh": 0},
+      {"rotation": [-0.7071068, 0, 0, 0.7071068],
+       "extensions": {"KHR_lights_punctual": {"light": 0}}},
+      {"translation": [1, 2, 3], "extensions": {"KHR_lights_punctual": {"light": 1}}},
+      {"translation": [0, 0, 5], "extensions": {"KHR_lights_punctual": {"light": 2}}}])");
+  Scene scene = model_scene(path);
+  ASSERT_TRUE(scene.lights);
+  ASSERT_EQ(scene.lights->size(), 3u);
+  // Directional: the node's -z turned -90 degrees about x points down -y;
+  // the light comes from +y.
+  const auto& sun = std::get<DirectionalLight>((*scene.lights)[0].kind);
+  test::expect_near(sun.to_light, {0, 1, 0}, 1e-5f);
+  test::expect_near(sun.radiance, {2, 1, 0.5f});
+  const auto& bulb = std::get<PointLight>((*scene.lights)[1].kind);
+  test::expect_near(bulb.position, {1, 2, 3});
+  // Inverse square with the range window: 3 / d^2 (1 - (d / 10)^4).
+  EXPECT_NEAR(bulb.attenuation.factor(2) * 3, 3.0 / 4 * (1 - std::pow(0.2, 4)), 1e-6);
+  EXPECT_EQ(bulb.attenuation.factor(10), 0);
+  EXPECT_EQ(bulb.attenuation.factor(12), 0);
+  const auto& spot = std::get<SpotLight>((*scene.lights)[2].kind);
+  test::expect_near(spot.axis, {0, 0, -1});
+  // KHR_lights_punctual's smooth edge: full inside the inner cone, 0 outside
+  // the outer, t^2 between (t linear in the cosine).
+  EXPECT_FLOAT_EQ(spot.falloff(std::cos(0.1f)), 1);
+  EXPECT_FLOAT_EQ(spot.falloff(std::cos(0.6f)), 0);
+  float c = std::cos(0.35f);
+  float t = (c - std::cos(0.5f)) / (std::cos(0.2f) - std::cos(0.5f));
+  EXPECT_NEAR(spot.falloff(c), t * t, 1e-5);
+}
+
+TEST(Gltf, UnknownLightTypesAndBadConesFailWithTheirPath) {
+  fs::path path = write_triangle_gltf("bad_light.gltf", "1",
+                                      R"("extensions": {"KHR_lights_punctual": {"lights": [
+      {"type": "spot", "spot": {"innerConeAngle": 0.6, "outerConeAngle": 0.5}}]}},
+    "nodes": [{"mesh": 0}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}])");
+  try {
+    model_scene(path);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nodes[1].extensions.KHR_lights_punctual.light: spot "
+                                         "cones need 0 <= innerConeAngle < outerConeAngle"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Gltf, SpecularGlossinessConvertsToMetallicRoughness) {
+  // specular 0.2 grey, glossiness 1, white diffuse (its texture aside):
+  // the published conversion, worked out here: a = 0.04,
+  // b = 1 * (1 - 0.2) / 0.96 + 0.2 - 0.08, c = 0.04 - 0.2, metallic the
+  // positive root of a m^2 + b m + c.
+  LoadedModel model =
+      load_gltf(kModels / "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf", "sg");
+  const Material& m = model.materials.at(0);
+  const auto& ct = std::get<CookTorrance>(m.brdf);
+  double a = 0.04, b = 0.8 / 0.96 + 0.2 - 0.08, c = 0.04 - 0.2;
+  double metallic = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);
+  EXPECT_NEAR(ct.metallic, metallic, 1e-5);
+  EXPECT_NEAR(ct.alpha, 1e-3, 1e-9);  // roughness 0, alpha at its floor
+  EXPECT_TRUE(m.texture);
+}
+
+TEST(Gltf, MetallicTextureTintsTheHighlightPerPixel) {
+  // A metal's highlight takes the base-colour texel's colour under Phong
+  // shading (F0 = base colour): a red texel on a white metal gives a red
+  // highlight, where a texel scaling only the diffuse part would leave it white.
+  fs::path dir = test::output_dir() / "gltf";
+  Scene scene = test::scene_from(R"({"image": {"width": 64, "height": 64},
+    "camera": {"position": [0, 3, 0.001], "target": [0, 0, 0]},
+    "ambient": [0, 0, 0],
+    "lights": [{"type": "directional", "direction": [0, -1, 0]}],
+    "materials": {"m": {"model": "cook-torrance", "base_color": [1, 1, 1], "metallic": 1,
+                         "roughness": 0.3}},
+    "objects": [{"primitive": "plane", "material": "m", "transform": {"scale": 4}}]})");
+  auto red = std::make_shared<Texture>(1, 1, std::vector<Rgb>{{1, 0, 0}});
+  scene.materials.back().texture.image = red;
+  LinearImage image = test::render(scene);
+  Rgb centre = image.at(32, 32);
+  EXPECT_GT(centre.x, 0.2f);
+  EXPECT_LT(centre.y, 1e-4f);
+  EXPECT_LT(centre.z, 1e-4f);
+}
+
+}  // namespace
+}  // namespace illum
