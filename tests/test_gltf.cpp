@@ -244,5 +244,39 @@ TEST(Gltf, MetallicTextureTintsTheHighlightPerPixel) {
   EXPECT_LT(centre.z, 1e-4f);
 }
 
+TEST(VertexColors, ScaleTheDiffuseColourInEveryShadingModel) {
+  // Uniform vertex colours c on a white Lambert plane give the image of k_d =
+  // k_a = c (GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE).
+  auto scene_with = [](const char* kd) {
+    return test::scene_from(std::string(R"({"image": {"width": 48, "height": 32},
+      "camera": {"position": [0, 2, 2], "target": [0, 0, 0]},
+      "lights": [{"type": "point", "position": [0.5, 1, 0.5]}],
+      "materials": {"m": {"model": "lambert", "kd": )") +
+                            kd + R"(}},
+      "objects": [{"primitive": "plane", "material": "m", "transform": {"scale": 2}}]})");
+  };
+  for (const char* shading : {"flat", "gouraud", "phong"}) {
+    Scene colored = scene_with("[1, 1, 1]"), reference = scene_with("[1, 0.5, 0.25]");
+    colored.shading = reference.shading = shading == std::string("flat") ? ShadingModel::flat
+                                          : shading == std::string("gouraud")
+                                              ? ShadingModel::gouraud
+                                              : ShadingModel::phong;
+    reference.materials.back().ka = {1, 0.5f, 0.25f};
+    auto mesh = std::make_shared<Mesh>(*colored.instances[0].mesh);
+    mesh->colors.assign(mesh->positions.size(), {1, 0.5f, 0.25f});
+    colored.instances[0].mesh = mesh;
+    LinearImage a = test::render(colored), b = test::render(reference);
+    float worst = 0, sum = 0;
+    for (int y = 0; y < a.height; ++y)
+      for (int x = 0; x < a.width; ++x) {
+        Rgb d = a.at(x, y) - b.at(x, y);
+        worst = std::max({worst, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+        sum += b.at(x, y).y;
+      }
+    EXPECT_LT(worst, 1e-5f) << shading;
+    EXPECT_GT(sum, 10) << shading;  // the plane is lit and in view
+  }
+}
+
 }  // namespace
 }  // namespace illum

@@ -217,6 +217,26 @@ TEST(SceneJson, CookTorranceRoughnessHasAFloor) {
   EXPECT_FLOAT_EQ(std::get<CookTorrance>(s.materials[s.instances[0].material].brdf).alpha, 1e-3f);
 }
 
+TEST(SceneJson, CookTorranceDistributionAndLightExtensions) {
+  Scene s = scene_from(R"({"materials": {
+      "g": {"model": "cook-torrance"},
+      "b": {"model": "cook-torrance", "distribution": "beckmann"}},
+    "lights": [{"type": "spot", "position": [0, 0, 0], "direction": [0, 0, -1],
+                "cutoff": 30, "inner_cutoff": 20, "range": 8},
+               {"type": "point", "position": [0, 1, 0]}],
+    "objects": [{"primitive": "sphere", "material": "g"}, {"primitive": "cube", "material": "b"}]})");
+  EXPECT_EQ(std::get<CookTorrance>(s.materials[s.instances[0].material].brdf).distribution,
+            Microfacet::ggx);
+  EXPECT_EQ(std::get<CookTorrance>(s.materials[s.instances[1].material].brdf).distribution,
+            Microfacet::beckmann);
+  const auto& spot = std::get<SpotLight>((*s.lights)[0].kind);
+  EXPECT_FLOAT_EQ(spot.cos_inner_cutoff, std::cos(radians(20)));
+  EXPECT_FLOAT_EQ(spot.attenuation.range, 8);
+  const auto& point = std::get<PointLight>((*s.lights)[1].kind);
+  EXPECT_EQ(point.attenuation.range, 0);  // unbounded by default
+  EXPECT_EQ(point.attenuation.factor(1000), 1);
+}
+
 TEST(SceneJson, TransformIsTRzRyRxS) {
   Scene s = scene_from(R"({"objects": [{"primitive": "cube",
       "transform": {"translate": [1, 2, 3], "rotate": [90, 90, 0], "scale": [2, 3, 4]}}]})");
@@ -363,7 +383,7 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
           R"("lights": [{"type": "spot", "position": [0, 0, 0], "direction": [0, -1, 0], "cutoff": 0}])"),
       "lights[0].cutoff: must be in (0, 90]");
   EXPECT_ERROR(with(R"("lights": [{"type": "point", "position": [0, 0, 0], "intensity": -1}])"),
-               "lights[0].intensity: must be in [0, 1e+30], got -1");
+               "lights[0].intensity: must be >= 0, got -1");
   EXPECT_ERROR(
       with(R"("lights": [{"type": "point", "position": [0, 0, 0], "attenuation": [0, 0, 0]}])"),
       "lights[0].attenuation: coefficients must not all be 0");
@@ -399,6 +419,14 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
                "materials.m.texture: ./none.png: cannot read image: can't fopen");
   EXPECT_ERROR(R"({"materials": {"m": {"texture_filter": "aniso"}}, "objects": []})",
                "materials.m.texture_filter: must be \"nearest\", \"bilinear\" or \"trilinear\"");
+  EXPECT_ERROR(R"({"materials": {"m": {"distribution": "phong"}}, "objects": []})",
+               "materials.m.distribution: must be \"ggx\" or \"beckmann\"");
+  EXPECT_ERROR(R"({"lights": [{"type": "spot", "position": [0, 0, 0], "direction": [0, 0, 1],
+                               "cutoff": 30, "inner_cutoff": 30}], "objects": []})",
+               "lights[0].inner_cutoff: must be less than cutoff");
+  EXPECT_ERROR(R"({"lights": [{"type": "point", "position": [0, 0, 0], "range": -1}],
+                   "objects": []})",
+               "lights[0].range: must be >= 0, got -1");
   EXPECT_ERROR(R"({"materials": {"m": {"texture_wrap": "tile"}}, "objects": []})",
                "materials.m.texture_wrap: must be \"repeat\", \"clamp\" or \"mirror\"");
   EXPECT_ERROR(R"({"objects": [{"mesh": "missing.obj"}]})",

@@ -80,6 +80,10 @@ struct Mesh {
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
   std::vector<Vec4> tangents;
+  // Linear vertex colours (glTF COLOR_0), empty or one per position: they
+  // multiply k_d and k_a (base_color), as OpenGL's GL_COLOR_MATERIAL with
+  // GL_AMBIENT_AND_DIFFUSE and glTF do.
+  std::vector<Rgb> colors;
   std::vector<uint32_t> indices;  // three per triangle, counter-clockwise front
 
   std::size_t triangle_count() const { return indices.size() / 3; }

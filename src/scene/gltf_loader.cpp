@@ -284,6 +284,23 @@ class GltfReader {
           }
         }
       }
+      auto color = prim.attributes.find("COLOR_0");
+      if (color != prim.attributes.end()) {
+        // glTF 2.0, 3.7.2.1: RGB or RGBA, linear; alpha is not used.
+        int accessor = color->second;
+        int components = accessor >= 0 && accessor < int(model_.accessors.size()) &&
+                                 model_.accessors[std::size_t(accessor)].type == TINYGLTF_TYPE_VEC4
+                             ? 4
+                             : 3;
+        std::vector<float> c = read_floats(accessor, components, where + ".attributes.COLOR_0");
+        if (c.size() / std::size_t(components) != n)
+          fail(where + ".attributes.COLOR_0", "count differs from POSITION");
+        mesh.colors.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const float* rgb = &c[i * std::size_t(components)];
+          mesh.colors[i] = {std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
+        }
+      }
       int material = prim.material;
       if (material >= int(out_.materials.size())) fail(where + ".material", "no such material");
       int uv_set = material >= 0 ? uv_sets_[std::size_t(material)] : 0;

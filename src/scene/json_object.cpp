@@ -51,7 +51,10 @@ float JsonObject::number(const std::string& key, float fallback, float lo, float
   float x = finite_number(*v, path_of(key), *file_);
   if (x < lo || x > hi) {
     char buf[128];
-    std::snprintf(buf, sizeof buf, "must be in [%g, %g], got %g", lo, hi, x);
+    if (hi >= 1e30f)  // bounded below only
+      std::snprintf(buf, sizeof buf, "must be >= %g, got %g", lo, x);
+    else
+      std::snprintf(buf, sizeof buf, "must be in [%g, %g], got %g", lo, hi, x);
     fail(key, buf);
   }
   return x;

@@ -154,6 +154,8 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   c.roughness = o.number("roughness", c.roughness, 0, 1);
   c.metallic = o.number("metallic", c.metallic, 0, 1);
   c.base_color = o.color("base_color", c.base_color);
+  c.distribution = choice(o, "distribution", Microfacet::ggx,
+                          {{"ggx", Microfacet::ggx}, {"beckmann", Microfacet::beckmann}});
   // ka defaults to kd (to base_color for Cook-Torrance), unless a preset set it.
   Rgb ka_default = preset_color ? c.ka : (model == CookTorrance::kModel ? c.base_color : c.kd);
   c.ka = o.color("ka", ka_default);

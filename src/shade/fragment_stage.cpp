@@ -128,11 +128,13 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
   if (frame.shading == ShadingModel::phong && (material.bump || material.normal_map))
     frame_uv = tangent_frame(draw, t);
   const bool perturbs = frame_uv.valid;
+  const bool vertex_colors =
+      frame.shading != ShadingModel::gouraud && !draw.instance->mesh->colors.empty();
   // A textured Cook-Torrance material is evaluated per pixel with its texels
   // (the base colour tints metals' F0 too); elsewhere texels scale the parts.
   const bool per_pixel_brdf = frame.shading == ShadingModel::phong &&
                               std::holds_alternative<CookTorrance>(material.brdf) &&
-                              (material.texture || material.metallic_roughness);
+                              (material.texture || material.metallic_roughness || vertex_colors);
   CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
   for (int i = 0; i < count; ++i) {
     const int sx = fragments[i].sx, sy = fragments[i].sy;
@@ -148,6 +150,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       normal[i] = t.back_facing ? -n : n;
     }
     texel[i] = specular_texel[i] = {1, 1, 1};
+    // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
+    if (vertex_colors) texel[i] = a.color * w.b[0] + b.color * w.b[1] + c.color * w.b[2];
     if (material.has_colour_maps() || perturbs || per_pixel_brdf) {
       // The level of detail from the change of uv to the next sample right
       // and down, evaluated on the triangle's plane (GL 4.6, section 8.14.1).
@@ -155,7 +159,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy));
       Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1));
       Vec2 du{right.x - uv.x, right.y - uv.y}, dv{down.x - uv.x, down.y - uv.y};
-      if (material.texture) texel[i] = material.texture.sample(uv, du, dv);
+      if (material.texture) texel[i] = texel[i] * material.texture.sample(uv, du, dv);
       if (material.specular_map) specular_texel[i] = material.specular_map.sample(uv, du, dv);
       if (brdf_texels) {
         brdf_texels->base_color[i] = texel[i];

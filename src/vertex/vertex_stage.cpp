@@ -14,8 +14,8 @@ struct WorkItem {
   std::size_t draw, begin, end;
 };
 
-void light_vertices(const Frame& frame, const Material& material, const Varyings* v,
-                    GouraudColors* out, int count) {
+void light_vertices(const Frame& frame, const Material& material, bool has_colors,
+                    const Varyings* v, GouraudColors* out, int count) {
   SurfaceBatch surface;
   surface.count = count;
   for (int i = 0; i < count; ++i) {
@@ -37,12 +37,19 @@ void light_vertices(const Frame& frame, const Material& material, const Varyings
         out[i].specular[side][k] = textured ? clamp01(specular[i]) : Rgb{};
       }
     };
+    // Vertex colours scale the diffuse part (k_d, k_a) where it is lit.
+    auto tint = [&](Rgb* diffuse) {
+      if (has_colors)
+        for (int i = 0; i < count; ++i) diffuse[i] = diffuse[i] * v[i].color;
+    };
     BatchArray<Rgb> diffuse, specular;
     illuminate_split(frame.unshadowed_lights, frame.ambient, material, surface, diffuse, specular);
+    tint(diffuse);
     store(0, diffuse, specular);
     for (std::size_t j = 0; j < frame.shadowed_lights.size(); ++j) {
       LightSums sums;
       sum_lights(std::span(&frame.shadowed_lights[j], 1), material.brdf, surface, sums);
+      tint(sums.diffuse);
       store(1 + int(j), sums.diffuse, sums.specular);
     }
   }
@@ -79,6 +86,7 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
       out.world_position = p;
       out.world_normal = world_from_object.normal(mesh.normals[i]);
       out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
+      if (!mesh.colors.empty()) out.color = mesh.colors[i];
       if (!mesh.tangents.empty()) {
         // Tangents go by the matrix (they lie in the surface); a mirror
         // reverses the frame's handedness.
@@ -89,8 +97,8 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     }
     if (gouraud)
       for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
-        light_vertices(frame, *draw.material, &draw.varyings[b], &draw.gouraud[b],
-                       int(std::min<std::size_t>(kBatchSize, w.end - b)));
+        light_vertices(frame, *draw.material, !mesh.colors.empty(), &draw.varyings[b],
+                       &draw.gouraud[b], int(std::min<std::size_t>(kBatchSize, w.end - b)));
   });
 }
 

@@ -19,6 +19,7 @@ struct Varyings {
   Vec3 world_normal;
   Vec2 uv;
   Vec4 world_tangent;  // xyz tangent, w handedness (illum/scene.h, Mesh)
+  Rgb color{1, 1, 1};  // the vertex colour (Mesh::colors), white without
 };
 
 // Gouraud shading's vertex colours, each clamped to [0,1] (spec, "Gouraud
@@ -43,7 +44,8 @@ inline Varyings lerp(const Varyings& a, const Varyings& b, float t) {
   return {lerp(a.world_position, b.world_position, t),
           lerp(a.world_normal, b.world_normal, t),
           {a.uv.x + (b.uv.x - a.uv.x) * t, a.uv.y + (b.uv.y - a.uv.y) * t},
-          lerp(a.world_tangent, b.world_tangent, t)};
+          lerp(a.world_tangent, b.world_tangent, t),
+          lerp(a.color, b.color, t)};
 }
 
 inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {

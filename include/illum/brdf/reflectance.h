@@ -14,6 +14,10 @@ struct Reflectance {
   Rgb specular;
 };
 
+// Cook-Torrance's normal distribution: GGX (the spec's), or Beckmann (the
+// original's; selectable with the extension key `distribution`).
+enum class Microfacet { ggx, beckmann };
+
 // Coefficients of a material as the scene file gives them, after presets and
 // defaults are applied; every model takes the ones it uses.
 struct MaterialCoefficients {
@@ -24,6 +28,7 @@ struct MaterialCoefficients {
   float roughness = 0.5f;
   float metallic = 0;
   Rgb base_color{0.8f, 0.8f, 0.8f};
+  Microfacet distribution = Microfacet::ggx;
 };
 
 }  // namespace illum
