@@ -244,6 +244,61 @@ TEST(Gltf, MetallicTextureTintsTheHighlightPerPixel) {
   EXPECT_LT(centre.z, 1e-4f);
 }
 
+TEST(Gltf, MapsReadTheirOwnTextureCoordinateSets) {
+  // boxTexcoords: the base colour reads TEXCOORD_0, the metallic-roughness
+  // map TEXCOORD_1, which lands in the mesh's second set.
+  LoadedModel model = load_gltf(kModels / "BoxTexcoords-glTF/boxTexcoords.gltf", "box");
+  const Material& m = model.materials.at(0);
+  EXPECT_EQ(m.texture.uv_set, 0);
+  EXPECT_EQ(m.metallic_roughness.uv_set, 1);
+  const Mesh& mesh = model.parts.at(0).mesh;
+  ASSERT_EQ(mesh.uvs1.size(), mesh.positions.size());
+  bool differ = false;
+  for (std::size_t i = 0; i < mesh.uvs.size(); ++i)
+    differ |= mesh.uvs[i].x != mesh.uvs1[i].x || mesh.uvs[i].y != mesh.uvs1[i].y;
+  EXPECT_TRUE(differ);
+}
+
+TEST(Gltf, ASecondSetIsSampledWhereTheMapSaysSo) {
+  // A textured plane whose map reads set 1 renders as the same plane with
+  // set 1 moved into set 0.
+  Scene scene = test::scene_from(R"({"image": {"width": 40, "height": 30},
+    "camera": {"position": [0, 2, 2], "target": [0, 0, 0]},
+    "materials": {"m": {"model": "lambert", "kd": [1, 1, 1]}},
+    "objects": [{"primitive": "plane", "material": "m", "transform": {"scale": 2}}]})");
+  std::vector<Rgb> checker;
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i)
+      checker.push_back((i + j) % 2 ? Rgb{1, 0.2f, 0.1f} : Rgb{0.1f, 0.3f, 1});
+  scene.materials.back().texture.image = std::make_shared<Texture>(8, 8, checker);
+  Scene moved = scene;
+  auto two_sets = std::make_shared<Mesh>(*scene.instances[0].mesh);
+  two_sets->uvs1 = two_sets->uvs;
+  for (Vec2& uv : two_sets->uvs1) uv = {uv.y * 0.7f + 0.1f, uv.x * 1.3f};
+  auto one_set = std::make_shared<Mesh>(*two_sets);
+  one_set->uvs = two_sets->uvs1;
+  one_set->uvs1.clear();
+  scene.instances[0].mesh = two_sets;
+  scene.materials.back().texture.uv_set = 1;
+  moved.instances[0].mesh = one_set;
+  LinearImage a = test::render(scene), b = test::render(moved), c;
+  float worst = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      Rgb d = a.at(x, y) - b.at(x, y);
+      worst = std::max({worst, std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+    }
+  EXPECT_LT(worst, 1e-6f);
+  // And set 0 gives another picture: the test can fail.
+  scene.materials.back().texture.uv_set = 0;
+  c = test::render(scene);
+  float changed = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      changed = std::max(changed, std::abs((a.at(x, y) - c.at(x, y)).x));
+  EXPECT_GT(changed, 0.1f);
+}
+
 TEST(VertexColors, ScaleTheDiffuseColourInEveryShadingModel) {
   // Uniform vertex colours c on a white Lambert plane give the image of k_d =
   // k_a = c (GL_COLOR_MATERIAL with GL_AMBIENT_AND_DIFFUSE).

@@ -68,6 +68,11 @@ struct Material {
   TextureMap metallic_roughness;
 
   bool has_colour_maps() const { return texture || specular_map; }
+  bool reads_second_uv_set() const {
+    for (const TextureMap* m : {&texture, &bump, &normal_map, &specular_map, &metallic_roughness})
+      if (*m && m->uv_set == 1) return true;
+    return false;
+  }
 };
 
 // An indexed triangle mesh with one material. Vertex attributes are parallel
@@ -79,6 +84,9 @@ struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<Vec2> uvs;
+  // A second texture-coordinate set, for maps that read another one (glTF's
+  // texCoord); empty or one per position.
+  std::vector<Vec2> uvs1;
   std::vector<Vec4> tangents;
   // Linear vertex colours (glTF COLOR_0), empty or one per position: they
   // multiply k_d and k_a (base_color), as OpenGL's GL_COLOR_MATERIAL with
@@ -87,6 +95,7 @@ struct Mesh {
   std::vector<uint32_t> indices;  // three per triangle, counter-clockwise front
 
   std::size_t triangle_count() const { return indices.size() / 3; }
+  const std::vector<Vec2>& uv_set(int set) const { return set == 1 ? uvs1 : uvs; }
 };
 
 // One mesh placed in the world.

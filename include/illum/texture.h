@@ -82,6 +82,7 @@ struct TextureMap {
   std::shared_ptr<const Texture> image;
   Sampler sampler;
   UvTransform transform;
+  int uv_set = 0;  // which of the mesh's texture-coordinate sets it reads (Mesh::uv_set)
 
   explicit operator bool() const { return image != nullptr; }
   // The filtered texel at the mesh's uv, the level of detail from uv's

@@ -27,6 +27,20 @@ bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*,
   return true;
 }
 
+// The glTF texture-coordinate sets (TEXCOORD_n) a material's maps read, in
+// the mesh's two slots: Mesh::uvs and Mesh::uvs1.
+struct UvSlots {
+  int set[2] = {-1, -1};
+  // The slot of TEXCOORD_n, taking a free one; -1 when both hold others.
+  int slot_for(int n) {
+    for (int s = 0; s < 2; ++s) {
+      if (set[s] < 0) set[s] = n;
+      if (set[s] == n) return s;
+    }
+    return -1;
+  }
+};
+
 class GltfReader {
  public:
   GltfReader(const tinygltf::Model& model, const std::string& name) : model_(model), name_(name) {}
@@ -303,14 +317,18 @@ class GltfReader {
       }
       int material = prim.material;
       if (material >= int(out_.materials.size())) fail(where + ".material", "no such material");
-      int uv_set = material >= 0 ? uv_sets_[std::size_t(material)] : 0;
-      auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(uv_set));
-      if (uv != prim.attributes.end()) {
-        std::vector<float> t = read_floats(uv->second, 2, where + ".attributes.TEXCOORD");
-        if (t.size() / 2 != n) fail(where + ".attributes.TEXCOORD", "count differs from POSITION");
-        mesh.uvs.resize(n);
+      const UvSlots slots = material >= 0 ? uv_slots_[std::size_t(material)] : UvSlots{};
+      for (int slot = 0; slot < 2; ++slot) {
+        if (slot == 1 && slots.set[1] < 0) break;
+        std::string name = "TEXCOORD_" + std::to_string(std::max(slots.set[slot], 0));
+        auto uv = prim.attributes.find(name);
+        if (uv == prim.attributes.end()) continue;
+        std::vector<float> t = read_floats(uv->second, 2, where + ".attributes." + name);
+        if (t.size() / 2 != n) fail(where + ".attributes." + name, "count differs from POSITION");
+        std::vector<Vec2>& out = slot == 0 ? mesh.uvs : mesh.uvs1;
+        out.resize(n);
         // glTF's (0,0) is the image's top left; illum's, as OpenGL's, the bottom left.
-        for (std::size_t i = 0; i < n; ++i) mesh.uvs[i] = {t[2 * i], 1 - t[2 * i + 1]};
+        for (std::size_t i = 0; i < n; ++i) out[i] = {t[2 * i], 1 - t[2 * i + 1]};
       }
       // The world transform is baked in; a mirroring one reverses the winding (glTF 2.0, 3.7.4).
       if (to_world.mirrors())
@@ -391,7 +409,7 @@ class GltfReader {
   // A texture reference (TextureInfo, NormalTextureInfo) as a map, noting the
   // texture-coordinate set it reads.
   template <class Info>
-  TextureMap texture_map(const Info& info, bool srgb, const std::string& where, int& uv_set) {
+  TextureMap texture_map(const Info& info, bool srgb, const std::string& where, UvSlots& slots) {
     TextureMap out;
     if (info.index < 0) return out;
     if (info.index >= int(model_.textures.size())) fail(where, "no such texture");
@@ -401,7 +419,9 @@ class GltfReader {
     int tex_coord = info.texCoord;
     out.transform = uv_transform(info.extensions, tex_coord);
     if (tex_coord < 0 || tex_coord > 31) fail(where + ".texCoord", "must be in [0, 31]");
-    if (uv_set < 0) uv_set = tex_coord;
+    out.uv_set = slots.slot_for(tex_coord);
+    if (out.uv_set < 0)
+      fail(where + ".texCoord", "a material's maps may read at most two texture-coordinate sets");
     return out;
   }
 
@@ -419,14 +439,14 @@ class GltfReader {
     c.metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
     c.roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
     Material out;
-    int uv_set = -1;  // the first map's set
-    out.texture = texture_map(pbr.baseColorTexture, true, where + ".baseColorTexture", uv_set);
+    UvSlots uv_slots;
+    out.texture = texture_map(pbr.baseColorTexture, true, where + ".baseColorTexture", uv_slots);
     out.metallic_roughness = texture_map(pbr.metallicRoughnessTexture, false,
-                                         where + ".metallicRoughnessTexture", uv_set);
+                                         where + ".metallicRoughnessTexture", uv_slots);
     auto gloss = m.extensions.find("KHR_materials_pbrSpecularGlossiness");
     if (gloss != m.extensions.end())
       specular_glossiness(gloss->second, where + ".extensions.KHR_materials_pbrSpecularGlossiness",
-                          base, c, out, uv_set);
+                          base, c, out, uv_slots);
     if (!is_finite(base) || base.x < 0 || base.y < 0 || base.z < 0)
       fail(where + ".baseColorFactor", "must be finite and >= 0");
     c.base_color = base;
@@ -434,8 +454,8 @@ class GltfReader {
     out.brdf = CookTorrance::from(c);
     out.ka = base;  // spec: Cook-Torrance's ka defaults to base_color
     out.double_sided = m.doubleSided;
-    out.normal_map = texture_map(m.normalTexture, false, where + ".normalTexture", uv_set);
-    uv_sets_.push_back(std::max(uv_set, 0));
+    out.normal_map = texture_map(m.normalTexture, false, where + ".normalTexture", uv_slots);
+    uv_slots_.push_back(uv_slots);
     return out;
   }
 
@@ -446,7 +466,7 @@ class GltfReader {
   // blended from both. The diffuse texture is the colour map;
   // specularGlossinessTexture is not read (documented).
   void specular_glossiness(const tinygltf::Value& e, const std::string& where, Rgb& base,
-                           MaterialCoefficients& c, Material& out, int& uv_set) {
+                           MaterialCoefficients& c, Material& out, UvSlots& uv_slots) {
     auto colour = [&](const char* key, Rgb fallback) {
       if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() < 3) return fallback;
       const tinygltf::Value& v = e.Get(key);
@@ -486,7 +506,7 @@ class GltfReader {
       const tinygltf::Value& t = e.Get("diffuseTexture");
       info.index = t.Get("index").GetNumberAsInt();
       if (t.Has("texCoord")) info.texCoord = t.Get("texCoord").GetNumberAsInt();
-      out.texture = texture_map(info, true, where + ".diffuseTexture", uv_set);
+      out.texture = texture_map(info, true, where + ".diffuseTexture", uv_slots);
     }
   }
 
@@ -559,7 +579,7 @@ class GltfReader {
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
-  std::vector<int> uv_sets_;  // per material: the TEXCOORD_n its maps read
+  std::vector<UvSlots> uv_slots_;  // per material
 };
 
 }  // namespace

@@ -388,16 +388,17 @@ class SceneParser {
   }
 
   void add(std::shared_ptr<const Mesh> mesh, uint32_t material, const Transform& transform) {
-    if (scene_.materials[material].normal_map && mesh->tangents.empty() && !mesh->uvs.empty())
-      mesh = with_tangents(mesh);
+    const TextureMap& normal_map = scene_.materials[material].normal_map;
+    if (normal_map && mesh->tangents.empty() && !mesh->uv_set(normal_map.uv_set).empty())
+      mesh = with_tangents(mesh, normal_map.uv_set);
     scene_.instances.push_back({with_winding_for(std::move(mesh), transform), material, transform});
   }
 
   // The mesh with MikkTSpace tangents for normal maps, made once per mesh
   // (in object space, before a mirroring transform reverses its winding).
-  std::shared_ptr<const Mesh> with_tangents(const std::shared_ptr<const Mesh>& mesh) {
-    auto& cached = tangent_meshes_[mesh.get()];
-    if (!cached) cached = std::make_shared<const Mesh>(with_generated_tangents(*mesh));
+  std::shared_ptr<const Mesh> with_tangents(const std::shared_ptr<const Mesh>& mesh, int uv_set) {
+    auto& cached = tangent_meshes_[{mesh.get(), uv_set}];
+    if (!cached) cached = std::make_shared<const Mesh>(with_generated_tangents(*mesh, uv_set));
     return cached;
   }
 
@@ -415,7 +416,7 @@ class SceneParser {
   std::map<std::string, uint32_t> material_index_;
   std::map<std::string, Cached> models_;
   std::map<std::string, std::shared_ptr<const Texture>> textures_;
-  std::map<const Mesh*, std::shared_ptr<const Mesh>> tangent_meshes_;
+  std::map<std::pair<const Mesh*, int>, std::shared_ptr<const Mesh>> tangent_meshes_;
 
  public:
   // The first model file's own camera and lights (glTF), for a model

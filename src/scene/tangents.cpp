@@ -28,9 +28,10 @@ float corner_angle(Vec3 p, Vec3 q, Vec3 r, Vec3 n) {
 
 }  // namespace
 
-Mesh with_generated_tangents(const Mesh& mesh) {
+Mesh with_generated_tangents(const Mesh& mesh, int uv_set) {
   Mesh out = mesh;
-  if (mesh.uvs.empty()) return out;
+  const std::vector<Vec2>& uvs = mesh.uv_set(uv_set);
+  if (uvs.empty()) return out;
   const std::size_t vertices = mesh.positions.size();
   // Sums per (vertex, orientation); orientation 1 is left-handed (mirrored uv).
   std::vector<Vec3> sum[2] = {std::vector<Vec3>(vertices), std::vector<Vec3>(vertices)};
@@ -39,7 +40,7 @@ Mesh with_generated_tangents(const Mesh& mesh) {
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
     const uint32_t* idx = &mesh.indices[3 * t];
     Vec3 p0 = mesh.positions[idx[0]], p1 = mesh.positions[idx[1]], p2 = mesh.positions[idx[2]];
-    Vec2 t0 = mesh.uvs[idx[0]], t1 = mesh.uvs[idx[1]], t2 = mesh.uvs[idx[2]];
+    Vec2 t0 = uvs[idx[0]], t1 = uvs[idx[1]], t2 = uvs[idx[2]];
     Vec3 e1 = p1 - p0, e2 = p2 - p0;
     float du1 = t1.x - t0.x, dv1 = t1.y - t0.y, du2 = t2.x - t0.x, dv2 = t2.y - t0.y;
     float area = du1 * dv2 - du2 * dv1;  // twice the signed uv area
@@ -73,7 +74,9 @@ Mesh with_generated_tangents(const Mesh& mesh) {
       twin[v] = uint32_t(out.positions.size());
       out.positions.push_back(mesh.positions[v]);
       out.normals.push_back(mesh.normals[v]);
-      out.uvs.push_back(mesh.uvs[v]);
+      for (auto* set : {&out.uvs, &out.uvs1})
+        if (!set->empty()) set->push_back((*set)[v]);
+      if (!out.colors.empty()) out.colors.push_back(mesh.colors[v]);
     }
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
     if (orientation[t] == 1)

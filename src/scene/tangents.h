@@ -19,7 +19,8 @@ namespace illum {
 //   split in two;
 // - triangles without a usable uv area take the tangent of their vertex from
 //   the other triangles, or any unit vector orthogonal to the normal.
-// A mesh without uvs gets no tangents.
-Mesh with_generated_tangents(const Mesh& mesh);
+// The uv are those of `uv_set` (Mesh::uv_set), the normal map's. A mesh
+// without them gets no tangents.
+Mesh with_generated_tangents(const Mesh& mesh, int uv_set = 0);
 
 }  // namespace illum

@@ -103,9 +103,25 @@ Vec4 pixel_tangent(const Varyings& a, const Varyings& b, const Varyings& c, cons
   return {f.dp_du.x, f.dp_du.y, f.dp_du.z, handedness};
 }
 
-Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w) {
-  return {a.uv.x * w.b[0] + b.uv.x * w.b[1] + c.uv.x * w.b[2],
-          a.uv.y * w.b[0] + b.uv.y * w.b[1] + c.uv.y * w.b[2]};
+Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w,
+                    Vec2 Varyings::*set) {
+  return {(a.*set).x * w.b[0] + (b.*set).x * w.b[1] + (c.*set).x * w.b[2],
+          (a.*set).y * w.b[0] + (b.*set).y * w.b[1] + (c.*set).y * w.b[2]};
+}
+
+// A texture-coordinate set at a sample, with its change toward the next
+// sample right and down, evaluated on the triangle's plane: the level of
+// detail's derivatives (GL 4.6, section 8.14.1).
+struct UvAt {
+  Vec2 uv, du, dv;
+};
+
+UvAt uv_at(const Varyings& a, const Varyings& b, const Varyings& c, const SetupTriangle& t, int sx,
+           int sy, const Weights& w, Vec2 Varyings::*set) {
+  Vec2 uv = interpolate_uv(a, b, c, w, set);
+  Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy), set);
+  Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1), set);
+  return {uv, {right.x - uv.x, right.y - uv.y}, {down.x - uv.x, down.y - uv.y}};
 }
 
 void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
@@ -136,6 +152,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
                               std::holds_alternative<CookTorrance>(material.brdf) &&
                               (material.texture || material.metallic_roughness || vertex_colors);
   CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
+  const bool second_set = material.reads_second_uv_set();
   for (int i = 0; i < count; ++i) {
     const int sx = fragments[i].sx, sy = fragments[i].sy;
     Weights w = perspective_weights(t, sx, sy);
@@ -153,19 +170,18 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
     // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
     if (vertex_colors) texel[i] = a.color * w.b[0] + b.color * w.b[1] + c.color * w.b[2];
     if (material.has_colour_maps() || perturbs || per_pixel_brdf) {
-      // The level of detail from the change of uv to the next sample right
-      // and down, evaluated on the triangle's plane (GL 4.6, section 8.14.1).
-      Vec2 uv = interpolate_uv(a, b, c, w);
-      Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy));
-      Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1));
-      Vec2 du{right.x - uv.x, right.y - uv.y}, dv{down.x - uv.x, down.y - uv.y};
-      if (material.texture) texel[i] = texel[i] * material.texture.sample(uv, du, dv);
-      if (material.specular_map) specular_texel[i] = material.specular_map.sample(uv, du, dv);
+      UvAt set0 = uv_at(a, b, c, t, sx, sy, w, &Varyings::uv);
+      UvAt set1 = second_set ? uv_at(a, b, c, t, sx, sy, w, &Varyings::uv1) : set0;
+      auto sample = [&](const TextureMap& map) {
+        const UvAt& at = map.uv_set == 1 ? set1 : set0;
+        return map.sample(at.uv, at.du, at.dv);
+      };
+      if (material.texture) texel[i] = texel[i] * sample(material.texture);
+      if (material.specular_map) specular_texel[i] = sample(material.specular_map);
       if (brdf_texels) {
         brdf_texels->base_color[i] = texel[i];
         texel[i] = {1, 1, 1};
-        Rgb mr = material.metallic_roughness ? material.metallic_roughness.sample(uv, du, dv)
-                                             : Rgb{1, 1, 1};
+        Rgb mr = material.metallic_roughness ? sample(material.metallic_roughness) : Rgb{1, 1, 1};
         brdf_texels->roughness[i] = mr.y;
         brdf_texels->metallic[i] = mr.z;
       }
@@ -176,9 +192,10 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
         if (material.normal_map) {
           Vec4 tangent =
               pixel_tangent(a, b, c, w, frame_uv, n, !draw.instance->mesh->tangents.empty());
-          n = mapped_normal(n, tangent, material.normal_map.sample(uv, du, dv));
+          n = mapped_normal(n, tangent, sample(material.normal_map));
         }
-        if (material.bump) n = bump_normal(n, frame_uv, material.bump, material.bump_scale, uv);
+        if (material.bump)
+          n = bump_normal(n, frame_uv, material.bump, material.bump_scale, set0.uv);
         normal[i] = t.back_facing ? -n : n;
       }
     }

@@ -86,6 +86,7 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
       out.world_position = p;
       out.world_normal = world_from_object.normal(mesh.normals[i]);
       out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
+      if (!mesh.uvs1.empty()) out.uv1 = mesh.uvs1[i];
       if (!mesh.colors.empty()) out.color = mesh.colors[i];
       if (!mesh.tangents.empty()) {
         // Tangents go by the matrix (they lie in the surface); a mirror

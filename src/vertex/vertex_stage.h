@@ -18,6 +18,7 @@ struct Varyings {
   Vec3 world_position;
   Vec3 world_normal;
   Vec2 uv;
+  Vec2 uv1;            // the second texture-coordinate set (Mesh::uvs1)
   Vec4 world_tangent;  // xyz tangent, w handedness (illum/scene.h, Mesh)
   Rgb color{1, 1, 1};  // the vertex colour (Mesh::colors), white without
 };
@@ -44,6 +45,7 @@ inline Varyings lerp(const Varyings& a, const Varyings& b, float t) {
   return {lerp(a.world_position, b.world_position, t),
           lerp(a.world_normal, b.world_normal, t),
           {a.uv.x + (b.uv.x - a.uv.x) * t, a.uv.y + (b.uv.y - a.uv.y) * t},
+          {a.uv1.x + (b.uv1.x - a.uv1.x) * t, a.uv1.y + (b.uv1.y - a.uv1.y) * t},
           lerp(a.world_tangent, b.world_tangent, t),
           lerp(a.color, b.color, t)};
 }
