@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ILLUM_WERROR "Treat warnings as errors" OFF)
 option(ILLUM_BUILD_TESTS "Build the test suite" ON)
 option(ILLUM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+option(ILLUM_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -34,6 +35,10 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+
+if(ILLUM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(ILLUM_BUILD_TESTS)
   enable_testing()

@@ -23,21 +23,23 @@ struct RenderCommand {
   std::string scene;
   std::string output = "illum.png";
   RenderOptions options;
+  LoadLimits limits;
   int threads = 0;
   std::vector<std::string> aovs;
 };
 
 // A scene file, or a model file placed in a scene of its own.
-Scene load_input(const std::string& path) {
+Scene load_input(const std::string& path, const LoadLimits& limits) {
   if (path.empty()) return demo_scene();
-  if (is_model_file(path)) return model_scene(path);
-  return load_scene_file(path);
+  if (is_model_file(path)) return model_scene(path, limits);
+  return load_scene_file(path, limits);
 }
 
 struct BenchCommand {
   std::string scene;
   int frames = 10;
   RenderOptions options;
+  LoadLimits limits;
   int threads = 0;
 };
 
@@ -52,7 +54,7 @@ long peak_resident_kib() {
 // Whole frames, file writing excluded: one warm-up frame, then `frames`
 // timed ones. Prints the median and minimum, and the rates they imply.
 int run_bench(const BenchCommand& cmd) {
-  Scene scene = load_input(cmd.scene);
+  Scene scene = load_input(cmd.scene, cmd.limits);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   RenderStats stats;
@@ -86,7 +88,7 @@ int run_bench(const BenchCommand& cmd) {
 }
 
 int run_render(const RenderCommand& cmd) {
-  Scene scene = load_input(cmd.scene);
+  Scene scene = load_input(cmd.scene, cmd.limits);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   LinearImage image = renderer.render(scene, options);
@@ -104,7 +106,8 @@ int run_render(const RenderCommand& cmd) {
 }
 
 // What both commands take: the scene, the spec's overrides, the threads.
-void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, int& threads) {
+void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, LoadLimits& limits,
+                       int& threads) {
   cmd->add_option("scene", scene,
                   "Scene file (.json), or a model (.obj, .gltf, .glb); none: the demo");
   cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 16384));
@@ -113,6 +116,10 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, int&
       ->transform(CLI::CheckedTransformer(kShadingNames, CLI::ignore_case));
   cmd->add_option("--samples", o.samples, "Samples per pixel: 1, 4 or 16")
       ->check(CLI::IsMember({1, 4, 16}));
+  cmd->add_option("--max-triangles", limits.max_triangles,
+                  "Refuse scenes with more triangles, over all objects")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--threads", threads, "Worker threads (0: one per core)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
@@ -128,7 +135,7 @@ int main(int argc, char** argv) {
   RenderCommand render;
   CLI::App* render_cmd =
       app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
-  add_scene_options(render_cmd, render.scene, render.options, render.threads);
+  add_scene_options(render_cmd, render.scene, render.options, render.limits, render.threads);
   render_cmd->add_option("-o,--output", render.output, "Output PNG file")->capture_default_str();
   render_cmd
       ->add_option("--aov", render.aovs,
@@ -139,7 +146,7 @@ int main(int argc, char** argv) {
   BenchCommand bench;
   CLI::App* bench_cmd =
       app.add_subcommand("bench", "Time whole frames of a scene (no file is written)");
-  add_scene_options(bench_cmd, bench.scene, bench.options, bench.threads);
+  add_scene_options(bench_cmd, bench.scene, bench.options, bench.limits, bench.threads);
   bench_cmd->add_option("--frames", bench.frames, "Timed frames")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -157,9 +164,15 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "illum: %s\n", e.what());
     return kExitBadInput;
-  } catch (const std::exception& e) {
+  } catch (const OutputError& e) {
     std::fprintf(stderr, "illum: %s\n", e.what());
-    return kExitFailure;
+    return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "illum: out of memory\n");
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "illum: internal error: %s\n", e.what());
+    return kExitInternal;
   }
   return kExitOk;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start 2: install what is needed, then build and run every test three
 # times: optimized with warnings as errors, under AddressSanitizer +
-# UndefinedBehaviorSanitizer, and under ThreadSanitizer.
+# UndefinedBehaviorSanitizer, and under ThreadSanitizer; then the fuzz
+# targets: their regression inputs, and FUZZ_SECONDS (45) of fuzzing each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -12,3 +13,5 @@ for preset in release asan tsan; do
   cmake --build --preset "$preset"
   ctest --preset "$preset" -j "$jobs"
 done
+echo "== fuzzing"
+scripts/fuzz.sh

@@ -1,7 +1,9 @@
 // The command line as a user meets it: exit statuses, one clear message,
 // and no output file unless the render succeeded.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -207,4 +209,45 @@ TEST(Cli, GltfTexturedBoxShowsItsTexture) {
   }
   EXPECT_GT(green, 50);
   EXPECT_GT(blue, 50);
+}
+
+TEST(Cli, AStoppedRenderLeavesTheOldOutputOrTheWholeNewOne) {
+  // A render stopped by a signal at any moment, before, while or after it
+  // writes: the output is the old file or the complete new image, never a
+  // part, and SIGTERM leaves no temporary behind (SIGKILL may leave the
+  // hidden temporary, never a partial image).
+  fs::path folder = dir() / "stopped";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  fs::path out = folder / "out.png";
+  const std::string old_bytes = "the previous output";
+  for (int signal : {SIGTERM, SIGKILL})
+    for (int delay_ms : {0, 2, 5, 10, 20, 40, 80, 160, 320, 640, 1280, 4000}) {
+      std::ofstream(out, std::ios::binary) << old_bytes;
+      pid_t pid = fork();
+      ASSERT_GE(pid, 0);
+      if (pid == 0) {
+        execl(ILLUM_BINARY, ILLUM_BINARY, "render", "--width", "1600", "--height", "1200",
+              "--samples", "4", "-o", out.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+      }
+      usleep(useconds_t(delay_ms) * 1000);
+      kill(pid, signal);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      std::ifstream in(out, std::ios::binary);
+      std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (bytes != old_bytes) {
+        illum::Image8 image = illum::read_png(out);  // throws on a partial file
+        EXPECT_EQ(image.width, 1600);
+        EXPECT_EQ(image.height, 1200);
+        EXPECT_EQ(image.rgb.size(), std::size_t(1600) * 1200 * 3);
+      }
+      for (const auto& e : fs::directory_iterator(folder)) {
+        if (e.path() == out) continue;
+        if (signal == SIGTERM)
+          ADD_FAILURE() << "left behind: " << e.path() << " after " << delay_ms << " ms";
+        fs::remove(e.path());
+      }
+    }
 }

@@ -13,7 +13,15 @@ enum ExitStatus : int {
   kExitOk = 0,
   kExitBadInput = 1,  // malformed or invalid scene, model or image
   kExitUsage = 2,     // wrong command-line arguments
-  kExitFailure = 3,   // I/O failure or internal error
+  kExitOutput = 3,    // the output could not be written (OutputError)
+  kExitInternal = 4,  // out of memory, or a bug: anything else
+};
+
+// Writing a result failed (the folder, the disk, the rename); the message
+// names the file and the system's reason.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class InputError : public std::runtime_error {

@@ -11,12 +11,18 @@
 
 namespace illum {
 
-Scene load_scene_file(const std::filesystem::path& path);
+// What a scene may ask for, checked before the memory is allocated
+// (docs/spec-notes.md, "Limits"; `illum render --max-triangles`).
+struct LoadLimits {
+  std::size_t max_triangles = std::size_t(1) << 27;  // over all instances
+};
+
+Scene load_scene_file(const std::filesystem::path& path, const LoadLimits& limits = {});
 
 // `file` names the text in messages; relative paths inside are resolved
 // against `base_dir`.
 Scene parse_scene(std::string_view json_text, const std::string& file,
-                  const std::filesystem::path& base_dir);
+                  const std::filesystem::path& base_dir, const LoadLimits& limits = {});
 
 // Whether `path` names a model format that a scene's `mesh` can hold (.obj,
 // .gltf, .glb), by its extension.
@@ -25,7 +31,7 @@ bool is_model_file(const std::filesystem::path& path);
 // A scene of just that model, with the spec's defaults: auto-framed camera,
 // default light and material; a glTF file's own first perspective camera and
 // KHR_lights_punctual lights replace the defaults when it has them.
-Scene model_scene(const std::filesystem::path& model);
+Scene model_scene(const std::filesystem::path& model, const LoadLimits& limits = {});
 
 // The scene `illum render` draws when it is given none.
 Scene demo_scene();

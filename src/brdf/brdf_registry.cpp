@@ -10,10 +10,10 @@ template <std::size_t... I>
 std::optional<Brdf> make_any(const std::string& model, const MaterialCoefficients& c,
                              std::index_sequence<I...>) {
   std::optional<Brdf> out;
-  ((model == std::variant_alternative_t<I, Brdf>::kModel
-        ? (out = std::variant_alternative_t<I, Brdf>::from(c), true)
-        : false) ||
-   ...);
+  (void)((model == std::variant_alternative_t<I, Brdf>::kModel
+              ? (out = std::variant_alternative_t<I, Brdf>::from(c), true)
+              : false) ||
+         ...);
   return out;
 }
 

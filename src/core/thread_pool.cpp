@@ -1,10 +1,31 @@
 #include "core/thread_pool.h"
 
+#include <pthread.h>
+#include <signal.h>
+
 namespace illum {
+
+namespace {
+
+// Workers never take the termination signals: the kernel then delivers them
+// to the thread that started the work, which can hold them off while it
+// writes a file (resolve/png_file.cpp: all or nothing).
+void block_termination_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&set, s);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { work(i); });
+  for (int i = 1; i < threads; ++i)
+    workers_.emplace_back([this, i] {
+      block_termination_signals();
+      work(i);
+    });
 }
 
 ThreadPool::~ThreadPool() {

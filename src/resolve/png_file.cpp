@@ -2,6 +2,8 @@
 #include <stb_image_write.h>
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cerrno>
@@ -27,7 +29,32 @@ std::vector<uint8_t> png_bytes(const Image8& image) {
   return bytes;
 }
 
+namespace {
+
+// Holds SIGINT, SIGTERM, SIGHUP and SIGQUIT off while it lives, so that a
+// render stopped by one leaves either no new file or the whole file, and no
+// temporary (a held signal takes effect when it is let go). SIGKILL cannot be
+// held: it may leave the hidden temporary behind, never a partial image.
+class TerminationSignalsHeld {
+ public:
+  TerminationSignalsHeld() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&set, s);
+    pthread_sigmask(SIG_BLOCK, &set, &previous_);
+  }
+  ~TerminationSignalsHeld() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  TerminationSignalsHeld(const TerminationSignalsHeld&) = delete;
+  TerminationSignalsHeld& operator=(const TerminationSignalsHeld&) = delete;
+
+ private:
+  sigset_t previous_;
+};
+
+}  // namespace
+
 void write_file_atomically(const std::filesystem::path& path, const std::vector<uint8_t>& bytes) {
+  TerminationSignalsHeld held;
   std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
   // A hidden name in the same folder, so that rename() stays on one file system.
   std::string temporary_name = path.filename().string();
@@ -35,7 +62,7 @@ void write_file_atomically(const std::filesystem::path& path, const std::vector<
   temporary_name.append(".XXXXXX");
   std::string pattern = (folder / temporary_name).string();
   auto fail = [&](const std::string& what) {
-    return std::runtime_error(path.string() + ": " + what + ": " + std::strerror(errno));
+    return OutputError(path.string() + ": " + what + ": " + std::strerror(errno));
   };
   int fd = mkstemp(pattern.data());
   if (fd < 0) throw fail("cannot create a temporary file");

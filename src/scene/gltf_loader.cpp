@@ -17,6 +17,9 @@ namespace illum {
 namespace {
 
 constexpr int kMaxNodeDepth = 256;
+// An accessor with no buffer view is all zeros: its memory is not bounded by
+// the file's size, so by this.
+constexpr std::size_t kMaxBufferlessElements = std::size_t(1) << 24;
 
 // tinygltf hands every image's encoded bytes here; keep them for illum's
 // decoder (which knows sRGB from data maps) instead of decoding twice.
@@ -137,11 +140,16 @@ class GltfReader {
     if (found != components)
       fail(where,
            "expected " + std::to_string(components) + " components, got " + std::to_string(found));
+    // The declared count is checked against the buffer (or, for an accessor
+    // without one, a limit) before anything is allocated for it.
+    const uint8_t* base = nullptr;
+    std::size_t stride = 0;
+    if (a.bufferView >= 0)
+      locate(a, where, base, stride);
+    else if (a.count > kMaxBufferlessElements)
+      fail(where, "count " + std::to_string(a.count) + " without a buffer view is too large");
     std::vector<float> out(a.count * std::size_t(components), 0.0f);
     if (a.bufferView < 0) return out;  // all zeros (glTF 2.0, 3.6.2.4); sparse is not read
-    const uint8_t* base;
-    std::size_t stride;
-    locate(a, where, base, stride);
     int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
     for (std::size_t e = 0; e < a.count; ++e)
       for (int c = 0; c < components; ++c) {
@@ -224,8 +232,11 @@ class GltfReader {
                     tinygltf::GetNumComponentsInType(uint32_t(a.type)));
     std::size_t start = view.byteOffset + a.byteOffset;
     if (a.count > 0) {
-      std::size_t end = start + (a.count - 1) * stride + element_size;
-      if (end > view.byteOffset + view.byteLength || end > buffer.data.size() || end < start)
+      // In this order, so that no product or sum of declared sizes can wrap.
+      std::size_t limit = std::min(buffer.data.size(), view.byteOffset + view.byteLength);
+      if (view.byteOffset + view.byteLength < view.byteOffset || start < view.byteOffset ||
+          start > limit || element_size > limit - start ||
+          a.count - 1 > (limit - start - element_size) / stride)
         fail(where, "reaches past the end of its buffer");
     }
     base = buffer.data.data() + start;

@@ -26,6 +26,8 @@ using nlohmann::json;
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxSegments = 4096;
 constexpr std::size_t kMaxSceneBytes = 64u << 20;
+constexpr int kMaxJsonDepth = 64;
+constexpr std::uintmax_t kMaxModelBytes = std::uintmax_t(2) << 30;
 
 // The value of a key that names one of `choices` (the fallback when the key is
 // absent), or the error that lists them: must be "a", "b" or "c".
@@ -216,29 +218,42 @@ float positive(JsonObject& o, const char* key, float fallback) {
   return v;
 }
 
-Mesh parse_primitive(JsonObject& o, const std::string& kind) {
+// `reserve` is told the primitive's triangle count (an upper bound) before
+// any memory is allocated for it.
+template <class Reserve>
+Mesh parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) {
+  auto count = [](int a, int b) { return std::size_t(a) * std::size_t(b); };
   if (kind == "sphere") {
     float radius = positive(o, "radius", 1);
     int segments = o.integer("segments", 32, 3, kMaxSegments);
     int rings = o.integer("rings", 16, 2, kMaxSegments);
+    reserve(2 * count(segments, rings));
     return make_sphere(radius, segments, rings);
   }
-  if (kind == "cube") return make_cube(positive(o, "size", 1));
+  if (kind == "cube") {
+    reserve(12);
+    return make_cube(positive(o, "size", 1));
+  }
   if (kind == "plane") {
     float size = positive(o, "size", 1);
-    return make_plane(size, o.integer("subdivisions", 1, 1, kMaxSegments));
+    int subdivisions = o.integer("subdivisions", 1, 1, kMaxSegments);
+    reserve(2 * count(subdivisions, subdivisions));
+    return make_plane(size, subdivisions);
   }
   if (kind == "torus") {
     float radius = positive(o, "radius", 1);
     float tube = positive(o, "tube", 0.4f);
     int segments = o.integer("segments", 48, 3, kMaxSegments);
     int rings = o.integer("rings", 12, 3, kMaxSegments);
+    reserve(2 * count(segments, rings));
     return make_torus(radius, tube, segments, rings);
   }
   if (kind == "cylinder") {
     float radius = positive(o, "radius", 1);
     float height = positive(o, "height", 1);
-    return make_cylinder(radius, height, o.integer("segments", 32, 3, kMaxSegments));
+    int segments = o.integer("segments", 32, 3, kMaxSegments);
+    reserve(4 * std::size_t(segments));
+    return make_cylinder(radius, height, segments);
   }
   o.fail("primitive", "unknown primitive \"" + kind + "\" (sphere, cube, plane, torus, cylinder)");
 }
@@ -255,8 +270,8 @@ std::shared_ptr<const Mesh> with_winding_for(std::shared_ptr<const Mesh> mesh, c
 
 class SceneParser {
  public:
-  SceneParser(const std::string& file, const fs::path& base_dir)
-      : file_(file), base_dir_(base_dir) {}
+  SceneParser(const std::string& file, const fs::path& base_dir, const LoadLimits& limits)
+      : file_(file), base_dir_(base_dir), limits_(limits) {}
 
   Scene parse(const json& doc) {
     JsonObject top(doc, "", file_);
@@ -346,7 +361,8 @@ class SceneParser {
     if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
     if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
     if (primitive) {
-      auto shape = std::make_shared<const Mesh>(parse_primitive(o, *primitive));
+      auto shape = std::make_shared<const Mesh>(
+          parse_primitive(o, *primitive, [&](std::size_t n) { reserve(o, n); }));
       add(shape, material.value_or(0), transform);
     } else {
       add_model(o, *mesh, material, transform);
@@ -363,6 +379,8 @@ class SceneParser {
       o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
+    if (fs::file_size(path, ec) > kMaxModelBytes)
+      o.fail("mesh", "\"" + path.string() + "\" is larger than 2 GiB");
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
@@ -383,8 +401,19 @@ class SceneParser {
                                part.material < 0 ? 0u : first_material + uint32_t(part.material)});
       cached = models_.emplace(key, std::move(entry)).first;
     }
-    for (const auto& part : cached->second.parts)
+    for (const auto& part : cached->second.parts) {
+      reserve(o, part.mesh->triangle_count());
       add(part.mesh, material.value_or(part.material), transform);
+    }
+  }
+
+  // Counts an instance's triangles against the limit before they cost
+  // memory: each instance is processed on its own when rendered.
+  void reserve(JsonObject& o, std::size_t triangles) {
+    triangles_ += triangles;
+    if (triangles_ > limits_.max_triangles)
+      o.fail_here("the scene has more than " + std::to_string(limits_.max_triangles) +
+                  " triangles (the limit; see --max-triangles)");
   }
 
   void add(std::shared_ptr<const Mesh> mesh, uint32_t material, const Transform& transform) {
@@ -412,6 +441,8 @@ class SceneParser {
 
   std::string file_;
   fs::path base_dir_;
+  LoadLimits limits_;
+  std::size_t triangles_ = 0;
   Scene scene_;
   std::map<std::string, uint32_t> material_index_;
   std::map<std::string, Cached> models_;
@@ -424,6 +455,32 @@ class SceneParser {
   std::optional<Camera> first_model_camera_;
   std::vector<Light> first_model_lights_;
 };
+
+std::string line_and_column(std::string_view text, std::size_t byte);
+
+// Arrays and objects nested deeper than any scene needs are refused before
+// parsing: nlohmann's values are recursive structures.
+void check_nesting(std::string_view text, const std::string& file) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(file, line_and_column(text, i),
+                         "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
 
 std::string line_and_column(std::string_view text, std::size_t byte) {
   std::size_t line = 1, column = 1;
@@ -440,9 +497,11 @@ std::string line_and_column(std::string_view text, std::size_t byte) {
 
 }  // namespace
 
-Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir) {
+Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir,
+                  const LoadLimits& limits) {
   if (json_text.size() > kMaxSceneBytes)
     throw InputError(file, "", "scene file larger than 64 MiB");
+  check_nesting(json_text, file);
   json doc;
   try {
     doc = json::parse(json_text.begin(), json_text.end());
@@ -467,7 +526,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
     }
     throw InputError(file, where, "invalid JSON: number out of range");
   }
-  SceneParser parser(file, base_dir);
+  SceneParser parser(file, base_dir, limits);
   return parser.parse(doc);
 }
 
@@ -477,16 +536,16 @@ bool is_model_file(const fs::path& path) {
   return ext == ".obj" || ext == ".gltf" || ext == ".glb";
 }
 
-Scene model_scene(const fs::path& model) {
+Scene model_scene(const fs::path& model, const LoadLimits& limits) {
   json doc = {{"format", "illum/1"}, {"objects", {{{"mesh", model.filename().string()}}}}};
-  SceneParser parser(model.string(), model.parent_path());
+  SceneParser parser(model.string(), model.parent_path(), limits);
   Scene scene = parser.parse(doc);
   scene.camera = parser.first_model_camera_;
   if (!parser.first_model_lights_.empty()) scene.lights = parser.first_model_lights_;
   return scene;
 }
 
-Scene load_scene_file(const fs::path& path) {
+Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
   std::string name = path.string();
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(name, "", "is a folder, not a scene file");
@@ -494,7 +553,7 @@ Scene load_scene_file(const fs::path& path) {
   if (!in) throw InputError(name, "", "cannot open file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scene(text.str(), name, path.parent_path());
+  return parse_scene(text.str(), name, path.parent_path(), limits);
 }
 
 }  // namespace illum

@@ -1,0 +1,19 @@
+// The glTF loader on .glb (inputs that start with the binary magic) and
+// .gltf files.
+#include <cstdint>
+#include <cstring>
+
+#include "fuzz_support.h"
+#include "illum/error.h"
+#include "scene/gltf_loader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
+  using namespace illum;
+  bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+  auto path = fuzz::write_input(binary ? "fuzz.glb" : "fuzz.gltf", data, size);
+  try {
+    load_gltf(path, "fuzz");
+  } catch (const InputError&) {
+  }
+  return 0;
+}

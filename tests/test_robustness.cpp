@@ -1,0 +1,322 @@
+// Hostile and broken input: real bad files others wrote (Debian's
+// assimp-testmodels), a corpus made here (truncations, huge declared sizes,
+// deep nesting, non-finite numbers, binary garbage), and the inputs the
+// fuzzers once failed on (fuzz/regressions). Each must end in one InputError
+// that names the file, or in a scene that renders to finite pixels.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "illum/error.h"
+#include "illum/render.h"
+#include "illum/scene_loader.h"
+#include "illum/texture.h"
+#include "scene/gltf_loader.h"
+#include "scene/obj_loader.h"
+#include "test_support.h"
+
+namespace illum {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kModels = ILLUM_ASSIMP_MODELS;
+
+fs::path corpus_dir() {
+  fs::path d = test::output_dir() / "robustness";
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write_file(const std::string& name, const std::string& bytes) {
+  fs::path p = corpus_dir() / name;
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+enum class Outcome { error, rendered };
+
+// Loads with `load` and renders a thumbnail of what loads. An error must be
+// one line that starts with `name`; a render must be finite.
+Outcome check(const std::string& name, const std::function<Scene()>& load) {
+  Scene scene;
+  try {
+    scene = load();
+  } catch (const InputError& e) {
+    std::string what = e.what();
+    EXPECT_EQ(what.rfind(name, 0), 0u) << "message does not name " << name << ": " << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    return Outcome::error;
+  }
+  scene.image.width = 24;
+  scene.image.height = 16;
+  scene.image.samples = 1;
+  LinearImage image = test::render(scene, 1);
+  for (const Rgb& p : image.pixels) EXPECT_TRUE(is_finite(p)) << name;
+  return Outcome::rendered;
+}
+
+Outcome check_model(const fs::path& path) {
+  return check(path.string(), [&] { return model_scene(path); });
+}
+
+Outcome check_scene_text(const std::string& name, const std::string& text) {
+  return check(name, [&] { return parse_scene(text, name, corpus_dir()); });
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BadFiles, AssimpsBrokenModelsFailWithOneMessage) {
+  struct Case {
+    const char* file;
+    const char* message;  // part of the expected message
+  };
+  const Case cases[] = {
+      {"invalid/empty.obj", "has no faces"},
+      {"invalid/malformed.obj", "line 28"},
+      {"invalid/OutOfMemory.off", "unknown mesh format"},
+      {"glTF2/IndexOutOfRange/IndexOutOfRange.gltf", "out of range"},
+      {"glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", "out of range"},
+      {"glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "is not finite"},
+      {"glTF2/MissingBin/BoxTextured.gltf", "not found"},
+      {"glTF2/SchemaFailures/sceneWrongType.gltf", "not found"},
+      {"glTF2/TestNoRootNode/SceneWithoutNodes.gltf", "no triangles"},
+      {"glTF2/RecursiveNodes/RecursiveNodes.gltf", "cycle"},
+      {"glTF2/wrongTypes/badArray.gltf", "no triangles"},
+  };
+  for (const Case& c : cases) {
+    fs::path path = kModels / c.file;
+    ASSERT_TRUE(fs::exists(path)) << path;
+    std::string message = error_of([&] { model_scene(path); });
+    if (message.empty() && path.extension() == ".off")
+      message = error_of([&] {
+        parse_scene(R"({"objects": [{"mesh": ")" + path.string() + R"("}]})", "s.json", "/");
+      });
+    EXPECT_NE(message.find(c.message), std::string::npos) << c.file << ": " << message;
+    if (path.extension() != ".off") {
+      EXPECT_EQ(check_model(path), Outcome::error) << c.file;
+    }
+  }
+}
+
+TEST(BadFiles, LenientCasesRenderSensibly) {
+  // Zero normals are replaced by the faces' average; tinygltf reads the
+  // wrongly typed values it can; tinyobj skips what it cannot parse.
+  for (const char* file :
+       {"glTF2/BoxBadNormals-glTF-Binary/BoxBadNormals.glb", "glTF2/wrongTypes/badNumber.gltf",
+        "glTF2/wrongTypes/badString.gltf", "invalid/malformed2.obj"})
+    EXPECT_EQ(check_model(kModels / file), Outcome::rendered) << file;
+}
+
+TEST(BadFiles, TruncatedFilesOfEveryFormat) {
+  const fs::path sources[] = {
+      kModels / "OBJ/box.obj",
+      kModels / "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb",
+      kModels / "glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf",
+      fs::path(ILLUM_CONFORMANCE_SCENES) / "spot.json",
+  };
+  for (const fs::path& source : sources) {
+    std::string bytes = read_file(source);
+    ASSERT_FALSE(bytes.empty()) << source;
+    for (double fraction : {0.0, 0.01, 0.1, 0.33, 0.5, 0.77, 0.9, 0.97}) {
+      std::string name = "truncated" + source.extension().string();
+      fs::path path =
+          write_file(name, bytes.substr(0, std::size_t(double(bytes.size()) * fraction)));
+      if (source.extension() == ".json") {
+        EXPECT_EQ(check_scene_text(path.string(), read_file(path)), Outcome::error)
+            << fraction << ": " << read_file(path);
+      } else {
+        check_model(path);  // an error or a render; the checks are inside
+      }
+    }
+  }
+  // Images, cut short: stb_image reports them.
+  std::string png = read_file(fs::path(ILLUM_CONFORMANCE_SCENES) / "textures/pattern.png");
+  for (std::size_t n : {std::size_t(0), std::size_t(8), std::size_t(33), png.size() / 2}) {
+    std::string cut = png.substr(0, n);
+    std::string message = error_of([&] {
+      load_texture_from_memory(reinterpret_cast<const unsigned char*>(cut.data()), cut.size(),
+                               "cut.png", true);
+    });
+    EXPECT_EQ(message.rfind("cut.png: ", 0), 0u) << n << ": " << message;
+  }
+}
+
+// A PNG signature and an IHDR chunk declaring width x height (CRC included).
+std::string png_header(uint32_t width, uint32_t height) {
+  auto be32 = [](uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16 & 255), char(v >> 8 & 255), char(v & 255)};
+  };
+  std::string chunk = "IHDR" + be32(width) + be32(height) + std::string("\x08\x02\x00\x00\x00", 5);
+  uint32_t crc = 0xffffffffu;  // CRC-32 as PNG (ISO 3309) defines it
+  for (unsigned char c : chunk) {
+    crc ^= c;
+    for (int k = 0; k < 8; ++k) crc = crc & 1 ? 0xedb88320u ^ (crc >> 1) : crc >> 1;
+  }
+  return std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + chunk + be32(~crc);
+}
+
+TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
+  // 17000 x 17000 passes stb_image's own bound and meets illum's; 100000 x
+  // 100000 stb_image refuses itself.
+  std::string message;
+  for (uint32_t side : {17000u, 100000u}) {
+    std::string png = png_header(side, side);
+    message = error_of([&] {
+      load_texture_from_memory(reinterpret_cast<const unsigned char*>(png.data()), png.size(),
+                               "huge.png", true);
+    });
+    EXPECT_EQ(message.rfind("huge.png: ", 0), 0u) << message;
+    if (side == 17000) {
+      EXPECT_NE(message.find("16384"), std::string::npos) << message;
+    }
+  }
+
+  // glTF accessors that claim far more elements than their buffer holds,
+  // or than any bufferless accessor may.
+  const std::string buffer =
+      R"("buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)"
+      R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+         "bufferViews": [{"buffer": 0, "byteLength": 36}],)";
+  auto gltf = [&](const std::string& accessor) {
+    return R"({"asset": {"version": "2.0"}, )" + buffer + R"( "accessors": [)" + accessor +
+           R"(], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+              "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+  };
+  for (const std::string& accessor :
+       {std::string(R"({"bufferView": 0, "componentType": 5126, "count": 1099511627776,
+                        "type": "VEC3"})"),
+        std::string(R"({"bufferView": 0, "componentType": 5126, "count": 18446744073709551615,
+                        "type": "VEC3"})"),
+        std::string(R"({"componentType": 5126, "count": 1099511627776, "type": "VEC3"})")}) {
+    fs::path path = write_file("huge.gltf", gltf(accessor));
+    EXPECT_EQ(check_model(path), Outcome::error) << accessor;
+  }
+
+  // A scene whose primitives would exceed the triangle limit is refused
+  // before the mesh is made (this one would take gigabytes).
+  LoadLimits limits;
+  limits.max_triangles = 1000000;
+  message = error_of([&] {
+    parse_scene(R"({"objects": [{"primitive": "sphere", "segments": 4096, "rings": 4096}]})",
+                "big.json", ".", limits);
+  });
+  EXPECT_EQ(message,
+            "big.json: objects[0]: the scene has more than 1000000 triangles "
+            "(the limit; see --max-triangles)");
+  // Instances of one model count each time: 2 x 12 triangles against 20.
+  limits.max_triangles = 20;
+  message = error_of([&] {
+    parse_scene(R"({"objects": [{"primitive": "cube"}, {"primitive": "cube"}]})", "two.json", ".",
+                limits);
+  });
+  EXPECT_NE(message.find("objects[1]: the scene has more than 20 triangles"), std::string::npos)
+      << message;
+}
+
+TEST(BadFiles, DeepNestingIsRefusedWithItsPosition) {
+  std::string deep(100000, '[');
+  EXPECT_EQ(error_of([&] { parse_scene(deep, "deep.json", "."); }),
+            "deep.json: line 1, column 65: nested deeper than 64 levels");
+  // Brackets inside strings do not count.
+  std::string quoted = R"({"objects": [], "format": "illum/1", "x": ")" + deep + R"("})";
+  EXPECT_EQ(error_of([&] { parse_scene(quoted, "q.json", "."); }), "q.json: x: unknown key");
+}
+
+TEST(BadFiles, NonFiniteNumbersAreRefused) {
+  EXPECT_EQ(check_scene_text("nan.json", R"({"objects": [{"primitive": "cube",
+              "transform": {"scale": NaN}}]})"),
+            Outcome::error);
+  EXPECT_NE(error_of([] {
+              parse_scene(R"({"ambient": [1e999, 0, 0], "objects": []})", "inf.json", ".");
+            }).find("inf.json: line 1"),
+            std::string::npos);
+  // A glTF buffer with a NaN position (0x7fc00000).
+  const std::string gltf = R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)"
+                           R"(AADAfwAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+  fs::path path = write_file("nan.gltf", gltf);
+  std::string message = error_of([&] { model_scene(path); });
+  EXPECT_NE(message.find("POSITION: element 0 is not finite"), std::string::npos) << message;
+  // OBJ: non-finite vertices are refused with their number.
+  fs::path obj = write_file("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n");
+  EXPECT_EQ(check_model(obj), Outcome::error);
+}
+
+TEST(BadFiles, BinaryGarbageInEveryLoader) {
+  uint64_t state = 0x9e3779b97f4a7c15ull;
+  auto garbage = [&](std::size_t n) {
+    std::string s(n, '\0');
+    for (char& c : s) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      c = char(state >> 56);
+    }
+    return s;
+  };
+  for (int i = 0; i < 16; ++i) {
+    std::string bytes = garbage(std::size_t(1) << (i % 12 + 2));
+    EXPECT_EQ(check_scene_text("garbage.json", bytes), Outcome::error) << i;
+    check_model(write_file("garbage.obj", bytes));
+    EXPECT_EQ(check_model(write_file("garbage.gltf", bytes)), Outcome::error) << i;
+    EXPECT_EQ(check_model(write_file("garbage.glb", "glTF" + bytes)), Outcome::error) << i;
+    std::string message = error_of([&] {
+      load_texture_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(),
+                               "garbage.png", true);
+    });
+    EXPECT_EQ(message.rfind("garbage.png: ", 0), 0u) << message;
+  }
+}
+
+TEST(BadFiles, FuzzerRegressionInputs) {
+  // Every input in fuzz/regressions/<target>/ runs through its loader as
+  // the fuzz target does, here under the test build's sanitizers.
+  const fs::path root = ILLUM_FUZZ_REGRESSIONS;
+  std::size_t count = 0;
+  for (const char* target : {"scene", "obj", "gltf", "image"}) {
+    if (!fs::exists(root / target)) continue;
+    for (const auto& entry : fs::directory_iterator(root / target)) {
+      if (entry.path().filename() == ".gitkeep") continue;
+      std::string bytes = read_file(entry.path());
+      ++count;
+      if (target == std::string("scene")) {
+        check_scene_text("regression.json", bytes);
+      } else if (target == std::string("obj")) {
+        std::size_t split = bytes.find("\n#MTL\n");
+        write_file("fuzz.mtl", split == std::string::npos ? "" : bytes.substr(split + 6));
+        check_model(write_file("regression.obj", bytes.substr(0, split)));
+      } else if (target == std::string("gltf")) {
+        bool binary = bytes.rfind("glTF", 0) == 0;
+        check_model(write_file(binary ? "regression.glb" : "regression.gltf", bytes));
+      } else {
+        error_of([&] {
+          load_texture_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
+                                   bytes.size(), "regression.png", true);
+        });
+      }
+    }
+  }
+  RecordProperty("inputs", int(count));
+}
+
+}  // namespace
+}  // namespace illum
