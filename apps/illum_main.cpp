@@ -7,6 +7,9 @@
 #include <iostream>
 #include <map>
 
+#include <unistd.h>
+
+#include "gallery/gallery.h"
 #include "illum/error.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
@@ -105,6 +108,30 @@ int run_render(const RenderCommand& cmd) {
   return kExitOk;
 }
 
+struct GalleryCommand {
+  std::string output;
+  int threads = 0;
+};
+
+// A progress bar on stderr, redrawn in place; only when stderr is a terminal.
+void show_progress(int done, int total) {
+  constexpr int kWidth = 30;
+  int filled = total ? done * kWidth / total : kWidth;
+  std::fprintf(stderr, "\rgallery [%s%s] %d/%d panels",
+               std::string(std::size_t(filled), '#').c_str(),
+               std::string(std::size_t(kWidth - filled), '.').c_str(), done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int run_gallery(const GalleryCommand& cmd) {
+  gallery::GalleryOptions options;
+  options.threads = cmd.threads;
+  if (isatty(STDERR_FILENO)) options.progress = show_progress;
+  gallery::write_gallery(cmd.output, options);
+  return kExitOk;
+}
+
 // What both commands take: the scene, the spec's overrides, the threads.
 void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, LoadLimits& limits,
                        int& threads) {
@@ -151,6 +178,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
 
+  GalleryCommand gallery_args;
+  CLI::App* gallery_cmd = app.add_subcommand(
+      "gallery", "Render the lecture's figures as labelled PNG plates, with an index.html");
+  gallery_cmd->add_option("-o,--output", gallery_args.output, "Folder for the plates")->required();
+  gallery_cmd->add_option("--threads", gallery_args.threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -161,6 +196,7 @@ int main(int argc, char** argv) {
   try {
     if (render_cmd->parsed()) return run_render(render);
     if (bench_cmd->parsed()) return run_bench(bench);
+    if (gallery_cmd->parsed()) return run_gallery(gallery_args);
   } catch (const InputError& e) {
     std::fprintf(stderr, "illum: %s\n", e.what());
     return kExitBadInput;

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The libFuzzer targets (fuzz/): build them with clang 14, ASan and UBSan;
 # replay every input in fuzz/regressions/<target>/ (inputs that once failed);
-# then fuzz each target for FUZZ_SECONDS (default 45) from seed corpora taken
+# then fuzz each target for FUZZ_SECONDS (default 60) from seed corpora taken
 # from the tests and Debian's assimp-testmodels. Any crash, leak, sanitizer
 # report or timeout fails the script, and libFuzzer leaves the input in
 # build/fuzz/findings/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${FUZZ_SECONDS:-45}
+seconds=${FUZZ_SECONDS:-60}
 models=/usr/share/assimp/models
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz

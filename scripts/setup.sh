@@ -8,7 +8,7 @@ packages=(
   nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libstb-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev assimp-testmodels
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev fonts-dejavu-core
 )
 
 missing=()

@@ -2,7 +2,7 @@
 # Quick start 2: install what is needed, then build and run every test three
 # times: optimized with warnings as errors, under AddressSanitizer +
 # UndefinedBehaviorSanitizer, and under ThreadSanitizer; then the fuzz
-# targets: their regression inputs, and FUZZ_SECONDS (45) of fuzzing each.
+# targets: their regression inputs, and FUZZ_SECONDS (60) of fuzzing each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh

@@ -42,3 +42,8 @@ target_compile_definitions(test_conformance PRIVATE
 # llvmpipe spreads its rasterization over threads of its own: keep it to one
 # so that two test processes do not fight for the two cores.
 gtest_discover_tests(test_conformance DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1")
+
+# The lecture's gallery: what each plate demonstrates, measured.
+add_executable(test_gallery test_gallery.cpp)
+target_link_libraries(test_gallery PRIVATE illum_gallery illum_test_warnings GTest::gtest_main)
+gtest_discover_tests(test_gallery DISCOVERY_TIMEOUT 60)

@@ -251,3 +251,28 @@ TEST(Cli, AStoppedRenderLeavesTheOldOutputOrTheWholeNewOne) {
       }
     }
 }
+
+TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
+  fs::path folder = dir() / "gallery";
+  fs::remove_all(folder);
+  Result r = run("gallery -o " + folder.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out, "");  // no progress bar when stderr is not a terminal
+  std::ifstream in(folder / "index.html");
+  std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int plates = 0;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    if (e.path().extension() != ".png") continue;
+    ++plates;
+    EXPECT_NE(html.find("src=\"" + e.path().filename().string() + "\""), std::string::npos)
+        << e.path();
+    illum::Image8 image = illum::read_png(e.path());
+    // The title is dark ink on the light paper of the top strip.
+    int ink = 0;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < image.width; ++x) ink += image.at(x, y)[0] < 100;
+    EXPECT_GT(ink, 100) << e.path();
+  }
+  EXPECT_EQ(plates, 14);
+  EXPECT_NE(html.find("T-vertices"), std::string::npos);
+}

@@ -41,7 +41,7 @@ Image8 encode(const LinearImage& image, Encoding encoding);
 std::vector<uint8_t> png_bytes(const Image8& image);
 // Writes a temporary file beside `path` and renames it into place, so that an
 // existing file is either replaced whole or left untouched. Throws
-// std::runtime_error naming the path on failure.
+// OutputError naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, const std::vector<uint8_t>& bytes);
 void write_png(const std::filesystem::path& path, const Image8& image);
 

@@ -1,0 +1,32 @@
+// The lecture's figures as the gallery's plates: each a titled grid of
+// labelled panels, every panel a render (or a depth map) that shows what the
+// lecture says in words.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "illum/image.h"
+#include "illum/render.h"
+
+namespace illum::gallery {
+
+struct Panel {
+  std::string label;
+  // The panel's picture at width x height.
+  std::function<Image8(Renderer&, int width, int height)> draw;
+};
+
+struct Plate {
+  std::string file;  // PNG name in the gallery folder, without extension
+  std::string title;
+  std::string explanation;  // the line index.html shows
+  int columns = 1;
+  std::vector<Panel> panels;
+};
+
+// The fourteen plates, in the lecture's order.
+std::vector<Plate> lecture_plates();
+
+}  // namespace illum::gallery

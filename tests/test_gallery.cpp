@@ -1,0 +1,154 @@
+// The gallery's plates show what the lecture says: each test renders a
+// plate's panels small and measures the effect the plate is about.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "gallery/plates.h"
+#include "illum/render.h"
+
+namespace illum::gallery {
+namespace {
+
+constexpr int kW = 120, kH = 90;
+
+const Plate& plate(const std::vector<Plate>& plates, const std::string& file) {
+  for (const Plate& p : plates)
+    if (p.file == file) return p;
+  throw std::runtime_error("no plate " + file);
+}
+
+std::vector<Image8> render_panels(const Plate& p) {
+  Renderer renderer(2);
+  std::vector<Image8> out;
+  for (const Panel& panel : p.panels) out.push_back(panel.draw(renderer, kW, kH));
+  return out;
+}
+
+int luma(const uint8_t* p) {
+  return (p[0] * 3 + p[1] * 6 + p[2]) / 10;
+}
+
+int max_luma(const Image8& image) {
+  int m = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) m = std::max(m, luma(image.at(x, y)));
+  return m;
+}
+
+int count_above(const Image8& image, int threshold) {
+  int n = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) n += luma(image.at(x, y)) > threshold;
+  return n;
+}
+
+TEST(Gallery, FourteenPlatesEachTitledAndExplained) {
+  std::vector<Plate> plates = lecture_plates();
+  ASSERT_EQ(plates.size(), 14u);
+  std::set<std::string> files;
+  for (const Plate& p : plates) {
+    EXPECT_TRUE(files.insert(p.file).second) << p.file;
+    EXPECT_FALSE(p.title.empty());
+    EXPECT_GT(p.explanation.size(), 40u) << p.file;
+    EXPECT_FALSE(p.panels.empty()) << p.file;
+    for (const Panel& panel : p.panels) EXPECT_FALSE(panel.label.empty()) << p.file;
+  }
+}
+
+TEST(Gallery, WithoutAmbientTheFarSideIsBlack) {
+  std::vector<Image8> panels = render_panels(plate(lecture_plates(), "02_ambient"));
+  auto black = [](const Image8& image) {
+    int n = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3)
+      n += image.rgb[i] == 0 && image.rgb[i + 1] == 0 && image.rgb[i + 2] == 0;
+    return n;
+  };
+  EXPECT_GT(black(panels[0]), 300);  // the unlit part of the sphere
+  EXPECT_EQ(black(panels[1]), 0);
+}
+
+TEST(Gallery, GouraudLosesAHighlightInsideAPolygonAndSpreadsOneAtAVertex) {
+  std::vector<Image8> p = render_panels(plate(lecture_plates(), "09_gouraud_highlights"));
+  EXPECT_GT(max_luma(p[0]), 240);  // Phong: the highlight inside a square
+  EXPECT_LT(max_luma(p[1]), 160);  // Gouraud: gone
+  // At the vertex, Gouraud's highlight covers far more of the floor.
+  EXPECT_GT(count_above(p[3], 200), 3 * count_above(p[2], 200));
+}
+
+TEST(Gallery, ATVertexMakesAGouraudSeam) {
+  std::vector<Image8> p = render_panels(plate(lecture_plates(), "10_t_vertices"));
+  // The largest jump between neighbouring pixels inside the panel (away
+  // from its outline): the seam at the T-vertex, or none.
+  auto largest_step = [](const Image8& image) {
+    int worst = 0;
+    for (int y = kH / 3; y < 2 * kH / 3; ++y)
+      for (int x = kW / 6; x < 5 * kW / 6; ++x)
+        worst = std::max(worst, std::abs(luma(image.at(x + 1, y)) - luma(image.at(x, y))));
+    return worst;
+  };
+  EXPECT_GT(largest_step(p[0]), 20);
+  EXPECT_LT(largest_step(p[1]), 15);
+  EXPECT_LT(largest_step(p[2]), 15);
+}
+
+TEST(Gallery, ParallelVertexNormalsHideTheRidges) {
+  std::vector<Image8> p = render_panels(plate(lecture_plates(), "11_parallel_normals"));
+  // The spread of brightness over the middle of the strip.
+  auto spread = [](const Image8& image) {
+    int lo = 255, hi = 0;
+    for (int y = kH / 2 - 5; y < kH / 2 + 5; ++y)
+      for (int x = kW / 4; x < 3 * kW / 4; ++x) {
+        int l = luma(image.at(x, y));
+        lo = std::min(lo, l), hi = std::max(hi, l);
+      }
+    return hi - lo;
+  };
+  EXPECT_GT(spread(p[0]), 60);  // flat shading shows the ridges
+  EXPECT_LT(spread(p[1]), 12);  // Gouraud: averaged normals all point up
+  EXPECT_LT(spread(p[2]), 12);  // Phong likewise
+}
+
+TEST(Gallery, LargerKsIsShinierAndLargerPMoreFocused) {
+  std::vector<Image8> p = render_panels(plate(lecture_plates(), "05_ks_p"));
+  // Rows k_s 0.1, 0.3, 0.6, 1; columns p 3, 12, 50, 250.
+  for (int column = 0; column < 4; ++column)
+    for (int row = 1; row < 4; ++row)
+      EXPECT_GE(max_luma(p[std::size_t(row * 4 + column)]),
+                max_luma(p[std::size_t((row - 1) * 4 + column)]))
+          << row << ", " << column;
+  for (int column = 1; column < 4; ++column)
+    EXPECT_LT(count_above(p[std::size_t(12 + column)], 200),
+              count_above(p[std::size_t(12 + column - 1)], 200))
+        << column;
+}
+
+TEST(Gallery, PhongKeepsItsPeakWhileCookTorrancesRises) {
+  std::vector<Image8> p = render_panels(plate(lecture_plates(), "14_cook_torrance"));
+  // Phong's peak stays (k_s fixed); its bright area shrinks with p.
+  for (int i = 1; i < 4; ++i) {
+    EXPECT_NEAR(max_luma(p[std::size_t(i)]), max_luma(p[0]), 12) << i;
+    EXPECT_LT(count_above(p[std::size_t(i)], 150), count_above(p[std::size_t(i - 1)], 150)) << i;
+  }
+  // Cook-Torrance at roughness 0.1 is brighter at its peak than Phong at
+  // any p.
+  EXPECT_GT(max_luma(p[7]), max_luma(p[0]) + 20);
+}
+
+TEST(Gallery, TheShadowPlateShowsTheDepthMapAndTheShadow) {
+  std::vector<Image8> p = render_panels(plate(lecture_plates(), "12_shadow_buffer"));
+  std::set<int> greys;
+  for (std::size_t i = 0; i < p[0].rgb.size(); i += 3) greys.insert(p[0].rgb[i]);
+  EXPECT_GT(greys.size(), 20u);  // a depth ramp, not a blank
+  auto mean = [](const Image8& image) {
+    double s = 0;
+    for (uint8_t v : image.rgb) s += v;
+    return s / double(image.rgb.size());
+  };
+  EXPECT_LT(mean(p[1]), mean(p[2]) - 2);  // the shadow darkens the floor
+}
+
+}  // namespace
+}  // namespace illum::gallery
