@@ -10,6 +10,13 @@ target_link_libraries(illum_gallery PUBLIC illum PRIVATE illum_warnings PkgConfi
 # g++ 12 reports its own std::string concatenation (GCC bug 105651).
 target_compile_options(illum_gallery PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
+# The viewer: a window through SDL2 (Debian libsdl2-dev).
+pkg_check_modules(SDL2 REQUIRED IMPORTED_TARGET sdl2)
+add_library(illum_viewer STATIC viewer/viewer.cpp viewer/view_state.cpp)
+target_include_directories(illum_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                        PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(illum_viewer PUBLIC illum illum_gallery PRIVATE illum_warnings PkgConfig::SDL2)
+
 add_executable(illum_cli illum_main.cpp)
 set_target_properties(illum_cli PROPERTIES OUTPUT_NAME illum RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(illum_cli PRIVATE illum illum_gallery illum_warnings CLI11::CLI11)
+target_link_libraries(illum_cli PRIVATE illum illum_gallery illum_viewer illum_warnings CLI11::CLI11)

@@ -13,6 +13,7 @@
 #include "illum/error.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
+#include "viewer/viewer.h"
 
 namespace {
 
@@ -108,6 +109,22 @@ int run_render(const RenderCommand& cmd) {
   return kExitOk;
 }
 
+struct ViewCommand {
+  std::string scene;
+  int width = 640, height = 480, threads = 0;
+  LoadLimits limits;
+};
+
+int run_view(const ViewCommand& cmd) {
+  Scene scene = load_input(cmd.scene, cmd.limits);
+  viewer::ViewerOptions options;
+  options.width = cmd.width;
+  options.height = cmd.height;
+  options.threads = cmd.threads;
+  viewer::run(scene, cmd.scene.empty() ? "demo" : cmd.scene, options);
+  return kExitOk;
+}
+
 struct GalleryCommand {
   std::string output;
   int threads = 0;
@@ -178,6 +195,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
 
+  ViewCommand view;
+  CLI::App* view_cmd = app.add_subcommand("view", "Show a scene or model in a window (SDL2)");
+  view_cmd->add_option("scene", view.scene,
+                       "Scene file (.json), or a model (.obj, .gltf, .glb); none: the demo");
+  view_cmd->add_option("--width", view.width, "Window width")->check(CLI::Range(64, 4096));
+  view_cmd->add_option("--height", view.height, "Window height")->check(CLI::Range(64, 4096));
+  view_cmd->add_option("--threads", view.threads, "Worker threads (0: one per core)")
+      ->check(CLI::Range(0, 256));
+  view_cmd
+      ->add_option("--max-triangles", view.limits.max_triangles,
+                   "Refuse scenes with more triangles, over all objects")
+      ->check(CLI::PositiveNumber);
+
   GalleryCommand gallery_args;
   CLI::App* gallery_cmd = app.add_subcommand(
       "gallery", "Render the lecture's figures as labelled PNG plates, with an index.html");
@@ -197,6 +227,7 @@ int main(int argc, char** argv) {
     if (render_cmd->parsed()) return run_render(render);
     if (bench_cmd->parsed()) return run_bench(bench);
     if (gallery_cmd->parsed()) return run_gallery(gallery_args);
+    if (view_cmd->parsed()) return run_view(view);
   } catch (const InputError& e) {
     std::fprintf(stderr, "illum: %s\n", e.what());
     return kExitBadInput;

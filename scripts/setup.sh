@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev assimp-testmodels
   clang-14 libclang-rt-14-dev fonts-dejavu-core
+  libsdl2-dev xvfb xdotool x11-apps
 )
 
 missing=()

@@ -47,3 +47,16 @@ gtest_discover_tests(test_conformance DISCOVERY_TIMEOUT 120 PROPERTIES ENVIRONME
 add_executable(test_gallery test_gallery.cpp)
 target_link_libraries(test_gallery PRIVATE illum_gallery illum_test_warnings GTest::gtest_main)
 gtest_discover_tests(test_gallery DISCOVERY_TIMEOUT 60)
+
+# The viewer in a real window under Xvfb (Debian xvfb, xdotool, x11-apps):
+# keys sent with xdotool, the window captured with xwd.
+add_test(NAME Viewer.KeysChangeTheWindowAsTheySayUnderXvfb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:illum_cli>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/scene.json ${PROJECT_BINARY_DIR}/test-output/viewer)
+set_tests_properties(Viewer.KeysChangeTheWindowAsTheySayUnderXvfb PROPERTIES TIMEOUT 600)
+
+# What the viewer decides without a window: the orbit, the keys, the scene.
+add_executable(test_viewer test_viewer.cpp)
+target_link_libraries(test_viewer PRIVATE illum_viewer illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_viewer PRIVATE ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+gtest_discover_tests(test_viewer DISCOVERY_TIMEOUT 60)

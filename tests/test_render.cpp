@@ -223,3 +223,32 @@ TEST(Render, TextureMultipliesDiffuseAndAmbientButNotSpecular) {
         << int(m);
   }
 }
+
+TEST(Render, AFrameDoesNotDependOnTheFramesBefore) {
+  // The renderer keeps its buffers (and shadow maps) from frame to frame, as
+  // the viewer renders: a frame with shadows after one without must equal
+  // the first frame, and a fresh renderer's.
+  Scene with = test::scene_from(R"({"image": {"width": 96, "height": 64},
+    "camera": {"position": [0, 3, 5], "target": [0, 0.5, 0]},
+    "lights": [{"type": "directional", "direction": [-1, -2, -1], "shadow": {"resolution": 256}},
+               {"type": "point", "position": [2, 3, 2], "intensity": 0.6,
+                "shadow": {"resolution": 128}}],
+    "objects": [{"primitive": "plane", "transform": {"scale": 10}},
+                {"primitive": "sphere", "transform": {"translate": [0, 1, 0]}}]})");
+  Scene without = with;
+  for (Light& light : *without.lights) light.shadow.reset();
+  Renderer renderer(2);
+  LinearImage first = renderer.render(with);
+  LinearImage unshadowed = renderer.render(without);
+  LinearImage again = renderer.render(with);
+  LinearImage fresh = test::render(with);
+  std::size_t differ_again = 0, differ_fresh = 0, differ_unshadowed = 0;
+  for (std::size_t i = 0; i < first.pixels.size(); ++i) {
+    differ_again += first.pixels[i].x != again.pixels[i].x;
+    differ_fresh += first.pixels[i].x != fresh.pixels[i].x;
+    differ_unshadowed += first.pixels[i].x != unshadowed.pixels[i].x;
+  }
+  EXPECT_GT(differ_unshadowed, 100u);  // the shadows are there to lose
+  EXPECT_EQ(differ_again, 0u);
+  EXPECT_EQ(differ_fresh, 0u);
+}

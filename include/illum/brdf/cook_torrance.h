@@ -100,6 +100,21 @@ struct CookTorrance {
             metallic * metallic_texel, distribution};
   }
 
+  // For other models: k_d the diffuse lobe's colour, k_s F0, and the Phong
+  // exponent of the same lobe width, p = 2 / alpha^2 - 2 (Walter et al.
+  // 2007, eq. 47), within [1, 1000].
+  MaterialCoefficients coefficients() const {
+    MaterialCoefficients c;
+    c.base_color = base_color;
+    c.kd = base_color * (1 - metallic);
+    c.ks = f0();
+    c.metallic = metallic;
+    c.roughness = std::sqrt(alpha);
+    c.shininess = std::clamp(2 / (alpha * alpha) - 2, 1.0f, 1000.0f);
+    c.distribution = distribution;
+    return c;
+  }
+
   Rgb f0() const { return lerp(Rgb{0.04f, 0.04f, 0.04f}, base_color, metallic); }
 
   Reflectance reflect(Vec3 n, Vec3 s, Vec3 v) const {

@@ -14,6 +14,15 @@ struct Lambert {
   Rgb kd;
 
   static Lambert from(const MaterialCoefficients& c) { return {c.kd}; }
+  // Coefficients that give another model the same colour (`illum view`
+  // switches models): the base colour is k_d, roughness 1.
+  MaterialCoefficients coefficients() const {
+    MaterialCoefficients c;
+    c.kd = c.base_color = kd;
+    c.ks = {0, 0, 0};
+    c.roughness = 1;
+    return c;
+  }
 
   Reflectance reflect(Vec3 n, Vec3 s, Vec3 /*v*/) const {
     return {kd * std::max(dot(n, s), 0.0f), {}};
