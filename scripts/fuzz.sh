@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}
 models=/usr/share/assimp/models
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz
+cmake --build --preset fuzz --target fuzz_scene fuzz_obj fuzz_gltf fuzz_image
 bin=build/fuzz/fuzz
 work=build/fuzz/corpus
 findings=build/fuzz/findings
