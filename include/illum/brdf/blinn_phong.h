@@ -16,16 +16,7 @@ struct BlinnPhong {
   float shininess;  // p
 
   static BlinnPhong from(const MaterialCoefficients& c) { return {c.kd, c.ks, c.shininess}; }
-  // For other models: base colour k_d, and the roughness whose Beckmann
-  // lobe matches (n.h)^p, alpha^2 = 2 / (p + 2) (Walter et al. 2007, eq. 47).
-  MaterialCoefficients coefficients() const {
-    MaterialCoefficients c;
-    c.kd = c.base_color = kd;
-    c.ks = ks;
-    c.shininess = shininess;
-    c.roughness = std::sqrt(std::sqrt(2 / (shininess + 2)));
-    return c;
-  }
+  MaterialCoefficients coefficients() const { return phong_coefficients(kd, ks, shininess); }
 
   Reflectance reflect(Vec3 n, Vec3 s, Vec3 v) const {
     float n_dot_s = dot(n, s);

@@ -5,6 +5,8 @@
 // texture keeps them apart (OpenGL's separate specular colour).
 #pragma once
 
+#include <cmath>
+
 #include "illum/math.h"
 
 namespace illum {
@@ -30,5 +32,18 @@ struct MaterialCoefficients {
   Rgb base_color{0.8f, 0.8f, 0.8f};
   Microfacet distribution = Microfacet::ggx;
 };
+
+// The coefficients of a Phong-type lobe (k_d, k_s, p) for other models
+// (`illum view` switches models): base colour k_d, and the roughness whose
+// Beckmann lobe matches (n.h)^p, alpha^2 = 2 / (p + 2) with alpha =
+// roughness^2 (Walter et al. 2007, eq. 47).
+inline MaterialCoefficients phong_coefficients(Rgb kd, Rgb ks, float shininess) {
+  MaterialCoefficients c;
+  c.kd = c.base_color = kd;
+  c.ks = ks;
+  c.shininess = shininess;
+  c.roughness = std::sqrt(std::sqrt(2 / (shininess + 2)));
+  return c;
+}
 
 }  // namespace illum
