@@ -34,6 +34,18 @@ wait_frame() {  # until the frame number passes $1
   echo "no new frame after frame $1" >&2
   exit 1
 }
+# Until no frame has come for 0.4 s: the viewer is idle, waiting for input
+# (a frame for an expose event, or a mouse drag's last motions, is done).
+settle() {
+  local a b
+  b=$(frame)
+  while :; do
+    a=$b
+    sleep 0.4
+    b=$(frame)
+    [ "$a" = "$b" ] && return 0
+  done
+}
 shot() { xwd -id "$window" -silent >"$out/$1.xwd"; }
 # The bytes of the picture below the status line: XWD's header, its colour
 # map, then 20 rows of bytes_per_line skipped.
@@ -50,6 +62,7 @@ expect_same() { same "$1" "$2" || { echo "FAIL: $3: $1 and $2 differ" >&2; exit 
 expect_differ() { ! same "$1" "$2" || { echo "FAIL: $3: $1 and $2 are the same" >&2; exit 1; }; }
 press() {  # key, name of the capture after it
   local before
+  settle
   before=$(frame)
   xdotool key --window "$window" "$1"
   wait_frame "$before"
@@ -57,6 +70,7 @@ press() {  # key, name of the capture after it
 }
 
 wait_frame 0
+settle
 shot start
 press 1 flat;           expect_differ start flat "1 (flat shading)"
 press 2 gouraud;        expect_differ flat gouraud "2 (Gouraud shading)"
@@ -79,13 +93,12 @@ press Left moved_back;  expect_differ moved moved_back "Left (it moves back)"
 before=$(frame)
 xdotool mousemove --window "$window" 320 240 mousedown 1 mousemove_relative 60 0 mouseup 1
 wait_frame "$before"
-sleep 0.3
+settle
 shot orbited;           expect_differ moved_back orbited "left drag (orbit)"
 press r reset;          expect_same moved_back reset "r (camera reset)"
-before=$(frame)
 xdotool key --window "$window" q
-wait "$viewer"
-status=$?
+status=0
+wait "$viewer" || status=$?
 viewer=
 [ "$status" -eq 0 ] || { echo "FAIL: the viewer exited with $status" >&2; exit 1; }
 echo "viewer: every key changed the picture as it should"
