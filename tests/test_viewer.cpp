@@ -88,7 +88,7 @@ TEST(ViewState, ModelsCycleThroughEveryRegisteredOneAndBack) {
   std::set<std::size_t> seen;
   for (std::size_t k = 0; k < std::variant_size_v<Brdf>; ++k) {
     press(s, 'm');
-    const Brdf& b = view_scene(scene, s).materials.back().brdf;
+    const Brdf b = view_scene(scene, s).materials.back().brdf;
     seen.insert(b.index());
     if (const auto* ct = std::get_if<CookTorrance>(&b)) {
       // Phong p = 62 as a lobe of the same width: alpha^2 = 2 / (p + 2).

@@ -19,7 +19,12 @@ xvfb=$!
 for _ in $(seq 100); do [ -s "$out/display" ] && break; sleep 0.1; done
 export DISPLAY=":$(cat "$out/display")"
 
-"$illum" view "$scene" --threads 2 >"$out/viewer.log" 2>&1 &
+# Under AddressSanitizer, leak checking is off for the viewer alone: the
+# X11, SDL and D-Bus libraries keep blocks until exit whose stacks cannot be
+# unwound to be suppressed by name. Memory errors are still caught, and
+# every other test checks illum's own code for leaks.
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+  "$illum" view "$scene" --threads 2 >"$out/viewer.log" 2>&1 &
 viewer=$!
 window=$(timeout 60 xdotool search --sync --name "illum view" | head -n 1)
 
