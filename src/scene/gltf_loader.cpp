@@ -23,8 +23,15 @@ constexpr std::size_t kMaxBufferlessElements = std::size_t(1) << 24;
 
 // tinygltf hands every image's encoded bytes here; keep them for illum's
 // decoder (which knows sRGB from data maps) instead of decoding twice.
+// An image in a buffer view is not taken here: tinygltf 2.7 passes the
+// view's declared byteLength without checking it against its buffer (a
+// fuzzer found the over-read), so GltfReader::image() reads it, checked.
 bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                   const unsigned char* bytes, int size, void*) {
+  if (image->bufferView >= 0) {
+    image->image.clear();
+    return true;
+  }
   image->image.assign(bytes, bytes + size);
   image->width = image->height = 0;
   return true;
@@ -355,9 +362,22 @@ class GltfReader {
     auto cached = images_.find(key);
     if (cached != images_.end()) return cached->second;
     const tinygltf::Image& image = model_.images[std::size_t(source)];
-    if (image.image.empty()) fail(where, "image " + std::to_string(source) + " has no data");
     std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
-    auto t = load_texture_from_memory(image.image.data(), image.image.size(), image_name, srgb);
+    const unsigned char* bytes = image.image.data();
+    std::size_t size = image.image.size();
+    if (image.bufferView >= 0) {
+      std::string at = "images[" + std::to_string(source) + "].bufferView";
+      if (image.bufferView >= int(model_.bufferViews.size())) fail(at, "no such buffer view");
+      const tinygltf::BufferView& view = model_.bufferViews[std::size_t(image.bufferView)];
+      if (view.buffer < 0 || view.buffer >= int(model_.buffers.size())) fail(at, "no such buffer");
+      const std::vector<unsigned char>& data = model_.buffers[std::size_t(view.buffer)].data;
+      if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
+        fail(at, "reaches past the end of its buffer");
+      bytes = data.data() + view.byteOffset;
+      size = view.byteLength;
+    }
+    if (size == 0) fail(where, "image " + std::to_string(source) + " has no data");
+    auto t = load_texture_from_memory(bytes, size, image_name, srgb);
     images_.emplace(key, t);
     return t;
   }
