@@ -3,6 +3,7 @@
 
 #include "illum/error.h"
 #include "illum/image.h"
+#include "scene/primitives.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -209,6 +210,31 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   ASSERT_TRUE(mat(5).bump && mat(5).normal_map);
   EXPECT_FLOAT_EQ(mat(5).bump.image->levels()[0].at(0, 0).x, 128.0f / 255);
   EXPECT_FLOAT_EQ(mat(5).normal_map.image->levels()[0].at(0, 0).z, 1);
+}
+
+// Tangents are generated once per mesh for normal-mapped materials. A
+// primitive's mesh is freed once its tangent copy is made, so the next
+// primitive may be allocated at the same address: it must still get its own
+// mesh (a torus drawn in place of its floor was how this showed).
+TEST(SceneJson, EachNormalMappedPrimitiveKeepsItsOwnMesh) {
+  std::filesystem::path dir = test::output_dir() / "scene_json";
+  std::filesystem::create_directories(dir);
+  write_png(dir / "n.png", Image8{1, 1, {128, 128, 255}});
+  Scene s = parse_scene(R"({
+    "materials": {"mapped": {"normal_map": "n.png"}},
+    "objects": [{"primitive": "torus", "segments": 12, "rings": 6, "material": "mapped"},
+                {"primitive": "plane", "material": "mapped"},
+                {"primitive": "sphere", "segments": 8, "rings": 4, "material": "mapped"},
+                {"primitive": "torus", "segments": 12, "rings": 6, "material": "mapped"}]})",
+                        "test.json", dir);
+  ASSERT_EQ(s.instances.size(), 4u);
+  const Mesh expected[4] = {make_torus(1, 0.4f, 12, 6), make_plane(1, 1), make_sphere(1, 8, 4),
+                            make_torus(1, 0.4f, 12, 6)};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Mesh& mesh = *s.instances[i].mesh;
+    EXPECT_FALSE(mesh.tangents.empty()) << i;
+    EXPECT_EQ(mesh.triangle_count(), expected[i].triangle_count()) << i;
+  }
 }
 
 TEST(SceneJson, CookTorranceRoughnessHasAFloor) {

@@ -425,11 +425,19 @@ class SceneParser {
 
   // The mesh with MikkTSpace tangents for normal maps, made once per mesh
   // (in object space, before a mirroring transform reverses its winding).
+  // The entry keeps its source mesh alive: a freed source's address could
+  // be given to the next primitive and find this entry.
   std::shared_ptr<const Mesh> with_tangents(const std::shared_ptr<const Mesh>& mesh, int uv_set) {
-    auto& cached = tangent_meshes_[{mesh.get(), uv_set}];
-    if (!cached) cached = std::make_shared<const Mesh>(with_generated_tangents(*mesh, uv_set));
-    return cached;
+    TangentMesh& cached = tangent_meshes_[{mesh.get(), uv_set}];
+    if (!cached.result) {
+      cached.source = mesh;
+      cached.result = std::make_shared<const Mesh>(with_generated_tangents(*mesh, uv_set));
+    }
+    return cached.result;
   }
+  struct TangentMesh {
+    std::shared_ptr<const Mesh> source, result;
+  };
 
   struct Cached {
     struct Part {
@@ -447,7 +455,7 @@ class SceneParser {
   std::map<std::string, uint32_t> material_index_;
   std::map<std::string, Cached> models_;
   std::map<std::string, std::shared_ptr<const Texture>> textures_;
-  std::map<std::pair<const Mesh*, int>, std::shared_ptr<const Mesh>> tangent_meshes_;
+  std::map<std::pair<const Mesh*, int>, TangentMesh> tangent_meshes_;
 
  public:
   // The first model file's own camera and lights (glTF), for a model
