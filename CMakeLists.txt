@@ -43,4 +43,6 @@ endif()
 if(ILLUM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The llvmpipe comparison shares the tests' GL reference and OSMesa.
+  add_subdirectory(bench)
 endif()

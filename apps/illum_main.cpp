@@ -62,12 +62,13 @@ int run_bench(const BenchCommand& cmd) {
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   RenderStats stats;
-  renderer.render(scene, options, &stats);
+  LinearImage image;  // one image for every frame, as an interactive program keeps it
+  renderer.render(scene, options, image, &stats);
   std::vector<double> ms, shadow_share;
   for (int i = 0; i < cmd.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     RenderStats frame;
-    renderer.render(scene, options, &frame);
+    renderer.render(scene, options, image, &frame);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count());
     shadow_share.push_back(frame.shadow_pass_ms / frame.frame_ms);

@@ -370,6 +370,8 @@ std::string at(const char* name, std::size_t i) {
   return std::string(name) + "[" + std::to_string(i) + "]";
 }
 
+}  // namespace
+
 void set_material_uniforms(GLuint p, const Material& m) {
   uniform3(p, "ka", m.ka);
   std::visit(
@@ -419,6 +421,8 @@ void set_light_uniforms(GLuint p, const std::vector<Light>& lights) {
         lights[i].kind);
   }
 }
+
+namespace {
 
 // OpenGL 1.x lighting: glLight with the light's parameters, positions given
 // under the view matrix so that OpenGL moves them to eye space itself.
@@ -509,6 +513,10 @@ std::vector<float> read_back(int width, int height) {
 }
 
 }  // namespace
+
+GlslSources glsl_sources() {
+  return {kLighting, kDepthVertex, kDepthFragment};
+}
 
 GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,
                   const std::vector<std::pair<std::size_t, Mat4>>& shadow_views) {

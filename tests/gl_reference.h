@@ -28,6 +28,21 @@ struct GlFrame {
 // `shadow_views` gives a light (an index into the resolved lights) a shadow
 // map drawn by OpenGL with the given clip-from-world matrix (at most two; GLSL
 // Phong shading only).
+// The reference's GLSL, for other programs that draw illum scenes with Mesa
+// (bench/versus_llvmpipe.cpp): the spec's illumination and PCF functions
+// (`illuminate(p, n, v)`, `lit_fraction(k, p)`, a global `texel`), and the
+// shadow pass's depth-with-slope shaders.
+struct GlslSources {
+  const char* lighting;
+  const char* depth_vertex;
+  const char* depth_fragment;
+};
+GlslSources glsl_sources();
+// Sets the uniforms `lighting` reads of a material and of the lights (at
+// most 8), in the program in use.
+void set_material_uniforms(unsigned program, const Material& material);
+void set_light_uniforms(unsigned program, const std::vector<Light>& lights);
+
 GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,
                   const std::vector<std::pair<std::size_t, Mat4>>& shadow_views = {});
 

@@ -183,6 +183,7 @@ class Transform {
   explicit Transform(const Mat4& matrix);
 
   const Mat4& matrix() const { return matrix_; }
+  const Mat4& normal_matrix() const { return normal_matrix_; }
   bool invertible() const { return invertible_; }
   // Whether the transform mirrors (a negative determinant): it turns
   // counter-clockwise triangles clockwise and flips tangent frames.

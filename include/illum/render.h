@@ -47,6 +47,10 @@ class Renderer {
   int threads() const;
   LinearImage render(const Scene& scene, const RenderOptions& options = {},
                      RenderStats* stats = nullptr);
+  // The same into `image`, reusing its memory: a frame of the size before
+  // allocates nothing.
+  void render(const Scene& scene, const RenderOptions& options, LinearImage& image,
+              RenderStats* stats = nullptr);
 
   // The shadow maps of the last render (the lecture's "scene as seen from
   // the light source") as grey images, near black and far white, named

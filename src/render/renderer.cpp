@@ -61,6 +61,13 @@ int Renderer::threads() const {
 }
 
 LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  LinearImage image;
+  render(scene, options, image, stats);
+  return image;
+}
+
+void Renderer::render(const Scene& scene, const RenderOptions& options, LinearImage& image,
+                      RenderStats* stats) {
   const auto frame_start = std::chrono::steady_clock::now();
   const int width = options.width.value_or(scene.image.width);
   const int height = options.height.value_or(scene.image.height);
@@ -92,7 +99,6 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
   SetupFrame& setup = memory_->setup;
   setup_frame(draws, frame, *pool_, setup);
 
-  LinearImage image;
   image.width = width;
   image.height = height;
   image.pixels.resize(std::size_t(width) * std::size_t(height));
@@ -120,7 +126,6 @@ LinearImage Renderer::render(const Scene& scene, const RenderOptions& options, R
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();
     for (std::size_t v : visible) stats->samples_shaded += v;
   }
-  return image;
 }
 
 std::vector<NamedImage> Renderer::shadow_map_images() const {

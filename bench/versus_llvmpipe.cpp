@@ -1,0 +1,619 @@
+// One scene rendered by illum and by Mesa's llvmpipe (through OSMesa) in the
+// same process, on the same cores, with the same thread count: issue 7's
+// side-by-side measure. Each renderer draws a warm-up frame and then N timed
+// frames (illum: every pass of Renderer::render; llvmpipe: the shadow pass,
+// the main pass and glFinish, with the geometry in buffer objects uploaded
+// once). The two final images are compared away from silhouettes, where a
+// pixel's colour depends on which of two surfaces a rasterizer picks.
+//
+// llvmpipe gets the fastest honest program for each scene: the reference's
+// GLSL (tests/gl_reference.cpp, written from the spec) with the model, the
+// shading and the light types baked in as constants, so that LLVM folds the
+// branches and unrolls the light loop; Gouraud lighting in the vertex shader;
+// 8-bit sRGB colour and texture targets where illum's output is sRGB.
+#define GL_GLEXT_PROTOTYPES
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../tests/gl_reference.h"
+#include "illum/error.h"
+#include "illum/render.h"
+#include "illum/scene_loader.h"
+#include "render/frame.h"
+#include "shadow/shadow_map.h"
+
+namespace illum {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double milliseconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+// Replaces the one declaration `from` in `source` by `to`: the uniforms that
+// select code paths become constants.
+void bake(std::string& source, const std::string& from, const std::string& to) {
+  std::size_t at = source.find(from);
+  if (at == std::string::npos) throw std::runtime_error("GLSL has no '" + from + "'");
+  source.replace(at, from.size(), to);
+}
+
+std::string int_array(const std::vector<int>& values) {
+  std::string s = "int[8](";
+  for (int i = 0; i < 8; ++i)
+    s += (i ? "," : "") + std::to_string(i < int(values.size()) ? values[std::size_t(i)] : -1);
+  return s + ")";
+}
+
+GLuint compile(GLenum kind, const std::string& source) {
+  GLuint s = glCreateShader(kind);
+  const char* text = source.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("GLSL: ") + log);
+  }
+  return s;
+}
+
+GLuint link(const std::string& vertex, const std::string& fragment) {
+  GLuint p = glCreateProgram();
+  glAttachShader(p, compile(GL_VERTEX_SHADER, vertex));
+  glAttachShader(p, compile(GL_FRAGMENT_SHADER, fragment));
+  glBindAttribLocation(p, 0, "position");
+  glBindAttribLocation(p, 1, "normal");
+  glBindAttribLocation(p, 2, "uv");
+  glBindAttribLocation(p, 3, "tangent");
+  glLinkProgram(p);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("GLSL program does not link");
+  return p;
+}
+
+const char* kVertex = R"glsl(
+uniform mat4 model, clip_from_world;
+uniform mat3 normal_matrix;  // transpose(inverse(mat3(model))), once per draw
+in vec3 position, normal;
+in vec2 uv;
+in vec4 tangent;
+out vec3 p, n, lit;
+out vec2 t;
+out vec4 tan4;
+void main() {
+  p = (model * vec4(position, 1.0)).xyz;
+  n = normalize(normal_matrix * normal);
+  t = uv;
+  tan4 = vec4(mat3(model) * tangent.xyz, tangent.w);
+  if (shading == 1) lit = clamp(illuminate(p, n, normalize(eye - p)), 0.0, 1.0);
+  gl_Position = clip_from_world * vec4(p, 1.0);
+}
+)glsl";
+
+const char* kFragment = R"glsl(
+uniform sampler2D color_map, normal_map;  // rows uploaded top first: t = 1 - v
+in vec3 p, n, lit;
+in vec2 t;
+in vec4 tan4;
+out vec4 color;
+void main() {
+  vec3 c = lit;
+  if (shading == 2) {
+    vec3 nn = normalize(n);
+    if (!gl_FrontFacing) nn = -nn;
+    vec2 st = vec2(t.x, 1.0 - t.y);
+    if (HAS_COLOR_MAP) texel = texture(color_map, st).rgb;
+    if (HAS_NORMAL_MAP) {
+      // glTF 2.0 3.9.3, the tangent made orthogonal to the normal.
+      vec3 ta = normalize(tan4.xyz - nn * dot(nn, tan4.xyz));
+      vec3 ba = cross(nn, ta) * tan4.w;
+      vec3 m = texture(normal_map, st).rgb * 2.0 - 1.0;
+      nn = normalize(ta * m.x + ba * m.y + nn * m.z);
+    }
+    c = illuminate(p, nn, normalize(eye - p));
+  }
+  color = vec4(c, 1.0);
+}
+)glsl";
+
+struct Timings {
+  std::vector<double> frames;
+  LinearImage image;
+};
+
+// llvmpipe's side: a context, the scene's meshes in buffer objects, the
+// shadow map and colour targets, and the programs, all made once.
+class LlvmpipeScene {
+ public:
+  LlvmpipeScene(const Scene& scene, int width, int height) : scene_(scene) {
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_COMPAT_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              4,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              5,
+                              0};
+    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
+    if (!context_) throw std::runtime_error("no OSMesa OpenGL 4.5 context");
+    window_.resize(4);
+    if (!OSMesaMakeCurrent(context_, window_.data(), GL_UNSIGNED_BYTE, 1, 1))
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+    width_ = width;
+    height_ = height;
+    frame_ = make_frame(scene, width, height, 1, scene.shading);
+    if (scene.image.samples > 1)
+      throw std::runtime_error("the comparison takes 1 sample per pixel");
+    if (scene.fog.mode != FogMode::none) throw std::runtime_error("the comparison draws no fog");
+    make_targets();
+    make_shadow_maps();
+    upload_meshes();
+  }
+  ~LlvmpipeScene() { OSMesaDestroyContext(context_); }
+
+  void draw() {
+    for (std::size_t k = 0; k < shadows_.size(); ++k) draw_shadow_map(k);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    glViewport(0, 0, width_, height_);
+    const Rgb bg = scene_.image.background;
+    glClearColor(bg.x, bg.y, bg.z, 1);
+    glClearDepth(1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glFrontFace(GL_CCW);
+    glCullFace(GL_BACK);
+    for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
+      const Instance& inst = scene_.instances[i];
+      const Material& m = scene_.materials[inst.material];
+      m.double_sided ? glDisable(GL_CULL_FACE) : glEnable(GL_CULL_FACE);
+      const Program& program = programs_[i];
+      glUseProgram(program.id);
+      glUniformMatrix4fv(glGetUniformLocation(program.id, "model"), 1, GL_FALSE,
+                         &inst.world_from_object.matrix().m[0][0]);
+      const Mat4 normals = inst.world_from_object.normal_matrix();
+      float normal_matrix[9];
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) normal_matrix[3 * c + r] = normals.m[c][r];
+      glUniformMatrix3fv(glGetUniformLocation(program.id, "normal_matrix"), 1, GL_FALSE,
+                         normal_matrix);
+      bind_texture(program.id, "color_map", 6, program.color_map);
+      bind_texture(program.id, "normal_map", 7, program.normal_map);
+      glBindVertexArray(meshes_[i].array);
+      glDrawElements(GL_TRIANGLES, GLsizei(inst.mesh->indices.size()), GL_UNSIGNED_INT, nullptr);
+    }
+    glFinish();
+  }
+
+  LinearImage read_back() const {
+    std::vector<unsigned char> rgba(std::size_t(width_) * std::size_t(height_) * 4);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    LinearImage image;
+    image.width = width_;
+    image.height = height_;
+    image.pixels.resize(std::size_t(width_) * std::size_t(height_));
+    const bool srgb = scene_.image.encoding == Encoding::srgb;
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x) {
+        const unsigned char* px =
+            &rgba[(std::size_t(height_ - 1 - y) * std::size_t(width_) + std::size_t(x)) * 4];
+        auto decode = [&](unsigned char c) {
+          float v = float(c) / 255;
+          return srgb ? linear_from_srgb(v) : v;
+        };
+        image.pixels[std::size_t(y) * std::size_t(width_) + std::size_t(x)] = {
+            decode(px[0]), decode(px[1]), decode(px[2])};
+      }
+    return image;
+  }
+
+  // Per pixel, whether it lies within a pixel of a depth discontinuity or of
+  // the background (a silhouette), from the main pass's depth buffer.
+  std::vector<bool> silhouettes() const {
+    std::vector<float> depth(std::size_t(width_) * std::size_t(height_));
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+    // Window depth back to eye distance (glFrustum's depth mapping).
+    const double n = frame_.camera.near, f = frame_.camera.far;
+    auto eye_depth = [&](int x, int y) {
+      double z = depth[std::size_t(height_ - 1 - y) * std::size_t(width_) + std::size_t(x)];
+      return z >= 1 ? 1e30 : 2 * n * f / (f + n - (2 * z - 1) * (f - n));
+    };
+    std::vector<bool> out(depth.size(), false);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x) {
+        double lo = 1e31, hi = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            int u = std::clamp(x + dx, 0, width_ - 1), v = std::clamp(y + dy, 0, height_ - 1);
+            double d = eye_depth(u, v);
+            lo = std::min(lo, d);
+            hi = std::max(hi, d);
+          }
+        out[std::size_t(y) * std::size_t(width_) + std::size_t(x)] = hi > lo * 1.02;
+      }
+    return out;
+  }
+
+ private:
+  struct Program {
+    GLuint id = 0;
+    GLuint color_map = 0, normal_map = 0;
+  };
+  struct MeshBuffers {
+    GLuint array = 0;
+    GLuint buffers[5] = {};
+  };
+  struct Shadow {
+    std::size_t light;
+    Mat4 clip_from_world;
+    ShadowSettings settings;
+    GLuint depth = 0, slope = 0, framebuffer = 0;
+  };
+
+  void make_targets() {
+    glGenFramebuffers(1, &framebuffer_);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    GLuint color, depth;
+    glGenRenderbuffers(1, &color);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    const bool srgb = scene_.image.encoding == Encoding::srgb;
+    glRenderbufferStorage(GL_RENDERBUFFER, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, width_, height_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    glGenRenderbuffers(1, &depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width_, height_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("incomplete framebuffer");
+    if (srgb) glEnable(GL_FRAMEBUFFER_SRGB);
+    glDisable(GL_DITHER);
+  }
+
+  // The light projections illum fits (the conformance test's approach): the
+  // maps themselves are drawn by OpenGL every frame.
+  void make_shadow_maps() {
+    const test::GlslSources glsl = test::glsl_sources();
+    for (std::size_t l = 0; l < frame_.lights.size(); ++l) {
+      if (!frame_.lights[l].shadow) continue;
+      std::vector<Mat4> views =
+          shadow_projections(frame_.lights[l], scene_, scene_.world_bounds(), frame_, nullptr);
+      if (views.size() != 1 || shadows_.size() == 2)
+        throw std::runtime_error("the comparison draws at most two one-view shadow maps");
+      Shadow s{l, views[0], *frame_.lights[l].shadow};
+      const int r = s.settings.resolution;
+      glGenTextures(1, &s.depth);
+      glBindTexture(GL_TEXTURE_2D, s.depth);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, r, r, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                   nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glGenTextures(1, &s.slope);
+      glBindTexture(GL_TEXTURE_2D, s.slope);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, r, r, 0, GL_RED, GL_FLOAT, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glGenFramebuffers(1, &s.framebuffer);
+      glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, s.depth, 0);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, s.slope, 0);
+      shadows_.push_back(s);
+    }
+    if (!shadows_.empty()) {
+      depth_program_ = glCreateProgram();
+      glAttachShader(depth_program_, compile(GL_VERTEX_SHADER, glsl.depth_vertex));
+      glAttachShader(depth_program_, compile(GL_FRAGMENT_SHADER, glsl.depth_fragment));
+      glLinkProgram(depth_program_);
+    }
+  }
+
+  void draw_shadow_map(std::size_t k) {
+    const Shadow& s = shadows_[k];
+    glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
+    glViewport(0, 0, s.settings.resolution, s.settings.resolution);
+    glClearColor(0, 0, 0, 0);
+    glClearDepth(1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);  // both sides of every face cast (spec)
+    glUseProgram(depth_program_);
+    glUniform1f(glGetUniformLocation(depth_program_, "bias"), s.settings.bias);
+    glUniform1f(glGetUniformLocation(depth_program_, "slope_bias"), s.settings.slope_bias);
+    for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
+      const Instance& inst = scene_.instances[i];
+      Mat4 m = s.clip_from_world * inst.world_from_object.matrix();
+      glUniformMatrix4fv(glGetUniformLocation(depth_program_, "light_from_object"), 1, GL_FALSE,
+                         &m.m[0][0]);
+      glBindVertexArray(meshes_[i].array);
+      glDrawElements(GL_TRIANGLES, GLsizei(inst.mesh->indices.size()), GL_UNSIGNED_INT, nullptr);
+    }
+  }
+
+  GLuint upload_texture(const TextureMap& map, bool colour) {
+    if (!map) return 0;
+    const Texture::Level& level = map.image->levels()[0];
+    std::vector<unsigned char> bytes(level.texels.size() * 4);
+    for (std::size_t i = 0; i < level.texels.size(); ++i) {
+      const Rgb c = level.texels[i];
+      const float v[3] = {c.x, c.y, c.z};
+      for (int k = 0; k < 3; ++k)
+        bytes[4 * i + std::size_t(k)] = quantize(colour ? srgb_from_linear(v[k]) : v[k]);
+      bytes[4 * i + 3] = 255;
+    }
+    GLuint id;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glTexImage2D(GL_TEXTURE_2D, 0, colour ? GL_SRGB8_ALPHA8 : GL_RGBA8, level.width, level.height,
+                 0, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    const Sampler& s = map.sampler;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                    s.filter == TextureFilter::trilinear  ? GL_LINEAR_MIPMAP_LINEAR
+                    : s.filter == TextureFilter::bilinear ? GL_LINEAR
+                                                          : GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                    s.filter == TextureFilter::nearest ? GL_NEAREST : GL_LINEAR);
+    auto wrap = [](WrapMode w) {
+      return w == WrapMode::repeat  ? GL_REPEAT
+             : w == WrapMode::clamp ? GL_CLAMP_TO_EDGE
+                                    : GL_MIRRORED_REPEAT;
+    };
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap(s.wrap_u));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap(s.wrap_v));
+    if (s.filter == TextureFilter::trilinear) glGenerateMipmap(GL_TEXTURE_2D);
+    return id;
+  }
+
+  void bind_texture(GLuint program, const char* name, int unit, GLuint texture) {
+    if (!texture) return;
+    glActiveTexture(GL_TEXTURE0 + GLenum(unit));
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glUniform1i(glGetUniformLocation(program, name), unit);
+  }
+
+  Program make_program(const Material& m) {
+    const test::GlslSources glsl = test::glsl_sources();
+    std::string lighting = glsl.lighting;
+    int model = std::visit(
+        [](const auto& brdf) {
+          using T = std::decay_t<decltype(brdf)>;
+          return std::is_same_v<T, CookTorrance> ? 3
+                 : std::is_same_v<T, Lambert>    ? 0
+                 : std::is_same_v<T, Phong>      ? 1
+                                                 : 2;
+        },
+        m.brdf);
+    std::vector<int> types, shadow_index(frame_.lights.size(), -1);
+    for (const Light& l : frame_.lights)
+      types.push_back(std::holds_alternative<DirectionalLight>(l.kind) ? 0
+                      : std::holds_alternative<PointLight>(l.kind)     ? 1
+                                                                       : 2);
+    for (std::size_t k = 0; k < shadows_.size(); ++k) shadow_index[shadows_[k].light] = int(k);
+    const int shading = frame_.shading == ShadingModel::flat      ? 0
+                        : frame_.shading == ShadingModel::gouraud ? 1
+                                                                  : 2;
+    if (shading == 0) throw std::runtime_error("the comparison draws Gouraud or Phong shading");
+    if (frame_.lights.size() > 8) throw std::runtime_error("the comparison takes at most 8 lights");
+    if (shading == 1 && !shadows_.empty())
+      throw std::runtime_error("the comparison draws shadows with Phong shading only");
+    bake(lighting, "uniform int model_kind;",
+         "const int model_kind = " + std::to_string(model) + ";");
+    bake(lighting, "uniform int light_count;",
+         "const int light_count = " + std::to_string(frame_.lights.size()) + ";");
+    bake(lighting, "uniform int light_type[8];",
+         "const int light_type[8] = " + int_array(types) + ";");
+    bake(lighting, "uniform int shading;", "const int shading = " + std::to_string(shading) + ";");
+    bake(lighting, "uniform int light_shadow[8];",
+         "const int light_shadow[8] = " + int_array(shadow_index) + ";");
+    Program p;
+    if (shading == 2) {
+      p.color_map = upload_texture(m.texture, true);
+      p.normal_map = upload_texture(m.normal_map, false);
+    }
+    for (const TextureMap* map : {&m.texture, &m.normal_map})
+      if (*map && (map->uv_set != 0 || map->transform.b.x != 0 || map->transform.b.y != 0 ||
+                   map->transform.a[0][0] != 1 || map->transform.a[1][1] != 1))
+        throw std::runtime_error("the comparison reads maps on uv set 0 without a transform");
+    if (m.bump || m.specular_map || m.metallic_roughness)
+      throw std::runtime_error("the comparison takes colour and normal maps only");
+    std::string header = "#version 450 compatibility\n#define HAS_COLOR_MAP " +
+                         std::string(p.color_map ? "true" : "false") + "\n#define HAS_NORMAL_MAP " +
+                         std::string(p.normal_map ? "true" : "false") + "\n" + lighting;
+    p.id = link(header + kVertex, header + kFragment);
+    glUseProgram(p.id);
+    test::set_material_uniforms(p.id, m);
+    test::set_light_uniforms(p.id, frame_.lights);
+    auto uniform3 = [&](const char* name, Vec3 v) {
+      glUniform3f(glGetUniformLocation(p.id, name), v.x, v.y, v.z);
+    };
+    uniform3("ambient", scene_.ambient);
+    uniform3("eye", frame_.camera.position);
+    glUniformMatrix4fv(glGetUniformLocation(p.id, "clip_from_world"), 1, GL_FALSE,
+                       &frame_.clip_from_world.m[0][0]);
+    for (std::size_t k = 0; k < shadows_.size(); ++k) {
+      const std::string i = "[" + std::to_string(k) + "]";
+      glUniform1i(glGetUniformLocation(p.id, ("shadow_map" + i).c_str()), int(2 * k));
+      glUniform1i(glGetUniformLocation(p.id, ("shadow_slope" + i).c_str()), int(2 * k + 1));
+      glUniformMatrix4fv(glGetUniformLocation(p.id, ("shadow_matrix" + i).c_str()), 1, GL_FALSE,
+                         &shadows_[k].clip_from_world.m[0][0]);
+      const ShadowSettings& s = shadows_[k].settings;
+      glUniform1i(glGetUniformLocation(p.id, ("shadow_radius" + i).c_str()),
+                  s.filter == ShadowSettings::Filter::none ? 0 : s.kernel / 2);
+      glActiveTexture(GL_TEXTURE0 + GLenum(2 * k));
+      glBindTexture(GL_TEXTURE_2D, shadows_[k].depth);
+      glActiveTexture(GL_TEXTURE0 + GLenum(2 * k + 1));
+      glBindTexture(GL_TEXTURE_2D, shadows_[k].slope);
+    }
+    return p;
+  }
+
+  void upload_meshes() {
+    for (const Instance& inst : scene_.instances) {
+      const Mesh& mesh = *inst.mesh;
+      MeshBuffers b;
+      glGenVertexArrays(1, &b.array);
+      glBindVertexArray(b.array);
+      glGenBuffers(5, b.buffers);
+      auto attribute = [&](int slot, const void* data, std::size_t bytes, int components) {
+        glBindBuffer(GL_ARRAY_BUFFER, b.buffers[slot]);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
+        glVertexAttribPointer(GLuint(slot), components, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(GLuint(slot));
+      };
+      attribute(0, mesh.positions.data(), mesh.positions.size() * sizeof(Vec3), 3);
+      attribute(1, mesh.normals.data(), mesh.normals.size() * sizeof(Vec3), 3);
+      if (!mesh.uvs.empty()) attribute(2, mesh.uvs.data(), mesh.uvs.size() * sizeof(Vec2), 2);
+      if (!mesh.tangents.empty())
+        attribute(3, mesh.tangents.data(), mesh.tangents.size() * sizeof(Vec4), 4);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.buffers[4]);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
+                   mesh.indices.data(), GL_STATIC_DRAW);
+      meshes_.push_back(b);
+      programs_.push_back(make_program(scene_.materials[inst.material]));
+    }
+  }
+
+  const Scene& scene_;
+  OSMesaContext context_ = nullptr;
+  std::vector<unsigned char> window_;
+  int width_ = 0, height_ = 0;
+  Frame frame_;
+  GLuint framebuffer_ = 0, depth_program_ = 0;
+  std::vector<Shadow> shadows_;
+  std::vector<MeshBuffers> meshes_;
+  std::vector<Program> programs_;
+};
+
+template <class DrawFrame>
+std::vector<double> time_frames(int frames, DrawFrame&& draw_frame) {
+  draw_frame();  // warm-up: first-touch allocations, shader compilation
+  std::vector<double> ms;
+  for (int i = 0; i < frames; ++i) {
+    auto start = Clock::now();
+    draw_frame();
+    ms.push_back(milliseconds(start, Clock::now()));
+  }
+  return ms;
+}
+
+struct Agreement {
+  double psnr = 0;
+  std::size_t compared = 0;
+  int worst = 0;              // the largest channel difference, of 255
+  std::size_t differing = 0;  // compared pixels that differ at all
+};
+
+// PSNR of the 8-bit encoded images over the pixels off silhouettes.
+Agreement compare(const LinearImage& ours, const LinearImage& theirs,
+                  const std::vector<bool>& silhouette, Encoding encoding) {
+  Image8 a = encode(ours, encoding), b = encode(theirs, encoding);
+  double sum = 0;
+  Agreement out;
+  for (std::size_t i = 0; i < silhouette.size(); ++i) {
+    if (silhouette[i]) continue;
+    int pixel_worst = 0;
+    for (int k = 0; k < 3; ++k) {
+      int d = int(a.rgb[3 * i + std::size_t(k)]) - int(b.rgb[3 * i + std::size_t(k)]);
+      sum += double(d * d);
+      pixel_worst = std::max(pixel_worst, std::abs(d));
+    }
+    out.worst = std::max(out.worst, pixel_worst);
+    out.differing += pixel_worst > 0;
+    ++out.compared;
+  }
+  double mse = sum / double(3 * std::max<std::size_t>(out.compared, 1));
+  out.psnr = mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
+  return out;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Renders a scene with illum and with Mesa's llvmpipe, side by side"};
+  std::string scene_path, image_dir;
+  int threads = 2, frames = 10;
+  std::optional<int> width, height;
+  app.add_option("scene", scene_path, "scene file")->required();
+  app.add_option("--threads", threads, "threads of each renderer (LP_NUM_THREADS)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--frames", frames, "timed frames of each")->check(CLI::Range(1, 1000));
+  app.add_option("--width", width, "overrides image.width")->check(CLI::Range(1, 16384));
+  app.add_option("--height", height, "overrides image.height")->check(CLI::Range(1, 16384));
+  app.add_option("--images", image_dir, "writes <dir>/<name>_illum.png and _llvmpipe.png");
+  CLI11_PARSE(app, argc, argv);
+  // llvmpipe reads it when its screen is made, with the first context.
+  setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+
+  Scene scene = load_scene_file(scene_path);
+  RenderOptions options;
+  options.width = width;
+  options.height = height;
+  const int w = width.value_or(scene.image.width), h = height.value_or(scene.image.height);
+
+  Renderer renderer(threads);
+  LinearImage ours;
+  std::vector<double> illum_ms =
+      time_frames(frames, [&] { renderer.render(scene, options, ours); });
+
+  LlvmpipeScene gl(scene, w, h);
+  std::vector<double> gl_ms = time_frames(frames, [&] { gl.draw(); });
+  LinearImage theirs = gl.read_back();
+  Agreement a = compare(ours, theirs, gl.silhouettes(), scene.image.encoding);
+
+  if (!image_dir.empty()) {
+    std::string stem = image_dir + "/" + std::filesystem::path(scene_path).stem().string();
+    write_png(stem + "_illum.png", encode(ours, scene.image.encoding));
+    write_png(stem + "_llvmpipe.png", encode(theirs, scene.image.encoding));
+  }
+  const double ours_median = median(illum_ms), theirs_median = median(gl_ms);
+  // Issue 7: the images agree to 40 dB, 30 dB where shadow edges may fall
+  // on other pixels.
+  bool shadows = false;
+  for (const Light& l : resolve_lights(scene, resolve_camera(scene, w, h)))
+    shadows |= bool(l.shadow);
+  const double required = shadows ? 30 : 40;
+  // One line, for bench/run.sh's table.
+  std::printf(
+      "%s %dx%d threads %d: illum %.1f ms (min %.1f), llvmpipe %.1f ms (min %.1f), "
+      "ratio %.2f, PSNR %.1f dB over %zu pixels (%zu differ, by at most %d): %s\n",
+      std::filesystem::path(scene_path).stem().c_str(), w, h, threads, ours_median,
+      *std::min_element(illum_ms.begin(), illum_ms.end()), theirs_median,
+      *std::min_element(gl_ms.begin(), gl_ms.end()), theirs_median / ours_median, a.psnr,
+      a.compared, a.differing, a.worst, a.psnr >= required ? "agree" : "DISAGREE");
+  return a.psnr >= required ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace illum
+
+int main(int argc, char** argv) {
+  try {
+    return illum::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "versus_llvmpipe: %s\n", e.what());
+    return 1;
+  }
+}
