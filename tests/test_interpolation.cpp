@@ -37,10 +37,10 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
       rasterize_tile(setup, tx, ty, *tile);
       for (int y = 0; y < tile->height; ++y)
         for (int x = 0; x < tile->width; ++x) {
-          uint32_t id = tile->triangle[y * kTileSize + x];
-          if (id == kNoTriangle) continue;
-          const SetupTriangle& t = setup.triangle(id);
-          const TriangleVertices vertices{draws[t.draw], setup.chunk_of(id)};
+          uint32_t local = tile->triangle[y * kTileSize + x];
+          if (local == kNoTriangle) continue;
+          const SetupTriangle& t = *tile->triangles[local].triangle;
+          const TriangleVertices vertices{draws[t.draw], *tile->triangles[local].chunk};
           int sx = tile->x0 + x, sy = tile->y0 + y;
           Weights w = perspective_weights(t, sx, sy);
           Vec3 p{};

@@ -72,12 +72,14 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
 
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
   tile.reset(tile_x, tile_y, setup.viewport);
+  tile.triangles.clear();
   const int t = tile_y * setup.grid.tiles_x + tile_x;
   for (const SetupChunk& chunk : setup.chunks)
     for (uint32_t k = chunk.tile_start[t]; k < chunk.tile_start[t + 1]; ++k) {
-      uint32_t local = chunk.tile_triangles[k];
-      rasterize(chunk.triangles[local], chunk.first_id + local, tile, setup.depth_bias,
+      const SetupTriangle& triangle = chunk.triangles[chunk.tile_triangles[k]];
+      rasterize(triangle, uint32_t(tile.triangles.size()), tile, setup.depth_bias,
                 setup.depth_slope_bias, setup.record_slopes);
+      tile.triangles.push_back({&triangle, &chunk});
     }
 }
 

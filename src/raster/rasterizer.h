@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "setup/setup_stage.h"
 
@@ -14,11 +15,20 @@ namespace illum {
 
 inline constexpr uint32_t kNoTriangle = UINT32_MAX;
 
+// A triangle binned to a tile, where the shading stage finds it.
+struct TileTriangle {
+  const SetupTriangle* triangle;
+  const SetupChunk* chunk;  // holds the vertices that clipping made
+};
+
 struct TileBuffer {
   int x0 = 0, y0 = 0;         // first sample of the tile
   int width = 0, height = 0;  // samples in this tile (smaller at the screen's edge)
   float depth[kTileSize * kTileSize];
-  uint32_t triangle[kTileSize * kTileSize];  // frame-wide triangle id, or kNoTriangle
+  // The visible triangle: an index into `triangles` (rasterize_tile) or the
+  // id given to rasterize(); kNoTriangle where nothing is drawn.
+  uint32_t triangle[kTileSize * kTileSize];
+  std::vector<TileTriangle> triangles;  // rasterize_tile's, in drawing order
   // The visible triangle's depth slope (the larger of |dz/dx|, |dz/dy| per
   // sample), written only when the frame records slopes (shadow passes).
   float slope[kTileSize * kTileSize];

@@ -108,7 +108,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     TileScratch& s = *memory_->tiles[std::size_t(worker)];
     int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);
-    shade_tile(frame, draws, setup, s.tile, s.shading, s.colors);
+    shade_tile(frame, draws, s.tile, s.shading, s.colors);
     resolve_tile(s.tile, s.colors, frame.samples_per_side, image);
     if (stats)
       for (int y = 0; y < s.tile.height; ++y)

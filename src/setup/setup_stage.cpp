@@ -9,19 +9,21 @@ namespace {
 constexpr std::size_t kTrianglesPerChunk = 16384;
 
 struct ChunkRange {
-  std::size_t draw, begin, end;  // triangles [begin, end) of one draw
+  std::size_t draw, begin, end;  // triangles (or vertices) [begin, end) of one draw
 };
 
+constexpr std::size_t kVerticesPerItem = 16384;
+
 void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32_t draw_index,
-                 const ClipPlanes& planes, Viewport viewport, const TileGrid& grid,
-                 bool cull_back_faces, SetupChunk& chunk) {
+                 const ScreenVertices& screen, const ClipPlanes& planes, Viewport viewport,
+                 const TileGrid& grid, bool cull_back_faces, SetupChunk& chunk) {
   const Draw& draw = draws[range.draw];
   const bool double_sided = draw.material->double_sided || !cull_back_faces;
   chunk.clear();
   auto& binned = chunk.binned;
-  auto emit = [&](const Vec4(&clip)[3], const uint32_t(&refs)[3], uint32_t face) {
+  auto emit = [&](const auto& vertices, const uint32_t(&refs)[3], uint32_t face) {
     SetupTriangle t;
-    if (!setup_triangle(clip, refs, double_sided, viewport, t)) return;
+    if (!setup_triangle(vertices, refs, double_sided, viewport, t)) return;
     t.draw = draw_index;
     t.face = face;
     uint32_t id = uint32_t(chunk.triangles.size());
@@ -32,13 +34,14 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   };
   for (std::size_t f = range.begin; f < range.end; ++f) {
     const uint32_t* idx = draw.triangle(f);
-    const Vec4 clip[3] = {draw.clip[idx[0]], draw.clip[idx[1]], draw.clip[idx[2]]};
-    unsigned ca = outcode(clip[0], planes), cb = outcode(clip[1], planes),
-             cc = outcode(clip[2], planes);
+    const unsigned ca = screen.outcodes[idx[0]], cb = screen.outcodes[idx[1]],
+                   cc = screen.outcodes[idx[2]];
     if (ca & cb & cc) continue;  // wholly outside one plane
     if ((ca | cb | cc) == 0) {
       const uint32_t refs[3] = {idx[0], idx[1], idx[2]};
-      emit(clip, refs, uint32_t(f));
+      const ScreenVertex v[3] = {screen.vertices[idx[0]], screen.vertices[idx[1]],
+                                 screen.vertices[idx[2]]};
+      emit(v, refs, uint32_t(f));
       continue;
     }
     ClipVertex polygon[kMaxClippedVertices];
@@ -94,14 +97,34 @@ void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool&
   int side = std::max(out.viewport.width, out.viewport.height);
   ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};
 
+  // The viewport transform once per vertex.
+  out.screen.resize(draws.size());
+  std::vector<ChunkRange> vertex_ranges;
+  for (std::size_t d = 0; d < draws.size(); ++d) {
+    const std::size_t n = draws[d].clip.size();
+    out.screen[d].vertices.resize(n);
+    out.screen[d].outcodes.resize(n);
+    for (std::size_t b = 0; b < n; b += kVerticesPerItem)
+      vertex_ranges.push_back({d, b, std::min(n, b + kVerticesPerItem)});
+  }
+  pool.parallel_for(vertex_ranges.size(), [&](std::size_t i, int) {
+    const ChunkRange& r = vertex_ranges[i];
+    const std::vector<Vec4>& clip = draws[r.draw].clip;
+    ScreenVertices& screen = out.screen[r.draw];
+    for (std::size_t v = r.begin; v < r.end; ++v) {
+      screen.outcodes[v] = uint8_t(outcode(clip[v], planes));
+      if (screen.outcodes[v] == 0) screen.vertices[v] = to_screen(clip[v], out.viewport);
+    }
+  });
+
   std::vector<ChunkRange> ranges;
   for (std::size_t d = 0; d < draws.size(); ++d)
     for (std::size_t b = 0; b < draws[d].triangle_count(); b += kTrianglesPerChunk)
       ranges.push_back({d, b, std::min(draws[d].triangle_count(), b + kTrianglesPerChunk)});
   out.chunks.resize(ranges.size());
   pool.parallel_for(ranges.size(), [&](std::size_t i, int) {
-    setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), planes, out.viewport, out.grid,
-                frame.cull_back_faces, out.chunks[i]);
+    setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), out.screen[ranges[i].draw], planes,
+                out.viewport, out.grid, frame.cull_back_faces, out.chunks[i]);
   });
   uint32_t next_id = 0;
   for (SetupChunk& c : out.chunks) {

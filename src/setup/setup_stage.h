@@ -35,8 +35,16 @@ struct SetupChunk {
   void clear();
 };
 
+// Each vertex of a draw after the viewport transform, with its outcode:
+// computed once, read by every triangle that shares the vertex.
+struct ScreenVertices {
+  std::vector<ScreenVertex> vertices;  // valid where outcodes[i] == 0
+  std::vector<uint8_t> outcodes;
+};
+
 struct SetupFrame {
   Viewport viewport;
+  std::vector<ScreenVertices> screen;  // per draw
   TileGrid grid;
   float depth_bias = 0, depth_slope_bias = 0;  // Frame's polygon offset, for the rasterizer
   bool record_slopes = false;                  // a depth-only pass keeps each sample's slope

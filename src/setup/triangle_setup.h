@@ -59,6 +59,21 @@ struct Viewport {
   int width, height;  // in samples
 };
 
+// A vertex on the sample grid: the viewport transform, snapped, done once per
+// vertex and shared by every triangle that uses it.
+struct ScreenVertex {
+  int32_t x, y;  // 1/256 sample units, y down
+  float z;       // window depth, clamped to [0, 1]
+  float inv_w;   // 1 / w_clip
+};
+
+// Only for a vertex inside the guard band with w > 0 (clipping made sure).
+ScreenVertex to_screen(const Vec4& clip, Viewport viewport);
+
+// Sets up a triangle from its snapped vertices, as below.
+bool setup_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3], bool double_sided,
+                    Viewport viewport, SetupTriangle& out);
+
 // Sets up the (already clipped) triangle with clip-space positions clip[0..2]
 // and vertex references refs[0..2], counter-clockwise when front-facing.
 // Returns false when it is culled, degenerate after snapping, or covers no

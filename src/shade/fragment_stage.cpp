@@ -11,11 +11,6 @@ namespace illum {
 
 namespace {
 
-struct Fragment {
-  int index;   // in the tile's buffers
-  int sx, sy;  // sample coordinates
-};
-
 // Spec, flat: "the equation evaluated once with the triangle's geometric
 // normal, at the triangle's centroid" (of the whole triangle, before
 // clipping). Fills scratch.flat_diffuse / flat_specular: [0] I_a k_a and the
@@ -124,26 +119,21 @@ UvAt uv_at(const Varyings& a, const Varyings& b, const Varyings& c, const SetupT
   return {uv, {right.x - uv.x, right.y - uv.y}, {down.x - uv.x, down.y - uv.y}};
 }
 
-void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
-                 const SetupTriangle& t, const Fragment* fragments, int count, Vec3 flat_normal,
-                 ShadingScratch& scratch, Rgb* colors) {
+// Shades `count` fragments of `draw`. Under flat shading they share one
+// triangle, whose normal and lighting light_flat_triangle prepared.
+void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments, int count,
+                 Vec3 flat_normal, ShadingScratch& scratch, Rgb* colors) {
   BatchArray<Vec3> position;
   BatchArray<Vec3> normal;
   Weights weights[kBatchSize];
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
-  const TriangleVertices vertices{draw, chunk};
-  const Varyings& a = vertices.varyings(t.vertex[0]);
-  const Varyings& b = vertices.varyings(t.vertex[1]);
-  const Varyings& c = vertices.varyings(t.vertex[2]);
   const std::size_t shadowed = frame.shadowed_maps.size();
   const Material& material = *draw.material;
   // Bump and normal maps change the normal where the equation is evaluated
   // per pixel: Phong shading (Gouraud and flat light vertices and faces).
-  TangentFrame frame_uv;
-  if (frame.shading == ShadingModel::phong && (material.bump || material.normal_map))
-    frame_uv = tangent_frame(draw, t);
-  const bool perturbs = frame_uv.valid;
+  const bool perturbs =
+      frame.shading == ShadingModel::phong && (material.bump || material.normal_map);
   const bool vertex_colors =
       frame.shading != ShadingModel::gouraud && !draw.instance->mesh->colors.empty();
   // A textured Cook-Torrance material is evaluated per pixel with its texels
@@ -153,8 +143,14 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
                               (material.texture || material.metallic_roughness || vertex_colors);
   CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
   const bool second_set = material.reads_second_uv_set();
+  const bool samples_maps = material.has_colour_maps() || perturbs || per_pixel_brdf;
   for (int i = 0; i < count; ++i) {
     const int sx = fragments[i].sx, sy = fragments[i].sy;
+    const SetupTriangle& t = *fragments[i].triangle;
+    const TriangleVertices vertices{draw, *fragments[i].chunk};
+    const Varyings& a = vertices.varyings(t.vertex[0]);
+    const Varyings& b = vertices.varyings(t.vertex[1]);
+    const Varyings& c = vertices.varyings(t.vertex[2]);
     Weights w = perspective_weights(t, sx, sy);
     weights[i] = w;
     position[i] = a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
@@ -169,7 +165,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
     texel[i] = specular_texel[i] = {1, 1, 1};
     // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
     if (vertex_colors) texel[i] = a.color * w.b[0] + b.color * w.b[1] + c.color * w.b[2];
-    if (material.has_colour_maps() || perturbs || per_pixel_brdf) {
+    if (samples_maps) {
       UvAt set0 = uv_at(a, b, c, t, sx, sy, w, &Varyings::uv);
       UvAt set1 = second_set ? uv_at(a, b, c, t, sx, sy, w, &Varyings::uv1) : set0;
       auto sample = [&](const TextureMap& map) {
@@ -185,7 +181,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
         brdf_texels->roughness[i] = mr.y;
         brdf_texels->metallic[i] = mr.z;
       }
-      if (perturbs) {
+      const TangentFrame frame_uv = perturbs ? tangent_frame(draw, t) : TangentFrame{};
+      if (frame_uv.valid) {
         // Bump and normal maps act on the front side's normal, then the side
         // being lit is chosen again.
         Vec3 n = t.back_facing ? -normal[i] : normal[i];
@@ -230,11 +227,13 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
       break;
     }
     case ShadingModel::gouraud: {
-      const int side = t.back_facing ? 1 : 0;
-      const GouraudColors& ga = vertices.gouraud(t.vertex[0]);
-      const GouraudColors& gb = vertices.gouraud(t.vertex[1]);
-      const GouraudColors& gc = vertices.gouraud(t.vertex[2]);
       for (int i = 0; i < count; ++i) {
+        const SetupTriangle& t = *fragments[i].triangle;
+        const TriangleVertices vertices{draw, *fragments[i].chunk};
+        const int side = t.back_facing ? 1 : 0;
+        const GouraudColors& ga = vertices.gouraud(t.vertex[0]);
+        const GouraudColors& gb = vertices.gouraud(t.vertex[1]);
+        const GouraudColors& gc = vertices.gouraud(t.vertex[2]);
         const Weights& w = weights[i];
         // Spec: per pixel I = clamp(T * primary + secondary); each shadowed
         // light's vertex terms interpolated on their own and scaled by the
@@ -273,11 +272,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const SetupChunk& chunk,
 
 }  // namespace
 
-void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupFrame& setup,
-                const TileBuffer& tile, ShadingScratch& scratch, Rgb* colors) {
-  // Group the visible samples by triangle: sort (triangle id, sample index).
-  std::vector<uint64_t>& keys = scratch.keys;
-  keys.clear();
+void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
+                ShadingScratch& scratch, Rgb* colors) {
   // Each shadowed light's row of lit fractions, and for Phong shading the
   // same rows by light index (null for lights without shadows).
   const std::size_t shadowed = frame.shadowed_maps.size();
@@ -285,36 +281,48 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupF
   scratch.light_visibility.assign(frame.lights.size(), nullptr);
   for (std::size_t l = 0, j = 0; l < frame.lights.size(); ++l)
     if (frame.shadows[l]) scratch.light_visibility[l] = &scratch.visibility[j++ * kBatchSize];
+
+  // The visible samples, in scan order, grouped by draw (one material each).
+  std::vector<std::vector<Fragment>>& by_draw = scratch.fragments_by_draw;
+  if (by_draw.size() < draws.size()) by_draw.resize(draws.size());
+  std::vector<uint32_t>& touched = scratch.draws_in_tile;
+  touched.clear();
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
-      int i = y * kTileSize + x;
-      if (tile.triangle[i] == kNoTriangle)
+      const int i = y * kTileSize + x;
+      if (tile.triangle[i] == kNoTriangle) {
         colors[i] = frame.background;
-      else
-        keys.push_back(uint64_t(tile.triangle[i]) << 32 | uint32_t(i));
-    }
-  std::sort(keys.begin(), keys.end());
-
-  Fragment fragments[kBatchSize];
-  for (std::size_t begin = 0; begin < keys.size();) {
-    uint32_t id = uint32_t(keys[begin] >> 32);
-    std::size_t end = begin;
-    while (end < keys.size() && uint32_t(keys[end] >> 32) == id) ++end;
-    const SetupChunk& chunk = setup.chunk_of(id);
-    const SetupTriangle& t = chunk.triangles[id - chunk.first_id];
-    const Draw& draw = draws[t.draw];
-    Vec3 flat_normal{};
-    if (frame.shading == ShadingModel::flat)
-      flat_normal = light_flat_triangle(frame, draw, t, scratch);
-    for (std::size_t b = begin; b < end; b += kBatchSize) {
-      int count = int(std::min<std::size_t>(kBatchSize, end - b));
-      for (int k = 0; k < count; ++k) {
-        int i = int(keys[b + std::size_t(k)] & 0xffffffffu);
-        fragments[k] = {i, tile.x0 + i % kTileSize, tile.y0 + i / kTileSize};
+        continue;
       }
-      shade_batch(frame, draw, chunk, t, fragments, count, flat_normal, scratch, colors);
+      const TileTriangle& tt = tile.triangles[tile.triangle[i]];
+      std::vector<Fragment>& list = by_draw[tt.triangle->draw];
+      if (list.empty()) touched.push_back(tt.triangle->draw);
+      list.push_back({i, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk});
     }
-    begin = end;
+
+  for (uint32_t d : touched) {
+    std::vector<Fragment>& list = by_draw[d];
+    const Draw& draw = draws[d];
+    if (frame.shading == ShadingModel::flat) {
+      // Flat shading lights each triangle once: its fragments together.
+      std::stable_sort(list.begin(), list.end(), [](const Fragment& p, const Fragment& q) {
+        return p.triangle < q.triangle;
+      });
+      for (std::size_t begin = 0; begin < list.size();) {
+        std::size_t end = begin;
+        while (end < list.size() && list[end].triangle == list[begin].triangle) ++end;
+        Vec3 flat_normal = light_flat_triangle(frame, draw, *list[begin].triangle, scratch);
+        for (std::size_t b = begin; b < end; b += kBatchSize)
+          shade_batch(frame, draw, &list[b], int(std::min<std::size_t>(kBatchSize, end - b)),
+                      flat_normal, scratch, colors);
+        begin = end;
+      }
+    } else {
+      for (std::size_t b = 0; b < list.size(); b += kBatchSize)
+        shade_batch(frame, draw, &list[b], int(std::min<std::size_t>(kBatchSize, list.size() - b)),
+                    {}, scratch, colors);
+    }
+    list.clear();
   }
 }
 

@@ -1,7 +1,9 @@
-// Stage 5, shading of one tile's visible samples. Samples are grouped by the
-// triangle that covers them, and each group is shaded as batches: the
-// triangle's material, shading model and every light are dispatched once per
-// batch, never per sample.
+// Stage 5, shading of one tile's visible samples. Samples are grouped by
+// draw, in scan order, and shaded as batches of up to kBatchSize samples of
+// any of the draw's triangles: the material, the shading model and every
+// light are dispatched once per batch, never per sample, and batches stay
+// full however small the triangles are. (Flat shading, which lights each
+// triangle once, batches the samples of one triangle.)
 #pragma once
 
 #include <vector>
@@ -11,11 +13,22 @@
 
 namespace illum {
 
+// A visible sample and the triangle that covers it. A batch holds samples
+// of one draw (one material), each with its own triangle.
+struct Fragment {
+  int index;   // in the tile's buffers
+  int sx, sy;  // sample coordinates
+  const SetupTriangle* triangle;
+  const SetupChunk* chunk;
+};
+
 // Per-thread working memory of shade_tile, kept between tiles so that the
 // frame allocates nothing per tile.
 struct ShadingScratch {
-  std::vector<uint64_t> keys;     // (triangle id << 32 | sample index) of the visible samples
-  std::vector<float> visibility;  // [shadowed light][sample of the batch]
+  // The tile's visible samples by draw, and the draws that have any.
+  std::vector<std::vector<Fragment>> fragments_by_draw;
+  std::vector<uint32_t> draws_in_tile;
+  std::vector<float> visibility;               // [shadowed light][sample of the batch]
   std::vector<const float*> light_visibility;  // per light: its row of `visibility`, or null
   // Flat shading's colour at the centroid, split for texturing: [0] ambient
   // and the unshadowed lights, [1 + j] shadowed light j.
@@ -25,7 +38,7 @@ struct ShadingScratch {
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:
 // the background where no triangle is visible.
-void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const SetupFrame& setup,
-                const TileBuffer& tile, ShadingScratch& scratch, Rgb* colors);
+void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
+                ShadingScratch& scratch, Rgb* colors);
 
 }  // namespace illum
