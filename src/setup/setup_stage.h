@@ -64,9 +64,10 @@ struct TriangleVertices {
     return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].varyings
                                 : draw.varyings[ref];
   }
-  const GouraudColors& gouraud(uint32_t ref) const {
+  // The vertex's block of Gouraud colours (draw.gouraud_layout).
+  const Rgb* gouraud(uint32_t ref) const {
     return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].gouraud
-                                : draw.gouraud[ref];
+                                : draw.gouraud_colors(ref);
   }
 };
 

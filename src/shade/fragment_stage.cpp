@@ -227,23 +227,24 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
       break;
     }
     case ShadingModel::gouraud: {
+      const GouraudLayout& layout = draw.gouraud_layout;
       for (int i = 0; i < count; ++i) {
         const SetupTriangle& t = *fragments[i].triangle;
         const TriangleVertices vertices{draw, *fragments[i].chunk};
         const int side = t.back_facing ? 1 : 0;
-        const GouraudColors& ga = vertices.gouraud(t.vertex[0]);
-        const GouraudColors& gb = vertices.gouraud(t.vertex[1]);
-        const GouraudColors& gc = vertices.gouraud(t.vertex[2]);
+        const Rgb* ga = vertices.gouraud(t.vertex[0]);
+        const Rgb* gb = vertices.gouraud(t.vertex[1]);
+        const Rgb* gc = vertices.gouraud(t.vertex[2]);
         const Weights& w = weights[i];
         // Spec: per pixel I = clamp(T * primary + secondary); each shadowed
         // light's vertex terms interpolated on their own and scaled by the
         // pixel's lit fraction.
+        auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
         auto term = [&](int k) {
-          Rgb d = ga.diffuse[side][k] * w.b[0] + gb.diffuse[side][k] * w.b[1] +
-                  gc.diffuse[side][k] * w.b[2];
-          Rgb s = ga.specular[side][k] * w.b[0] + gb.specular[side][k] * w.b[1] +
-                  gc.specular[side][k] * w.b[2];
-          return texel[i] * d + specular_texel[i] * s;
+          Rgb d = interpolate(layout.at(side, k, 0));
+          return layout.parts == 2
+                     ? texel[i] * d + specular_texel[i] * interpolate(layout.at(side, k, 1))
+                     : texel[i] * d;
         };
         Rgb color = term(0);
         for (std::size_t j = 0; j < shadowed; ++j) color += term(1 + int(j)) * visibility(j, i);

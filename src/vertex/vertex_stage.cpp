@@ -15,7 +15,8 @@ struct WorkItem {
 };
 
 void light_vertices(const Frame& frame, const Material& material, bool has_colors,
-                    const Varyings* v, GouraudColors* out, int count) {
+                    const GouraudLayout& layout, const Varyings* v, Rgb* out, int count) {
+  const std::size_t stride = std::size_t(layout.stride());
   SurfaceBatch surface;
   surface.count = count;
   for (int i = 0; i < count; ++i) {
@@ -23,18 +24,18 @@ void light_vertices(const Frame& frame, const Material& material, bool has_color
     surface.normal[i] = v[i].world_normal;
     surface.to_viewer[i] = normalize(frame.eye - surface.position[i]);
   }
-  const int sides = material.double_sided ? 2 : 1;
-  for (int side = 0; side < sides; ++side) {
+  for (int side = 0; side < layout.sides; ++side) {
     // Two-sided lighting: the back face is lit with the flipped normal.
     if (side == 1)
       for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
     // Spec, Gouraud: the vertex colours are clamped to [0,1], then
     // interpolated; with a texture, the diffuse and specular parts apart.
-    const bool textured = material.has_colour_maps();
+    const bool textured = layout.parts == 2;
     auto store = [&](int k, const Rgb* diffuse, const Rgb* specular) {
-      for (int i = 0; i < count; ++i) {
-        out[i].diffuse[side][k] = clamp01(textured ? diffuse[i] : diffuse[i] + specular[i]);
-        out[i].specular[side][k] = textured ? clamp01(specular[i]) : Rgb{};
+      Rgb* block = out + std::size_t(layout.at(side, k, 0));
+      for (int i = 0; i < count; ++i, block += stride) {
+        block[0] = clamp01(textured ? diffuse[i] : diffuse[i] + specular[i]);
+        if (textured) block[1] = clamp01(specular[i]);
       }
     };
     // Vertex colours scale the diffuse part (k_d, k_a) where it is lit.
@@ -69,7 +70,11 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     std::size_t n = inst.mesh->positions.size();
     draws[d].clip.resize(n);
     draws[d].varyings.resize(frame.depth_only ? 0 : n);
-    draws[d].gouraud.resize(gouraud ? n : 0);
+    GouraudLayout& layout = draws[d].gouraud_layout;
+    layout.sides = draws[d].material->double_sided ? 2 : 1;
+    layout.groups = 1 + int(frame.shadowed_lights.size());
+    layout.parts = draws[d].material->has_colour_maps() ? 2 : 1;
+    draws[d].gouraud.resize(gouraud ? n * std::size_t(layout.stride()) : 0);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
       items.push_back({d, b, std::min(n, b + kVerticesPerItem)});
   }
@@ -98,8 +103,10 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     }
     if (gouraud)
       for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
-        light_vertices(frame, *draw.material, !mesh.colors.empty(), &draw.varyings[b],
-                       &draw.gouraud[b], int(std::min<std::size_t>(kBatchSize, w.end - b)));
+        light_vertices(frame, *draw.material, !mesh.colors.empty(), draw.gouraud_layout,
+                       &draw.varyings[b],
+                       &draw.gouraud[b * std::size_t(draw.gouraud_layout.stride())],
+                       int(std::min<std::size_t>(kBatchSize, w.end - b)));
   });
 }
 

@@ -3,6 +3,7 @@
 // under Gouraud shading each vertex is also lit here.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "core/thread_pool.h"
@@ -24,21 +25,25 @@ struct Varyings {
 };
 
 // Gouraud shading's vertex colours, each clamped to [0,1] (spec, "Gouraud
-// with a texture"): diffuse[s][0] is I_a k_a plus the diffuse terms of every
-// light without shadows, diffuse[s][1 + j] shadowed light j's diffuse term;
-// specular[s][k] likewise. An untextured material keeps the whole clamped
-// colour in `diffuse` and zero specular. Side 0 is lit from the front, side 1
-// from the back (double-sided materials).
-struct GouraudColors {
-  Rgb diffuse[2][1 + kMaxGouraudShadowedLights];
-  Rgb specular[2][1 + kMaxGouraudShadowedLights];
+// with a texture"), kept per vertex only as far as the draw needs them:
+// for each side lit (the front, and the back of double-sided materials),
+// for each group of lights (group 0: I_a k_a and every light without
+// shadows; group 1 + j: shadowed light j), the diffuse part and, for a
+// textured material, the specular part apart. An untextured material keeps
+// the whole clamped colour as its diffuse part.
+struct GouraudLayout {
+  int sides = 1, groups = 1, parts = 1;
+  int stride() const { return sides * groups * parts; }
+  // Where a vertex's colour block holds (side, group, part: 0 diffuse, 1 specular).
+  int at(int side, int group, int part) const { return (side * groups + group) * parts + part; }
 };
+inline constexpr int kMaxGouraudColors = 2 * (1 + kMaxGouraudShadowedLights) * 2;
 
 // A whole vertex, as clipping makes new ones.
 struct ClipVertex {
   Vec4 clip;  // clip-space position
   Varyings varyings;
-  GouraudColors gouraud;
+  Rgb gouraud[kMaxGouraudColors];  // laid out as the draw's GouraudLayout
 };
 
 inline Varyings lerp(const Varyings& a, const Varyings& b, float t) {
@@ -54,11 +59,7 @@ inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
   ClipVertex r;
   r.clip = lerp(a.clip, b.clip, t);
   r.varyings = lerp(a.varyings, b.varyings, t);
-  for (int s = 0; s < 2; ++s)
-    for (int k = 0; k <= kMaxGouraudShadowedLights; ++k) {
-      r.gouraud.diffuse[s][k] = lerp(a.gouraud.diffuse[s][k], b.gouraud.diffuse[s][k], t);
-      r.gouraud.specular[s][k] = lerp(a.gouraud.specular[s][k], b.gouraud.specular[s][k], t);
-    }
+  for (int k = 0; k < kMaxGouraudColors; ++k) r.gouraud[k] = lerp(a.gouraud[k], b.gouraud[k], t);
   return r;
 }
 
@@ -69,15 +70,19 @@ struct Draw {
   const Instance* instance = nullptr;
   const Material* material = nullptr;
   std::vector<Vec4> clip;
-  std::vector<Varyings> varyings;      // empty in a depth-only pass
-  std::vector<GouraudColors> gouraud;  // filled under Gouraud shading only
+  std::vector<Varyings> varyings;  // empty in a depth-only pass
+  GouraudLayout gouraud_layout;
+  std::vector<Rgb> gouraud;  // gouraud_layout.stride() per vertex, under Gouraud shading only
 
   std::size_t triangle_count() const { return instance->mesh->triangle_count(); }
   const uint32_t* triangle(std::size_t t) const { return &instance->mesh->indices[3 * t]; }
   ClipVertex vertex(uint32_t i) const {
     ClipVertex v{clip[i], varyings.empty() ? Varyings{} : varyings[i], {}};
-    if (!gouraud.empty()) v.gouraud = gouraud[i];
+    if (!gouraud.empty()) std::copy_n(gouraud_colors(i), gouraud_layout.stride(), v.gouraud);
     return v;
+  }
+  const Rgb* gouraud_colors(uint32_t i) const {
+    return &gouraud[std::size_t(i) * std::size_t(gouraud_layout.stride())];
   }
 };
 
