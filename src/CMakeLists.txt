@@ -40,3 +40,8 @@ target_link_libraries(illum
   PUBLIC Threads::Threads
   PRIVATE illum_warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB)
 target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
+# Nothing reads errno after a math call or the floating-point exception
+# flags: without them, sqrt in the shading loops is one instruction, both
+# arms of a select may be computed, and those loops vectorize. Neither
+# option changes a result.
+target_compile_options(illum PRIVATE -fno-math-errno -fno-trapping-math)

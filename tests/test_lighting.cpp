@@ -253,3 +253,50 @@ TEST(Illumination, BatchDispatchMatchesOnePointAtATime) {
     EXPECT_EQ(single, batch[i]) << i;
   }
 }
+
+// The batched `factors` of the Phong-type models, which the renderer uses,
+// give what reflect() gives for one point, over directions all around
+// (lit, unlit, grazing, s + v = 0) and exponents including 0.
+TEST(LaneFactors, EqualReflectForEveryPhongTypeModel) {
+  std::vector<Vec3> n, s, v;
+  for (int i = 0; i < kBatchSize; ++i) {
+    float a = float(i) * 0.7f, b = float(i) * 1.3f;
+    n.push_back(normalize({std::sin(a) * 0.3f, 1, std::cos(b) * 0.3f}));
+    s.push_back(normalize({std::cos(a), std::sin(b) * 1.5f, std::sin(a + b)}));
+    v.push_back(i == 7 ? -s.back() : normalize({std::sin(b), std::cos(a) + 0.5f, std::cos(a + b)}));
+  }
+  auto lanes = [](const std::vector<Vec3>& vs, int axis) {
+    std::vector<float> out;
+    for (Vec3 x : vs) out.push_back(axis == 0 ? x.x : axis == 1 ? x.y : x.z);
+    return out;
+  };
+  std::vector<float> c[9];
+  for (int k = 0; k < 3; ++k) {
+    c[k] = lanes(n, k);
+    c[3 + k] = lanes(s, k);
+    c[6 + k] = lanes(v, k);
+  }
+  const LaneInputs in{kBatchSize,  c[0].data(), c[1].data(), c[2].data(), c[3].data(),
+                      c[4].data(), c[5].data(), c[6].data(), c[7].data(), c[8].data()};
+  auto check = [&](const auto& model) {
+    float diffuse[kBatchSize], specular[kBatchSize];
+    model.factors(in, diffuse, specular);
+    const Reflectance tint = model.tints();
+    int lit = 0;
+    for (int i = 0; i < kBatchSize; ++i) {
+      Reflectance r = model.reflect(n[std::size_t(i)], s[std::size_t(i)], v[std::size_t(i)]);
+      EXPECT_NEAR((tint.diffuse * diffuse[i]).x, r.diffuse.x, 1e-6f) << i;
+      EXPECT_NEAR((tint.specular * specular[i]).y, r.specular.y,
+                  1e-5f * std::max(1.0f, r.specular.y))
+          << i;
+      lit += diffuse[i] > 0;
+    }
+    EXPECT_GT(lit, 10);
+    EXPECT_LT(lit, kBatchSize);
+  };
+  for (float p : {0.0f, 1.0f, 8.0f, 40.0f, 500.0f}) {
+    check(Phong{{0.5f, 0.5f, 0.5f}, {1, 1, 1}, p});
+    check(BlinnPhong{{0.5f, 0.5f, 0.5f}, {1, 1, 1}, p});
+  }
+  check(Lambert{{0.5f, 0.5f, 0.5f}});
+}

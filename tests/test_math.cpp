@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "illum/fast_math.h"
 #include "illum/math.h"
 #include "test_support.h"
 
@@ -58,4 +61,32 @@ TEST(Math, NormalsStayPerpendicularUnderNonUniformScale) {
 
 TEST(Math, NormalizeOfZeroIsZero) {
   expect_near(normalize(Vec3{}), {0, 0, 0});
+}
+
+// The shading loops' exp, log and pow (illum/fast_math.h) against libm's.
+TEST(FastMath, ExpLogAndPowAgreeWithLibm) {
+  double worst_log = 0, worst_exp = 0, worst_pow = 0;
+  for (float x = 1e-30f; x < 1e30f; x *= 1.01317f) {
+    // log near 1 is near 0: its error is measured against max(1, |ln x|).
+    double exact = std::log(double(x));
+    worst_log =
+        std::max(worst_log, std::abs(fast::log(x) - exact) / std::max(1.0, std::abs(exact)));
+  }
+  for (float x = -87; x < 88; x += 0.0173f) {
+    double exact = std::exp(double(x));
+    worst_exp = std::max(worst_exp, std::abs(fast::exp(x) - exact) / exact);
+  }
+  // The specular powers: cosines in (0, 1], exponents of the spec's range.
+  for (float p : {0.5f, 1.0f, 2.0f, 10.0f, 40.0f, 128.0f, 1000.0f})
+    for (float c = 0.0005f; c <= 1.0f; c += 0.0005f) {
+      double exact = std::pow(double(c), double(p));
+      if (exact < 1e-6) continue;  // far below what an 8-bit image shows
+      worst_pow = std::max(worst_pow, std::abs(fast::pow(c, p) - exact) / exact);
+    }
+  EXPECT_LT(worst_log, 3e-7);
+  EXPECT_LT(worst_exp, 3e-7);
+  EXPECT_LT(worst_pow, 1e-5);
+  EXPECT_EQ(fast::pow(0.0f, 40.0f), 0.0f);
+  EXPECT_EQ(fast::exp(-100.0f), 0.0f);
+  EXPECT_FLOAT_EQ(fast::pow(1.0f, 1000.0f), 1.0f);
 }

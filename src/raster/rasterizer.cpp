@@ -85,12 +85,14 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
 
 Weights perspective_weights(const SetupTriangle& t, int sx, int sy) {
   const int64_t px = sample_centre(sx), py = sample_centre(sy);
+  // lambda_i's common factor 1 / area cancels in the quotient.
   double q[3], sum = 0;
   for (int i = 0; i < 3; ++i) {
-    q[i] = double(t.edge(i, px, py)) / double(t.area) * t.inv_w[i];
+    q[i] = double(t.edge(i, px, py)) * t.inv_w[i];
     sum += q[i];
   }
-  return {{float(q[0] / sum), float(q[1] / sum), float(q[2] / sum)}};
+  const double inv_sum = 1 / sum;
+  return {{float(q[0] * inv_sum), float(q[1] * inv_sum), float(q[2] * inv_sum)}};
 }
 
 }  // namespace illum

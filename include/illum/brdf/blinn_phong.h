@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "illum/brdf/reflectance.h"
+#include "illum/fast_math.h"
 
 namespace illum {
 
@@ -26,6 +27,22 @@ struct BlinnPhong {
     if (dot(sum, sum) == 0) return {kd * n_dot_s, {}};
     float spec = std::pow(std::max(dot(n, normalize(sum)), 0.0f), shininess);
     return {kd * n_dot_s, ks * spec};
+  }
+
+  // reflect() as k_d * diffuse[i] + k_s * specular[i] at a batch of points.
+  Reflectance tints() const { return {kd, ks}; }
+  void factors(const LaneInputs& in, float* __restrict diffuse, float* __restrict specular) const {
+    const float p = shininess;
+    for (int i = 0; i < in.count; ++i) {
+      const float ns = in.nx[i] * in.sx[i] + in.ny[i] * in.sy[i] + in.nz[i] * in.sz[i];
+      const float hx = in.sx[i] + in.vx[i], hy = in.sy[i] + in.vy[i], hz = in.sz[i] + in.vz[i];
+      const float h2 = hx * hx + hy * hy + hz * hz;
+      const float nh = (in.nx[i] * hx + in.ny[i] * hy + in.nz[i] * hz) * (1.0f / std::sqrt(h2));
+      const float power = fast::pow(nh > 0 ? nh : 0.0f, p);
+      const float spec = p == 0 ? 1.0f : power;
+      diffuse[i] = ns > 0 ? ns : 0.0f;
+      specular[i] = ns > 0 && h2 > 0 ? spec : 0.0f;
+    }
   }
 };
 

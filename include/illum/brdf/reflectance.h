@@ -16,6 +16,17 @@ struct Reflectance {
   Rgb specular;
 };
 
+// A batch of points in structure-of-arrays form, `count` floats in each
+// array, for the models whose bracket is k_d times one factor plus k_s times
+// another (Lambert, Phong, Blinn-Phong): their `factors` loop over it
+// vectorizes.
+struct LaneInputs {
+  int count;
+  const float *nx, *ny, *nz;  // unit normal n
+  const float *sx, *sy, *sz;  // unit direction to the light s
+  const float *vx, *vy, *vz;  // unit direction to the viewer v
+};
+
 // Cook-Torrance's normal distribution: GGX (the spec's), or Beckmann (the
 // original's; selectable with the extension key `distribution`).
 enum class Microfacet { ggx, beckmann };

@@ -1,0 +1,67 @@
+// Branch-free exp, log and pow on floats, for loops over a batch of points
+// that the compiler vectorizes (a call to libm's powf cannot be). The
+// polynomials are Cephes's expf and logf (S. L. Moshier, "Methods and
+// Programs for Mathematical Functions", 1989), as SIMD libraries use them;
+// relative error about 2e-7 on each.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+
+namespace illum::fast {
+
+// ln x for x > 0 (normal numbers).
+inline float log(float x) {
+  const uint32_t bits = std::bit_cast<uint32_t>(x);
+  float e = float(int((bits >> 23) & 0xff) - 126);
+  float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f000000u);  // [0.5, 1)
+  // Keep the mantissa in [sqrt(1/2), sqrt(2)) so that the series converges fast.
+  // Both arms are computed and one selected, so that loops stay branch-free.
+  const bool small = m < 0.707106781186547524f;
+  const float e_small = e - 1, m_small = m + m - 1, m_large = m - 1;
+  e = small ? e_small : e;
+  m = small ? m_small : m_large;
+  const float z = m * m;
+  float y = 7.0376836292e-2f;
+  y = y * m - 1.1514610310e-1f;
+  y = y * m + 1.1676998740e-1f;
+  y = y * m - 1.2420140846e-1f;
+  y = y * m + 1.4249322787e-1f;
+  y = y * m - 1.6668057665e-1f;
+  y = y * m + 2.0000714765e-1f;
+  y = y * m - 2.4999993993e-1f;
+  y = y * m + 3.3333331174e-1f;
+  y = y * m * z;
+  y += e * -2.12194440e-4f;  // ln 2 in two parts, the small one first
+  y -= 0.5f * z;
+  return m + y + e * 0.693359375f;
+}
+
+// e^x; 0 below -87 and inf above 88.
+inline float exp(float x) {
+  const bool underflows = x < -87.0f;
+  x = underflows ? -87.0f : (x > 88.0f ? 88.0f : x);
+  // x = n ln 2 + r, |r| <= ln 2 / 2.
+  float n = x * 1.44269504088896341f + 0.5f;
+  n = float(int(n) - (float(int(n)) > n ? 1 : 0));  // floor
+  x -= n * 0.693359375f;
+  x -= n * -2.12194440e-4f;
+  const float z = x * x;
+  float y = 1.9875691500e-4f;
+  y = y * x + 1.3981999507e-3f;
+  y = y * x + 8.3334519073e-3f;
+  y = y * x + 4.1665795894e-2f;
+  y = y * x + 1.6666665459e-1f;
+  y = y * x + 5.0000001201e-1f;
+  y = y * z + x + 1.0f;
+  const float scale = std::bit_cast<float>(uint32_t(int(n) + 127) << 23);
+  return underflows ? 0.0f : y * scale;
+}
+
+// x^p for x >= 0 and p > 0: 0 at x = 0 (callers treat p = 0 apart: 0^0 = 1).
+inline float pow(float x, float p) {
+  const float r = fast::exp(p * fast::log(x > 1e-30f ? x : 1.0f));
+  return x > 1e-30f ? r : 0.0f;
+}
+
+}  // namespace illum::fast
