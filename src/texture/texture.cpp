@@ -17,7 +17,8 @@ namespace {
 int wrap_index(int i, int n, WrapMode mode) {
   switch (mode) {
     case WrapMode::repeat:
-      return ((i % n) + n) % n;
+      // A power-of-two side (most textures) wraps by a mask, negatives too.
+      return (n & (n - 1)) == 0 ? i & (n - 1) : ((i % n) + n) % n;
     case WrapMode::clamp:
       return std::clamp(i, 0, n - 1);
     case WrapMode::mirror: {
@@ -60,10 +61,16 @@ Rgb Texture::bilinear(const Level& level, Vec2 uv, const Sampler& sampler) const
   float fx = std::floor(x), fy = std::floor(y);
   int i0 = int(fx), j0 = int(fy);
   float a = x - fx, b = y - fy;
-  int ia = wrap_index(i0, level.width, sampler.wrap_u);
-  int ib = wrap_index(i0 + 1, level.width, sampler.wrap_u);
-  int ja = wrap_index(j0, level.height, sampler.wrap_v);
-  int jb = wrap_index(j0 + 1, level.height, sampler.wrap_v);
+  // The second texel of each pair: under repeat, the one after the first
+  // wrapped (no second division).
+  auto pair = [](int i, int n, WrapMode mode) {
+    int first = wrap_index(i, n, mode);
+    int second =
+        mode == WrapMode::repeat ? (first + 1 < n ? first + 1 : 0) : wrap_index(i + 1, n, mode);
+    return std::pair{first, second};
+  };
+  auto [ia, ib] = pair(i0, level.width, sampler.wrap_u);
+  auto [ja, jb] = pair(j0, level.height, sampler.wrap_v);
   return (level.at(ia, ja) * (1 - a) + level.at(ib, ja) * a) * (1 - b) +
          (level.at(ia, jb) * (1 - a) + level.at(ib, jb) * a) * b;
 }
@@ -91,9 +98,12 @@ Rgb Texture::sample(Vec2 uv, float lod, const Sampler& sampler) const {
 
 float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
   float w = float(width()), h = float(height());
-  float rx = std::hypot(duv_dx.x * w, duv_dx.y * h), ry = std::hypot(duv_dy.x * w, duv_dy.y * h);
-  float rho = std::max(rx, ry);
-  return rho > 0 ? std::log2(rho) : -128.0f;
+  // log2 of the longer derivative, from the squared lengths: log2(sqrt(a)) =
+  // log2(a) / 2, without hypot's call (texel-space derivatives are far from
+  // overflowing).
+  auto squared = [&](Vec2 d) { return d.x * w * d.x * w + d.y * h * d.y * h; };
+  float rho2 = std::max(squared(duv_dx), squared(duv_dy));
+  return rho2 > 0 ? 0.5f * std::log2(rho2) : -128.0f;
 }
 
 namespace {
