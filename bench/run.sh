@@ -52,7 +52,7 @@ for row in "${rows[@]}"; do
   if [[ -n "$size" ]]; then read -r w h <<<"$size"; extra+=(--width "$w" --height "$h"); fi
   if [[ -n "$images" ]]; then mkdir -p "$images/$name"; extra+=(--images "$images/$name"); fi
   for t in $threads; do
-    line=$(build/release/bench/versus_llvmpipe "$scene" --threads "$t" --frames "$frames" "${extra[@]}") ||
+    line=$(${VERSUS:-build/release/bench/versus_llvmpipe} "$scene" --threads "$t" --frames "$frames" "${extra[@]}") ||
       status=1
     # "... illum A ms (min ..), llvmpipe B ms (min ..), ratio R, PSNR P dB ..."
     illum=$(sed -E 's/.*illum ([0-9.]+) ms.*/\1/' <<<"$line")
