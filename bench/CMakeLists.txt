@@ -2,3 +2,7 @@
 add_executable(versus_llvmpipe versus_llvmpipe.cpp ${PROJECT_SOURCE_DIR}/tests/gl_reference.cpp)
 target_include_directories(versus_llvmpipe PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(versus_llvmpipe PRIVATE illum illum_test_warnings CLI11::CLI11 ${OSMESA_LIBRARY})
+
+# The roofs of the roofline estimates in docs/performance.md.
+add_executable(bench_machine machine.cpp)
+target_link_libraries(bench_machine PRIVATE illum_test_warnings Threads::Threads)

@@ -265,7 +265,10 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   maps.resize(camera.lights.size());
   while (memory_->tiles.size() < std::size_t(pool.size()))
     memory_->tiles.push_back(std::make_unique<TileBuffer>());
-  const Scene::Bounds box = scene.world_bounds();
+  // The scene's box is a pass over every vertex: only for frames with shadows.
+  const bool any_shadow = std::any_of(camera.lights.begin(), camera.lights.end(),
+                                      [](const Light& l) { return l.shadow.has_value(); });
+  const Scene::Bounds box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
   for (std::size_t l = 0; l < camera.lights.size(); ++l) {
     const Light& light = camera.lights[l];
     ShadowMap& map = maps[l];
