@@ -5,13 +5,15 @@
 // relative error about 2e-7 on each.
 #pragma once
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 
 namespace illum::fast {
 
 // ln x for x > 0 (normal numbers).
-inline float log(float x) {
+[[gnu::always_inline]] inline float log(float x) {
   const uint32_t bits = std::bit_cast<uint32_t>(x);
   float e = float(int((bits >> 23) & 0xff) - 126);
   float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f000000u);  // [0.5, 1)
@@ -38,12 +40,11 @@ inline float log(float x) {
 }
 
 // e^x; 0 below -87 and inf above 88.
-inline float exp(float x) {
+[[gnu::always_inline]] inline float exp(float x) {
   const bool underflows = x < -87.0f;
-  x = underflows ? -87.0f : (x > 88.0f ? 88.0f : x);
+  x = std::max(-87.0f, std::min(x, 88.0f));  // minps and maxps
   // x = n ln 2 + r, |r| <= ln 2 / 2.
-  float n = x * 1.44269504088896341f + 0.5f;
-  n = float(int(n) - (float(int(n)) > n ? 1 : 0));  // floor
+  const float n = std::floor(x * 1.44269504088896341f + 0.5f);
   x -= n * 0.693359375f;
   x -= n * -2.12194440e-4f;
   const float z = x * x;
@@ -59,7 +60,7 @@ inline float exp(float x) {
 }
 
 // x^p for x >= 0 and p > 0: 0 at x = 0 (callers treat p = 0 apart: 0^0 = 1).
-inline float pow(float x, float p) {
+[[gnu::always_inline]] inline float pow(float x, float p) {
   const float r = fast::exp(p * fast::log(x > 1e-30f ? x : 1.0f));
   return x > 1e-30f ? r : 0.0f;
 }

@@ -3,79 +3,124 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
+#include <variant>
+
+// Function multi-versioning below (GCC, x86-64): what runs inside the
+// cloned function must be inlined into it to be built for each target.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define ILLUM_SIMD_CLONES 1
+#define ILLUM_INLINE __attribute__((always_inline))
+#else
+#define ILLUM_SIMD_CLONES 0
+#define ILLUM_INLINE
+#endif
 
 namespace illum {
 
 namespace {
 
-// A batch of vectors as three arrays of floats.
-struct Lanes {
-  float x[kBatchSize], y[kBatchSize], z[kBatchSize];
-  void set(const Vec3* v, int count) {
-    for (int i = 0; i < count; ++i) {
-      x[i] = v[i].x;
-      y[i] = v[i].y;
-      z[i] = v[i].z;
-    }
-  }
+// The sums over the lights in lanes: diffuse (r, g, b) and specular (r, g, b).
+struct SumLanes {
+  float d[3][kBatchSize], s[3][kBatchSize];
 };
+
+// std::visit through direct calls (a chain of index compares) rather than a
+// table of function pointers, so that `flatten` below can inline every
+// alternative.
+template <class Variant, class F, std::size_t... I>
+ILLUM_INLINE inline void visit_directly(const Variant& v, F&& f, std::index_sequence<I...>) {
+  (void)((v.index() == I ? (f(*std::get_if<I>(&v)), true) : false) || ...);
+}
+template <class Variant, class F>
+ILLUM_INLINE inline void visit_directly(const Variant& v, F&& f) {
+  visit_directly(v, f, std::make_index_sequence<std::variant_size_v<Variant>>());
+}
 
 }  // namespace
 
+// The lighting loops vectorize. With GCC on x86-64 the whole of sum_lights,
+// every model and light inlined into it, is built twice, for
+// the baseline's SSE2 and for AVX2, and the processor's is chosen when the
+// program starts (function multi-versioning). Neither uses FMA: each lane
+// computes the same operations either way, so images do not depend on the
+// processor.
+#if ILLUM_SIMD_CLONES
+__attribute__((target_clones("avx2", "default")))
+#endif
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
                 LightSums& out, std::span<const float* const> visibility,
                 const CookTorranceTexels* texels) {
   const int n = surface.count;
-  for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
-  std::visit(
-      [&](const auto& model) {
-        IncidentBatch incident;
-        // The normals and view directions in lanes, for models with `factors`.
-        constexpr bool lanes = requires(const LaneInputs& in, float* f) {
-          model.factors(in, f, f);
-        };
-        Lanes normal, to_viewer, to_light;
-        if constexpr (lanes) {
-          normal.set(surface.normal, n);
-          to_viewer.set(surface.to_viewer, n);
+  VectorLanes position;
+  position.set(surface.position, n);
+  visit_directly(brdf, [&](const auto& model) ILLUM_INLINE {
+    IncidentBatch incident;
+    auto light_up = [&](std::size_t l) ILLUM_INLINE {
+      visit_directly(lights[l].kind,
+                     [&](const auto& kind) { kind.incident(position, n, incident); });
+      if (l < visibility.size() && visibility[l])
+        for (int i = 0; i < n; ++i) incident.falloff[i] *= visibility[l][i];
+    };
+    // Models with `factors` (the Phong family) run in lanes throughout:
+    // every loop below vectorizes.
+    constexpr bool lanes = requires(const LaneInputs& in, float* f) {
+      model.factors(in, f, f);
+    };
+    if constexpr (lanes) {
+      VectorLanes normal, to_viewer;
+      normal.set(surface.normal, n);
+      to_viewer.set(surface.to_viewer, n);
+      SumLanes sum;
+      for (int i = 0; i < n; ++i)
+        sum.d[0][i] = sum.d[1][i] = sum.d[2][i] = sum.s[0][i] = sum.s[1][i] = sum.s[2][i] = 0;
+      const Reflectance tint = model.tints();
+      for (std::size_t l = 0; l < lights.size(); ++l) {
+        light_up(l);
+        const VectorLanes& s = incident.to_light;
+        const LaneInputs in{n,   normal.x, normal.y,    normal.z,    s.x,
+                            s.y, s.z,      to_viewer.x, to_viewer.y, to_viewer.z};
+        float diffuse[kBatchSize], specular[kBatchSize];
+        model.factors(in, diffuse, specular);
+        const Rgb d = incident.radiance * tint.diffuse, sp = incident.radiance * tint.specular;
+        for (int i = 0; i < n; ++i) {
+          const float wd = incident.falloff[i] * diffuse[i];
+          const float ws = incident.falloff[i] * specular[i];
+          sum.d[0][i] += d.x * wd;
+          sum.d[1][i] += d.y * wd;
+          sum.d[2][i] += d.z * wd;
+          sum.s[0][i] += sp.x * ws;
+          sum.s[1][i] += sp.y * ws;
+          sum.s[2][i] += sp.z * ws;
         }
-        for (std::size_t l = 0; l < lights.size(); ++l) {
-          std::visit([&](const auto& kind) { kind.incident(surface.position, n, incident); },
-                     lights[l].kind);
-          if (l < visibility.size() && visibility[l])
-            for (int i = 0; i < n; ++i) incident.arriving[i] *= visibility[l][i];
-          if constexpr (lanes) {
-            to_light.set(incident.to_light, n);
-            const LaneInputs in{n,          normal.x,   normal.y,    normal.z,    to_light.x,
-                                to_light.y, to_light.z, to_viewer.x, to_viewer.y, to_viewer.z};
-            float diffuse[kBatchSize], specular[kBatchSize];
-            model.factors(in, diffuse, specular);
-            const Reflectance tint = model.tints();
-            for (int i = 0; i < n; ++i) {
-              out.diffuse[i] += incident.arriving[i] * tint.diffuse * diffuse[i];
-              out.specular[i] += incident.arriving[i] * tint.specular * specular[i];
-            }
-            continue;
-          }
-          auto add = [&](const auto& at_point, int i) {
-            Reflectance r =
-                at_point.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
-            out.diffuse[i] += incident.arriving[i] * r.diffuse;
-            out.specular[i] += incident.arriving[i] * r.specular;
-          };
-          if constexpr (std::is_same_v<std::decay_t<decltype(model)>, CookTorrance>) {
-            if (texels) {
-              for (int i = 0; i < n; ++i)
-                add(model.textured(texels->base_color[i], texels->roughness[i],
-                                   texels->metallic[i]),
-                    i);
-              continue;
-            }
-          }
-          for (int i = 0; i < n; ++i) add(model, i);
+      }
+      for (int i = 0; i < n; ++i) {
+        out.diffuse[i] = {sum.d[0][i], sum.d[1][i], sum.d[2][i]};
+        out.specular[i] = {sum.s[0][i], sum.s[1][i], sum.s[2][i]};
+      }
+      return;
+    }
+    for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+      light_up(l);
+      auto add = [&](const auto& at_point, int i) {
+        Reflectance r =
+            at_point.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
+        const Rgb arriving = incident.arriving(i);
+        out.diffuse[i] += arriving * r.diffuse;
+        out.specular[i] += arriving * r.specular;
+      };
+      if constexpr (std::is_same_v<std::decay_t<decltype(model)>, CookTorrance>) {
+        if (texels) {
+          for (int i = 0; i < n; ++i)
+            add(model.textured(texels->base_color[i], texels->roughness[i], texels->metallic[i]),
+                i);
+          continue;
         }
-      },
-      brdf);
+      }
+      for (int i = 0; i < n; ++i) add(model, i);
+    }
+  });
 }
 
 void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,

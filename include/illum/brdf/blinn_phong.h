@@ -31,7 +31,8 @@ struct BlinnPhong {
 
   // reflect() as k_d * diffuse[i] + k_s * specular[i] at a batch of points.
   Reflectance tints() const { return {kd, ks}; }
-  void factors(const LaneInputs& in, float* __restrict diffuse, float* __restrict specular) const {
+  [[gnu::always_inline]] void factors(const LaneInputs& in, float* __restrict diffuse,
+                                      float* __restrict specular) const {
     const float p = shininess;
     for (int i = 0; i < in.count; ++i) {
       const float ns = in.nx[i] * in.sx[i] + in.ny[i] * in.sy[i] + in.nz[i] * in.sz[i];

@@ -30,7 +30,8 @@ struct Lambert {
 
   // reflect() as k_d * diffuse[i] at a batch of points.
   Reflectance tints() const { return {kd, {}}; }
-  void factors(const LaneInputs& in, float* __restrict diffuse, float* __restrict specular) const {
+  [[gnu::always_inline]] void factors(const LaneInputs& in, float* __restrict diffuse,
+                                      float* __restrict specular) const {
     for (int i = 0; i < in.count; ++i) {
       const float ns = in.nx[i] * in.sx[i] + in.ny[i] * in.sy[i] + in.nz[i] * in.sz[i];
       diffuse[i] = ns > 0 ? ns : 0.0f;

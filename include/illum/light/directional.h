@@ -16,10 +16,12 @@ struct DirectionalLight {
 
   static DirectionalLight parse(JsonObject& keys, Rgb radiance);
 
-  void incident(const Vec3* /*points*/, int count, IncidentBatch& out) const {
+  [[gnu::always_inline]] void incident(const VectorLanes& /*points*/, int count,
+                                       IncidentBatch& out) const {
+    out.radiance = radiance;
     for (int i = 0; i < count; ++i) {
-      out.to_light[i] = to_light;
-      out.arriving[i] = radiance;
+      out.to_light.set(i, to_light);
+      out.falloff[i] = 1;
     }
   }
 };

@@ -20,13 +20,12 @@ struct Attenuation {
 
   // Lecture: f_att ~ 1/d; spec: f_att = 1 / (k_c + k_l d + k_q d^2); with a
   // range, times KHR_lights_punctual's window clamp(1 - (d / range)^4, 0, 1).
-  float factor(float d) const {
-    float f = 1.0f / (constant + linear * d + quadratic * d * d);
-    if (range > 0) {
-      float r = d / range, r2 = r * r;
-      f *= std::clamp(1 - r2 * r2, 0.0f, 1.0f);
-    }
-    return f;
+  // Branch-free, so that the lights' loops vectorize.
+  [[gnu::always_inline]] float factor(float d) const {
+    const float f = 1.0f / (constant + linear * d + quadratic * d * d);
+    const float r = d / (range > 0 ? range : 1.0f), r2 = r * r;
+    const float window = std::clamp(1 - r2 * r2, 0.0f, 1.0f);
+    return range > 0 ? f * window : f;
   }
 };
 
@@ -55,9 +54,33 @@ struct BatchArray {
   operator const T*() const { return items; }
 };
 
+// A batch of vectors as three arrays of floats (structure of arrays): the
+// layout in which the lighting loops vectorize.
+struct VectorLanes {
+  float x[kBatchSize], y[kBatchSize], z[kBatchSize];
+  Vec3 operator[](int i) const { return {x[i], y[i], z[i]}; }
+  void set(int i, Vec3 v) {
+    x[i] = v.x;
+    y[i] = v.y;
+    z[i] = v.z;
+  }
+  void set(const Vec3* v, int count) {
+    for (int i = 0; i < count; ++i) set(i, v[i]);
+  }
+  static VectorLanes of(const Vec3* v, int count) {
+    VectorLanes lanes;
+    lanes.set(v, count);
+    return lanes;
+  }
+};
+
+// A light's contribution factors at a batch of points: the light arriving
+// at point i is falloff[i] * radiance.
 struct IncidentBatch {
-  BatchArray<Vec3> to_light;  // s
-  BatchArray<Rgb> arriving;   // f_att * spot * I_light
+  VectorLanes to_light;       // s, unit
+  float falloff[kBatchSize];  // f_att * spot (times the lit fraction under shadows)
+  Rgb radiance;               // I_light
+  Rgb arriving(int i) const { return radiance * falloff[i]; }
 };
 
 }  // namespace illum

@@ -2,6 +2,7 @@
 // with distance. s = normalize(position - p).
 #pragma once
 
+#include <cmath>
 #include <string_view>
 
 #include "illum/light/incident.h"
@@ -17,12 +18,18 @@ struct PointLight {
 
   static PointLight parse(JsonObject& keys, Rgb radiance);
 
-  void incident(const Vec3* points, int count, IncidentBatch& out) const {
+  [[gnu::always_inline]] void incident(const VectorLanes& points, int count,
+                                       IncidentBatch& out) const {
+    out.radiance = radiance;
     for (int i = 0; i < count; ++i) {
-      Vec3 d = position - points[i];
-      float dist = length(d);
-      out.to_light[i] = dist > 0 ? d * (1.0f / dist) : Vec3{};
-      out.arriving[i] = radiance * attenuation.factor(dist);
+      const float dx = position.x - points.x[i], dy = position.y - points.y[i],
+                  dz = position.z - points.z[i];
+      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float inv = dist > 0 ? 1.0f / dist : 0.0f;  // s = 0 at the light itself
+      out.to_light.x[i] = dx * inv;
+      out.to_light.y[i] = dy * inv;
+      out.to_light.z[i] = dz * inv;
+      out.falloff[i] = attenuation.factor(dist);
     }
   }
 };

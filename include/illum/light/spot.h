@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "illum/fast_math.h"
 #include "illum/light/incident.h"
 
 namespace illum {
@@ -25,23 +26,30 @@ struct SpotLight {
 
   static SpotLight parse(JsonObject& keys, Rgb radiance);
 
-  float falloff(float c) const {
-    if (c < cos_cutoff) return 0.0f;
-    float f = std::pow(std::max(c, 0.0f), exponent);  // pow(0, 0) = 1: 0^0 = 1
-    if (cos_inner_cutoff > cos_cutoff) {
-      float t = std::min((c - cos_cutoff) / (cos_inner_cutoff - cos_cutoff), 1.0f);
-      f *= t * t;
-    }
-    return f;
+  // Branch-free, so that incident()'s loop vectorizes.
+  [[gnu::always_inline]] float falloff(float c) const {
+    const float power = fast::pow(std::max(c, 0.0f), exponent);
+    const float f = exponent == 0 ? 1.0f : power;  // 0^0 = 1
+    const bool smooth = cos_inner_cutoff > cos_cutoff;
+    const float t =
+        std::min((c - cos_cutoff) / (smooth ? cos_inner_cutoff - cos_cutoff : 1.0f), 1.0f);
+    return c < cos_cutoff ? 0.0f : (smooth ? f * t * t : f);
   }
 
-  void incident(const Vec3* points, int count, IncidentBatch& out) const {
+  [[gnu::always_inline]] void incident(const VectorLanes& points, int count,
+                                       IncidentBatch& out) const {
+    out.radiance = radiance;
     for (int i = 0; i < count; ++i) {
-      Vec3 d = position - points[i];
-      float dist = length(d);
-      Vec3 s = dist > 0 ? d * (1.0f / dist) : Vec3{};
-      out.to_light[i] = s;
-      out.arriving[i] = radiance * (attenuation.factor(dist) * falloff(dot(-s, axis)));
+      const float dx = position.x - points.x[i], dy = position.y - points.y[i],
+                  dz = position.z - points.z[i];
+      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float inv = dist > 0 ? 1.0f / dist : 0.0f;  // s = 0 at the light itself
+      const float sx = dx * inv, sy = dy * inv, sz = dz * inv;
+      out.to_light.x[i] = sx;
+      out.to_light.y[i] = sy;
+      out.to_light.z[i] = sz;
+      out.falloff[i] =
+          attenuation.factor(dist) * falloff(-(sx * axis.x + sy * axis.y + sz * axis.z));
     }
   }
 };
