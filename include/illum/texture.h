@@ -69,6 +69,9 @@ struct UvTransform {
     Vec2 l = linear(uv);
     return {l.x + b.x, l.y + b.y};
   }
+  bool identity() const {
+    return a[0][0] == 1 && a[0][1] == 0 && a[1][0] == 0 && a[1][1] == 1 && b.x == 0 && b.y == 0;
+  }
   // Derivatives of uv go through the linear part only.
   Vec2 linear(Vec2 d) const {
     return {a[0][0] * d.x + a[0][1] * d.y, a[1][0] * d.x + a[1][1] * d.y};
@@ -88,6 +91,7 @@ struct TextureMap {
   // The filtered texel at the mesh's uv, the level of detail from uv's
   // change toward the next sample right (duv_dx) and down (duv_dy).
   Rgb sample(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
+    if (transform.identity()) return image->sample(uv, image->lod(duv_dx, duv_dy), sampler);
     return image->sample(transform.apply(uv),
                          image->lod(transform.linear(duv_dx), transform.linear(duv_dy)), sampler);
   }

@@ -52,4 +52,11 @@ struct Weights {
 };
 Weights perspective_weights(const SetupTriangle& t, int sx, int sy);
 
+// The same at a sample and at its right and lower neighbours (texture
+// derivatives), from one evaluation of the edge functions and their steps.
+struct NeighbourWeights {
+  Weights here, right, down;
+};
+NeighbourWeights perspective_weights_and_neighbours(const SetupTriangle& t, int sx, int sy);
+
 }  // namespace illum

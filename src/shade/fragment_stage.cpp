@@ -111,11 +111,11 @@ struct UvAt {
   Vec2 uv, du, dv;
 };
 
-UvAt uv_at(const Varyings& a, const Varyings& b, const Varyings& c, const SetupTriangle& t, int sx,
-           int sy, const Weights& w, Vec2 Varyings::*set) {
-  Vec2 uv = interpolate_uv(a, b, c, w, set);
-  Vec2 right = interpolate_uv(a, b, c, perspective_weights(t, sx + 1, sy), set);
-  Vec2 down = interpolate_uv(a, b, c, perspective_weights(t, sx, sy + 1), set);
+UvAt uv_at(const Varyings& a, const Varyings& b, const Varyings& c, const NeighbourWeights& w,
+           Vec2 Varyings::*set) {
+  Vec2 uv = interpolate_uv(a, b, c, w.here, set);
+  Vec2 right = interpolate_uv(a, b, c, w.right, set);
+  Vec2 down = interpolate_uv(a, b, c, w.down, set);
   return {uv, {right.x - uv.x, right.y - uv.y}, {down.x - uv.x, down.y - uv.y}};
 }
 
@@ -144,6 +144,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
   CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
   const bool second_set = material.reads_second_uv_set();
   const bool samples_maps = material.has_colour_maps() || perturbs || per_pixel_brdf;
+  TangentFrame frame_uv;  // of frame_triangle
+  const SetupTriangle* frame_triangle = nullptr;
   for (int i = 0; i < count; ++i) {
     const int sx = fragments[i].sx, sy = fragments[i].sy;
     const SetupTriangle& t = *fragments[i].triangle;
@@ -151,7 +153,10 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
     const Varyings& a = vertices.varyings(t.vertex[0]);
     const Varyings& b = vertices.varyings(t.vertex[1]);
     const Varyings& c = vertices.varyings(t.vertex[2]);
-    Weights w = perspective_weights(t, sx, sy);
+    // Texture derivatives need the weights of the neighbouring samples too.
+    const NeighbourWeights around =
+        samples_maps ? perspective_weights_and_neighbours(t, sx, sy) : NeighbourWeights{};
+    const Weights w = samples_maps ? around.here : perspective_weights(t, sx, sy);
     weights[i] = w;
     position[i] = a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
     if (frame.shading == ShadingModel::flat) {
@@ -166,8 +171,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
     // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
     if (vertex_colors) texel[i] = a.color * w.b[0] + b.color * w.b[1] + c.color * w.b[2];
     if (samples_maps) {
-      UvAt set0 = uv_at(a, b, c, t, sx, sy, w, &Varyings::uv);
-      UvAt set1 = second_set ? uv_at(a, b, c, t, sx, sy, w, &Varyings::uv1) : set0;
+      UvAt set0 = uv_at(a, b, c, around, &Varyings::uv);
+      UvAt set1 = second_set ? uv_at(a, b, c, around, &Varyings::uv1) : set0;
       auto sample = [&](const TextureMap& map) {
         const UvAt& at = map.uv_set == 1 ? set1 : set0;
         return map.sample(at.uv, at.du, at.dv);
@@ -181,7 +186,11 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
         brdf_texels->roughness[i] = mr.y;
         brdf_texels->metallic[i] = mr.z;
       }
-      const TangentFrame frame_uv = perturbs ? tangent_frame(draw, t) : TangentFrame{};
+      // Neighbouring fragments mostly share their triangle: its frame is kept.
+      if (perturbs && &t != frame_triangle) {
+        frame_uv = tangent_frame(draw, t);
+        frame_triangle = &t;
+      }
       if (frame_uv.valid) {
         // Bump and normal maps act on the front side's normal, then the side
         // being lit is chosen again.

@@ -1,5 +1,7 @@
 #include "illum/texture.h"
 
+#include "illum/fast_math.h"
+
 #include <stb_image.h>
 
 #include <algorithm>
@@ -29,6 +31,13 @@ int wrap_index(int i, int n, WrapMode mode) {
   return 0;
 }
 
+// floor(x) as an int: a truncation corrected below zero, without the
+// baseline build's many-instruction floorf.
+int floor_to_int(float x) {
+  const int i = int(x);
+  return i - (x < float(i) ? 1 : 0);
+}
+
 }  // namespace
 
 Texture::Texture(int width, int height, std::vector<Rgb> texels) {
@@ -50,16 +59,16 @@ Texture::Texture(int width, int height, std::vector<Rgb> texels) {
 
 Rgb Texture::nearest(const Level& level, Vec2 uv, const Sampler& sampler) const {
   // v runs up the image, rows down it.
-  int i = int(std::floor(uv.x * float(level.width)));
-  int j = int(std::floor((1 - uv.y) * float(level.height)));
+  int i = floor_to_int(uv.x * float(level.width));
+  int j = floor_to_int((1 - uv.y) * float(level.height));
   return level.at(wrap_index(i, level.width, sampler.wrap_u),
                   wrap_index(j, level.height, sampler.wrap_v));
 }
 
 Rgb Texture::bilinear(const Level& level, Vec2 uv, const Sampler& sampler) const {
   float x = uv.x * float(level.width) - 0.5f, y = (1 - uv.y) * float(level.height) - 0.5f;
-  float fx = std::floor(x), fy = std::floor(y);
-  int i0 = int(fx), j0 = int(fy);
+  const int i0 = floor_to_int(x), j0 = floor_to_int(y);
+  const float fx = float(i0), fy = float(j0);
   float a = x - fx, b = y - fy;
   // The second texel of each pair: under repeat, the one after the first
   // wrapped (no second division).
@@ -103,7 +112,9 @@ float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
   // overflowing).
   auto squared = [&](Vec2 d) { return d.x * w * d.x * w + d.y * h * d.y * h; };
   float rho2 = std::max(squared(duv_dx), squared(duv_dy));
-  return rho2 > 0 ? 0.5f * std::log2(rho2) : -128.0f;
+  // log2 x = ln x / ln 2, through the shading loops' logarithm (relative
+  // error 2e-7; libm's log2f is a call).
+  return rho2 > 1e-30f ? fast::log(rho2) * (0.5f / 0.693147180559945f) : -128.0f;
 }
 
 namespace {
