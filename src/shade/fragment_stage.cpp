@@ -144,6 +144,9 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
   CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
   const bool second_set = material.reads_second_uv_set();
   const bool samples_maps = material.has_colour_maps() || perturbs || per_pixel_brdf;
+  // The point itself is for Phong's lighting, the shadow test and fog.
+  const bool fogged = frame.fog.mode != FogMode::none;
+  const bool needs_position = frame.shading == ShadingModel::phong || shadowed > 0 || fogged;
   TangentFrame frame_uv;  // of frame_triangle
   const SetupTriangle* frame_triangle = nullptr;
   for (int i = 0; i < count; ++i) {
@@ -158,7 +161,9 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
         samples_maps ? perspective_weights_and_neighbours(t, sx, sy) : NeighbourWeights{};
     const Weights w = samples_maps ? around.here : perspective_weights(t, sx, sy);
     weights[i] = w;
-    position[i] = a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
+    if (needs_position)
+      position[i] =
+          a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
     if (frame.shading == ShadingModel::flat) {
       normal[i] = flat_normal;
     } else if (frame.shading == ShadingModel::phong || shadowed > 0) {
@@ -277,7 +282,8 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
   }
   // Fog is per pixel in every shading model, from the eye-to-surface distance.
   for (int i = 0; i < count; ++i)
-    colors[fragments[i].index] = apply_fog(frame.fog, lit[i], length(position[i] - frame.eye));
+    colors[fragments[i].index] =
+        fogged ? apply_fog(frame.fog, lit[i], length(position[i] - frame.eye)) : lit[i];
 }
 
 }  // namespace
