@@ -4,6 +4,8 @@
 // trilinear filtering, the level of detail from screen-space derivatives).
 #pragma once
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -22,6 +24,18 @@ struct Sampler {
   WrapMode wrap_u = WrapMode::repeat;
   WrapMode wrap_v = WrapMode::repeat;
   TextureFilter filter = TextureFilter::trilinear;
+};
+
+// Where a filtered lookup reads, and with what weights: up to 8 texels
+// (trilinear), each a level and an index into its texels. It depends only
+// on the pyramid's size, the sampler and uv with its level of detail, so
+// maps of one size and sampler (a material's colour and normal maps) share
+// it at each pixel.
+struct TexelFootprint {
+  int taps = 0;
+  uint8_t level[8];
+  uint32_t texel[8];
+  float weight[8];
 };
 
 class Texture {
@@ -45,15 +59,26 @@ class Texture {
   // The filtered colour at uv, (0,0) the bottom-left corner of the image and
   // texel centres at ((i + 1/2) / W, (j + 1/2) / H) (OpenGL's convention), at
   // level of detail `lod` (0: the full image).
-  Rgb sample(Vec2 uv, float lod, const Sampler& sampler) const;
+  Rgb sample(Vec2 uv, float lod, const Sampler& sampler) const {
+    return gather(footprint(uv, lod, sampler));
+  }
+  // The lookup in two steps: where it reads, and the weighted sum there (of
+  // this texture or of another of the same size).
+  TexelFootprint footprint(Vec2 uv, float lod, const Sampler& sampler) const;
+  Rgb gather(const TexelFootprint& f) const {
+    Rgb sum{};
+    for (int k = 0; k < f.taps; ++k) sum += levels_[f.level[k]].texels[f.texel[k]] * f.weight[k];
+    return sum;
+  }
 
   // OpenGL's level of detail (GL 4.6, eq. 8.4-8.6): log2 of the larger of the
   // lengths of the texel-space derivatives of uv along x and y.
   float lod(Vec2 duv_dx, Vec2 duv_dy) const;
 
  private:
-  Rgb nearest(const Level& level, Vec2 uv, const Sampler& sampler) const;
-  Rgb bilinear(const Level& level, Vec2 uv, const Sampler& sampler) const;
+  void add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootprint& f) const;
+  void add_bilinear(int level, Vec2 uv, const Sampler& sampler, float weight,
+                    TexelFootprint& f) const;
 
   std::vector<Level> levels_;
 };
@@ -69,9 +94,12 @@ struct UvTransform {
     Vec2 l = linear(uv);
     return {l.x + b.x, l.y + b.y};
   }
-  bool identity() const {
-    return a[0][0] == 1 && a[0][1] == 0 && a[1][0] == 0 && a[1][1] == 1 && b.x == 0 && b.y == 0;
+  // Compared as bytes: two vector compares where six float compares branch
+  // (a -0 only takes the general path).
+  bool operator==(const UvTransform& other) const {
+    return std::memcmp(this, &other, sizeof *this) == 0;
   }
+  bool identity() const { return *this == UvTransform{}; }
   // Derivatives of uv go through the linear part only.
   Vec2 linear(Vec2 d) const {
     return {a[0][0] * d.x + a[0][1] * d.y, a[1][0] * d.x + a[1][1] * d.y};
@@ -91,9 +119,20 @@ struct TextureMap {
   // The filtered texel at the mesh's uv, the level of detail from uv's
   // change toward the next sample right (duv_dx) and down (duv_dy).
   Rgb sample(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
-    if (transform.identity()) return image->sample(uv, image->lod(duv_dx, duv_dy), sampler);
-    return image->sample(transform.apply(uv),
-                         image->lod(transform.linear(duv_dx), transform.linear(duv_dy)), sampler);
+    return image->gather(footprint(uv, duv_dx, duv_dy));
+  }
+  TexelFootprint footprint(Vec2 uv, Vec2 duv_dx, Vec2 duv_dy) const {
+    if (transform.identity()) return image->footprint(uv, image->lod(duv_dx, duv_dy), sampler);
+    return image->footprint(transform.apply(uv),
+                            image->lod(transform.linear(duv_dx), transform.linear(duv_dy)),
+                            sampler);
+  }
+  // Whether this map reads where `other` reads at every pixel.
+  bool shares_footprint_with(const TextureMap& other) const {
+    return image->width() == other.image->width() && image->height() == other.image->height() &&
+           sampler.wrap_u == other.sampler.wrap_u && sampler.wrap_v == other.sampler.wrap_v &&
+           sampler.filter == other.sampler.filter && uv_set == other.uv_set &&
+           transform == other.transform;
   }
 };
 

@@ -178,9 +178,17 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
     if (samples_maps) {
       UvAt set0 = uv_at(a, b, c, around, &Varyings::uv);
       UvAt set1 = second_set ? uv_at(a, b, c, around, &Varyings::uv1) : set0;
+      // Maps of one size and sampler read the same texels: the footprint of
+      // the last map looked up serves the next one that shares it.
+      const TextureMap* last_map = nullptr;
+      TexelFootprint footprint;
       auto sample = [&](const TextureMap& map) {
-        const UvAt& at = map.uv_set == 1 ? set1 : set0;
-        return map.sample(at.uv, at.du, at.dv);
+        if (!last_map || !map.shares_footprint_with(*last_map)) {
+          const UvAt& at = map.uv_set == 1 ? set1 : set0;
+          footprint = map.footprint(at.uv, at.du, at.dv);
+          last_map = &map;
+        }
+        return map.image->gather(footprint);
       };
       if (material.texture) texel[i] = texel[i] * sample(material.texture);
       if (material.specular_map) specular_texel[i] = sample(material.specular_map);

@@ -57,52 +57,71 @@ Texture::Texture(int width, int height, std::vector<Rgb> texels) {
   }
 }
 
-Rgb Texture::nearest(const Level& level, Vec2 uv, const Sampler& sampler) const {
+void Texture::add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootprint& f) const {
+  const Level& l = levels_[std::size_t(level)];
   // v runs up the image, rows down it.
-  int i = floor_to_int(uv.x * float(level.width));
-  int j = floor_to_int((1 - uv.y) * float(level.height));
-  return level.at(wrap_index(i, level.width, sampler.wrap_u),
-                  wrap_index(j, level.height, sampler.wrap_v));
+  const int i = wrap_index(floor_to_int(uv.x * float(l.width)), l.width, sampler.wrap_u);
+  const int j = wrap_index(floor_to_int((1 - uv.y) * float(l.height)), l.height, sampler.wrap_v);
+  f.level[f.taps] = uint8_t(level);
+  f.texel[f.taps] = uint32_t(j) * uint32_t(l.width) + uint32_t(i);
+  f.weight[f.taps++] = 1;
 }
 
-Rgb Texture::bilinear(const Level& level, Vec2 uv, const Sampler& sampler) const {
-  float x = uv.x * float(level.width) - 0.5f, y = (1 - uv.y) * float(level.height) - 0.5f;
+void Texture::add_bilinear(int level, Vec2 uv, const Sampler& sampler, float weight,
+                           TexelFootprint& f) const {
+  const Level& l = levels_[std::size_t(level)];
+  float x = uv.x * float(l.width) - 0.5f, y = (1 - uv.y) * float(l.height) - 0.5f;
   const int i0 = floor_to_int(x), j0 = floor_to_int(y);
-  const float fx = float(i0), fy = float(j0);
-  float a = x - fx, b = y - fy;
+  const float a = x - float(i0), b = y - float(j0);
   // The second texel of each pair: under repeat, the one after the first
   // wrapped (no second division).
   auto pair = [](int i, int n, WrapMode mode) {
     int first = wrap_index(i, n, mode);
     int second =
         mode == WrapMode::repeat ? (first + 1 < n ? first + 1 : 0) : wrap_index(i + 1, n, mode);
-    return std::pair{first, second};
+    return std::pair{uint32_t(first), uint32_t(second)};
   };
-  auto [ia, ib] = pair(i0, level.width, sampler.wrap_u);
-  auto [ja, jb] = pair(j0, level.height, sampler.wrap_v);
-  return (level.at(ia, ja) * (1 - a) + level.at(ib, ja) * a) * (1 - b) +
-         (level.at(ia, jb) * (1 - a) + level.at(ib, jb) * a) * b;
+  const auto [ia, ib] = pair(i0, l.width, sampler.wrap_u);
+  const auto [ja, jb] = pair(j0, l.height, sampler.wrap_v);
+  const uint32_t w = uint32_t(l.width);
+  const uint32_t texels[4] = {ja * w + ia, ja * w + ib, jb * w + ia, jb * w + ib};
+  const float weights[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
+  for (int k = 0; k < 4; ++k) {
+    f.level[f.taps] = uint8_t(level);
+    f.texel[f.taps] = texels[k];
+    f.weight[f.taps++] = weights[k] * weight;
+  }
 }
 
-Rgb Texture::sample(Vec2 uv, float lod, const Sampler& sampler) const {
+TexelFootprint Texture::footprint(Vec2 uv, float lod, const Sampler& sampler) const {
+  TexelFootprint f;
   switch (sampler.filter) {
     case TextureFilter::nearest:
-      return nearest(levels_[0], uv, sampler);
+      add_nearest(0, uv, sampler, f);
+      return f;
     case TextureFilter::bilinear:
-      return bilinear(levels_[0], uv, sampler);
+      add_bilinear(0, uv, sampler, 1, f);
+      return f;
     case TextureFilter::trilinear:
       break;
   }
   // GL_LINEAR_MIPMAP_LINEAR, with GL_LINEAR for magnification (lod <= 0).
   const float top = float(levels_.size() - 1);
-  if (!(lod > 0)) return bilinear(levels_[0], uv, sampler);
+  if (!(lod > 0)) {
+    add_bilinear(0, uv, sampler, 1, f);
+    return f;
+  }
   float l = std::min(lod, top);
-  int l0 = int(std::floor(l));
+  int l0 = floor_to_int(l);
   int l1 = std::min(l0 + 1, int(top));
-  float f = l - float(l0);
-  Rgb c0 = bilinear(levels_[std::size_t(l0)], uv, sampler);
-  if (f == 0 || l1 == l0) return c0;
-  return c0 * (1 - f) + bilinear(levels_[std::size_t(l1)], uv, sampler) * f;
+  float frac = l - float(l0);
+  if (frac == 0 || l1 == l0) {
+    add_bilinear(l0, uv, sampler, 1, f);
+    return f;
+  }
+  add_bilinear(l0, uv, sampler, 1 - frac, f);
+  add_bilinear(l1, uv, sampler, frac, f);
+  return f;
 }
 
 float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
