@@ -23,7 +23,9 @@ struct TileGrid {
   int count() const { return tiles_x * tiles_y; }
 };
 
-struct SetupChunk {
+// A cache line of its own: chunks are built side by side by different threads,
+// whose push_backs would otherwise share the lines of the vectors' ends.
+struct alignas(64) SetupChunk {
   uint32_t first_id = 0;  // frame-wide id of triangles[0]
   std::vector<SetupTriangle> triangles;
   std::vector<ClipVertex> clipped_vertices;  // new vertices made by clipping
