@@ -136,21 +136,21 @@ TEST(Lights, PointLightDirectionAndAttenuation) {
   PointLight light{{0, 4, 0}, {2, 2, 2}, {1, 0, 1}};
   Vec3 p[2] = {{0, 0, 0}, {3, 4, 0}};
   IncidentBatch in;
-  light.incident(p, 2, in);
+  light.incident(VectorLanes::of(p, 2), 2, in);
   EXPECT_EQ(in.to_light[0], (Vec3{0, 1, 0}));
-  expect_rgb(in.arriving[0], 2.0f / 17);
+  expect_rgb(in.arriving(0), 2.0f / 17);
   EXPECT_EQ(in.to_light[1], (Vec3{-1, 0, 0}));
-  expect_rgb(in.arriving[1], 2.0f / 10);
+  expect_rgb(in.arriving(1), 2.0f / 10);
 }
 
 TEST(Lights, DirectionalLightIsTheSameEverywhere) {
   DirectionalLight light{{0, 1, 0}, {0.5f, 0.5f, 0.5f}};
   Vec3 p[2] = {{0, 0, 0}, {100, -40, 7}};
   IncidentBatch in;
-  light.incident(p, 2, in);
+  light.incident(VectorLanes::of(p, 2), 2, in);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(in.to_light[i], (Vec3{0, 1, 0}));
-    expect_rgb(in.arriving[i], 0.5f);
+    expect_rgb(in.arriving(i), 0.5f);
   }
 }
 
@@ -174,9 +174,9 @@ TEST(Lights, SpotCutoffAndExponent) {
   // Through incident(): a point 45 degrees off the axis is dark.
   Vec3 p[2] = {{0, 0, 0}, {1, 0, 0}};
   IncidentBatch in;
-  spot.incident(p, 2, in);
-  expect_rgb(in.arriving[0], 1);
-  expect_rgb(in.arriving[1], 0);
+  spot.incident(VectorLanes::of(p, 2), 2, in);
+  expect_rgb(in.arriving(0), 1);
+  expect_rgb(in.arriving(1), 0);
 }
 
 TEST(Fog, LinearExpAndExp2) {

@@ -56,9 +56,10 @@ Agreement compare_with_traced_shadows(const Scene& scene, const LinearImage& img
       if (!tracer.intersect(origin, dir, 1e30f, &hit)) continue;
       Vec3 n = dot(hit.normal, dir) > 0 ? -hit.normal : hit.normal;
       IncidentBatch in;
-      std::visit([&](const auto& l) { l.incident(&hit.point, 1, in); }, light.kind);
+      std::visit([&](const auto& l) { l.incident(VectorLanes::of(&hit.point, 1), 1, in); },
+                 light.kind);
       float n_dot_s = dot(n, in.to_light[0]);
-      float expected = in.arriving[0].x * n_dot_s;  // white Lambert, unshadowed
+      float expected = in.arriving(0).x * n_dot_s;  // white Lambert, unshadowed
       if (n_dot_s < 0.15f || expected < 0.05f) continue;
       float distance = 1e30f;
       if (const auto* p = std::get_if<PointLight>(&light.kind))
