@@ -62,25 +62,10 @@ std::string int_array(const std::vector<int>& values) {
   return s + ")";
 }
 
-GLuint compile(GLenum kind, const std::string& source) {
-  GLuint s = glCreateShader(kind);
-  const char* text = source.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("GLSL: ") + log);
-  }
-  return s;
-}
-
 GLuint link(const std::string& vertex, const std::string& fragment) {
   GLuint p = glCreateProgram();
-  glAttachShader(p, compile(GL_VERTEX_SHADER, vertex));
-  glAttachShader(p, compile(GL_FRAGMENT_SHADER, fragment));
+  glAttachShader(p, test::compile_shader(GL_VERTEX_SHADER, vertex));
+  glAttachShader(p, test::compile_shader(GL_FRAGMENT_SHADER, fragment));
   glBindAttribLocation(p, 0, "position");
   glBindAttribLocation(p, 1, "normal");
   glBindAttribLocation(p, 2, "uv");
@@ -326,8 +311,8 @@ class LlvmpipeScene {
     }
     if (!shadows_.empty()) {
       depth_program_ = glCreateProgram();
-      glAttachShader(depth_program_, compile(GL_VERTEX_SHADER, glsl.depth_vertex));
-      glAttachShader(depth_program_, compile(GL_FRAGMENT_SHADER, glsl.depth_fragment));
+      glAttachShader(depth_program_, test::compile_shader(GL_VERTEX_SHADER, glsl.depth_vertex));
+      glAttachShader(depth_program_, test::compile_shader(GL_FRAGMENT_SHADER, glsl.depth_fragment));
       glLinkProgram(depth_program_);
     }
   }

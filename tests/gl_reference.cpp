@@ -215,21 +215,6 @@ void main() {
 }
 )glsl";
 
-GLuint compile(GLenum kind, const std::string& source) {
-  GLuint s = glCreateShader(kind);
-  const char* text = source.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("GLSL: ") + log);
-  }
-  return s;
-}
-
 class GlContext {
  public:
   static GlContext& get() {
@@ -267,16 +252,16 @@ class GlContext {
   void build_program() {
     const std::string header = std::string("#version 450 compatibility\n") + kLighting;
     program_ = glCreateProgram();
-    glAttachShader(program_, compile(GL_VERTEX_SHADER, header + kVertex));
-    glAttachShader(program_, compile(GL_GEOMETRY_SHADER, header + kGeometry));
-    glAttachShader(program_, compile(GL_FRAGMENT_SHADER, header + kFragment));
+    glAttachShader(program_, compile_shader(GL_VERTEX_SHADER, header + kVertex));
+    glAttachShader(program_, compile_shader(GL_GEOMETRY_SHADER, header + kGeometry));
+    glAttachShader(program_, compile_shader(GL_FRAGMENT_SHADER, header + kFragment));
     glLinkProgram(program_);
     GLint ok = 0;
     glGetProgramiv(program_, GL_LINK_STATUS, &ok);
     if (!ok) throw std::runtime_error("GLSL program does not link");
     depth_program_ = glCreateProgram();
-    glAttachShader(depth_program_, compile(GL_VERTEX_SHADER, kDepthVertex));
-    glAttachShader(depth_program_, compile(GL_FRAGMENT_SHADER, kDepthFragment));
+    glAttachShader(depth_program_, compile_shader(GL_VERTEX_SHADER, kDepthVertex));
+    glAttachShader(depth_program_, compile_shader(GL_FRAGMENT_SHADER, kDepthFragment));
     glLinkProgram(depth_program_);
     glGetProgramiv(depth_program_, GL_LINK_STATUS, &ok);
     if (!ok) throw std::runtime_error("depth program does not link");
@@ -516,6 +501,21 @@ std::vector<float> read_back(int width, int height) {
 
 GlslSources glsl_sources() {
   return {kLighting, kDepthVertex, kDepthFragment};
+}
+
+unsigned compile_shader(unsigned kind, const std::string& source) {
+  GLuint s = glCreateShader(kind);
+  const char* text = source.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("GLSL: ") + log);
+  }
+  return s;
 }
 
 GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,

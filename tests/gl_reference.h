@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "illum/image.h"
@@ -38,6 +39,8 @@ struct GlslSources {
   const char* depth_fragment;
 };
 GlslSources glsl_sources();
+// Compiles one shader stage; throws with GLSL's log when it does not compile.
+unsigned compile_shader(unsigned kind, const std::string& source);
 // Sets the uniforms `lighting` reads of a material and of the lights (at
 // most 8), in the program in use.
 void set_material_uniforms(unsigned program, const Material& material);

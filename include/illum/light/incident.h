@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 
 #include "illum/math.h"
 
@@ -73,6 +74,19 @@ struct VectorLanes {
     return lanes;
   }
 };
+
+// The unit direction from points[i] to `position` and the distance: s and
+// d of the positioned lights (s = 0 at the light itself).
+struct Toward {
+  float x, y, z, distance;
+};
+[[gnu::always_inline]] inline Toward toward(Vec3 position, const VectorLanes& points, int i) {
+  const float dx = position.x - points.x[i], dy = position.y - points.y[i],
+              dz = position.z - points.z[i];
+  const float d = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const float inv = d > 0 ? 1.0f / d : 0.0f;
+  return {dx * inv, dy * inv, dz * inv, d};
+}
 
 // A light's contribution factors at a batch of points: the light arriving
 // at point i is falloff[i] * radiance.

@@ -22,14 +22,11 @@ struct PointLight {
                                        IncidentBatch& out) const {
     out.radiance = radiance;
     for (int i = 0; i < count; ++i) {
-      const float dx = position.x - points.x[i], dy = position.y - points.y[i],
-                  dz = position.z - points.z[i];
-      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const float inv = dist > 0 ? 1.0f / dist : 0.0f;  // s = 0 at the light itself
-      out.to_light.x[i] = dx * inv;
-      out.to_light.y[i] = dy * inv;
-      out.to_light.z[i] = dz * inv;
-      out.falloff[i] = attenuation.factor(dist);
+      const Toward s = toward(position, points, i);
+      out.to_light.x[i] = s.x;
+      out.to_light.y[i] = s.y;
+      out.to_light.z[i] = s.z;
+      out.falloff[i] = attenuation.factor(s.distance);
     }
   }
 };

@@ -40,16 +40,12 @@ struct SpotLight {
                                        IncidentBatch& out) const {
     out.radiance = radiance;
     for (int i = 0; i < count; ++i) {
-      const float dx = position.x - points.x[i], dy = position.y - points.y[i],
-                  dz = position.z - points.z[i];
-      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const float inv = dist > 0 ? 1.0f / dist : 0.0f;  // s = 0 at the light itself
-      const float sx = dx * inv, sy = dy * inv, sz = dz * inv;
-      out.to_light.x[i] = sx;
-      out.to_light.y[i] = sy;
-      out.to_light.z[i] = sz;
+      const Toward s = toward(position, points, i);
+      out.to_light.x[i] = s.x;
+      out.to_light.y[i] = s.y;
+      out.to_light.z[i] = s.z;
       out.falloff[i] =
-          attenuation.factor(dist) * falloff(-(sx * axis.x + sy * axis.y + sz * axis.z));
+          attenuation.factor(s.distance) * falloff(-(s.x * axis.x + s.y * axis.y + s.z * axis.z));
     }
   }
 };
