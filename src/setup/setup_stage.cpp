@@ -75,17 +75,6 @@ void SetupChunk::clear() {
   binned.clear();
 }
 
-const SetupChunk& SetupFrame::chunk_of(uint32_t id) const {
-  auto it = std::upper_bound(chunks.begin(), chunks.end(), id,
-                             [](uint32_t v, const SetupChunk& c) { return v < c.first_id; });
-  return *(it - 1);
-}
-
-const SetupTriangle& SetupFrame::triangle(uint32_t id) const {
-  const SetupChunk& chunk = chunk_of(id);
-  return chunk.triangles[id - chunk.first_id];
-}
-
 void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool,
                  SetupFrame& out) {
   out.viewport = {frame.sample_width(), frame.sample_height()};
@@ -126,11 +115,6 @@ void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool&
     setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), out.screen[ranges[i].draw], planes,
                 out.viewport, out.grid, frame.cull_back_faces, out.chunks[i]);
   });
-  uint32_t next_id = 0;
-  for (SetupChunk& c : out.chunks) {
-    c.first_id = next_id;
-    next_id += uint32_t(c.triangles.size());
-  }
 }
 
 }  // namespace illum

@@ -26,7 +26,6 @@ struct TileGrid {
 // A cache line of its own: chunks are built side by side by different threads,
 // whose push_backs would otherwise share the lines of the vectors' ends.
 struct alignas(64) SetupChunk {
-  uint32_t first_id = 0;  // frame-wide id of triangles[0]
   std::vector<SetupTriangle> triangles;
   std::vector<ClipVertex> clipped_vertices;  // new vertices made by clipping
   // Triangles overlapping tile t: tile_triangles[tile_start[t] .. tile_start[t+1]).
@@ -51,10 +50,6 @@ struct SetupFrame {
   float depth_bias = 0, depth_slope_bias = 0;  // Frame's polygon offset, for the rasterizer
   bool record_slopes = false;                  // a depth-only pass keeps each sample's slope
   std::vector<SetupChunk> chunks;
-
-  // The triangle with frame-wide id `id`, and the chunk that holds it.
-  const SetupTriangle& triangle(uint32_t id) const;
-  const SetupChunk& chunk_of(uint32_t id) const;
 };
 
 // A set-up triangle's vertex attributes, wherever they live: in the draw's

@@ -8,7 +8,9 @@
 
 // Function multi-versioning below (GCC, x86-64): what runs inside the
 // cloned function must be inlined into it to be built for each target.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// Not under ThreadSanitizer, whose runtime is not up yet when the clones'
+// resolver runs (the program faults before main).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 #define ILLUM_SIMD_CLONES 1
 #define ILLUM_INLINE __attribute__((always_inline))
 #else
