@@ -28,8 +28,8 @@ struct SumLanes {
 };
 
 // std::visit through direct calls (a chain of index compares) rather than a
-// table of function pointers, so that `flatten` below can inline every
-// alternative.
+// table of function pointers, so that every alternative can be inlined into
+// each clone of sum_lights below.
 template <class Variant, class F, std::size_t... I>
 ILLUM_INLINE inline void visit_directly(const Variant& v, F&& f, std::index_sequence<I...>) {
   (void)((v.index() == I ? (f(*std::get_if<I>(&v)), true) : false) || ...);
@@ -42,11 +42,10 @@ ILLUM_INLINE inline void visit_directly(const Variant& v, F&& f) {
 }  // namespace
 
 // The lighting loops vectorize. With GCC on x86-64 the whole of sum_lights,
-// every model and light inlined into it, is built twice, for
-// the baseline's SSE2 and for AVX2, and the processor's is chosen when the
-// program starts (function multi-versioning). Neither uses FMA: each lane
-// computes the same operations either way, so images do not depend on the
-// processor.
+// every model and light inlined into it, is built twice, for the baseline's
+// SSE2 and for AVX2, and the processor's is chosen when the program starts
+// (function multi-versioning). Neither uses FMA: each lane computes the same
+// operations either way, so images do not depend on the processor.
 #if ILLUM_SIMD_CLONES
 __attribute__((target_clones("avx2", "default")))
 #endif
