@@ -132,19 +132,7 @@ struct Timings {
 class LlvmpipeScene {
  public:
   LlvmpipeScene(const Scene& scene, int width, int height) : scene_(scene) {
-    const int attributes[] = {OSMESA_FORMAT,
-                              OSMESA_RGBA,
-                              OSMESA_DEPTH_BITS,
-                              0,
-                              OSMESA_PROFILE,
-                              OSMESA_COMPAT_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION,
-                              4,
-                              OSMESA_CONTEXT_MINOR_VERSION,
-                              5,
-                              0};
-    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
-    if (!context_) throw std::runtime_error("no OSMesa OpenGL 4.5 context");
+    context_ = test::create_gl45_context(0);
     window_.resize(4);
     if (!OSMesaMakeCurrent(context_, window_.data(), GL_UNSIGNED_BYTE, 1, 1))
       throw std::runtime_error("OSMesaMakeCurrent failed");
@@ -258,7 +246,7 @@ class LlvmpipeScene {
     std::size_t light;
     Mat4 clip_from_world;
     ShadowSettings settings;
-    GLuint depth = 0, slope = 0, framebuffer = 0;
+    test::ShadowTarget target;
   };
 
   void make_targets() {
@@ -283,53 +271,21 @@ class LlvmpipeScene {
   // The light projections illum fits (the conformance test's approach): the
   // maps themselves are drawn by OpenGL every frame.
   void make_shadow_maps() {
-    const test::GlslSources glsl = test::glsl_sources();
     for (std::size_t l = 0; l < frame_.lights.size(); ++l) {
       if (!frame_.lights[l].shadow) continue;
       std::vector<Mat4> views =
           shadow_projections(frame_.lights[l], scene_, scene_.world_bounds(), frame_, nullptr);
       if (views.size() != 1 || shadows_.size() == 2)
         throw std::runtime_error("the comparison draws at most two one-view shadow maps");
-      Shadow s{l, views[0], *frame_.lights[l].shadow};
-      const int r = s.settings.resolution;
-      glGenTextures(1, &s.depth);
-      glBindTexture(GL_TEXTURE_2D, s.depth);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, r, r, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
-                   nullptr);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      glGenTextures(1, &s.slope);
-      glBindTexture(GL_TEXTURE_2D, s.slope);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, r, r, 0, GL_RED, GL_FLOAT, nullptr);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      glGenFramebuffers(1, &s.framebuffer);
-      glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, s.depth, 0);
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, s.slope, 0);
-      shadows_.push_back(s);
+      shadows_.push_back({l, views[0], *frame_.lights[l].shadow,
+                          test::make_shadow_target(frame_.lights[l].shadow->resolution)});
     }
-    if (!shadows_.empty()) {
-      depth_program_ = glCreateProgram();
-      glAttachShader(depth_program_, test::compile_shader(GL_VERTEX_SHADER, glsl.depth_vertex));
-      glAttachShader(depth_program_, test::compile_shader(GL_FRAGMENT_SHADER, glsl.depth_fragment));
-      glLinkProgram(depth_program_);
-    }
+    if (!shadows_.empty()) depth_program_ = test::link_depth_program();
   }
 
   void draw_shadow_map(std::size_t k) {
     const Shadow& s = shadows_[k];
-    glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
-    glViewport(0, 0, s.settings.resolution, s.settings.resolution);
-    glClearColor(0, 0, 0, 0);
-    glClearDepth(1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glDisable(GL_CULL_FACE);  // both sides of every face cast (spec)
-    glUseProgram(depth_program_);
-    glUniform1f(glGetUniformLocation(depth_program_, "bias"), s.settings.bias);
-    glUniform1f(glGetUniformLocation(depth_program_, "slope_bias"), s.settings.slope_bias);
+    test::begin_shadow_pass(s.target, s.settings, depth_program_);
     for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
       const Instance& inst = scene_.instances[i];
       Mat4 m = s.clip_from_world * inst.world_from_object.matrix();
@@ -382,8 +338,7 @@ class LlvmpipeScene {
   }
 
   Program make_program(const Material& m) {
-    const test::GlslSources glsl = test::glsl_sources();
-    std::string lighting = glsl.lighting;
+    std::string lighting = test::lighting_glsl();
     int model = std::visit(
         [](const auto& brdf) {
           using T = std::decay_t<decltype(brdf)>;
@@ -450,9 +405,9 @@ class LlvmpipeScene {
       glUniform1i(glGetUniformLocation(p.id, ("shadow_radius" + i).c_str()),
                   s.filter == ShadowSettings::Filter::none ? 0 : s.kernel / 2);
       glActiveTexture(GL_TEXTURE0 + GLenum(2 * k));
-      glBindTexture(GL_TEXTURE_2D, shadows_[k].depth);
+      glBindTexture(GL_TEXTURE_2D, shadows_[k].target.depth);
       glActiveTexture(GL_TEXTURE0 + GLenum(2 * k + 1));
-      glBindTexture(GL_TEXTURE_2D, shadows_[k].slope);
+      glBindTexture(GL_TEXTURE_2D, shadows_[k].target.slope);
     }
     return p;
   }

@@ -232,21 +232,7 @@ class GlContext {
   GLuint depth_program() const { return depth_program_; }
 
  private:
-  GlContext() {
-    const int attributes[] = {OSMESA_FORMAT,
-                              OSMESA_RGBA,
-                              OSMESA_DEPTH_BITS,
-                              24,
-                              OSMESA_PROFILE,
-                              OSMESA_COMPAT_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION,
-                              4,
-                              OSMESA_CONTEXT_MINOR_VERSION,
-                              5,
-                              0};
-    context_ = OSMesaCreateContextAttribs(attributes, nullptr);
-    if (!context_) throw std::runtime_error("no OSMesa OpenGL 4.5 context");
-  }
+  GlContext() : context_(create_gl45_context(24)) {}
   ~GlContext() { OSMesaDestroyContext(context_); }
 
   void build_program() {
@@ -259,12 +245,7 @@ class GlContext {
     GLint ok = 0;
     glGetProgramiv(program_, GL_LINK_STATUS, &ok);
     if (!ok) throw std::runtime_error("GLSL program does not link");
-    depth_program_ = glCreateProgram();
-    glAttachShader(depth_program_, compile_shader(GL_VERTEX_SHADER, kDepthVertex));
-    glAttachShader(depth_program_, compile_shader(GL_FRAGMENT_SHADER, kDepthFragment));
-    glLinkProgram(depth_program_);
-    glGetProgramiv(depth_program_, GL_LINK_STATUS, &ok);
-    if (!ok) throw std::runtime_error("depth program does not link");
+    depth_program_ = link_depth_program();
   }
 
   OSMesaContext context_ = nullptr;
@@ -276,34 +257,8 @@ class GlContext {
 // Renders one shadow map with OpenGL: a depth texture and a slope texture.
 std::pair<GLuint, GLuint> render_shadow_map(const Scene& scene, const Mat4& light_clip_from_world,
                                             const ShadowSettings& settings, GLuint program) {
-  GLuint texture, slope, fbo;
-  glGenTextures(1, &texture);
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, settings.resolution, settings.resolution, 0,
-               GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, texture, 0);
-  glGenTextures(1, &slope);
-  glBindTexture(GL_TEXTURE_2D, slope);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, settings.resolution, settings.resolution, 0, GL_RED,
-               GL_FLOAT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, slope, 0);
-  glClearColor(0, 0, 0, 0);
-  glClear(GL_COLOR_BUFFER_BIT);
-  glViewport(0, 0, settings.resolution, settings.resolution);
-  glClearDepth(1);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);  // both sides of every face cast
-  glUseProgram(program);
-  glUniform1f(glGetUniformLocation(program, "bias"), settings.bias);
-  glUniform1f(glGetUniformLocation(program, "slope_bias"), settings.slope_bias);
+  const ShadowTarget target = make_shadow_target(settings.resolution);
+  begin_shadow_pass(target, settings, program);
   for (const Instance& inst : scene.instances) {
     Mat4 m = light_clip_from_world * inst.world_from_object.matrix();
     glUniformMatrix4fv(glGetUniformLocation(program, "light_from_object"), 1, GL_FALSE, &m.m[0][0]);
@@ -314,8 +269,8 @@ std::pair<GLuint, GLuint> render_shadow_map(const Scene& scene, const Mat4& ligh
                    mesh.indices.data());
   }
   glFinish();
-  glDeleteFramebuffers(1, &fbo);
-  return {texture, slope};
+  glDeleteFramebuffers(1, &target.framebuffer);
+  return {target.depth, target.slope};
 }
 
 // gluLookAt, from its reference page, as a column-major matrix.
@@ -499,8 +454,8 @@ std::vector<float> read_back(int width, int height) {
 
 }  // namespace
 
-GlslSources glsl_sources() {
-  return {kLighting, kDepthVertex, kDepthFragment};
+const char* lighting_glsl() {
+  return kLighting;
 }
 
 unsigned compile_shader(unsigned kind, const std::string& source) {
@@ -516,6 +471,68 @@ unsigned compile_shader(unsigned kind, const std::string& source) {
     throw std::runtime_error(std::string("GLSL: ") + log);
   }
   return s;
+}
+
+osmesa_context* create_gl45_context(int depth_bits) {
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            depth_bits,
+                            OSMESA_PROFILE,
+                            OSMESA_COMPAT_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            4,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            5,
+                            0};
+  OSMesaContext context = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (!context) throw std::runtime_error("no OSMesa OpenGL 4.5 context");
+  return context;
+}
+
+ShadowTarget make_shadow_target(int resolution) {
+  ShadowTarget t;
+  auto texture = [&](GLuint& id, GLint internal_format, GLenum format) {
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glTexImage2D(GL_TEXTURE_2D, 0, internal_format, resolution, resolution, 0, format, GL_FLOAT,
+                 nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  };
+  texture(t.depth, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT);
+  texture(t.slope, GL_R32F, GL_RED);
+  glGenFramebuffers(1, &t.framebuffer);
+  glBindFramebuffer(GL_FRAMEBUFFER, t.framebuffer);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, t.depth, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.slope, 0);
+  return t;
+}
+
+unsigned link_depth_program() {
+  GLuint p = glCreateProgram();
+  glAttachShader(p, compile_shader(GL_VERTEX_SHADER, kDepthVertex));
+  glAttachShader(p, compile_shader(GL_FRAGMENT_SHADER, kDepthFragment));
+  glLinkProgram(p);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error("depth program does not link");
+  return p;
+}
+
+void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& settings,
+                       unsigned program) {
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+  glViewport(0, 0, settings.resolution, settings.resolution);
+  glClearColor(0, 0, 0, 0);
+  glClearDepth(1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);  // both sides of every face cast
+  glUseProgram(program);
+  glUniform1f(glGetUniformLocation(program, "bias"), settings.bias);
+  glUniform1f(glGetUniformLocation(program, "slope_bias"), settings.slope_bias);
 }
 
 GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,

@@ -13,6 +13,8 @@
 #include "illum/image.h"
 #include "illum/scene.h"
 
+struct osmesa_context;  // OSMesaContext, from GL/osmesa.h
+
 namespace illum::test {
 
 enum class GlPath {
@@ -29,18 +31,28 @@ struct GlFrame {
 // `shadow_views` gives a light (an index into the resolved lights) a shadow
 // map drawn by OpenGL with the given clip-from-world matrix (at most two; GLSL
 // Phong shading only).
-// The reference's GLSL, for other programs that draw illum scenes with Mesa
-// (bench/versus_llvmpipe.cpp): the spec's illumination and PCF functions
-// (`illuminate(p, n, v)`, `lit_fraction(k, p)`, a global `texel`), and the
-// shadow pass's depth-with-slope shaders.
-struct GlslSources {
-  const char* lighting;
-  const char* depth_vertex;
-  const char* depth_fragment;
-};
-GlslSources glsl_sources();
+// The reference's GLSL of the spec's illumination and PCF functions
+// (`illuminate(p, n, v)`, `lit_fraction(k, p)`, a global `texel`), for other
+// programs that draw illum scenes with Mesa (bench/versus_llvmpipe.cpp).
+const char* lighting_glsl();
 // Compiles one shader stage; throws with GLSL's log when it does not compile.
 unsigned compile_shader(unsigned kind, const std::string& source);
+
+// An OSMesa context of OpenGL 4.5 (compatibility profile) with a default
+// framebuffer of `depth_bits`; throws when there is none.
+osmesa_context* create_gl45_context(int depth_bits);
+
+// The shadow pass's pieces: a depth texture and a slope texture of
+// resolution^2 in one framebuffer; the depth-with-slope program; and the
+// pass's state (that framebuffer cleared, depth test on, no culling: both
+// sides of every face cast), with the program in use and its biases set.
+struct ShadowTarget {
+  unsigned depth = 0, slope = 0, framebuffer = 0;
+};
+ShadowTarget make_shadow_target(int resolution);
+unsigned link_depth_program();
+void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& settings,
+                       unsigned program);
 // Sets the uniforms `lighting` reads of a material and of the lights (at
 // most 8), in the program in use.
 void set_material_uniforms(unsigned program, const Material& material);
