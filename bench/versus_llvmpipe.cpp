@@ -152,14 +152,7 @@ class LlvmpipeScene {
     for (std::size_t k = 0; k < shadows_.size(); ++k) draw_shadow_map(k);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     glViewport(0, 0, width_, height_);
-    const Rgb bg = scene_.image.background;
-    glClearColor(bg.x, bg.y, bg.z, 1);
-    glClearDepth(1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glFrontFace(GL_CCW);
-    glCullFace(GL_BACK);
+    test::begin_colour_pass(scene_.image.background);
     for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
       const Instance& inst = scene_.instances[i];
       const Material& m = scene_.materials[inst.material];

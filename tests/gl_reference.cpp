@@ -509,6 +509,16 @@ ShadowTarget make_shadow_target(int resolution) {
   return t;
 }
 
+void begin_colour_pass(Rgb background) {
+  glClearColor(background.x, background.y, background.z, 1);
+  glClearDepth(1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glFrontFace(GL_CCW);
+  glCullFace(GL_BACK);
+}
+
 unsigned link_depth_program() {
   GLuint p = glCreateProgram();
   glAttachShader(p, compile_shader(GL_VERTEX_SHADER, kDepthVertex));
@@ -583,14 +593,7 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
   GlFrame frame;
   for (int pass = 0; pass < 2; ++pass) {  // 0: colour, 1: object ids
     const bool ids = pass == 1;
-    const Rgb bg = ids ? Rgb{} : scene.image.background;
-    glClearColor(bg.x, bg.y, bg.z, 1);
-    glClearDepth(1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glFrontFace(GL_CCW);
-    glCullFace(GL_BACK);
+    begin_colour_pass(ids ? Rgb{} : scene.image.background);
     glMatrixMode(GL_MODELVIEW);
     glLoadMatrixf(view);
     const bool fixed = path == GlPath::fixed_function && !ids;

@@ -50,6 +50,10 @@ struct ShadowTarget {
   unsigned depth = 0, slope = 0, framebuffer = 0;
 };
 ShadowTarget make_shadow_target(int resolution);
+// The main pass's state on the bound framebuffer: cleared to `background`
+// and depth 1, depth test GL_LESS, counter-clockwise fronts, back faces
+// culled when culling is on (per material).
+void begin_colour_pass(Rgb background);
 unsigned link_depth_program();
 void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& settings,
                        unsigned program);
