@@ -64,18 +64,23 @@ int run_bench(const BenchCommand& cmd) {
   RenderStats stats;
   LinearImage image;  // one image for every frame, as an interactive program keeps it
   renderer.render(scene, options, image, &stats);
-  std::vector<double> ms, shadow_share;
+  std::vector<double> ms, shadow_ms, vertex_ms, setup_ms, tiles_ms;
   for (int i = 0; i < cmd.frames; ++i) {
     auto start = std::chrono::steady_clock::now();
     RenderStats frame;
     renderer.render(scene, options, image, &frame);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count());
-    shadow_share.push_back(frame.shadow_pass_ms / frame.frame_ms);
+    shadow_ms.push_back(frame.shadow_pass_ms);
+    vertex_ms.push_back(frame.vertex_ms);
+    setup_ms.push_back(frame.setup_ms);
+    tiles_ms.push_back(frame.tiles_ms);
   }
-  std::sort(ms.begin(), ms.end());
-  std::sort(shadow_share.begin(), shadow_share.end());
-  double median = ms[ms.size() / 2], fastest = ms.front();
+  auto median_of = [](std::vector<double>& v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  double median = median_of(ms), fastest = ms.front();
   std::printf("scene       %s\n", cmd.scene.empty() ? "(demo)" : cmd.scene.c_str());
   std::printf("threads     %d\n", renderer.threads());
   std::printf("frames      %d (after 1 warm-up)\n", cmd.frames);
@@ -85,9 +90,10 @@ int run_bench(const BenchCommand& cmd) {
               stats.triangles_rasterized, double(stats.triangles_submitted) / median / 1e3);
   std::printf("samples     %zu shaded, %.1f M/s\n", stats.samples_shaded,
               double(stats.samples_shaded) / median / 1e3);
-  if (stats.shadow_views)
-    std::printf("shadows     %zu maps, %.0f%% of the frame (median)\n", stats.shadow_views,
-                100 * shadow_share[shadow_share.size() / 2]);
+  // Each stage's own median: they need not add up to the frame's.
+  std::printf("stages      shadows %.2f, vertex %.2f, setup %.2f, tiles %.2f ms (medians)\n",
+              median_of(shadow_ms), median_of(vertex_ms), median_of(setup_ms), median_of(tiles_ms));
+  if (stats.shadow_views) std::printf("shadow maps %zu\n", stats.shadow_views);
   std::printf("peak RSS    %.1f MiB\n", double(peak_resident_kib()) / 1024);
   return kExitOk;
 }

@@ -146,6 +146,7 @@ TEST(Cli, BenchTimesFramesAndCountsTheScene) {
   EXPECT_NE(r.out.find("triangles   12 submitted, 6 rasterized"), std::string::npos)
       << r.out;  // 3 faces culled
   EXPECT_NE(r.out.find("median      "), std::string::npos);
+  EXPECT_NE(r.out.find("stages      shadows "), std::string::npos) << r.out;
   EXPECT_EQ(run("bench " + scene.string() + " --frames 0").status, 2);
 }
 

@@ -29,8 +29,12 @@ struct NamedImage {
 
 struct RenderStats {
   std::size_t shadow_views = 0;  // depth images rendered for shadows (a cube map counts 6)
-  double shadow_pass_ms = 0;     // wall time of the shadow pass
-  double frame_ms = 0;           // wall time of the whole frame
+  // Wall times: the shadow pass, then the main pass's stages (vertex
+  // processing; clipping, setup and binning; rasterizing, shading and
+  // resolving the tiles), and the whole frame.
+  double shadow_pass_ms = 0;
+  double vertex_ms = 0, setup_ms = 0, tiles_ms = 0;
+  double frame_ms = 0;
   std::size_t triangles_submitted = 0;
   std::size_t triangles_rasterized = 0;  // after culling and clipping
   std::size_t samples_shaded = 0;

@@ -96,8 +96,10 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
 
   std::vector<Draw>& draws = memory_->draws;
   process_vertices(scene, frame, *pool_, draws);
+  const auto vertex_end = std::chrono::steady_clock::now();
   SetupFrame& setup = memory_->setup;
   setup_frame(draws, frame, *pool_, setup);
+  const auto setup_end = std::chrono::steady_clock::now();
 
   image.width = width;
   image.height = height;
@@ -110,17 +112,25 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     rasterize_tile(setup, tx, ty, s.tile);
     shade_tile(frame, draws, s.tile, s.shading, s.colors);
     resolve_tile(s.tile, s.colors, frame.samples_per_side, image);
-    if (stats)
+    if (stats) {
+      // Counted apart: neighbouring tiles' counts share a cache line.
+      std::size_t covered = 0;
       for (int y = 0; y < s.tile.height; ++y)
         for (int x = 0; x < s.tile.width; ++x)
-          visible[t] += s.tile.triangle[y * kTileSize + x] != kNoTriangle;
+          covered += s.tile.triangle[y * kTileSize + x] != kNoTriangle;
+      visible[t] = covered;
+    }
   });
 
   if (stats) {
     *stats = {};
     using ms = std::chrono::duration<double, std::milli>;
+    const auto frame_end = std::chrono::steady_clock::now();
     stats->shadow_pass_ms = ms(shadow_end - frame_start).count();
-    stats->frame_ms = ms(std::chrono::steady_clock::now() - frame_start).count();
+    stats->vertex_ms = ms(vertex_end - shadow_end).count();
+    stats->setup_ms = ms(setup_end - vertex_end).count();
+    stats->tiles_ms = ms(frame_end - setup_end).count();
+    stats->frame_ms = ms(frame_end - frame_start).count();
     for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
     for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();
