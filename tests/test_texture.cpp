@@ -81,6 +81,50 @@ TEST(Texture, MipPyramidAveragesAndLevelOfDetailFollowsTheDerivatives) {
   EXPECT_FLOAT_EQ(t.sample({0.3f, 0.6f}, 10, tri).x, 0.5f);  // the 1 x 1 level
 }
 
+// The batched lookups (level of detail in lanes, then footprints) read
+// exactly what the lookups one sample at a time read, with and without a
+// uv transform, over magnification, minification and the degenerate case.
+TEST(Texture, BatchedFootprintsEqualOneAtATime) {
+  std::vector<Rgb> texels(16 * 8);
+  for (std::size_t i = 0; i < texels.size(); ++i) texels[i] = Rgb{float(i % 7), float(i % 5), 1};
+  auto image = std::make_shared<const Texture>(16, 8, texels);
+  TextureMap plain{"", image, {}, {}, 0};
+  TextureMap moved = plain;
+  moved.transform.a[0][0] = 0.5f;
+  moved.transform.a[0][1] = -2.0f;
+  moved.transform.a[1][0] = 1.5f;
+  moved.transform.b = {0.25f, -0.75f};
+  UvLanes uv;
+  uv.count = 37;
+  for (int i = 0; i < uv.count; ++i) {
+    uv.u[i] = -1.3f + 0.11f * float(i);
+    uv.v[i] = 0.7f - 0.05f * float(i);
+    uv.du_dx[i] = i == 3 ? 0 : 0.001f * float(i * i);  // lod from below 0 to far above
+    uv.dv_dx[i] = i == 3 ? 0 : 0.002f * float(i % 4);
+    uv.du_dy[i] = i == 3 ? 0 : 0.0015f * float(i % 9);
+    uv.dv_dy[i] = i == 3 ? 0 : 0.03f * float(i % 3);
+  }
+  for (const TextureMap* map : {&plain, &moved}) {
+    TexelFootprint batch[UvLanes::kCapacity];
+    map->footprints(uv, batch);
+    for (int i = 0; i < uv.count; ++i) {
+      TexelFootprint one = map->footprint({uv.u[i], uv.v[i]}, {uv.du_dx[i], uv.dv_dx[i]},
+                                          {uv.du_dy[i], uv.dv_dy[i]});
+      ASSERT_EQ(batch[i].taps, one.taps) << i;
+      for (int k = 0; k < one.taps; ++k) {
+        EXPECT_EQ(batch[i].level[k], one.level[k]) << i;
+        EXPECT_EQ(batch[i].texel[k], one.texel[k]) << i;
+        EXPECT_EQ(batch[i].weight[k], one.weight[k]) << i;
+      }
+    }
+  }
+  // The sweep covers both magnification (one level) and trilinear blends.
+  TexelFootprint batch[UvLanes::kCapacity];
+  plain.footprints(uv, batch);
+  EXPECT_EQ(batch[3].taps, 4);
+  EXPECT_EQ(batch[30].taps, 8);
+}
+
 TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {
   fs::path dir = test::output_dir() / "textures";
   fs::create_directories(dir);

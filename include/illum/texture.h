@@ -38,6 +38,16 @@ struct TexelFootprint {
   float weight[8];
 };
 
+// Texture coordinates at a run of samples, with their changes toward the
+// next sample right (d*_dx) and down (d*_dy), as arrays of floats: the
+// layout in which the level of detail is computed in SIMD lanes.
+struct UvLanes {
+  static constexpr int kCapacity = 64;
+  int count = 0;
+  float u[kCapacity], v[kCapacity];
+  float du_dx[kCapacity], dv_dx[kCapacity], du_dy[kCapacity], dv_dy[kCapacity];
+};
+
 class Texture {
  public:
   struct Level {
@@ -74,6 +84,8 @@ class Texture {
   // OpenGL's level of detail (GL 4.6, eq. 8.4-8.6): log2 of the larger of the
   // lengths of the texel-space derivatives of uv along x and y.
   float lod(Vec2 duv_dx, Vec2 duv_dy) const;
+  // lod() at each of `uv`'s samples, into out[0 .. uv.count).
+  void lods(const UvLanes& uv, float* out) const;
 
  private:
   void add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootprint& f) const;
@@ -127,6 +139,8 @@ struct TextureMap {
                             image->lod(transform.linear(duv_dx), transform.linear(duv_dy)),
                             sampler);
   }
+  // footprint() at each of `uv`'s samples, into out[0 .. uv.count).
+  void footprints(const UvLanes& uv, TexelFootprint* out) const;
   // Whether this map reads where `other` reads at every pixel.
   bool shares_footprint_with(const TextureMap& other) const {
     return image->width() == other.image->width() && image->height() == other.image->height() &&

@@ -88,44 +88,61 @@ Vec3 mapped_normal(Vec3 n, Vec4 tangent, Rgb texel) {
   return normalize(t_axis * t.x + b_axis * t.y + n * t.z);
 }
 
-// The tangent at a pixel: the vertices' interpolated, or for a mesh without
-// tangents the triangle's dP/du with its handedness.
-Vec4 pixel_tangent(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w,
-                   const TangentFrame& f, Vec3 n, bool has_vertex_tangents) {
-  if (has_vertex_tangents)
-    return a.world_tangent * w.b[0] + b.world_tangent * w.b[1] + c.world_tangent * w.b[2];
+// For a mesh without tangents, the tangent at a pixel is the triangle's
+// dP/du, with its handedness.
+Vec4 triangle_tangent(const TangentFrame& f, Vec3 n) {
   float handedness = dot(cross(n, f.dp_du), f.dp_dv) < 0 ? -1.0f : 1.0f;
   return {f.dp_du.x, f.dp_du.y, f.dp_du.z, handedness};
 }
 
-Vec2 interpolate_uv(const Varyings& a, const Varyings& b, const Varyings& c, const Weights& w,
-                    Vec2 Varyings::*set) {
-  return {(a.*set).x * w.b[0] + (b.*set).x * w.b[1] + (c.*set).x * w.b[2],
-          (a.*set).y * w.b[0] + (b.*set).y * w.b[1] + (c.*set).y * w.b[2]};
-}
+// Each fragment of a batch on its triangle: the triangle's three vertices
+// and the perspective-correct weights at the sample and, for texture
+// derivatives, at its right and lower neighbours.
+struct BatchCorners {
+  const Varyings* vertex[3][kBatchSize];
+  NeighbourWeights weights[kBatchSize];  // .right and .down only where maps are sampled
 
-// A texture-coordinate set at a sample, with its change toward the next
-// sample right and down, evaluated on the triangle's plane: the level of
-// detail's derivatives (GL 4.6, section 8.14.1).
-struct UvAt {
-  Vec2 uv, du, dv;
+  // A varying at fragment i.
+  template <class T>
+  T at(int i, T Varyings::*member) const {
+    const Weights& w = weights[i].here;
+    return vertex[0][i]->*member * w.b[0] + vertex[1][i]->*member * w.b[1] +
+           vertex[2][i]->*member * w.b[2];
+  }
 };
 
-UvAt uv_at(const Varyings& a, const Varyings& b, const Varyings& c, const NeighbourWeights& w,
-           Vec2 Varyings::*set) {
-  Vec2 uv = interpolate_uv(a, b, c, w.here, set);
-  Vec2 right = interpolate_uv(a, b, c, w.right, set);
-  Vec2 down = interpolate_uv(a, b, c, w.down, set);
-  return {uv, {right.x - uv.x, right.y - uv.y}, {down.x - uv.x, down.y - uv.y}};
+Vec2 interpolate_uv(const BatchCorners& corners, int i, const Weights& w, Vec2 Varyings::*set) {
+  const Vec2 a = corners.vertex[0][i]->*set, b = corners.vertex[1][i]->*set,
+             c = corners.vertex[2][i]->*set;
+  return {a.x * w.b[0] + b.x * w.b[1] + c.x * w.b[2], a.y * w.b[0] + b.y * w.b[1] + c.y * w.b[2]};
+}
+
+// A texture-coordinate set at every fragment, with its change toward the
+// next sample right and down, evaluated on the triangle's plane: the level
+// of detail's derivatives (GL 4.6, section 8.14.1).
+void uv_lanes(const BatchCorners& corners, int count, Vec2 Varyings::*set, UvLanes& out) {
+  out.count = count;
+  for (int i = 0; i < count; ++i) {
+    const NeighbourWeights& w = corners.weights[i];
+    const Vec2 uv = interpolate_uv(corners, i, w.here, set);
+    const Vec2 right = interpolate_uv(corners, i, w.right, set);
+    const Vec2 down = interpolate_uv(corners, i, w.down, set);
+    out.u[i] = uv.x;
+    out.v[i] = uv.y;
+    out.du_dx[i] = right.x - uv.x;
+    out.dv_dx[i] = right.y - uv.y;
+    out.du_dy[i] = down.x - uv.x;
+    out.dv_dy[i] = down.y - uv.y;
+  }
 }
 
 // Shades `count` fragments of `draw`. Under flat shading they share one
 // triangle, whose normal and lighting light_flat_triangle prepared.
 void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments, int count,
                  Vec3 flat_normal, ShadingScratch& scratch, Rgb* colors) {
+  static_assert(kBatchSize <= UvLanes::kCapacity);
   BatchArray<Vec3> position;
   BatchArray<Vec3> normal;
-  Weights weights[kBatchSize];
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
   const std::size_t shadowed = frame.shadowed_maps.size();
@@ -142,79 +159,100 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
                               std::holds_alternative<CookTorrance>(material.brdf) &&
                               (material.texture || material.metallic_roughness || vertex_colors);
   CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
-  const bool second_set = material.reads_second_uv_set();
   const bool samples_maps = material.has_colour_maps() || perturbs || per_pixel_brdf;
   // The point itself is for Phong's lighting, the shadow test and fog.
   const bool fogged = frame.fog.mode != FogMode::none;
   const bool needs_position = frame.shading == ShadingModel::phong || shadowed > 0 || fogged;
-  TangentFrame frame_uv;  // of frame_triangle
-  const SetupTriangle* frame_triangle = nullptr;
+
+  // Each step below runs over the whole batch, so that the loads of one
+  // fragment overlap the arithmetic of the next and the level of detail
+  // runs in lanes.
+  BatchCorners corners;
   for (int i = 0; i < count; ++i) {
-    const int sx = fragments[i].sx, sy = fragments[i].sy;
     const SetupTriangle& t = *fragments[i].triangle;
     const TriangleVertices vertices{draw, *fragments[i].chunk};
-    const Varyings& a = vertices.varyings(t.vertex[0]);
-    const Varyings& b = vertices.varyings(t.vertex[1]);
-    const Varyings& c = vertices.varyings(t.vertex[2]);
+    for (int k = 0; k < 3; ++k) corners.vertex[k][i] = &vertices.varyings(t.vertex[k]);
     // Texture derivatives need the weights of the neighbouring samples too.
-    const NeighbourWeights around =
-        samples_maps ? perspective_weights_and_neighbours(t, sx, sy) : NeighbourWeights{};
-    const Weights w = samples_maps ? around.here : perspective_weights(t, sx, sy);
-    weights[i] = w;
-    if (needs_position)
-      position[i] =
-          a.world_position * w.b[0] + b.world_position * w.b[1] + c.world_position * w.b[2];
-    if (frame.shading == ShadingModel::flat) {
-      normal[i] = flat_normal;
-    } else if (frame.shading == ShadingModel::phong || shadowed > 0) {
-      // Phong shading: interpolated normals, renormalized per pixel.
-      Vec3 n =
-          normalize(a.world_normal * w.b[0] + b.world_normal * w.b[1] + c.world_normal * w.b[2]);
-      normal[i] = t.back_facing ? -n : n;
+    if (samples_maps)
+      corners.weights[i] = perspective_weights_and_neighbours(t, fragments[i].sx, fragments[i].sy);
+    else
+      corners.weights[i].here = perspective_weights(t, fragments[i].sx, fragments[i].sy);
+  }
+  if (needs_position)
+    for (int i = 0; i < count; ++i) position[i] = corners.at(i, &Varyings::world_position);
+  if (frame.shading == ShadingModel::flat) {
+    for (int i = 0; i < count; ++i) normal[i] = flat_normal;
+  } else if (frame.shading == ShadingModel::phong || shadowed > 0) {
+    // Phong shading: interpolated normals, renormalized per pixel.
+    for (int i = 0; i < count; ++i) {
+      Vec3 n = normalize(corners.at(i, &Varyings::world_normal));
+      normal[i] = fragments[i].triangle->back_facing ? -n : n;
     }
-    texel[i] = specular_texel[i] = {1, 1, 1};
-    // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
-    if (vertex_colors) texel[i] = a.color * w.b[0] + b.color * w.b[1] + c.color * w.b[2];
-    if (samples_maps) {
-      UvAt set0 = uv_at(a, b, c, around, &Varyings::uv);
-      UvAt set1 = second_set ? uv_at(a, b, c, around, &Varyings::uv1) : set0;
-      // Maps of one size and sampler read the same texels: the footprint of
-      // the last map looked up serves the next one that shares it.
-      const TextureMap* last_map = nullptr;
-      TexelFootprint footprint;
-      auto sample = [&](const TextureMap& map) {
-        if (!last_map || !map.shares_footprint_with(*last_map)) {
-          const UvAt& at = map.uv_set == 1 ? set1 : set0;
-          footprint = map.footprint(at.uv, at.du, at.dv);
-          last_map = &map;
-        }
-        return map.image->gather(footprint);
-      };
-      if (material.texture) texel[i] = texel[i] * sample(material.texture);
-      if (material.specular_map) specular_texel[i] = sample(material.specular_map);
-      if (brdf_texels) {
+  }
+  // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
+  for (int i = 0; i < count; ++i) {
+    texel[i] = vertex_colors ? corners.at(i, &Varyings::color) : Rgb{1, 1, 1};
+    specular_texel[i] = {1, 1, 1};
+  }
+  if (samples_maps) {
+    UvLanes uv_sets[2];
+    uv_lanes(corners, count, &Varyings::uv, uv_sets[0]);
+    if (material.reads_second_uv_set()) uv_lanes(corners, count, &Varyings::uv1, uv_sets[1]);
+    // Maps of one size and sampler read the same texels: the footprints of
+    // the last map looked up serve the next one that shares them.
+    TexelFootprint footprints[kBatchSize];
+    const TextureMap* footprints_of = nullptr;
+    BatchArray<Rgb> sampled;
+    auto sample = [&](const TextureMap& map) {
+      if (!footprints_of || !map.shares_footprint_with(*footprints_of)) {
+        map.footprints(uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
+        footprints_of = &map;
+      }
+      for (int i = 0; i < count; ++i) sampled[i] = map.image->gather(footprints[i]);
+    };
+    if (material.texture) {
+      sample(material.texture);
+      for (int i = 0; i < count; ++i) texel[i] = texel[i] * sampled[i];
+    }
+    if (material.specular_map) {
+      sample(material.specular_map);
+      for (int i = 0; i < count; ++i) specular_texel[i] = sampled[i];
+    }
+    if (brdf_texels) {
+      if (material.metallic_roughness) sample(material.metallic_roughness);
+      for (int i = 0; i < count; ++i) {
         brdf_texels->base_color[i] = texel[i];
         texel[i] = {1, 1, 1};
-        Rgb mr = material.metallic_roughness ? sample(material.metallic_roughness) : Rgb{1, 1, 1};
+        const Rgb mr = material.metallic_roughness ? sampled[i] : Rgb{1, 1, 1};
         brdf_texels->roughness[i] = mr.y;
         brdf_texels->metallic[i] = mr.z;
       }
+    }
+    if (perturbs) {
+      if (material.normal_map) sample(material.normal_map);
+      const bool has_vertex_tangents = !draw.instance->mesh->tangents.empty();
+      const UvLanes& bump_uv = uv_sets[material.bump.uv_set == 1 ? 1 : 0];
       // Neighbouring fragments mostly share their triangle: its frame is kept.
-      if (perturbs && &t != frame_triangle) {
-        frame_uv = tangent_frame(draw, t);
-        frame_triangle = &t;
-      }
-      if (frame_uv.valid) {
+      TangentFrame frame_uv;
+      const SetupTriangle* frame_triangle = nullptr;
+      for (int i = 0; i < count; ++i) {
+        const SetupTriangle& t = *fragments[i].triangle;
+        if (&t != frame_triangle) {
+          frame_uv = tangent_frame(draw, t);
+          frame_triangle = &t;
+        }
+        if (!frame_uv.valid) continue;
         // Bump and normal maps act on the front side's normal, then the side
         // being lit is chosen again.
         Vec3 n = t.back_facing ? -normal[i] : normal[i];
         if (material.normal_map) {
-          Vec4 tangent =
-              pixel_tangent(a, b, c, w, frame_uv, n, !draw.instance->mesh->tangents.empty());
-          n = mapped_normal(n, tangent, sample(material.normal_map));
+          const Vec4 tangent = has_vertex_tangents ? corners.at(i, &Varyings::world_tangent)
+                                                   : triangle_tangent(frame_uv, n);
+          n = mapped_normal(n, tangent, sampled[i]);
         }
         if (material.bump)
-          n = bump_normal(n, frame_uv, material.bump, material.bump_scale, set0.uv);
+          n = bump_normal(n, frame_uv, material.bump, material.bump_scale,
+                          {bump_uv.u[i], bump_uv.v[i]});
         normal[i] = t.back_facing ? -n : n;
       }
     }
@@ -257,7 +295,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
         const Rgb* ga = vertices.gouraud(t.vertex[0]);
         const Rgb* gb = vertices.gouraud(t.vertex[1]);
         const Rgb* gc = vertices.gouraud(t.vertex[2]);
-        const Weights& w = weights[i];
+        const Weights& w = corners.weights[i].here;
         // Spec: per pixel I = clamp(T * primary + secondary); each shadowed
         // light's vertex terms interpolated on their own and scaled by the
         // pixel's lit fraction.

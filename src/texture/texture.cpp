@@ -124,16 +124,58 @@ TexelFootprint Texture::footprint(Vec2 uv, float lod, const Sampler& sampler) co
   return f;
 }
 
-float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
-  float w = float(width()), h = float(height());
-  // log2 of the longer derivative, from the squared lengths: log2(sqrt(a)) =
-  // log2(a) / 2, without hypot's call (texel-space derivatives are far from
-  // overflowing).
-  auto squared = [&](Vec2 d) { return d.x * w * d.x * w + d.y * h * d.y * h; };
-  float rho2 = std::max(squared(duv_dx), squared(duv_dy));
-  // log2 x = ln x / ln 2, through the shading loops' logarithm (relative
-  // error 2e-7; libm's log2f is a call).
+namespace {
+
+// OpenGL's level of detail for a texture of w x h texels: log2 of the longer
+// texel-space derivative, from the squared lengths (log2(sqrt(a)) =
+// log2(a) / 2, without hypot's call: texel-space derivatives are far from
+// overflowing). log2 x = ln x / ln 2, through the shading loops' logarithm
+// (relative error 2e-7; libm's log2f is a call, which would keep the batch
+// loop from vectorizing).
+[[gnu::always_inline]] inline float level_of_detail(float w, float h, float du_dx, float dv_dx,
+                                                    float du_dy, float dv_dy) {
+  const float along_x = du_dx * w * du_dx * w + dv_dx * h * dv_dx * h;
+  const float along_y = du_dy * w * du_dy * w + dv_dy * h * dv_dy * h;
+  const float rho2 = std::max(along_x, along_y);
   return rho2 > 1e-30f ? fast::log(rho2) * (0.5f / 0.693147180559945f) : -128.0f;
+}
+
+}  // namespace
+
+float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
+  return level_of_detail(float(width()), float(height()), duv_dx.x, duv_dx.y, duv_dy.x, duv_dy.y);
+}
+
+void Texture::lods(const UvLanes& uv, float* out) const {
+  const float w = float(width()), h = float(height());
+  for (int i = 0; i < uv.count; ++i)
+    out[i] = level_of_detail(w, h, uv.du_dx[i], uv.dv_dx[i], uv.du_dy[i], uv.dv_dy[i]);
+}
+
+void TextureMap::footprints(const UvLanes& uv, TexelFootprint* out) const {
+  float lod[UvLanes::kCapacity];
+  if (transform.identity()) {
+    image->lods(uv, lod);
+    for (int i = 0; i < uv.count; ++i)
+      out[i] = image->footprint({uv.u[i], uv.v[i]}, lod[i], sampler);
+    return;
+  }
+  UvLanes moved;
+  moved.count = uv.count;
+  for (int i = 0; i < uv.count; ++i) {
+    const Vec2 at = transform.apply({uv.u[i], uv.v[i]});
+    const Vec2 dx = transform.linear({uv.du_dx[i], uv.dv_dx[i]});
+    const Vec2 dy = transform.linear({uv.du_dy[i], uv.dv_dy[i]});
+    moved.u[i] = at.x;
+    moved.v[i] = at.y;
+    moved.du_dx[i] = dx.x;
+    moved.dv_dx[i] = dx.y;
+    moved.du_dy[i] = dy.x;
+    moved.dv_dy[i] = dy.y;
+  }
+  image->lods(moved, lod);
+  for (int i = 0; i < uv.count; ++i)
+    out[i] = image->footprint({moved.u[i], moved.v[i]}, lod[i], sampler);
 }
 
 namespace {
