@@ -292,9 +292,10 @@ class LlvmpipeScene {
   GLuint upload_texture(const TextureMap& map, bool colour) {
     if (!map) return 0;
     const Texture::Level& level = map.image->levels()[0];
-    std::vector<unsigned char> bytes(level.texels.size() * 4);
-    for (std::size_t i = 0; i < level.texels.size(); ++i) {
-      const Rgb c = level.texels[i];
+    const std::size_t count = std::size_t(level.width) * std::size_t(level.height);
+    std::vector<unsigned char> bytes(count * 4);
+    for (std::size_t i = 0; i < count; ++i) {
+      const Vec4 c = map.image->texels()[level.first + i];
       const float v[3] = {c.x, c.y, c.z};
       for (int k = 0; k < 3; ++k)
         bytes[4 * i + std::size_t(k)] = quantize(colour ? srgb_from_linear(v[k]) : v[k]);

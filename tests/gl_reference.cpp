@@ -659,8 +659,8 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
         glActiveTexture(GL_TEXTURE7);
         glGenTextures(1, &color_map);
         glBindTexture(GL_TEXTURE_2D, color_map);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, level.width, level.height, 0, GL_RGB, GL_FLOAT,
-                     level.texels.data());
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, level.width, level.height, 0, GL_RGBA, GL_FLOAT,
+                     &m.texture.image->texels()[level.first]);
         GLint filter = m.texture.sampler.filter == TextureFilter::nearest ? GL_NEAREST : GL_LINEAR;
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);

@@ -202,14 +202,14 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   // The colour map is loaded, sRGB-decoded: 255 -> 1.
   ASSERT_TRUE(mat(5).texture);
   EXPECT_EQ(mat(5).texture.image->width(), 2);
-  EXPECT_FLOAT_EQ(mat(5).texture.image->levels()[0].at(0, 0).x, 1);
+  EXPECT_FLOAT_EQ(mat(5).texture.image->at(0, 0, 0).x, 1);
   EXPECT_EQ(mat(5).texture.sampler.filter, TextureFilter::trilinear);
   EXPECT_EQ(mat(5).texture.sampler.wrap_u, WrapMode::repeat);
   EXPECT_EQ(mat(5).texture.sampler.wrap_v, WrapMode::repeat);
   // Height and normal maps are data: not sRGB-decoded.
   ASSERT_TRUE(mat(5).bump && mat(5).normal_map);
-  EXPECT_FLOAT_EQ(mat(5).bump.image->levels()[0].at(0, 0).x, 128.0f / 255);
-  EXPECT_FLOAT_EQ(mat(5).normal_map.image->levels()[0].at(0, 0).z, 1);
+  EXPECT_FLOAT_EQ(mat(5).bump.image->at(0, 0, 0).x, 128.0f / 255);
+  EXPECT_FLOAT_EQ(mat(5).normal_map.image->at(0, 0, 0).z, 1);
 }
 
 // Tangents are generated once per mesh for normal-mapped materials. A

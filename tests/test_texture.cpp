@@ -69,7 +69,8 @@ TEST(Texture, MipPyramidAveragesAndLevelOfDetailFollowsTheDerivatives) {
     for (int i = 0; i < 8; ++i) checker[std::size_t(j * 8 + i)] = Rgb{1, 1, 1} * float((i + j) % 2);
   Texture t(8, 8, checker);
   ASSERT_EQ(t.levels().size(), 4u);  // 8, 4, 2, 1
-  for (const Rgb& c : t.levels()[1].texels) EXPECT_FLOAT_EQ(c.x, 0.5f);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(t.at(1, i, j).x, 0.5f);
   EXPECT_EQ(t.levels()[3].width, 1);
   // One texel per pixel: lod 0; four texels per pixel: lod 2 (log2 of the larger).
   EXPECT_FLOAT_EQ(t.lod({1.0f / 8, 0}, {0, 1.0f / 8}), 0);
@@ -112,7 +113,6 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
                                           {uv.du_dy[i], uv.dv_dy[i]});
       ASSERT_EQ(batch[i].taps, one.taps) << i;
       for (int k = 0; k < one.taps; ++k) {
-        EXPECT_EQ(batch[i].level[k], one.level[k]) << i;
         EXPECT_EQ(batch[i].texel[k], one.texel[k]) << i;
         EXPECT_EQ(batch[i].weight[k], one.weight[k]) << i;
       }
@@ -147,9 +147,7 @@ TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {
 
   const float mid = linear_from_srgb(128.0f / 255);
   EXPECT_NEAR(mid, 0.2158605f, 1e-6f);
-  auto texel = [](const std::shared_ptr<const Texture>& t, int i) {
-    return t->levels()[0].at(i, 0);
-  };
+  auto texel = [](const std::shared_ptr<const Texture>& t, int i) { return t->at(0, i, 0); };
   auto g = load_texture(dir / "grey.png", true);
   EXPECT_FLOAT_EQ(texel(g, 0).x, mid);  // grey replicated to RGB
   EXPECT_FLOAT_EQ(texel(g, 0).z, mid);

@@ -13,6 +13,10 @@
 
 #include "illum/math.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace illum {
 
 enum class WrapMode { repeat, clamp, mirror };
@@ -27,13 +31,12 @@ struct Sampler {
 };
 
 // Where a filtered lookup reads, and with what weights: up to 8 texels
-// (trilinear), each a level and an index into its texels. It depends only
-// on the pyramid's size, the sampler and uv with its level of detail, so
-// maps of one size and sampler (a material's colour and normal maps) share
-// it at each pixel.
+// (trilinear), each an index into Texture::texels(). It depends only on the
+// pyramid's size, the sampler and uv with its level of detail, so maps of
+// one size and sampler (a material's colour and normal maps) share it at
+// each pixel.
 struct TexelFootprint {
   int taps = 0;
-  uint8_t level[8];
   uint32_t texel[8];
   float weight[8];
 };
@@ -52,19 +55,24 @@ class Texture {
  public:
   struct Level {
     int width = 0, height = 0;
-    std::vector<Rgb> texels;  // row 0 is the top row of the image
-    Rgb at(int i, int j) const {
-      return texels[std::size_t(j) * std::size_t(width) + std::size_t(i)];
-    }
+    std::size_t first = 0;  // its texel (0, 0) in texels()
   };
 
-  // Builds the pyramid from a level-0 image: each level halves the one
-  // before (rounding down, at least 1) with a 2x2 box filter in linear light.
+  // Builds the pyramid from a level-0 image (row 0 the top row): each level
+  // halves the one before (rounding down, at least 1) with a 2x2 box filter
+  // in linear light.
   Texture(int width, int height, std::vector<Rgb> texels);
 
   const std::vector<Level>& levels() const { return levels_; }
   int width() const { return levels_[0].width; }
   int height() const { return levels_[0].height; }
+  // Every level's texels, level after level, each row by row from the top,
+  // as RGB and a fourth float of padding (0): a texel is one 16-byte load.
+  const std::vector<Vec4>& texels() const { return texels_; }
+  Rgb at(int level, int i, int j) const {
+    const Level& l = levels_[std::size_t(level)];
+    return texels_[l.first + std::size_t(j) * std::size_t(l.width) + std::size_t(i)].xyz();
+  }
 
   // The filtered colour at uv, (0,0) the bottom-left corner of the image and
   // texel centres at ((i + 1/2) / W, (j + 1/2) / H) (OpenGL's convention), at
@@ -76,9 +84,20 @@ class Texture {
   // this texture or of another of the same size).
   TexelFootprint footprint(Vec2 uv, float lod, const Sampler& sampler) const;
   Rgb gather(const TexelFootprint& f) const {
+#if defined(__SSE2__)
+    // The sum of the scalar loop below, the three channels in one register.
+    __m128 sum = _mm_setzero_ps();
+    for (int k = 0; k < f.taps; ++k)
+      sum = _mm_add_ps(sum,
+                       _mm_mul_ps(_mm_loadu_ps(&texels_[f.texel[k]].x), _mm_set1_ps(f.weight[k])));
+    alignas(16) float out[4];
+    _mm_store_ps(out, sum);
+    return {out[0], out[1], out[2]};
+#else
     Rgb sum{};
-    for (int k = 0; k < f.taps; ++k) sum += levels_[f.level[k]].texels[f.texel[k]] * f.weight[k];
+    for (int k = 0; k < f.taps; ++k) sum += texels_[f.texel[k]].xyz() * f.weight[k];
     return sum;
+#endif
   }
 
   // OpenGL's level of detail (GL 4.6, eq. 8.4-8.6): log2 of the larger of the
@@ -93,6 +112,7 @@ class Texture {
                     TexelFootprint& f) const;
 
   std::vector<Level> levels_;
+  std::vector<Vec4> texels_;
 };
 
 // An affine map of texture coordinates, uv' = A uv + b: glTF's

@@ -41,19 +41,26 @@ int floor_to_int(float x) {
 }  // namespace
 
 Texture::Texture(int width, int height, std::vector<Rgb> texels) {
-  levels_.push_back({width, height, std::move(texels)});
-  while (levels_.back().width > 1 || levels_.back().height > 1) {
-    const Level& src = levels_.back();
-    Level dst{std::max(1, src.width / 2), std::max(1, src.height / 2), {}};
-    dst.texels.resize(std::size_t(dst.width) * std::size_t(dst.height));
-    for (int j = 0; j < dst.height; ++j)
-      for (int i = 0; i < dst.width; ++i) {
-        int i0 = std::min(2 * i, src.width - 1), i1 = std::min(2 * i + 1, src.width - 1);
-        int j0 = std::min(2 * j, src.height - 1), j1 = std::min(2 * j + 1, src.height - 1);
-        dst.texels[std::size_t(j) * std::size_t(dst.width) + std::size_t(i)] =
-            (src.at(i0, j0) + src.at(i1, j0) + src.at(i0, j1) + src.at(i1, j1)) * 0.25f;
+  std::vector<Rgb> level = std::move(texels);
+  for (;;) {
+    levels_.push_back({width, height, texels_.size()});
+    for (const Rgb& t : level) texels_.push_back({t.x, t.y, t.z, 0});
+    if (width == 1 && height == 1) break;
+    const int src_width = width, src_height = height;
+    width = std::max(1, width / 2);
+    height = std::max(1, height / 2);
+    std::vector<Rgb> next(std::size_t(width) * std::size_t(height));
+    auto src = [&](int i, int j) {
+      return level[std::size_t(j) * std::size_t(src_width) + std::size_t(i)];
+    };
+    for (int j = 0; j < height; ++j)
+      for (int i = 0; i < width; ++i) {
+        int i0 = std::min(2 * i, src_width - 1), i1 = std::min(2 * i + 1, src_width - 1);
+        int j0 = std::min(2 * j, src_height - 1), j1 = std::min(2 * j + 1, src_height - 1);
+        next[std::size_t(j) * std::size_t(width) + std::size_t(i)] =
+            (src(i0, j0) + src(i1, j0) + src(i0, j1) + src(i1, j1)) * 0.25f;
       }
-    levels_.push_back(std::move(dst));
+    level = std::move(next);
   }
 }
 
@@ -62,8 +69,7 @@ void Texture::add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootp
   // v runs up the image, rows down it.
   const int i = wrap_index(floor_to_int(uv.x * float(l.width)), l.width, sampler.wrap_u);
   const int j = wrap_index(floor_to_int((1 - uv.y) * float(l.height)), l.height, sampler.wrap_v);
-  f.level[f.taps] = uint8_t(level);
-  f.texel[f.taps] = uint32_t(j) * uint32_t(l.width) + uint32_t(i);
+  f.texel[f.taps] = uint32_t(l.first) + uint32_t(j) * uint32_t(l.width) + uint32_t(i);
   f.weight[f.taps++] = 1;
 }
 
@@ -83,11 +89,11 @@ void Texture::add_bilinear(int level, Vec2 uv, const Sampler& sampler, float wei
   };
   const auto [ia, ib] = pair(i0, l.width, sampler.wrap_u);
   const auto [ja, jb] = pair(j0, l.height, sampler.wrap_v);
-  const uint32_t w = uint32_t(l.width);
-  const uint32_t texels[4] = {ja * w + ia, ja * w + ib, jb * w + ia, jb * w + ib};
+  const uint32_t w = uint32_t(l.width), row_a = uint32_t(l.first) + ja * w,
+                 row_b = uint32_t(l.first) + jb * w;
+  const uint32_t texels[4] = {row_a + ia, row_a + ib, row_b + ia, row_b + ib};
   const float weights[4] = {(1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b};
   for (int k = 0; k < 4; ++k) {
-    f.level[f.taps] = uint8_t(level);
     f.texel[f.taps] = texels[k];
     f.weight[f.taps++] = weights[k] * weight;
   }
