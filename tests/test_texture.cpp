@@ -82,19 +82,31 @@ TEST(Texture, MipPyramidAveragesAndLevelOfDetailFollowsTheDerivatives) {
   EXPECT_FLOAT_EQ(t.sample({0.3f, 0.6f}, 10, tri).x, 0.5f);  // the 1 x 1 level
 }
 
-// The batched lookups (level of detail in lanes, then footprints) read
-// exactly what the lookups one sample at a time read, with and without a
-// uv transform, over magnification, minification and the degenerate case.
+// The batched lookups (level of detail and footprints in lanes) read
+// exactly what the lookups one sample at a time read: with and without a uv
+// transform, for the lane loop (repeat, sides of powers of two) and the
+// general one (clamp, other sides, nearest), over magnification,
+// minification and the degenerate case.
 TEST(Texture, BatchedFootprintsEqualOneAtATime) {
-  std::vector<Rgb> texels(16 * 8);
-  for (std::size_t i = 0; i < texels.size(); ++i) texels[i] = Rgb{float(i % 7), float(i % 5), 1};
-  auto image = std::make_shared<const Texture>(16, 8, texels);
-  TextureMap plain{"", image, {}, {}, 0};
-  TextureMap moved = plain;
-  moved.transform.a[0][0] = 0.5f;
-  moved.transform.a[0][1] = -2.0f;
-  moved.transform.a[1][0] = 1.5f;
-  moved.transform.b = {0.25f, -0.75f};
+  auto image = [](int w, int h) {
+    std::vector<Rgb> texels(std::size_t(w * h));
+    for (std::size_t i = 0; i < texels.size(); ++i) texels[i] = Rgb{float(i % 7), float(i % 5), 1};
+    return std::make_shared<const Texture>(w, h, texels);
+  };
+  const Sampler trilinear, bilinear{WrapMode::repeat, WrapMode::repeat, TextureFilter::bilinear},
+      clamped{WrapMode::clamp, WrapMode::repeat, TextureFilter::trilinear},
+      nearest{WrapMode::repeat, WrapMode::repeat, TextureFilter::nearest};
+  std::vector<TextureMap> maps;
+  for (const Sampler& sampler : {trilinear, bilinear, clamped, nearest})
+    for (auto [w, h] : {std::pair{16, 8}, std::pair{12, 8}}) {
+      TextureMap map{"", image(w, h), sampler, {}, 0};
+      maps.push_back(map);
+      map.transform.a[0][0] = 0.5f;
+      map.transform.a[0][1] = -2.0f;
+      map.transform.a[1][0] = 1.5f;
+      map.transform.b = {0.25f, -0.75f};
+      maps.push_back(map);
+    }
   UvLanes uv;
   uv.count = 37;
   for (int i = 0; i < uv.count; ++i) {
@@ -105,24 +117,25 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
     uv.du_dy[i] = i == 3 ? 0 : 0.0015f * float(i % 9);
     uv.dv_dy[i] = i == 3 ? 0 : 0.03f * float(i % 3);
   }
-  for (const TextureMap* map : {&plain, &moved}) {
-    TexelFootprint batch[UvLanes::kCapacity];
-    map->footprints(uv, batch);
+  for (const TextureMap& map : maps) {
+    FootprintLanes batch;
+    map.footprints(uv, batch);
     for (int i = 0; i < uv.count; ++i) {
-      TexelFootprint one = map->footprint({uv.u[i], uv.v[i]}, {uv.du_dx[i], uv.dv_dx[i]},
-                                          {uv.du_dy[i], uv.dv_dy[i]});
-      ASSERT_EQ(batch[i].taps, one.taps) << i;
+      TexelFootprint one =
+          map.footprint({uv.u[i], uv.v[i]}, {uv.du_dx[i], uv.dv_dx[i]}, {uv.du_dy[i], uv.dv_dy[i]});
+      ASSERT_EQ(batch.taps[i], one.taps) << i;
       for (int k = 0; k < one.taps; ++k) {
-        EXPECT_EQ(batch[i].texel[k], one.texel[k]) << i;
-        EXPECT_EQ(batch[i].weight[k], one.weight[k]) << i;
+        EXPECT_EQ(batch.texel[k][i], one.texel[k]) << i;
+        EXPECT_EQ(batch.weight[k][i], one.weight[k]) << i;
       }
+      EXPECT_EQ(map.image->gather(batch, i), map.image->gather(one)) << i;
     }
   }
   // The sweep covers both magnification (one level) and trilinear blends.
-  TexelFootprint batch[UvLanes::kCapacity];
-  plain.footprints(uv, batch);
-  EXPECT_EQ(batch[3].taps, 4);
-  EXPECT_EQ(batch[30].taps, 8);
+  FootprintLanes batch;
+  maps[0].footprints(uv, batch);
+  EXPECT_EQ(batch.taps[3], 4);
+  EXPECT_EQ(batch.taps[30], 8);
 }
 
 TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {

@@ -51,6 +51,15 @@ struct UvLanes {
   float du_dx[kCapacity], dv_dx[kCapacity], du_dy[kCapacity], dv_dy[kCapacity];
 };
 
+// The footprints of a run of samples, tap-major (texel[k][i] and
+// weight[k][i] are sample i's k-th tap): the layout the lane loops write.
+struct FootprintLanes {
+  static constexpr int kCapacity = UvLanes::kCapacity;
+  int taps[kCapacity];
+  uint32_t texel[8][kCapacity];
+  float weight[8][kCapacity];
+};
+
 class Texture {
  public:
   struct Level {
@@ -84,21 +93,17 @@ class Texture {
   // this texture or of another of the same size).
   TexelFootprint footprint(Vec2 uv, float lod, const Sampler& sampler) const;
   Rgb gather(const TexelFootprint& f) const {
-#if defined(__SSE2__)
-    // The sum of the scalar loop below, the three channels in one register.
-    __m128 sum = _mm_setzero_ps();
-    for (int k = 0; k < f.taps; ++k)
-      sum = _mm_add_ps(sum,
-                       _mm_mul_ps(_mm_loadu_ps(&texels_[f.texel[k]].x), _mm_set1_ps(f.weight[k])));
-    alignas(16) float out[4];
-    _mm_store_ps(out, sum);
-    return {out[0], out[1], out[2]};
-#else
-    Rgb sum{};
-    for (int k = 0; k < f.taps; ++k) sum += texels_[f.texel[k]].xyz() * f.weight[k];
-    return sum;
-#endif
+    return weighted_sum(
+        f.taps, [&](int k) { return f.texel[k]; }, [&](int k) { return f.weight[k]; });
   }
+  // The same for sample i of a run.
+  Rgb gather(const FootprintLanes& f, int i) const {
+    return weighted_sum(
+        f.taps[i], [&](int k) { return f.texel[k][i]; }, [&](int k) { return f.weight[k][i]; });
+  }
+  // footprint() at each of `uv`'s samples, the level of detail given.
+  void footprints(const UvLanes& uv, const float* lod, const Sampler& sampler,
+                  FootprintLanes& out) const;
 
   // OpenGL's level of detail (GL 4.6, eq. 8.4-8.6): log2 of the larger of the
   // lengths of the texel-space derivatives of uv along x and y.
@@ -111,8 +116,27 @@ class Texture {
   void add_bilinear(int level, Vec2 uv, const Sampler& sampler, float weight,
                     TexelFootprint& f) const;
 
+  // The sum over k < taps of texels_[texel(k)] * weight(k).
+  template <class TexelOf, class WeightOf>
+  Rgb weighted_sum(int taps, TexelOf texel, WeightOf weight) const {
+#if defined(__SSE2__)
+    // The scalar loop's sums, the three channels in one register.
+    __m128 sum = _mm_setzero_ps();
+    for (int k = 0; k < taps; ++k)
+      sum = _mm_add_ps(sum, _mm_mul_ps(_mm_loadu_ps(&texels_[texel(k)].x), _mm_set1_ps(weight(k))));
+    alignas(16) float out[4];
+    _mm_store_ps(out, sum);
+    return {out[0], out[1], out[2]};
+#else
+    Rgb sum{};
+    for (int k = 0; k < taps; ++k) sum += texels_[texel(k)].xyz() * weight(k);
+    return sum;
+#endif
+  }
+
   std::vector<Level> levels_;
   std::vector<Vec4> texels_;
+  bool power_of_two_ = false;  // both sides, so that every level's are too
 };
 
 // An affine map of texture coordinates, uv' = A uv + b: glTF's
@@ -160,7 +184,7 @@ struct TextureMap {
                             sampler);
   }
   // footprint() at each of `uv`'s samples, into out[0 .. uv.count).
-  void footprints(const UvLanes& uv, TexelFootprint* out) const;
+  void footprints(const UvLanes& uv, FootprintLanes& out) const;
   // Whether this map reads where `other` reads at every pixel.
   bool shares_footprint_with(const TextureMap& other) const {
     return image->width() == other.image->width() && image->height() == other.image->height() &&

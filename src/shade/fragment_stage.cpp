@@ -200,7 +200,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
     if (material.reads_second_uv_set()) uv_lanes(corners, count, &Varyings::uv1, uv_sets[1]);
     // Maps of one size and sampler read the same texels: the footprints of
     // the last map looked up serve the next one that shares them.
-    TexelFootprint footprints[kBatchSize];
+    FootprintLanes footprints;
     const TextureMap* footprints_of = nullptr;
     BatchArray<Rgb> sampled;
     auto sample = [&](const TextureMap& map) {
@@ -208,7 +208,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
         map.footprints(uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
         footprints_of = &map;
       }
-      for (int i = 0; i < count; ++i) sampled[i] = map.image->gather(footprints[i]);
+      for (int i = 0; i < count; ++i) sampled[i] = map.image->gather(footprints, i);
     };
     if (material.texture) {
       sample(material.texture);

@@ -41,6 +41,7 @@ int floor_to_int(float x) {
 }  // namespace
 
 Texture::Texture(int width, int height, std::vector<Rgb> texels) {
+  power_of_two_ = (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
   std::vector<Rgb> level = std::move(texels);
   for (;;) {
     levels_.push_back({width, height, texels_.size()});
@@ -158,12 +159,70 @@ void Texture::lods(const UvLanes& uv, float* out) const {
     out[i] = level_of_detail(w, h, uv.du_dx[i], uv.dv_dx[i], uv.du_dy[i], uv.dv_dy[i]);
 }
 
-void TextureMap::footprints(const UvLanes& uv, TexelFootprint* out) const {
+void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sampler,
+                         FootprintLanes& out) const {
+  const bool lanes = power_of_two_ && sampler.wrap_u == WrapMode::repeat &&
+                     sampler.wrap_v == WrapMode::repeat && sampler.filter != TextureFilter::nearest;
+  if (!lanes) {
+    for (int i = 0; i < uv.count; ++i) {
+      const TexelFootprint f = footprint({uv.u[i], uv.v[i]}, lod[i], sampler);
+      out.taps[i] = f.taps;
+      for (int k = 0; k < f.taps; ++k) {
+        out.texel[k][i] = f.texel[k];
+        out.weight[k][i] = f.weight[k];
+      }
+    }
+    return;
+  }
+  // footprint() and add_bilinear() for the most common textures, repeated
+  // with sides of powers of two, in a loop without branches or calls: the
+  // same arithmetic, so the same texels and weights.
+  struct LevelShape {
+    uint32_t width, height, first;
+  };
+  LevelShape shape[32];
+  for (std::size_t l = 0; l < levels_.size(); ++l)
+    shape[l] = {uint32_t(levels_[l].width), uint32_t(levels_[l].height),
+                uint32_t(levels_[l].first)};
+  // Bilinear filtering reads level 0 whatever the level of detail.
+  const float top = sampler.filter == TextureFilter::trilinear ? float(levels_.size() - 1) : 0.0f;
+  const int top_level = int(levels_.size()) - 1;
+  auto bilinear = [&](int i, int level, float weight, int tap) {
+    const LevelShape l = shape[level];
+    const float x = uv.u[i] * float(l.width) - 0.5f, y = (1 - uv.v[i]) * float(l.height) - 0.5f;
+    const int i0 = floor_to_int(x), j0 = floor_to_int(y);
+    const float a = x - float(i0), b = y - float(j0);
+    // wrap_index's mask, and the next texel wrapped.
+    const uint32_t ia = uint32_t(i0) & (l.width - 1), ib = (ia + 1) & (l.width - 1);
+    const uint32_t ja = uint32_t(j0) & (l.height - 1), jb = (ja + 1) & (l.height - 1);
+    const uint32_t row_a = l.first + ja * l.width, row_b = l.first + jb * l.width;
+    out.texel[tap][i] = row_a + ia;
+    out.texel[tap + 1][i] = row_a + ib;
+    out.texel[tap + 2][i] = row_b + ia;
+    out.texel[tap + 3][i] = row_b + ib;
+    out.weight[tap][i] = (1 - a) * (1 - b) * weight;
+    out.weight[tap + 1][i] = a * (1 - b) * weight;
+    out.weight[tap + 2][i] = (1 - a) * b * weight;
+    out.weight[tap + 3][i] = a * b * weight;
+  };
+  for (int i = 0; i < uv.count; ++i) {
+    // GL_LINEAR_MIPMAP_LINEAR, with GL_LINEAR for magnification; a blend
+    // with no weight on the second level reads only the first.
+    const float l = lod[i] > 0 ? std::min(lod[i], top) : 0.0f;
+    const int l0 = int(l);  // l >= 0
+    const int l1 = std::min(l0 + 1, top_level);
+    const float frac = l1 == l0 ? 0.0f : l - float(l0);
+    out.taps[i] = frac == 0 ? 4 : 8;
+    bilinear(i, l0, 1 - frac, 0);
+    bilinear(i, l1, frac, 4);
+  }
+}
+
+void TextureMap::footprints(const UvLanes& uv, FootprintLanes& out) const {
   float lod[UvLanes::kCapacity];
   if (transform.identity()) {
     image->lods(uv, lod);
-    for (int i = 0; i < uv.count; ++i)
-      out[i] = image->footprint({uv.u[i], uv.v[i]}, lod[i], sampler);
+    image->footprints(uv, lod, sampler, out);
     return;
   }
   UvLanes moved;
@@ -180,8 +239,7 @@ void TextureMap::footprints(const UvLanes& uv, TexelFootprint* out) const {
     moved.dv_dy[i] = dy.y;
   }
   image->lods(moved, lod);
-  for (int i = 0; i < uv.count; ++i)
-    out[i] = image->footprint({moved.u[i], moved.v[i]}, lod[i], sampler);
+  image->footprints(moved, lod, sampler, out);
 }
 
 namespace {
