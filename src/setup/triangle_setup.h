@@ -30,17 +30,19 @@ constexpr int64_t sample_centre(int i) {
 struct SetupTriangle {
   // Vertices on the sample grid, x right and y down, in 1/256 sample units,
   // ordered so that `area` > 0 (clockwise on screen).
+  // (Fields ordered by size: setup writes and every tile reads each
+  // triangle, so its bytes are the geometry's memory traffic.)
   int32_t x[3], y[3];
   int64_t area;                        // twice the triangle's area
-  int64_t edge_bias[3];                // 0 for a top or left edge, -1 otherwise (top-left rule)
   float z[3];                          // window depth in [0, 1]
   float inv_w[3];                      // 1 / w_clip, for perspective-correct interpolation
   int32_t min_x, min_y, max_x, max_y;  // samples to visit, inclusive, inside the viewport
   // The draw's vertex index, or kClippedVertex | index into the chunk's clipped_vertices.
   uint32_t vertex[3];
-  uint32_t draw;     // index into the frame's draws
-  uint32_t face;     // triangle index within the draw's mesh
-  bool back_facing;  // a double-sided material's back face
+  uint32_t draw;        // index into the frame's draws
+  uint32_t face;        // triangle index within the draw's mesh
+  int8_t edge_bias[3];  // 0 for a top or left edge, -1 otherwise (top-left rule)
+  bool back_facing;     // a double-sided material's back face
 
   // Edge function of the edge opposite vertex i at fixed-point (px, py):
   // positive inside; vertex i's barycentric weight is edge(i) / area.
@@ -54,6 +56,7 @@ struct SetupTriangle {
            edge(2, px, py) + edge_bias[2] >= 0;
   }
 };
+static_assert(sizeof(SetupTriangle) == 96);
 
 struct Viewport {
   int width, height;  // in samples
