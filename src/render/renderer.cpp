@@ -76,7 +76,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
 
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
-  memory_->shadow_renderer.render(scene, frame, *pool_, maps);
+  memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup);
   const auto shadow_end = std::chrono::steady_clock::now();
   frame.unshadowed_lights.clear();
   for (std::size_t l = 0; l < frame.lights.size(); ++l) {

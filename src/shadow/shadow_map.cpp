@@ -252,8 +252,7 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
 }
 
 struct ShadowPassMemory {
-  std::vector<Draw> draws;
-  SetupFrame setup;
+  std::vector<Draw> draws;  // positions only: the main pass's keep their varyings
   std::vector<std::unique_ptr<TileBuffer>> tiles;
 };
 
@@ -261,7 +260,7 @@ ShadowRenderer::ShadowRenderer() : memory_(std::make_unique<ShadowPassMemory>())
 ShadowRenderer::~ShadowRenderer() = default;
 
 void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool& pool,
-                            std::vector<ShadowMap>& maps) {
+                            std::vector<ShadowMap>& maps, SetupFrame& setup) {
   maps.resize(camera.lights.size());
   while (memory_->tiles.size() < std::size_t(pool.size()))
     memory_->tiles.push_back(std::make_unique<TileBuffer>());
@@ -304,8 +303,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       view.perspective = !std::holds_alternative<DirectionalLight>(light.kind);
       pass.clip_from_world = projections[v];
       process_vertices(scene, pass, pool, memory_->draws);
-      setup_frame(memory_->draws, pass, pool, memory_->setup);
-      const SetupFrame& setup = memory_->setup;
+      setup_frame(memory_->draws, pass, pool, setup);
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));
       view.slope.resize(view.depth.size());

@@ -48,6 +48,7 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
                                      std::vector<float>* texel_sizes);
 
 struct ShadowPassMemory;
+struct SetupFrame;
 
 // Renders the maps of every light that has a shadow block. maps[i] belongs
 // to frame.lights[i]; lights without shadows get an empty map.
@@ -55,8 +56,11 @@ class ShadowRenderer {
  public:
   ShadowRenderer();
   ~ShadowRenderer();
+  // `setup` is working memory, the main pass's own: the set-up triangles
+  // are the largest buffers of a frame, and the passes run one after the
+  // other, so one set serves both.
   void render(const Scene& scene, const Frame& camera_frame, ThreadPool& pool,
-              std::vector<ShadowMap>& maps);
+              std::vector<ShadowMap>& maps, SetupFrame& setup);
 
  private:
   std::unique_ptr<ShadowPassMemory> memory_;
