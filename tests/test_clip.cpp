@@ -9,7 +9,7 @@ namespace {
 ClipVertex vertex(float x, float y, float z, float w) {
   ClipVertex v;
   v.clip = {x, y, z, w};
-  v.varyings.world_position = {x, y, z};  // to check attribute interpolation
+  v.varyings.surface.world_position = {x, y, z};  // to check attribute interpolation
   return v;
 }
 
@@ -42,8 +42,8 @@ TEST(Clip, NearPlaneCutsOneVertexOffIntoAQuad) {
   for (int i = 0; i < n; ++i) {
     EXPECT_GE(out[i].clip.z + out[i].clip.w, -1e-6f);
     // Attributes move with the position: world_position was set equal to it.
-    EXPECT_FLOAT_EQ(out[i].varyings.world_position.z, out[i].clip.z);
-    EXPECT_FLOAT_EQ(out[i].varyings.world_position.y, out[i].clip.y);
+    EXPECT_FLOAT_EQ(out[i].varyings.surface.world_position.z, out[i].clip.z);
+    EXPECT_FLOAT_EQ(out[i].varyings.surface.world_position.y, out[i].clip.y);
   }
 }
 

@@ -44,12 +44,12 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
           int sx = tile->x0 + x, sy = tile->y0 + y;
           Weights w = perspective_weights(t, sx, sy);
           Vec3 p{};
-          for (int k = 0; k < 3; ++k) p += vertices.varyings(t.vertex[k]).world_position * w.b[k];
+          for (int k = 0; k < 3; ++k) p += vertices.surface(t.vertex[k]).world_position * w.b[k];
           // The same weights without the 1/w correction: screen-linear.
           Vec3 affine{};
           for (int k = 0; k < 3; ++k) {
             double e = double(t.edge(k, sample_centre(sx), sample_centre(sy))) / double(t.area);
-            affine += vertices.varyings(t.vertex[k]).world_position * float(e);
+            affine += vertices.surface(t.vertex[k]).world_position * float(e);
           }
           // The view ray through the sample centre.
           float ndc_x = (sx + 0.5f) / 160 * 2 - 1, ndc_y = 1 - (sy + 0.5f) / 120 * 2;

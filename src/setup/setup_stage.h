@@ -57,9 +57,14 @@ struct SetupFrame {
 struct TriangleVertices {
   const Draw& draw;
   const SetupChunk& chunk;
-  const Varyings& varyings(uint32_t ref) const {
-    return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].varyings
-                                : draw.varyings[ref];
+  const SurfaceVaryings& surface(uint32_t ref) const {
+    return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].varyings.surface
+                                : draw.surface[ref];
+  }
+  // Only for a draw with extra varyings (Draw::extra).
+  const ExtraVaryings& extra(uint32_t ref) const {
+    return ref & kClippedVertex ? chunk.clipped_vertices[ref & ~kClippedVertex].varyings.extra
+                                : draw.extra[ref];
   }
   // The vertex's block of Gouraud colours (draw.gouraud_layout).
   const Rgb* gouraud(uint32_t ref) const {

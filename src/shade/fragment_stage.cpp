@@ -19,9 +19,9 @@ namespace {
 Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriangle& t,
                          ShadingScratch& scratch) {
   const uint32_t* idx = draw.triangle(t.face);
-  Vec3 p0 = draw.varyings[idx[0]].world_position;
-  Vec3 p1 = draw.varyings[idx[1]].world_position;
-  Vec3 p2 = draw.varyings[idx[2]].world_position;
+  Vec3 p0 = draw.surface[idx[0]].world_position;
+  Vec3 p1 = draw.surface[idx[1]].world_position;
+  Vec3 p2 = draw.surface[idx[2]].world_position;
   SurfaceBatch surface;
   surface.count = 1;
   surface.position[0] = (p0 + p1 + p2) / 3.0f;
@@ -52,9 +52,9 @@ struct TangentFrame {
 
 TangentFrame tangent_frame(const Draw& draw, const SetupTriangle& t) {
   const uint32_t* idx = draw.triangle(t.face);
-  const Varyings& a = draw.varyings[idx[0]];
-  const Varyings& b = draw.varyings[idx[1]];
-  const Varyings& c = draw.varyings[idx[2]];
+  const SurfaceVaryings& a = draw.surface[idx[0]];
+  const SurfaceVaryings& b = draw.surface[idx[1]];
+  const SurfaceVaryings& c = draw.surface[idx[2]];
   Vec3 e1 = b.world_position - a.world_position, e2 = c.world_position - a.world_position;
   float du1 = b.uv.x - a.uv.x, dv1 = b.uv.y - a.uv.y, du2 = c.uv.x - a.uv.x, dv2 = c.uv.y - a.uv.y;
   float det = du1 * dv2 - du2 * dv1;
@@ -99,34 +99,40 @@ Vec4 triangle_tangent(const TangentFrame& f, Vec3 n) {
 // and the perspective-correct weights at the sample and, for texture
 // derivatives, at its right and lower neighbours.
 struct BatchCorners {
-  const Varyings* vertex[3][kBatchSize];
-  NeighbourWeights weights[kBatchSize];  // .right and .down only where maps are sampled
+  const SurfaceVaryings* surface[3][kBatchSize];
+  const ExtraVaryings* extra[3][kBatchSize];  // only where the batch reads them
+  NeighbourWeights weights[kBatchSize];       // .right and .down only where maps are sampled
 
-  // A varying at fragment i.
-  template <class T>
-  T at(int i, T Varyings::*member) const {
-    const Weights& w = weights[i].here;
-    return vertex[0][i]->*member * w.b[0] + vertex[1][i]->*member * w.b[1] +
-           vertex[2][i]->*member * w.b[2];
+  template <class C>
+  const C& vertex(int k, int i) const {
+    if constexpr (std::is_same_v<C, SurfaceVaryings>)
+      return *surface[k][i];
+    else
+      return *extra[k][i];
+  }
+  // A varying at fragment i, with weights w (by default the sample's own).
+  template <class T, class C>
+  T at(int i, T C::*member) const {
+    return at(i, member, weights[i].here);
+  }
+  template <class T, class C>
+  T at(int i, T C::*member, const Weights& w) const {
+    return vertex<C>(0, i).*member * w.b[0] + vertex<C>(1, i).*member * w.b[1] +
+           vertex<C>(2, i).*member * w.b[2];
   }
 };
-
-Vec2 interpolate_uv(const BatchCorners& corners, int i, const Weights& w, Vec2 Varyings::*set) {
-  const Vec2 a = corners.vertex[0][i]->*set, b = corners.vertex[1][i]->*set,
-             c = corners.vertex[2][i]->*set;
-  return {a.x * w.b[0] + b.x * w.b[1] + c.x * w.b[2], a.y * w.b[0] + b.y * w.b[1] + c.y * w.b[2]};
-}
 
 // A texture-coordinate set at every fragment, with its change toward the
 // next sample right and down, evaluated on the triangle's plane: the level
 // of detail's derivatives (GL 4.6, section 8.14.1).
-void uv_lanes(const BatchCorners& corners, int count, Vec2 Varyings::*set, UvLanes& out) {
+template <class C>
+void uv_lanes(const BatchCorners& corners, int count, Vec2 C::*set, UvLanes& out) {
   out.count = count;
   for (int i = 0; i < count; ++i) {
     const NeighbourWeights& w = corners.weights[i];
-    const Vec2 uv = interpolate_uv(corners, i, w.here, set);
-    const Vec2 right = interpolate_uv(corners, i, w.right, set);
-    const Vec2 down = interpolate_uv(corners, i, w.down, set);
+    const Vec2 uv = corners.at(i, set, w.here);
+    const Vec2 right = corners.at(i, set, w.right);
+    const Vec2 down = corners.at(i, set, w.down);
     out.u[i] = uv.x;
     out.v[i] = uv.y;
     out.du_dx[i] = right.x - uv.x;
@@ -167,11 +173,20 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
   // Each step below runs over the whole batch, so that the loads of one
   // fragment overlap the arithmetic of the next and the level of detail
   // runs in lanes.
+  const Mesh& mesh = *draw.instance->mesh;
+  const bool second_set = material.reads_second_uv_set();
+  // The extra varyings exist for meshes with a second uv set, tangents or
+  // colours; read for those that the batch uses.
+  const bool reads_extra =
+      !draw.extra.empty() && (vertex_colors || (samples_maps && second_set) ||
+                              (perturbs && material.normal_map && !mesh.tangents.empty()));
   BatchCorners corners;
   for (int i = 0; i < count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
     const TriangleVertices vertices{draw, *fragments[i].chunk};
-    for (int k = 0; k < 3; ++k) corners.vertex[k][i] = &vertices.varyings(t.vertex[k]);
+    for (int k = 0; k < 3; ++k) corners.surface[k][i] = &vertices.surface(t.vertex[k]);
+    if (reads_extra)
+      for (int k = 0; k < 3; ++k) corners.extra[k][i] = &vertices.extra(t.vertex[k]);
     // Texture derivatives need the weights of the neighbouring samples too.
     if (samples_maps)
       corners.weights[i] = perspective_weights_and_neighbours(t, fragments[i].sx, fragments[i].sy);
@@ -179,25 +194,33 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
       corners.weights[i].here = perspective_weights(t, fragments[i].sx, fragments[i].sy);
   }
   if (needs_position)
-    for (int i = 0; i < count; ++i) position[i] = corners.at(i, &Varyings::world_position);
+    for (int i = 0; i < count; ++i) position[i] = corners.at(i, &SurfaceVaryings::world_position);
   if (frame.shading == ShadingModel::flat) {
     for (int i = 0; i < count; ++i) normal[i] = flat_normal;
   } else if (frame.shading == ShadingModel::phong || shadowed > 0) {
     // Phong shading: interpolated normals, renormalized per pixel.
     for (int i = 0; i < count; ++i) {
-      Vec3 n = normalize(corners.at(i, &Varyings::world_normal));
+      Vec3 n = normalize(corners.at(i, &SurfaceVaryings::world_normal));
       normal[i] = fragments[i].triangle->back_facing ? -n : n;
     }
   }
   // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
   for (int i = 0; i < count; ++i) {
-    texel[i] = vertex_colors ? corners.at(i, &Varyings::color) : Rgb{1, 1, 1};
+    texel[i] = vertex_colors ? corners.at(i, &ExtraVaryings::color) : Rgb{1, 1, 1};
     specular_texel[i] = {1, 1, 1};
   }
   if (samples_maps) {
     UvLanes uv_sets[2];
-    uv_lanes(corners, count, &Varyings::uv, uv_sets[0]);
-    if (material.reads_second_uv_set()) uv_lanes(corners, count, &Varyings::uv1, uv_sets[1]);
+    uv_lanes(corners, count, &SurfaceVaryings::uv, uv_sets[0]);
+    if (second_set) {
+      if (reads_extra) {
+        uv_lanes(corners, count, &ExtraVaryings::uv1, uv_sets[1]);
+      } else {
+        // A mesh without the set: (0, 0) everywhere, as its default.
+        uv_sets[1] = {};
+        uv_sets[1].count = count;
+      }
+    }
     // Maps of one size and sampler read the same texels: the footprints of
     // the last map looked up serve the next one that shares them.
     FootprintLanes footprints;
@@ -230,7 +253,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
     }
     if (perturbs) {
       if (material.normal_map) sample(material.normal_map);
-      const bool has_vertex_tangents = !draw.instance->mesh->tangents.empty();
+      const bool has_vertex_tangents = !mesh.tangents.empty();
       const UvLanes& bump_uv = uv_sets[material.bump.uv_set == 1 ? 1 : 0];
       // Neighbouring fragments mostly share their triangle: its frame is kept.
       TangentFrame frame_uv;
@@ -246,7 +269,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
         // being lit is chosen again.
         Vec3 n = t.back_facing ? -normal[i] : normal[i];
         if (material.normal_map) {
-          const Vec4 tangent = has_vertex_tangents ? corners.at(i, &Varyings::world_tangent)
+          const Vec4 tangent = has_vertex_tangents ? corners.at(i, &ExtraVaryings::world_tangent)
                                                    : triangle_tangent(frame_uv, n);
           n = mapped_normal(n, tangent, sampled[i]);
         }

@@ -14,8 +14,9 @@ struct WorkItem {
   std::size_t draw, begin, end;
 };
 
-void light_vertices(const Frame& frame, const Material& material, bool has_colors,
-                    const GouraudLayout& layout, const Varyings* v, Rgb* out, int count) {
+// `extra` is null for a mesh without colours.
+void light_vertices(const Frame& frame, const Material& material, const GouraudLayout& layout,
+                    const SurfaceVaryings* v, const ExtraVaryings* extra, Rgb* out, int count) {
   const std::size_t stride = std::size_t(layout.stride());
   SurfaceBatch surface;
   surface.count = count;
@@ -40,8 +41,8 @@ void light_vertices(const Frame& frame, const Material& material, bool has_color
     };
     // Vertex colours scale the diffuse part (k_d, k_a) where it is lit.
     auto tint = [&](Rgb* diffuse) {
-      if (has_colors)
-        for (int i = 0; i < count; ++i) diffuse[i] = diffuse[i] * v[i].color;
+      if (extra)
+        for (int i = 0; i < count; ++i) diffuse[i] = diffuse[i] * extra[i].color;
     };
     BatchArray<Rgb> diffuse, specular;
     illuminate_split(frame.unshadowed_lights, frame.ambient, material, surface, diffuse, specular);
@@ -69,7 +70,10 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     draws[d].material = &scene.materials[inst.material];
     std::size_t n = inst.mesh->positions.size();
     draws[d].clip.resize(n);
-    draws[d].varyings.resize(frame.depth_only ? 0 : n);
+    draws[d].surface.resize(frame.depth_only ? 0 : n);
+    const Mesh& mesh = *inst.mesh;
+    const bool extras = !mesh.uvs1.empty() || !mesh.tangents.empty() || !mesh.colors.empty();
+    draws[d].extra.resize(frame.depth_only || !extras ? 0 : n);
     GouraudLayout& layout = draws[d].gouraud_layout;
     layout.sides = draws[d].material->double_sided ? 2 : 1;
     layout.groups = 1 + int(frame.shadowed_lights.size());
@@ -87,24 +91,29 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
       Vec3 p = world_from_object.point(mesh.positions[i]);
       draw.clip[i] = frame.clip_from_world * Vec4{p.x, p.y, p.z, 1};
       if (frame.depth_only) continue;
-      Varyings& out = draw.varyings[i];
+      SurfaceVaryings& out = draw.surface[i];
       out.world_position = p;
       out.world_normal = world_from_object.normal(mesh.normals[i]);
       out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
-      if (!mesh.uvs1.empty()) out.uv1 = mesh.uvs1[i];
-      if (!mesh.colors.empty()) out.color = mesh.colors[i];
+      if (draw.extra.empty()) continue;
+      // Every member, the defaults where the mesh lacks one: the stream is
+      // kept from frame to frame, and from scene to scene.
+      ExtraVaryings& extra = draw.extra[i];
+      extra = {};
+      if (!mesh.uvs1.empty()) extra.uv1 = mesh.uvs1[i];
+      if (!mesh.colors.empty()) extra.color = mesh.colors[i];
       if (!mesh.tangents.empty()) {
         // Tangents go by the matrix (they lie in the surface); a mirror
         // reverses the frame's handedness.
         const Vec4& t = mesh.tangents[i];
         Vec3 world = normalize(world_from_object.vector(t.xyz()));
-        out.world_tangent = {world.x, world.y, world.z, world_from_object.mirrors() ? -t.w : t.w};
+        extra.world_tangent = {world.x, world.y, world.z, world_from_object.mirrors() ? -t.w : t.w};
       }
     }
     if (gouraud)
       for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
-        light_vertices(frame, *draw.material, !mesh.colors.empty(), draw.gouraud_layout,
-                       &draw.varyings[b],
+        light_vertices(frame, *draw.material, draw.gouraud_layout, &draw.surface[b],
+                       mesh.colors.empty() ? nullptr : &draw.extra[b],
                        &draw.gouraud[b * std::size_t(draw.gouraud_layout.stride())],
                        int(std::min<std::size_t>(kBatchSize, w.end - b)));
   });

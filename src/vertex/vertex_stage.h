@@ -14,14 +14,23 @@ namespace illum {
 // Gouraud shading keeps this many shadowed lights' vertex terms apart.
 inline constexpr int kMaxGouraudShadowedLights = 4;
 
-// The attributes interpolated across a triangle (perspective-correct).
-struct Varyings {
+// The attributes interpolated across a triangle (perspective-correct), in
+// two parts kept as separate streams: what every mesh has and every
+// shading model reads (32 bytes, half a cache line), and the attributes
+// only some meshes have, stored only for those.
+struct SurfaceVaryings {
   Vec3 world_position;
   Vec3 world_normal;
   Vec2 uv;
+};
+struct ExtraVaryings {
   Vec2 uv1;            // the second texture-coordinate set (Mesh::uvs1)
   Vec4 world_tangent;  // xyz tangent, w handedness (illum/scene.h, Mesh)
   Rgb color{1, 1, 1};  // the vertex colour (Mesh::colors), white without
+};
+struct Varyings {
+  SurfaceVaryings surface;
+  ExtraVaryings extra;
 };
 
 // Gouraud shading's vertex colours, each clamped to [0,1] (spec, "Gouraud
@@ -47,12 +56,14 @@ struct ClipVertex {
 };
 
 inline Varyings lerp(const Varyings& a, const Varyings& b, float t) {
-  return {lerp(a.world_position, b.world_position, t),
-          lerp(a.world_normal, b.world_normal, t),
-          {a.uv.x + (b.uv.x - a.uv.x) * t, a.uv.y + (b.uv.y - a.uv.y) * t},
-          {a.uv1.x + (b.uv1.x - a.uv1.x) * t, a.uv1.y + (b.uv1.y - a.uv1.y) * t},
-          lerp(a.world_tangent, b.world_tangent, t),
-          lerp(a.color, b.color, t)};
+  const SurfaceVaryings &sa = a.surface, &sb = b.surface;
+  const ExtraVaryings &ea = a.extra, &eb = b.extra;
+  return {{lerp(sa.world_position, sb.world_position, t),
+           lerp(sa.world_normal, sb.world_normal, t),
+           {sa.uv.x + (sb.uv.x - sa.uv.x) * t, sa.uv.y + (sb.uv.y - sa.uv.y) * t}},
+          {{ea.uv1.x + (eb.uv1.x - ea.uv1.x) * t, ea.uv1.y + (eb.uv1.y - ea.uv1.y) * t},
+           lerp(ea.world_tangent, eb.world_tangent, t),
+           lerp(ea.color, eb.color, t)}};
 }
 
 inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
@@ -70,14 +81,19 @@ struct Draw {
   const Instance* instance = nullptr;
   const Material* material = nullptr;
   std::vector<Vec4> clip;
-  std::vector<Varyings> varyings;  // empty in a depth-only pass
+  std::vector<SurfaceVaryings> surface;  // empty in a depth-only pass
+  // Empty unless the mesh has a second uv set, tangents or colours: then
+  // their defaults (illum/scene.h, Mesh) stand for what the mesh lacks.
+  std::vector<ExtraVaryings> extra;
   GouraudLayout gouraud_layout;
   std::vector<Rgb> gouraud;  // gouraud_layout.stride() per vertex, under Gouraud shading only
 
   std::size_t triangle_count() const { return instance->mesh->triangle_count(); }
   const uint32_t* triangle(std::size_t t) const { return &instance->mesh->indices[3 * t]; }
   ClipVertex vertex(uint32_t i) const {
-    ClipVertex v{clip[i], varyings.empty() ? Varyings{} : varyings[i], {}};
+    ClipVertex v{clip[i], {}, {}};
+    if (!surface.empty()) v.varyings.surface = surface[i];
+    if (!extra.empty()) v.varyings.extra = extra[i];
     if (!gouraud.empty()) std::copy_n(gouraud_colors(i), gouraud_layout.stride(), v.gouraud);
     return v;
   }
