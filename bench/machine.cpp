@@ -1,9 +1,12 @@
 // The two roofs of docs/performance.md's roofline estimates, measured on
 // the machine at hand: streaming memory bandwidth (one core, then every
 // core) and the arithmetic peak of the baseline build's SIMD (SSE2: four
-// lanes, separate multiply and add) on one core.
+// lanes, separate multiply and add) on one core. And what bounds the
+// threads' scaling: the latency of dependent loads from memory with one
+// core loading, then with every core loading at once.
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <thread>
 #include <vector>
@@ -45,6 +48,31 @@ double flops_per_second() {
   return 2.0 * kLanes * double(kSteps) / t;
 }
 
+// Nanoseconds per load of a chain of dependent loads through `next` (a
+// single cycle over every element, in an order no prefetcher follows).
+double load_latency_ns(const std::vector<uint32_t>& next, std::size_t loads) {
+  auto start = Clock::now();
+  uint32_t p = 0;
+  for (std::size_t i = 0; i < loads; ++i) p = next[p];
+  double t = seconds_since(start);
+  if (p == 0xffffffffu) std::printf(" ");  // keeps the loop
+  return t / double(loads) * 1e9;
+}
+
+// A random cyclic permutation (Sattolo's algorithm) of n elements.
+std::vector<uint32_t> random_cycle(std::size_t n, uint32_t seed) {
+  std::vector<uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+  uint64_t state = seed;
+  for (std::size_t i = n - 1; i > 0; --i) {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    std::swap(order[i], order[std::size_t(state >> 33) % i]);
+  }
+  std::vector<uint32_t> next(n);
+  for (std::size_t i = 0; i < n; ++i) next[order[i]] = order[(i + 1) % n];
+  return next;
+}
+
 }  // namespace
 
 int main() {
@@ -68,8 +96,25 @@ int main() {
   }
   double flops = 0;
   for (int round = 0; round < 3; ++round) flops = std::max(flops, flops_per_second());
+  // 256 MiB per core: far beyond the caches, as a frame's triangles and
+  // varyings are.
+  const std::size_t chain = std::size_t(64) << 20, loads = std::size_t(20) << 20;
+  std::vector<std::vector<uint32_t>> chains;
+  for (unsigned c = 0; c < cores; ++c) chains.push_back(random_cycle(chain, 17 + c));
+  double alone = 1e30, together = 1e30;
+  for (int round = 0; round < 3; ++round) {
+    alone = std::min(alone, load_latency_ns(chains[0], loads));
+    std::vector<double> each(cores);
+    std::vector<std::thread> threads;
+    for (unsigned c = 0; c < cores; ++c)
+      threads.emplace_back([&, c] { each[c] = load_latency_ns(chains[c], loads); });
+    for (auto& t : threads) t.join();
+    together = std::min(together, *std::max_element(each.begin(), each.end()));
+  }
   std::printf("memory bandwidth  %.1f GB/s on one core, %.1f GB/s on %u\n", one / 1e9, all / 1e9,
               cores);
+  std::printf("load latency      %.0f ns with one core loading, %.0f ns with %u at once\n", alone,
+              together, cores);
   std::printf("SIMD arithmetic   %.1f GFLOP/s on one core (baseline build)\n", flops / 1e9);
   return 0;
 }
