@@ -8,8 +8,17 @@ illum=$1 scene=$2 out=$3
 rm -rf "$out"
 mkdir -p "$out"
 cleanup() {
+  local status=$?
   [ -n "${viewer:-}" ] && kill "$viewer" 2>/dev/null || true
   [ -n "${xvfb:-}" ] && kill "$xvfb" 2>/dev/null || true
+  # On a failure, what the viewer and the X server said, and the captures kept in $out.
+  if [ "$status" -ne 0 ]; then
+    echo "viewer log:" >&2
+    tail -n 20 "$out/viewer.log" >&2 2>/dev/null || true
+    echo "Xvfb log:" >&2
+    tail -n 5 "$out/xvfb.log" >&2 2>/dev/null || true
+    echo "captures: $(ls "$out" | tr '\n' ' ')" >&2
+  fi
 }
 trap cleanup EXIT
 
