@@ -259,6 +259,42 @@ TEST(Gltf, MapsReadTheirOwnTextureCoordinateSets) {
   EXPECT_TRUE(differ);
 }
 
+TEST(Gltf, AMissingSecondSetReadsAsZero) {
+  // A map that reads set 1 of a mesh with only set 0 finds (0, 0) at every
+  // pixel, as glTF's default for a missing attribute: one texel's colour.
+  // With vertex colours the mesh keeps its extra varyings, without them it
+  // has none: both paths of the fragment stage.
+  Scene scene = test::scene_from(R"({"image": {"width": 40, "height": 30},
+    "ambient": [1, 1, 1],
+    "camera": {"position": [0, 2, 2], "target": [0, 0, 0]},
+    "lights": [],
+    "materials": {"m": {"model": "lambert", "kd": [0, 0, 0], "ka": [1, 1, 1]}},
+    "objects": [{"primitive": "plane", "material": "m", "transform": {"scale": 2}}]})");
+  std::vector<Rgb> ramp;
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 8; ++i) ramp.push_back({float(i) / 8, float(j) / 8, 0.5f});
+  TextureMap& map = scene.materials.back().texture;
+  map.image = std::make_shared<Texture>(8, 8, ramp);
+  map.sampler.filter = TextureFilter::nearest;
+  map.uv_set = 1;
+  const Rgb corner = map.image->sample({0, 0}, 0, map.sampler);
+  for (bool colours : {false, true}) {
+    auto mesh = std::make_shared<Mesh>(*scene.instances[0].mesh);
+    ASSERT_TRUE(mesh->uvs1.empty());
+    if (colours) mesh->colors.assign(mesh->positions.size(), Rgb{1, 1, 1});
+    scene.instances[0].mesh = mesh;
+    LinearImage image = test::render(scene);
+    int covered = 0;
+    for (const Rgb& p : image.pixels) {
+      if (p == scene.image.background) continue;
+      ++covered;
+      ASSERT_NEAR(p.x, corner.x, 1e-6f) << colours;
+      ASSERT_NEAR(p.y, corner.y, 1e-6f) << colours;
+    }
+    EXPECT_GT(covered, 200) << colours;
+  }
+}
+
 TEST(Gltf, ASecondSetIsSampledWhereTheMapSaysSo) {
   // A textured plane whose map reads set 1 renders as the same plane with
   // set 1 moved into set 0.
