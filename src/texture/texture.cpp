@@ -42,6 +42,12 @@ int floor_to_int(float x) {
 
 Texture::Texture(int width, int height, std::vector<Rgb> texels) {
   power_of_two_ = (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+  std::size_t total = 0;
+  for (int w = width, h = height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+    total += std::size_t(w) * std::size_t(h);
+    if (w == 1 && h == 1) break;
+  }
+  texels_.reserve(total);
   std::vector<Rgb> level = std::move(texels);
   for (;;) {
     levels_.push_back({width, height, texels_.size()});
