@@ -26,6 +26,9 @@ constexpr Vec2 operator+(Vec2 a, Vec2 b) {
 constexpr Vec2 operator*(Vec2 a, float s) {
   return {a.x * s, a.y * s};
 }
+constexpr Vec2 lerp(Vec2 a, Vec2 b, float t) {
+  return {a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t};
+}
 
 struct Vec3 {
   float x = 0, y = 0, z = 0;

@@ -58,11 +58,9 @@ struct ClipVertex {
 inline Varyings lerp(const Varyings& a, const Varyings& b, float t) {
   const SurfaceVaryings &sa = a.surface, &sb = b.surface;
   const ExtraVaryings &ea = a.extra, &eb = b.extra;
-  return {{lerp(sa.world_position, sb.world_position, t),
-           lerp(sa.world_normal, sb.world_normal, t),
-           {sa.uv.x + (sb.uv.x - sa.uv.x) * t, sa.uv.y + (sb.uv.y - sa.uv.y) * t}},
-          {{ea.uv1.x + (eb.uv1.x - ea.uv1.x) * t, ea.uv1.y + (eb.uv1.y - ea.uv1.y) * t},
-           lerp(ea.world_tangent, eb.world_tangent, t),
+  return {{lerp(sa.world_position, sb.world_position, t), lerp(sa.world_normal, sb.world_normal, t),
+           lerp(sa.uv, sb.uv, t)},
+          {lerp(ea.uv1, eb.uv1, t), lerp(ea.world_tangent, eb.world_tangent, t),
            lerp(ea.color, eb.color, t)}};
 }
 
