@@ -6,3 +6,7 @@ target_link_libraries(versus_llvmpipe PRIVATE illum illum_test_warnings CLI11::C
 # The roofs of the roofline estimates in docs/performance.md.
 add_executable(bench_machine machine.cpp)
 target_link_libraries(bench_machine PRIVATE illum_test_warnings Threads::Threads)
+
+# The 2-thread speed-up, frame by frame on pinned cores.
+add_executable(bench_scaling scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE illum illum_test_warnings CLI11::CLI11)
