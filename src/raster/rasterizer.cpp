@@ -74,13 +74,36 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
   tile.reset(tile_x, tile_y, setup.viewport);
   tile.triangles.clear();
   const int t = tile_y * setup.grid.tiles_x + tile_x;
-  for (const SetupChunk& chunk : setup.chunks)
-    for (uint32_t k = chunk.tile_start[t]; k < chunk.tile_start[t + 1]; ++k) {
+  const std::vector<SetupChunk>& chunks = setup.chunks;
+  // The tile's list in each chunk, and the triangles it names, are cache
+  // misses in a chain (start -> list -> triangle), met once per chunk and
+  // tile. Fetched ahead in a pipeline: the start of the list two chunks on,
+  // the head of the next chunk's list, the triangles a few places on.
+  constexpr uint32_t kTrianglesAhead = 8;
+  auto prefetch_triangle = [](const SetupTriangle& triangle) {
+    __builtin_prefetch(&triangle);
+    __builtin_prefetch(reinterpret_cast<const char*>(&triangle) + sizeof(SetupTriangle) - 1);
+  };
+  for (std::size_t c = 0; c < chunks.size(); ++c) {
+    if (c + 2 < chunks.size()) __builtin_prefetch(&chunks[c + 2].tile_start[t]);
+    if (c + 1 < chunks.size()) {
+      const SetupChunk& next = chunks[c + 1];
+      const uint32_t first = next.tile_start[t];
+      if (first < next.tile_start[t + 1]) __builtin_prefetch(&next.tile_triangles[first]);
+    }
+    const SetupChunk& chunk = chunks[c];
+    const uint32_t begin = chunk.tile_start[t], end = chunk.tile_start[t + 1];
+    for (uint32_t k = begin; k < std::min(end, begin + kTrianglesAhead); ++k)
+      prefetch_triangle(chunk.triangles[chunk.tile_triangles[k]]);
+    for (uint32_t k = begin; k < end; ++k) {
+      if (k + kTrianglesAhead < end)
+        prefetch_triangle(chunk.triangles[chunk.tile_triangles[k + kTrianglesAhead]]);
       const SetupTriangle& triangle = chunk.triangles[chunk.tile_triangles[k]];
       rasterize(triangle, uint32_t(tile.triangles.size()), tile, setup.depth_bias,
                 setup.depth_slope_bias, setup.record_slopes);
       tile.triangles.push_back({&triangle, &chunk});
     }
+  }
 }
 
 namespace {
