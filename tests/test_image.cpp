@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "illum/image.h"
+#include "resolve/resolve.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -42,6 +43,42 @@ TEST(Encoding, LinearAndSrgbImages) {
   Image8 srgb = encode(img, Encoding::srgb);
   EXPECT_EQ(srgb.at(0, 0)[0], 188);  // 0.7354 * 255 = 187.5 -> 188
   EXPECT_EQ(srgb.at(1, 0)[0], 118);  // 0.4614 * 255 = 117.6
+}
+
+// Widths whose rows start at every offset modulo 16 bytes, a tile at the
+// right edge narrower than the others, one and four samples a pixel: each
+// pixel ends up with its own sample(s), and nothing else is written.
+TEST(Resolve, TilesLandOnTheirPixelsAtEveryRowAlignment) {
+  for (int k : {1, 2})
+    for (int width : {64, 65, 66, 67, 100, 131}) {
+      SCOPED_TRACE("width " + std::to_string(width) + ", k " + std::to_string(k));
+      const int height = 3;
+      LinearImage image;
+      image.width = width;
+      image.height = height;
+      image.pixels.assign(std::size_t(width * height), Rgb{-1, -1, -1});
+      static Rgb colors[kTileSize * kTileSize];
+      auto sample = [](int sx, int sy) { return Rgb{float(sx), float(sy), float(sx * sy)}; };
+      for (int tile_x = 0; tile_x * kTileSize < width * k; ++tile_x) {
+        TileBuffer tile;
+        tile.reset(tile_x, 0, {width * k, height * k});
+        for (int y = 0; y < tile.height; ++y)
+          for (int x = 0; x < tile.width; ++x)
+            colors[y * kTileSize + x] = sample(tile.x0 + x, tile.y0 + y);
+        resolve_tile(tile, colors, k, image);
+      }
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+          Rgb expected{};
+          for (int j = 0; j < k; ++j)
+            for (int i = 0; i < k; ++i) expected += sample(x * k + i, y * k + j);
+          expected = expected * (1.0f / float(k * k));
+          const Rgb& got = image.pixels[std::size_t(y * width + x)];
+          ASSERT_EQ(got.x, expected.x) << x << "," << y;
+          ASSERT_EQ(got.y, expected.y) << x << "," << y;
+          ASSERT_EQ(got.z, expected.z) << x << "," << y;
+        }
+    }
 }
 
 TEST(Png, RoundTrip) {
