@@ -110,7 +110,9 @@ wait_frame "$before"
 settle
 shot orbited;           expect_differ moved_back orbited "left drag (orbit)"
 press r reset;          expect_same moved_back reset "r (camera reset)"
-xdotool key --window "$window" q
+# The key's press alone: the viewer closes its window on it, and a release
+# sent after would find no window (BadWindow).
+xdotool keydown --window "$window" q
 status=0
 wait "$viewer" || status=$?
 viewer=
