@@ -172,25 +172,3 @@ TEST(FillRule, BackFacesAreCulledUnlessDoubleSided) {
   EXPECT_TRUE(setup_triangle(cw, kRefs, true, kViewport, t));
   EXPECT_TRUE(t.back_facing);
 }
-
-// The threads' tile order hands out every tile exactly once, whatever the
-// tile and thread counts, with neighbouring indices a band apart.
-TEST(TileOrder, EveryTileOnceAndConsecutiveIndicesInOtherBands) {
-  for (int threads : {1, 2, 3, 4, 7})
-    for (int count : {1, 2, 5, 6, 7, 30, 510, 511}) {
-      const TileOrder order(count, threads);
-      std::vector<int> seen(std::size_t(count), 0);
-      for (std::size_t i = 0; i < order.size(); ++i) {
-        const int t = order.tile(i);
-        if (t < 0) continue;
-        ASSERT_LT(t, count);
-        ++seen[std::size_t(t)];
-      }
-      for (int t = 0; t < count; ++t) ASSERT_EQ(seen[std::size_t(t)], 1) << count << " " << threads;
-    }
-  const TileOrder two(510, 2);
-  EXPECT_EQ(two.tile(0), 0);
-  EXPECT_EQ(two.tile(1), 255);  // the second thread starts half a screen away
-  EXPECT_EQ(two.tile(2), 1);
-  EXPECT_EQ(TileOrder(510, 1).tile(1), 1);  // one thread: scan order
-}

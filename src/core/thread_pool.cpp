@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
+
 namespace illum {
 
 namespace {
@@ -17,11 +19,15 @@ void block_termination_signals() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
+// `threads` <= 0: one per hardware thread.
+int thread_count(int threads) {
+  return threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 }  // namespace
 
-ThreadPool::ThreadPool(int threads) {
-  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 1; i < threads; ++i)
+ThreadPool::ThreadPool(int threads) : shares_(std::size_t(thread_count(threads))) {
+  for (int i = 1; i < int(shares_.size()); ++i)
     workers_.emplace_back([this, i] {
       block_termination_signals();
       work(i);
@@ -37,17 +43,20 @@ ThreadPool::~ThreadPool() {
   for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::drain(const std::function<void(std::size_t, int)>* body, std::size_t count,
-                       int worker) {
-  for (;;) {
-    std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
-    if (i >= count) return;
-    try {
-      (*body)(i, worker);
-    } catch (...) {
-      std::lock_guard lock(mutex_);
-      if (!error_) error_ = std::current_exception();
-      next_.store(count, std::memory_order_relaxed);  // stop handing out work
+void ThreadPool::drain(const std::function<void(std::size_t, int)>* body, int worker) {
+  // The worker's own share first, then the others' in turn.
+  for (std::size_t k = 0; k < shares_.size(); ++k) {
+    Share& share = shares_[(std::size_t(worker) + k) % shares_.size()];
+    for (;;) {
+      std::size_t i = share.next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= share.end) break;
+      try {
+        (*body)(i, worker);
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+        for (Share& s : shares_) s.next.store(s.end, std::memory_order_relaxed);  // no more work
+      }
     }
   }
 }
@@ -56,18 +65,16 @@ void ThreadPool::work(int worker) {
   unsigned seen = 0;
   for (;;) {
     const std::function<void(std::size_t, int)>* body;
-    std::size_t count;
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
       body = body_;
-      count = count_;
       ++busy_;
     }
     // A worker that wakes after its loop has finished finds no index left.
-    drain(body, count, worker);
+    drain(body, worker);
     {
       std::lock_guard lock(mutex_);
       if (--busy_ == 0) done_.notify_all();
@@ -85,17 +92,20 @@ void ThreadPool::parallel_for(std::size_t count,
   {
     std::unique_lock lock(mutex_);
     // A worker that woke late for the previous loop must leave it before the
-    // counter is reset.
+    // counters are reset.
     done_.wait(lock, [&] { return busy_ == 0; });
     body_ = &body;
-    count_ = count;
-    next_.store(0, std::memory_order_relaxed);
+    const std::size_t n = shares_.size();
+    for (std::size_t w = 0; w < n; ++w) {
+      shares_[w].next.store(count * w / n, std::memory_order_relaxed);
+      shares_[w].end = count * (w + 1) / n;
+    }
     error_ = nullptr;
     ++generation_;
     ++busy_;  // the calling thread
   }
   wake_.notify_all();
-  drain(&body, count, 0);
+  drain(&body, 0);
   std::exception_ptr error;
   {
     std::unique_lock lock(mutex_);

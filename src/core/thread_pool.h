@@ -1,6 +1,12 @@
-// A fixed set of worker threads that run parallel loops. Work items are
-// handed out by an atomic counter, so which thread runs which item varies;
-// every stage is written so that the result does not depend on it.
+// A fixed set of worker threads that run parallel loops. Each thread starts
+// on its own share of a loop's indices, the w-th of size() consecutive runs,
+// taking them in order, and a thread done with its share helps with the
+// others'. A thread's items are then neighbours: a stage reads what an
+// earlier stage wrote for the same items mostly from its own cache, a
+// thread's next screen tile shares the triangles across their border, and
+// the tiles in flight at once are a share apart, sharing no lines. Which
+// thread runs which item still varies; every stage is written so that the
+// result does not depend on it.
 #pragma once
 
 #include <atomic>
@@ -28,15 +34,19 @@ class ThreadPool {
   void parallel_for(std::size_t count, const std::function<void(std::size_t, int)>& body);
 
  private:
+  // Indices [next, end) not yet handed out; a cache line each.
+  struct alignas(64) Share {
+    std::atomic<std::size_t> next{0};
+    std::size_t end = 0;
+  };
   void work(int worker);
-  void drain(const std::function<void(std::size_t, int)>* body, std::size_t count, int worker);
+  void drain(const std::function<void(std::size_t, int)>* body, int worker);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   const std::function<void(std::size_t, int)>* body_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
+  std::vector<Share> shares_;  // one per thread
   int busy_ = 0;
   unsigned generation_ = 0;
   bool stop_ = false;

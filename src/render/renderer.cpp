@@ -106,10 +106,8 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   image.pixels.resize(std::size_t(width) * std::size_t(height));
   std::vector<std::size_t>& visible = memory_->visible;
   visible.assign(std::size_t(setup.grid.count()), 0);
-  const TileOrder order(setup.grid.count(), pool_->size());
-  pool_->parallel_for(order.size(), [&](std::size_t i, int worker) {
-    const int t = order.tile(i);
-    if (t < 0) return;
+  pool_->parallel_for(std::size_t(setup.grid.count()), [&](std::size_t i, int worker) {
+    const int t = int(i);
     TileScratch& s = *memory_->tiles[std::size_t(worker)];
     const int tx = t % setup.grid.tiles_x, ty = t / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);

@@ -24,24 +24,6 @@ struct TileGrid {
   int count() const { return tiles_x * tiles_y; }
 };
 
-// The order in which the threads take a frame's tiles: the tiles cut into one
-// band per thread, each band in scan order, the bands interleaved. Tiles in
-// flight at once are then a band apart rather than neighbours, which share
-// cache lines (triangles binned to both and their vertices, texels, the
-// image's rows at the seam) that two cores would pass back and forth.
-struct TileOrder {
-  int count = 0, bands = 1, per_band = 0;
-  TileOrder(int tile_count, int threads)
-      : count(tile_count), bands(std::max(1, threads)), per_band((count + bands - 1) / bands) {}
-  // Indices to hand out, [0, size()); a few past the last band's end are no tile.
-  std::size_t size() const { return std::size_t(per_band) * std::size_t(bands); }
-  // The tile of index i, or -1.
-  int tile(std::size_t i) const {
-    const int t = int(i % std::size_t(bands)) * per_band + int(i / std::size_t(bands));
-    return t < count ? t : -1;
-  }
-};
-
 // A cache line of its own: chunks are built side by side by different threads,
 // whose push_backs would otherwise share the lines of the vectors' ends.
 struct alignas(64) SetupChunk {

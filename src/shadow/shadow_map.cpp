@@ -307,10 +307,8 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));
       view.slope.resize(view.depth.size());
-      const TileOrder order(setup.grid.count(), pool.size());
-      pool.parallel_for(order.size(), [&](std::size_t i, int worker) {
-        const int t = order.tile(i);
-        if (t < 0) return;
+      pool.parallel_for(std::size_t(setup.grid.count()), [&](std::size_t i, int worker) {
+        const int t = int(i);
         TileBuffer& tile = *memory_->tiles[std::size_t(worker)];
         rasterize_tile(setup, t % setup.grid.tiles_x, t / setup.grid.tiles_x, tile);
         for (int y = 0; y < tile.height; ++y) {
