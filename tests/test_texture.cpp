@@ -5,6 +5,7 @@
 #include <png.h>
 #include <stb_image_write.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "illum/error.h"
@@ -136,6 +137,48 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
   maps[0].footprints(uv, batch);
   EXPECT_EQ(batch.taps[3], 4);
   EXPECT_EQ(batch.taps[30], 8);
+}
+
+// Texture coordinates far beyond the texture, infinite or not a number (a
+// model's data, or a transform's) still find texels of the texture with
+// finite weights, in the lanes as one at a time. (They used to reach a
+// float-to-int conversion out of its range, and weights of inf and NaN.)
+TEST(Texture, FarAwayAndNotANumberCoordinatesFindSomeTexel) {
+  const float far[] = {1e10f, -1e10f, 3e38f, -3e38f, INFINITY, -INFINITY, NAN};
+  for (auto [w, h] : {std::pair{16, 8}, std::pair{12, 8}})
+    for (WrapMode wrap : {WrapMode::repeat, WrapMode::clamp, WrapMode::mirror})
+      for (TextureFilter filter :
+           {TextureFilter::nearest, TextureFilter::bilinear, TextureFilter::trilinear}) {
+        std::vector<Rgb> texels(std::size_t(w * h));
+        for (std::size_t i = 0; i < texels.size(); ++i) texels[i] = Rgb{float(i % 7), 1, 2};
+        const TextureMap map{
+            "", std::make_shared<const Texture>(w, h, texels), Sampler{wrap, wrap, filter}, {}, 0};
+        UvLanes uv;
+        uv.count = 0;
+        for (float u : far)
+          for (float v : {0.5f, far[0], far[6]}) {
+            uv.u[uv.count] = u;
+            uv.v[uv.count] = v;
+            uv.du_dx[uv.count] = uv.dv_dx[uv.count] = uv.du_dy[uv.count] = uv.dv_dy[uv.count] = 0;
+            ++uv.count;
+          }
+        FootprintLanes batch;
+        map.footprints(uv, batch);
+        const std::size_t texel_count = map.image->texels().size();
+        for (int i = 0; i < uv.count; ++i) {
+          SCOPED_TRACE(std::to_string(uv.u[i]) + ", " + std::to_string(uv.v[i]));
+          const TexelFootprint one = map.footprint({uv.u[i], uv.v[i]}, {}, {});
+          ASSERT_EQ(batch.taps[i], one.taps);
+          for (int k = 0; k < one.taps; ++k) {
+            ASSERT_LT(one.texel[k], texel_count);
+            ASSERT_EQ(batch.texel[k][i], one.texel[k]);
+          }
+          const Rgb colour = map.image->gather(one);
+          EXPECT_GE(colour.x, 0);
+          EXPECT_LE(colour.x, 6);
+          EXPECT_FLOAT_EQ(colour.y, 1);
+        }
+      }
 }
 
 TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {

@@ -31,8 +31,17 @@ int wrap_index(int i, int n, WrapMode mode) {
   return 0;
 }
 
-// floor(x) as an int: a truncation corrected below zero, without the
-// baseline build's many-instruction floorf.
+// A texel coordinate held within +-2^30 (NaN to 2^30), where floor_to_int
+// is defined: that far out a float has no fraction left, so which texel a
+// coordinate from beyond finds says nothing either way, but it must be a
+// texel, with finite weights.
+float held(float x) {
+  constexpr float kLimit = float(1 << 30);
+  return x < kLimit ? (x > -kLimit ? x : -kLimit) : kLimit;
+}
+
+// floor(x) as an int, for |x| <= 2^30: a truncation corrected below zero,
+// without the baseline build's many-instruction floorf.
 int floor_to_int(float x) {
   const int i = int(x);
   return i - (x < float(i) ? 1 : 0);
@@ -74,8 +83,9 @@ Texture::Texture(int width, int height, std::vector<Rgb> texels) {
 void Texture::add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootprint& f) const {
   const Level& l = levels_[std::size_t(level)];
   // v runs up the image, rows down it.
-  const int i = wrap_index(floor_to_int(uv.x * float(l.width)), l.width, sampler.wrap_u);
-  const int j = wrap_index(floor_to_int((1 - uv.y) * float(l.height)), l.height, sampler.wrap_v);
+  const int i = wrap_index(floor_to_int(held(uv.x * float(l.width))), l.width, sampler.wrap_u);
+  const int j =
+      wrap_index(floor_to_int(held((1 - uv.y) * float(l.height))), l.height, sampler.wrap_v);
   f.texel[f.taps] = uint32_t(l.first) + uint32_t(j) * uint32_t(l.width) + uint32_t(i);
   f.weight[f.taps++] = 1;
 }
@@ -83,7 +93,7 @@ void Texture::add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootp
 void Texture::add_bilinear(int level, Vec2 uv, const Sampler& sampler, float weight,
                            TexelFootprint& f) const {
   const Level& l = levels_[std::size_t(level)];
-  float x = uv.x * float(l.width) - 0.5f, y = (1 - uv.y) * float(l.height) - 0.5f;
+  const float x = held(uv.x * float(l.width) - 0.5f), y = held((1 - uv.y) * float(l.height) - 0.5f);
   const int i0 = floor_to_int(x), j0 = floor_to_int(y);
   const float a = x - float(i0), b = y - float(j0);
   // The second texel of each pair: under repeat, the one after the first
@@ -195,7 +205,8 @@ void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sam
   const int top_level = int(levels_.size()) - 1;
   auto bilinear = [&](int i, int level, float weight, int tap) {
     const LevelShape l = shape[level];
-    const float x = uv.u[i] * float(l.width) - 0.5f, y = (1 - uv.v[i]) * float(l.height) - 0.5f;
+    const float x = held(uv.u[i] * float(l.width) - 0.5f),
+                y = held((1 - uv.v[i]) * float(l.height) - 0.5f);
     const int i0 = floor_to_int(x), j0 = floor_to_int(y);
     const float a = x - float(i0), b = y - float(j0);
     // wrap_index's mask, and the next texel wrapped.
