@@ -3,6 +3,10 @@
 # times: optimized with warnings as errors, under AddressSanitizer +
 # UndefinedBehaviorSanitizer, and under ThreadSanitizer; then the fuzz
 # targets: their regression inputs, and FUZZ_SECONDS (60) of fuzzing each.
+# (The tsan test preset sets LP_NUM_THREADS=0: the tests' GL oracle, Mesa's
+# llvmpipe, then rasterizes on the calling thread. Its own worker threads
+# race in Mesa's teardown, a mutex destroyed while a worker holds it, which
+# ThreadSanitizer reported once in CI; illum's threads are all still there.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
