@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 
 #include "illum/error.h"
@@ -31,13 +32,26 @@ int wrap_index(int i, int n, WrapMode mode) {
   return 0;
 }
 
-// A texel coordinate held within +-2^30 (NaN to 2^30), where floor_to_int
+// A texel coordinate held within +-2^30 (NaN to -2^30), where floor_to_int
 // is defined: that far out a float has no fraction left, so which texel a
 // coordinate from beyond finds says nothing either way, but it must be a
-// texel, with finite weights.
+// texel, with finite weights. (A max, then a min: one instruction each.)
 float held(float x) {
   constexpr float kLimit = float(1 << 30);
-  return x < kLimit ? (x > -kLimit ? x : -kLimit) : kLimit;
+  x = x > -kLimit ? x : -kLimit;
+  return x < kLimit ? x : kLimit;
+}
+
+// Whether |u| and |v| are under `reach` in every lane, a NaN never: on the
+// floats' bits (sign cleared, an order-keeping integer), a loop the compiler
+// vectorizes.
+bool within(const UvLanes& uv, float reach) {
+  const int32_t limit = std::bit_cast<int32_t>(reach);
+  int32_t outside = 0;
+  for (int i = 0; i < uv.count; ++i)
+    outside |= int32_t((std::bit_cast<int32_t>(uv.u[i]) & 0x7fffffff) >= limit) |
+               int32_t((std::bit_cast<int32_t>(uv.v[i]) & 0x7fffffff) >= limit);
+  return outside == 0;
 }
 
 // floor(x) as an int, for |x| <= 2^30: a truncation corrected below zero,
@@ -177,8 +191,12 @@ void Texture::lods(const UvLanes& uv, float* out) const {
 
 void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sampler,
                          FootprintLanes& out) const {
+  // The lanes skip held(): they are taken only when no coordinate needs it
+  // (|u|, |v| < 2^29 / the longer side keeps |x|, |y| under 2^30).
   const bool lanes = power_of_two_ && sampler.wrap_u == WrapMode::repeat &&
-                     sampler.wrap_v == WrapMode::repeat && sampler.filter != TextureFilter::nearest;
+                     sampler.wrap_v == WrapMode::repeat &&
+                     sampler.filter != TextureFilter::nearest &&
+                     within(uv, float(1 << 29) / float(std::max(width(), height())));
   if (!lanes) {
     for (int i = 0; i < uv.count; ++i) {
       const TexelFootprint f = footprint({uv.u[i], uv.v[i]}, lod[i], sampler);
@@ -205,8 +223,7 @@ void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sam
   const int top_level = int(levels_.size()) - 1;
   auto bilinear = [&](int i, int level, float weight, int tap) {
     const LevelShape l = shape[level];
-    const float x = held(uv.u[i] * float(l.width) - 0.5f),
-                y = held((1 - uv.v[i]) * float(l.height) - 0.5f);
+    const float x = uv.u[i] * float(l.width) - 0.5f, y = (1 - uv.v[i]) * float(l.height) - 0.5f;
     const int i0 = floor_to_int(x), j0 = floor_to_int(y);
     const float a = x - float(i0), b = y - float(j0);
     // wrap_index's mask, and the next texel wrapped.
