@@ -3,12 +3,13 @@
 // On this virtual machine one core at a time is often slowed, by a third for
 // seconds, by whatever else its host runs (docs/performance.md). A 1-thread
 // run then measures whichever core it lands on, and runs minutes apart see
-// different machines. So the three ways to render a frame alternate frame by
-// frame in one process: 1 thread pinned to the first core, 1 thread pinned
-// to the second, 2 threads. Each round of three frames sees nearly the same
-// machine (a round takes 6 frames, see measure()), and its speed-up is 2 threads' throughput over
-// the mean of the two cores' own, 2 / (t2 (1/t0 + 1/t1)): t1T / t2 when the cores are equal, and 2
-// exactly when the second thread adds a whole core's work.
+// different machines. So the three ways to render a frame alternate in one
+// process: 1 thread pinned to the first core, 1 thread pinned to the second,
+// 2 threads, each timed frame after an untimed one on the same cores. A
+// round of the three sees nearly the same machine, and its speed-up is 2
+// threads' throughput over the mean of the two cores' own,
+// 2 / (t2 (1/t0 + 1/t1)): t1 / t2 when the cores are equal, and 2 exactly
+// when the second thread adds a whole core's work.
 #include <pthread.h>
 #include <sched.h>
 
