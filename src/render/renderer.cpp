@@ -106,10 +106,9 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   image.pixels.resize(std::size_t(width) * std::size_t(height));
   std::vector<std::size_t>& visible = memory_->visible;
   visible.assign(std::size_t(setup.grid.count()), 0);
-  pool_->parallel_for(std::size_t(setup.grid.count()), [&](std::size_t i, int worker) {
-    const int t = int(i);
+  pool_->parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
     TileScratch& s = *memory_->tiles[std::size_t(worker)];
-    const int tx = t % setup.grid.tiles_x, ty = t / setup.grid.tiles_x;
+    int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);
     shade_tile(frame, draws, s.tile, s.shading, s.colors);
     resolve_tile(s.tile, s.colors, frame.samples_per_side, image);
@@ -119,7 +118,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
       for (int y = 0; y < s.tile.height; ++y)
         for (int x = 0; x < s.tile.width; ++x)
           covered += s.tile.triangle[y * kTileSize + x] != kNoTriangle;
-      visible[std::size_t(t)] = covered;
+      visible[t] = covered;
     }
   });
 

@@ -6,7 +6,6 @@
 // submission order whatever thread built which chunk.
 #pragma once
 
-#include <algorithm>
 #include <vector>
 
 #include "clip/clip.h"

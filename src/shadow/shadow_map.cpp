@@ -307,10 +307,9 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));
       view.slope.resize(view.depth.size());
-      pool.parallel_for(std::size_t(setup.grid.count()), [&](std::size_t i, int worker) {
-        const int t = int(i);
+      pool.parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
         TileBuffer& tile = *memory_->tiles[std::size_t(worker)];
-        rasterize_tile(setup, t % setup.grid.tiles_x, t / setup.grid.tiles_x, tile);
+        rasterize_tile(setup, int(t) % setup.grid.tiles_x, int(t) / setup.grid.tiles_x, tile);
         for (int y = 0; y < tile.height; ++y) {
           std::size_t row = std::size_t(tile.y0 + y) * std::size_t(res) + std::size_t(tile.x0);
           std::copy_n(&tile.depth[y * kTileSize], tile.width, &view.depth[row]);
