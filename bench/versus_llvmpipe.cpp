@@ -333,20 +333,9 @@ class LlvmpipeScene {
 
   Program make_program(const Material& m) {
     std::string lighting = test::lighting_glsl();
-    int model = std::visit(
-        [](const auto& brdf) {
-          using T = std::decay_t<decltype(brdf)>;
-          return std::is_same_v<T, CookTorrance> ? 3
-                 : std::is_same_v<T, Lambert>    ? 0
-                 : std::is_same_v<T, Phong>      ? 1
-                                                 : 2;
-        },
-        m.brdf);
+    const int model = test::model_kind(m.brdf);
     std::vector<int> types, shadow_index(frame_.lights.size(), -1);
-    for (const Light& l : frame_.lights)
-      types.push_back(std::holds_alternative<DirectionalLight>(l.kind) ? 0
-                      : std::holds_alternative<PointLight>(l.kind)     ? 1
-                                                                       : 2);
+    for (const Light& l : frame_.lights) types.push_back(test::light_type(l));
     for (std::size_t k = 0; k < shadows_.size(); ++k) shadow_index[shadows_[k].light] = int(k);
     const int shading = frame_.shading == ShadingModel::flat      ? 0
                         : frame_.shading == ShadingModel::gouraud ? 1

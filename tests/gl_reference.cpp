@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/overloaded.h"
+
 namespace illum::test {
 
 namespace {
@@ -312,53 +314,64 @@ std::string at(const char* name, std::size_t i) {
 
 }  // namespace
 
+// The lighting GLSL's model_kind: which reflection model, by the order of
+// its branches.
+int model_kind(const Brdf& brdf) {
+  return std::visit(
+      Overloaded{[](const Lambert&) { return 0; }, [](const Phong&) { return 1; },
+                 [](const BlinnPhong&) { return 2; }, [](const CookTorrance&) { return 3; }},
+      brdf);
+}
+
 void set_material_uniforms(GLuint p, const Material& m) {
   uniform3(p, "ka", m.ka);
-  std::visit(
-      [&](const auto& brdf) {
-        using T = std::decay_t<decltype(brdf)>;
-        if constexpr (std::is_same_v<T, CookTorrance>) {
-          uniformi(p, "model_kind", 3);
-          uniform3(p, "base_color", brdf.base_color);
-          uniform1(p, "alpha", brdf.alpha);
-          uniform1(p, "metallic", brdf.metallic);
-        } else if constexpr (std::is_same_v<T, Lambert>) {
-          uniformi(p, "model_kind", 0);
-          uniform3(p, "kd", brdf.kd);
-          uniform3(p, "ks", {});
-        } else {
-          uniformi(p, "model_kind", std::is_same_v<T, Phong> ? 1 : 2);
-          uniform3(p, "kd", brdf.kd);
-          uniform3(p, "ks", brdf.ks);
-          uniform1(p, "shininess", brdf.shininess);
-        }
-      },
-      m.brdf);
+  uniformi(p, "model_kind", model_kind(m.brdf));
+  auto phong_type = [&](Rgb kd, Rgb ks, float shininess) {
+    uniform3(p, "kd", kd);
+    uniform3(p, "ks", ks);
+    uniform1(p, "shininess", shininess);
+  };
+  std::visit(Overloaded{[&](const Lambert& b) { phong_type(b.kd, {}, 0); },
+                        [&](const Phong& b) { phong_type(b.kd, b.ks, b.shininess); },
+                        [&](const BlinnPhong& b) { phong_type(b.kd, b.ks, b.shininess); },
+                        [&](const CookTorrance& b) {
+                          uniform3(p, "base_color", b.base_color);
+                          uniform1(p, "alpha", b.alpha);
+                          uniform1(p, "metallic", b.metallic);
+                        }},
+             m.brdf);
+}
+
+OpenGlLight opengl_light(const Light& light) {
+  std::optional<OpenGlLight> gl = light.opengl();
+  if (!gl)
+    throw std::runtime_error("OpenGL 1.x has no light like the " + std::string(light.type()));
+  return *gl;
+}
+
+int light_type(const Light& light) {
+  const OpenGlLight gl = opengl_light(light);
+  return gl.is_directional() ? 0 : gl.is_spot() ? 2 : 1;
 }
 
 void set_light_uniforms(GLuint p, const std::vector<Light>& lights) {
   uniformi(p, "light_count", int(lights.size()));
   for (std::size_t i = 0; i < lights.size(); ++i) {
-    std::visit(
-        [&](const auto& l) {
-          using T = std::decay_t<decltype(l)>;
-          uniform3(p, at("light_radiance", i).c_str(), l.radiance);
-          if constexpr (std::is_same_v<T, DirectionalLight>) {
-            uniformi(p, at("light_type", i).c_str(), 0);
-            uniform3(p, at("light_vector", i).c_str(), l.to_light);
-          } else {
-            uniformi(p, at("light_type", i).c_str(), std::is_same_v<T, PointLight> ? 1 : 2);
-            uniform3(p, at("light_position", i).c_str(), l.position);
-            uniform3(p, at("light_attenuation", i).c_str(),
-                     {l.attenuation.constant, l.attenuation.linear, l.attenuation.quadratic});
-            if constexpr (std::is_same_v<T, SpotLight>) {
-              uniform3(p, at("light_vector", i).c_str(), l.axis);
-              uniform1(p, at("light_cos_cutoff", i).c_str(), l.cos_cutoff);
-              uniform1(p, at("light_exponent", i).c_str(), l.exponent);
-            }
-          }
-        },
-        lights[i].kind);
+    const OpenGlLight gl = opengl_light(lights[i]);
+    uniform3(p, at("light_radiance", i).c_str(), lights[i].radiance());
+    uniformi(p, at("light_type", i).c_str(), light_type(lights[i]));
+    if (gl.is_directional()) {
+      uniform3(p, at("light_vector", i).c_str(), gl.position.xyz());
+      continue;
+    }
+    uniform3(p, at("light_position", i).c_str(), gl.position.xyz());
+    uniform3(p, at("light_attenuation", i).c_str(),
+             {gl.attenuation.constant, gl.attenuation.linear, gl.attenuation.quadratic});
+    if (gl.is_spot()) {
+      uniform3(p, at("light_vector", i).c_str(), gl.spot_direction);
+      uniform1(p, at("light_cos_cutoff", i).c_str(), gl.spot_cos_cutoff);
+      uniform1(p, at("light_exponent", i).c_str(), gl.spot_exponent);
+    }
   }
 }
 
@@ -378,50 +391,41 @@ void set_fixed_function_lights(const Scene& scene, const std::vector<Light>& lig
     GLenum id = GL_LIGHT0 + GLenum(i);
     glEnable(id);
     glLightfv(id, GL_AMBIENT, black);
-    std::visit(
-        [&](const auto& l) {
-          using T = std::decay_t<decltype(l)>;
-          const float color[4] = {l.radiance.x, l.radiance.y, l.radiance.z, 1};
-          glLightfv(id, GL_DIFFUSE, color);
-          glLightfv(id, GL_SPECULAR, color);
-          if constexpr (std::is_same_v<T, DirectionalLight>) {
-            const float position[4] = {l.to_light.x, l.to_light.y, l.to_light.z, 0};
-            glLightfv(id, GL_POSITION, position);
-          } else {
-            const float position[4] = {l.position.x, l.position.y, l.position.z, 1};
-            glLightfv(id, GL_POSITION, position);
-            glLightf(id, GL_CONSTANT_ATTENUATION, l.attenuation.constant);
-            glLightf(id, GL_LINEAR_ATTENUATION, l.attenuation.linear);
-            glLightf(id, GL_QUADRATIC_ATTENUATION, l.attenuation.quadratic);
-            if constexpr (std::is_same_v<T, SpotLight>) {
-              const float axis[3] = {l.axis.x, l.axis.y, l.axis.z};
-              glLightfv(id, GL_SPOT_DIRECTION, axis);
-              glLightf(id, GL_SPOT_CUTOFF, float(std::acos(double(l.cos_cutoff)) * 180 / M_PI));
-              glLightf(id, GL_SPOT_EXPONENT, l.exponent);
-            }
-          }
-        },
-        lights[i].kind);
+    const OpenGlLight gl = opengl_light(lights[i]);
+    const Rgb radiance = lights[i].radiance();
+    const float color[4] = {radiance.x, radiance.y, radiance.z, 1};
+    glLightfv(id, GL_DIFFUSE, color);
+    glLightfv(id, GL_SPECULAR, color);
+    const float position[4] = {gl.position.x, gl.position.y, gl.position.z, gl.position.w};
+    glLightfv(id, GL_POSITION, position);
+    if (gl.is_directional()) continue;
+    glLightf(id, GL_CONSTANT_ATTENUATION, gl.attenuation.constant);
+    glLightf(id, GL_LINEAR_ATTENUATION, gl.attenuation.linear);
+    glLightf(id, GL_QUADRATIC_ATTENUATION, gl.attenuation.quadratic);
+    if (gl.is_spot()) {
+      const float axis[3] = {gl.spot_direction.x, gl.spot_direction.y, gl.spot_direction.z};
+      glLightfv(id, GL_SPOT_DIRECTION, axis);
+      glLightf(id, GL_SPOT_CUTOFF, gl.spot_cutoff);
+      glLightf(id, GL_SPOT_EXPONENT, gl.spot_exponent);
+    }
   }
 }
 
 void set_fixed_function_material(const Material& m) {
   Rgb kd{}, ks{};
   float shininess = 0;
-  std::visit(
-      [&](const auto& brdf) {
-        using T = std::decay_t<decltype(brdf)>;
-        if constexpr (std::is_same_v<T, BlinnPhong>) {
-          kd = brdf.kd;
-          ks = brdf.ks;
-          shininess = brdf.shininess;
-        } else if constexpr (std::is_same_v<T, Lambert>) {
-          kd = brdf.kd;
-        } else {
-          throw std::runtime_error("fixed-function OpenGL has only Blinn-Phong and Lambert");
-        }
-      },
-      m.brdf);
+  auto no_fixed_function = [](const auto&) {
+    throw std::runtime_error("fixed-function OpenGL has only Blinn-Phong and Lambert");
+  };
+  std::visit(Overloaded{[&](const BlinnPhong& b) {
+                          kd = b.kd;
+                          ks = b.ks;
+                          shininess = b.shininess;
+                        },
+                        [&](const Lambert& b) { kd = b.kd; },
+                        [&](const Phong& b) { no_fixed_function(b); },
+                        [&](const CookTorrance& b) { no_fixed_function(b); }},
+             m.brdf);
   const float a[4] = {m.ka.x, m.ka.y, m.ka.z, 1}, d[4] = {kd.x, kd.y, kd.z, 1},
               s[4] = {ks.x, ks.y, ks.z, 1}, e[4] = {0, 0, 0, 1};
   glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, a);

@@ -59,6 +59,11 @@ void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& setting
                        unsigned program);
 // Sets the uniforms `lighting` reads of a material and of the lights (at
 // most 8), in the program in use.
+// The lighting GLSL's model_kind of a reflection model and light_type of a
+// light (0 directional, 1 point, 2 spot, by its OpenGL parameters; a light
+// that OpenGL 1.x cannot express throws).
+int model_kind(const Brdf& brdf);
+int light_type(const Light& light);
 void set_material_uniforms(unsigned program, const Material& material);
 void set_light_uniforms(unsigned program, const std::vector<Light>& lights);
 

@@ -51,8 +51,7 @@ bool fixed_function_applies(const Scene& s) {
   }
   if (s.lights)
     for (const Light& l : *s.lights)
-      if (const auto* spot = std::get_if<SpotLight>(&l.kind))
-        if (spot->exponent > 128) return false;
+      if (std::optional<OpenGlLight> gl = l.opengl(); !gl || gl->spot_exponent > 128) return false;
   return true;
 }
 

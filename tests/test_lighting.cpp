@@ -2,6 +2,7 @@
 // hand from the spec and the lecture.
 #include <gtest/gtest.h>
 
+#include "light/incident_lanes.h"
 #include "shade/illumination.h"
 
 using namespace illum;
@@ -136,18 +137,21 @@ TEST(Lights, PointLightDirectionAndAttenuation) {
   PointLight light{{0, 4, 0}, {2, 2, 2}, {1, 0, 1}};
   Vec3 p[2] = {{0, 0, 0}, {3, 4, 0}};
   IncidentBatch in;
-  light.incident(VectorLanes::of(p, 2), 2, in);
+  incident_lanes(light, VectorLanes::of(p, 2), 2, in);
   EXPECT_EQ(in.to_light[0], (Vec3{0, 1, 0}));
   expect_rgb(in.arriving(0), 2.0f / 17);
   EXPECT_EQ(in.to_light[1], (Vec3{-1, 0, 0}));
   expect_rgb(in.arriving(1), 2.0f / 10);
+  // The scalar formula, which the lanes run.
+  EXPECT_EQ(light.at(p[1]).to_light, (Vec3{-1, 0, 0}));
+  EXPECT_FLOAT_EQ(light.at(p[1]).falloff, 1.0f / 10);
 }
 
 TEST(Lights, DirectionalLightIsTheSameEverywhere) {
   DirectionalLight light{{0, 1, 0}, {0.5f, 0.5f, 0.5f}};
   Vec3 p[2] = {{0, 0, 0}, {100, -40, 7}};
   IncidentBatch in;
-  light.incident(VectorLanes::of(p, 2), 2, in);
+  incident_lanes(light, VectorLanes::of(p, 2), 2, in);
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(in.to_light[i], (Vec3{0, 1, 0}));
     expect_rgb(in.arriving(i), 0.5f);
@@ -171,10 +175,10 @@ TEST(Lights, SpotCutoffAndExponent) {
   EXPECT_FLOAT_EQ(spot.falloff(spot.cos_cutoff), spot.cos_cutoff * spot.cos_cutoff);
   spot.exponent = 0;
   EXPECT_FLOAT_EQ(spot.falloff(inside), 1);  // 0^0 = 1 style: a flat cone
-  // Through incident(): a point 45 degrees off the axis is dark.
+  // Through at(), in lanes: a point 45 degrees off the axis is dark.
   Vec3 p[2] = {{0, 0, 0}, {1, 0, 0}};
   IncidentBatch in;
-  spot.incident(VectorLanes::of(p, 2), 2, in);
+  incident_lanes(spot, VectorLanes::of(p, 2), 2, in);
   expect_rgb(in.arriving(0), 1);
   expect_rgb(in.arriving(1), 0);
 }
@@ -254,10 +258,10 @@ TEST(Illumination, BatchDispatchMatchesOnePointAtATime) {
   }
 }
 
-// The batched `factors` of the Phong-type models, which the renderer uses,
+// The `factors` of the Phong-type models, which the renderer runs in lanes,
 // give what reflect() gives for one point, over directions all around
 // (lit, unlit, grazing, s + v = 0) and exponents including 0.
-TEST(LaneFactors, EqualReflectForEveryPhongTypeModel) {
+TEST(ReflectanceFactors, EqualReflectForEveryPhongTypeModel) {
   std::vector<Vec3> n, s, v;
   for (int i = 0; i < kBatchSize; ++i) {
     float a = float(i) * 0.7f, b = float(i) * 1.3f;
@@ -265,31 +269,18 @@ TEST(LaneFactors, EqualReflectForEveryPhongTypeModel) {
     s.push_back(normalize({std::cos(a), std::sin(b) * 1.5f, std::sin(a + b)}));
     v.push_back(i == 7 ? -s.back() : normalize({std::sin(b), std::cos(a) + 0.5f, std::cos(a + b)}));
   }
-  auto lanes = [](const std::vector<Vec3>& vs, int axis) {
-    std::vector<float> out;
-    for (Vec3 x : vs) out.push_back(axis == 0 ? x.x : axis == 1 ? x.y : x.z);
-    return out;
-  };
-  std::vector<float> c[9];
-  for (int k = 0; k < 3; ++k) {
-    c[k] = lanes(n, k);
-    c[3 + k] = lanes(s, k);
-    c[6 + k] = lanes(v, k);
-  }
-  const LaneInputs in{kBatchSize,  c[0].data(), c[1].data(), c[2].data(), c[3].data(),
-                      c[4].data(), c[5].data(), c[6].data(), c[7].data(), c[8].data()};
   auto check = [&](const auto& model) {
-    float diffuse[kBatchSize], specular[kBatchSize];
-    model.factors(in, diffuse, specular);
     const Reflectance tint = model.tints();
     int lit = 0;
     for (int i = 0; i < kBatchSize; ++i) {
-      Reflectance r = model.reflect(n[std::size_t(i)], s[std::size_t(i)], v[std::size_t(i)]);
-      EXPECT_NEAR((tint.diffuse * diffuse[i]).x, r.diffuse.x, 1e-6f) << i;
-      EXPECT_NEAR((tint.specular * specular[i]).y, r.specular.y,
-                  1e-5f * std::max(1.0f, r.specular.y))
+      const std::size_t k = std::size_t(i);
+      const ReflectanceFactors f = model.factors(n[k], s[k], v[k]);
+      const float diffuse = f.diffuse, specular = f.specular;
+      Reflectance r = model.reflect(n[k], s[k], v[k]);
+      EXPECT_NEAR((tint.diffuse * diffuse).x, r.diffuse.x, 1e-6f) << i;
+      EXPECT_NEAR((tint.specular * specular).y, r.specular.y, 1e-5f * std::max(1.0f, r.specular.y))
           << i;
-      lit += diffuse[i] > 0;
+      lit += diffuse > 0;
     }
     EXPECT_GT(lit, 10);
     EXPECT_LT(lit, kBatchSize);

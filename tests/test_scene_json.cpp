@@ -403,11 +403,16 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
   EXPECT_ERROR(
       with(
           R"("lights": [{"type": "spot", "position": [0, 0, 0], "direction": [0, -1, 0], "cutoff": 95}])"),
-      "lights[0].cutoff: must be in [0, 90], got 95");
+      "lights[0].cutoff: must be in (0, 90], got 95");
   EXPECT_ERROR(
       with(
           R"("lights": [{"type": "spot", "position": [0, 0, 0], "direction": [0, -1, 0], "cutoff": 0}])"),
-      "lights[0].cutoff: must be in (0, 90]");
+      "lights[0].cutoff: must be in (0, 90], got 0");
+  // One message on either side of the range, and for a value just outside it.
+  EXPECT_ERROR(
+      with(
+          R"("lights": [{"type": "spot", "position": [0, 0, 0], "direction": [0, -1, 0], "cutoff": -5}])"),
+      "lights[0].cutoff: must be in (0, 90], got -5");
   EXPECT_ERROR(with(R"("lights": [{"type": "point", "position": [0, 0, 0], "intensity": -1}])"),
                "lights[0].intensity: must be >= 0, got -1");
   EXPECT_ERROR(

@@ -5,6 +5,7 @@
 
 #include <set>
 
+#include "core/overloaded.h"
 #include "ray_tracer.h"
 #include "render/frame.h"
 #include "test_support.h"
@@ -55,18 +56,17 @@ Agreement compare_with_traced_shadows(const Scene& scene, const LinearImage& img
       test::RayTracer::Hit hit;
       if (!tracer.intersect(origin, dir, 1e30f, &hit)) continue;
       Vec3 n = dot(hit.normal, dir) > 0 ? -hit.normal : hit.normal;
-      IncidentBatch in;
-      std::visit([&](const auto& l) { l.incident(VectorLanes::of(&hit.point, 1), 1, in); },
-                 light.kind);
-      float n_dot_s = dot(n, in.to_light[0]);
-      float expected = in.arriving(0).x * n_dot_s;  // white Lambert, unshadowed
+      const Incident in = light.at(hit.point);
+      float n_dot_s = dot(n, in.to_light);
+      float expected = light.radiance().x * in.falloff * n_dot_s;  // white Lambert, unshadowed
       if (n_dot_s < 0.15f || expected < 0.05f) continue;
-      float distance = 1e30f;
-      if (const auto* p = std::get_if<PointLight>(&light.kind))
-        distance = length(p->position - hit.point);
-      if (const auto* s = std::get_if<SpotLight>(&light.kind))
-        distance = length(s->position - hit.point);
-      bool lit = !tracer.intersect(hit.point + n * 1e-3f, in.to_light[0], distance, nullptr);
+      // Where the rays start: a shadow ray stops there.
+      const float distance = std::visit(
+          Overloaded{[](const ParallelRays&) { return 1e30f; },
+                     [&](const ConeOfRays& cone) { return length(cone.apex - hit.point); },
+                     [&](const RaysFromPoint& rays) { return length(rays.position - hit.point); }},
+          light.shadow_coverage());
+      bool lit = !tracer.intersect(hit.point + n * 1e-3f, in.to_light, distance, nullptr);
       bool rendered_lit = img.at(x, y).x > 0.5f * expected;
       ++a.compared;
       a.agree += lit == rendered_lit;

@@ -102,20 +102,11 @@ ViewState initial_state(const Scene& scene, int width, int height) {
 bool press(ViewState& s, int key) {
   auto move_light = [&](float yaw, float pitch) {
     if (s.lights.empty()) return false;
-    Light& light = s.lights[std::size_t(s.selected_light)];
-    std::visit(
-        [&](auto& kind) {
-          using K = std::decay_t<decltype(kind)>;
-          if constexpr (std::is_same_v<K, DirectionalLight>) {
-            kind.to_light = normalize(tilt(rotate_about_y(kind.to_light, yaw), pitch));
-          } else {
-            Vec3 offset = tilt(rotate_about_y(kind.position - s.camera.target, yaw), pitch);
-            kind.position = s.camera.target + offset;
-            if constexpr (std::is_same_v<K, SpotLight>)
-              kind.axis = normalize(tilt(rotate_about_y(kind.axis, yaw), pitch));
-          }
-        },
-        light.kind);
+    // The light orbits the camera's target, as the camera does.
+    const Vec3 centre = s.camera.target;
+    s.lights[std::size_t(s.selected_light)].move(
+        [&](Vec3 p) { return centre + tilt(rotate_about_y(p - centre, yaw), pitch); },
+        [&](Vec3 d) { return normalize(tilt(rotate_about_y(d, yaw), pitch)); });
     return true;
   };
   switch (key) {

@@ -1,10 +1,11 @@
-#include "illum/light/directional.h"
-
+// The scene keys of a directional light (spec, "Lights").
+#include "light/light_keys.h"
 #include "scene/json_object.h"
 
 namespace illum {
 
-DirectionalLight DirectionalLight::parse(JsonObject& keys, Rgb radiance) {
+template <>
+DirectionalLight read_light<DirectionalLight>(JsonObject& keys, Rgb radiance) {
   if (!keys.has("direction")) keys.fail_here("a directional light needs a direction");
   Vec3 direction = keys.vec3("direction", {});
   if (dot(direction, direction) == 0) keys.fail("direction", "must not be the zero vector");

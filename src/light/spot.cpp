@@ -1,11 +1,31 @@
-#include "illum/light/spot.h"
+// The scene keys of a spot light (spec, "Lights"; inner_cutoff is an
+// extension, glTF KHR_lights_punctual's innerConeAngle).
+#include <cmath>
+#include <cstdio>
 
-#include "light/attenuation.h"
+#include "light/light_keys.h"
 #include "scene/json_object.h"
 
 namespace illum {
 
-SpotLight SpotLight::parse(JsonObject& keys, Rgb radiance) {
+namespace {
+
+// The cone's half angle, in (0, 90] degrees: one message whichever side it
+// leaves by, in the form of JsonObject::number's range messages.
+float cutoff_degrees(JsonObject& keys) {
+  const float degrees = keys.number("cutoff", 45);
+  if (!(degrees > 0 && degrees <= 90)) {
+    char message[64];
+    std::snprintf(message, sizeof message, "must be in (0, 90], got %g", double(degrees));
+    keys.fail("cutoff", message);
+  }
+  return degrees;
+}
+
+}  // namespace
+
+template <>
+SpotLight read_light<SpotLight>(JsonObject& keys, Rgb radiance) {
   if (!keys.has("position")) keys.fail_here("a spot light needs a position");
   if (!keys.has("direction")) keys.fail_here("a spot light needs a direction");
   SpotLight light;
@@ -14,9 +34,8 @@ SpotLight SpotLight::parse(JsonObject& keys, Rgb radiance) {
   if (dot(direction, direction) == 0) keys.fail("direction", "must not be the zero vector");
   light.axis = normalize(direction);
   light.radiance = radiance;
-  light.attenuation = parse_attenuation(keys);
-  float cutoff = keys.number("cutoff", 45, 0, 90);
-  if (cutoff <= 0) keys.fail("cutoff", "must be in (0, 90]");
+  light.attenuation = read_attenuation(keys);
+  const float cutoff = cutoff_degrees(keys);
   light.cos_cutoff = std::cos(radians(cutoff));
   light.exponent = keys.number("exponent", 0, 0);
   if (keys.has("inner_cutoff")) {

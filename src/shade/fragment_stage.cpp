@@ -159,12 +159,12 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
       frame.shading == ShadingModel::phong && (material.bump || material.normal_map);
   const bool vertex_colors =
       frame.shading != ShadingModel::gouraud && !draw.instance->mesh->colors.empty();
-  // A textured Cook-Torrance material is evaluated per pixel with its texels
-  // (the base colour tints metals' F0 too); elsewhere texels scale the parts.
-  const bool per_pixel_brdf = frame.shading == ShadingModel::phong &&
-                              std::holds_alternative<CookTorrance>(material.brdf) &&
+  // A textured material whose model takes texels (Cook-Torrance: the base
+  // colour tints metals' F0 too) is evaluated per pixel with them; elsewhere
+  // texels scale the parts.
+  const bool per_pixel_brdf = frame.shading == ShadingModel::phong && takes_texels(material.brdf) &&
                               (material.texture || material.metallic_roughness || vertex_colors);
-  CookTorranceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
+  SurfaceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
   const bool samples_maps = material.has_colour_maps() || perturbs || per_pixel_brdf;
   // The point itself is for Phong's lighting, the shadow test and fog.
   const bool fogged = frame.fog.mode != FogMode::none;

@@ -33,7 +33,7 @@ struct ShadingScratch {
   // Flat shading's colour at the centroid, split for texturing: [0] ambient
   // and the unshadowed lights, [1 + j] shadowed light j.
   std::vector<Rgb> flat_diffuse, flat_specular;
-  CookTorranceTexels brdf_texels;  // a textured Cook-Torrance material's, per pixel
+  SurfaceTexels brdf_texels;  // for a model that takes texels (TexturedModel), per pixel
 };
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:

@@ -6,6 +6,8 @@
 #include <utility>
 #include <variant>
 
+#include "light/incident_lanes.h"
+
 // Function multi-versioning below (GCC, x86-64): what runs inside the
 // cloned function must be inlined into it to be built for each target.
 // Not under ThreadSanitizer, whose runtime is not up yet when the clones'
@@ -39,6 +41,84 @@ ILLUM_INLINE inline void visit_directly(const Variant& v, F&& f) {
   visit_directly(v, f, std::make_index_sequence<std::variant_size_v<Variant>>());
 }
 
+// One light's Incident at every point of the batch, dimmed by its lit
+// fraction where shadows give one.
+ILLUM_INLINE inline void light_up(const Light& light, std::span<const float* const> visibility,
+                                  std::size_t l, const VectorLanes& position, int n,
+                                  IncidentBatch& incident) {
+  visit_directly(light.kind,
+                 [&](const auto& kind) { incident_lanes(kind, position, n, incident); });
+  if (l < visibility.size() && visibility[l])
+    for (int i = 0; i < n; ++i) incident.falloff[i] *= visibility[l][i];
+}
+
+// The Phong family (FactoredModel): the bracket as k_d and k_s times two
+// factors, every loop in lanes.
+template <FactoredModel Model>
+ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light> lights,
+                                      const SurfaceBatch& surface, const VectorLanes& position,
+                                      LightSums& out, std::span<const float* const> visibility) {
+  const int n = surface.count;
+  VectorLanes normal, to_viewer;
+  normal.set(surface.normal, n);
+  to_viewer.set(surface.to_viewer, n);
+  SumLanes sum;
+  for (int i = 0; i < n; ++i)
+    sum.d[0][i] = sum.d[1][i] = sum.d[2][i] = sum.s[0][i] = sum.s[1][i] = sum.s[2][i] = 0;
+  const Reflectance tint = model.tints();
+  IncidentBatch incident;
+  for (std::size_t l = 0; l < lights.size(); ++l) {
+    light_up(lights[l], visibility, l, position, n, incident);
+    const VectorLanes& s = incident.to_light;
+    const Rgb d = incident.radiance * tint.diffuse, sp = incident.radiance * tint.specular;
+    for (int i = 0; i < n; ++i) {
+      const ReflectanceFactors f = model.factors(normal[i], s[i], to_viewer[i]);
+      const float wd = incident.falloff[i] * f.diffuse;
+      const float ws = incident.falloff[i] * f.specular;
+      sum.d[0][i] += d.x * wd;
+      sum.d[1][i] += d.y * wd;
+      sum.d[2][i] += d.z * wd;
+      sum.s[0][i] += sp.x * ws;
+      sum.s[1][i] += sp.y * ws;
+      sum.s[2][i] += sp.z * ws;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    out.diffuse[i] = {sum.d[0][i], sum.d[1][i], sum.d[2][i]};
+    out.specular[i] = {sum.s[0][i], sum.s[1][i], sum.s[2][i]};
+  }
+}
+
+// Any other model: reflect() point by point, with each point's texels
+// where the model takes them.
+template <class Model>
+ILLUM_INLINE inline void sum_per_point(const Model& model, std::span<const Light> lights,
+                                       const SurfaceBatch& surface, const VectorLanes& position,
+                                       LightSums& out, std::span<const float* const> visibility,
+                                       const SurfaceTexels* texels) {
+  const int n = surface.count;
+  for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
+  IncidentBatch incident;
+  for (std::size_t l = 0; l < lights.size(); ++l) {
+    light_up(lights[l], visibility, l, position, n, incident);
+    auto add = [&](const auto& at_point, int i) {
+      Reflectance r =
+          at_point.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
+      const Rgb arriving = incident.arriving(i);
+      out.diffuse[i] += arriving * r.diffuse;
+      out.specular[i] += arriving * r.specular;
+    };
+    if constexpr (TexturedModel<Model>) {
+      if (texels) {
+        for (int i = 0; i < n; ++i)
+          add(model.textured(texels->base_color[i], texels->roughness[i], texels->metallic[i]), i);
+        continue;
+      }
+    }
+    for (int i = 0; i < n; ++i) add(model, i);
+  }
+}
+
 }  // namespace
 
 // The lighting loops vectorize. With GCC on x86-64 the whole of sum_lights,
@@ -51,82 +131,20 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
                 LightSums& out, std::span<const float* const> visibility,
-                const CookTorranceTexels* texels) {
-  const int n = surface.count;
+                const SurfaceTexels* texels) {
   VectorLanes position;
-  position.set(surface.position, n);
+  position.set(surface.position, surface.count);
   visit_directly(brdf, [&](const auto& model) ILLUM_INLINE {
-    IncidentBatch incident;
-    auto light_up = [&](std::size_t l) ILLUM_INLINE {
-      visit_directly(lights[l].kind,
-                     [&](const auto& kind) { kind.incident(position, n, incident); });
-      if (l < visibility.size() && visibility[l])
-        for (int i = 0; i < n; ++i) incident.falloff[i] *= visibility[l][i];
-    };
-    // Models with `factors` (the Phong family) run in lanes throughout:
-    // every loop below vectorizes.
-    constexpr bool lanes = requires(const LaneInputs& in, float* f) {
-      model.factors(in, f, f);
-    };
-    if constexpr (lanes) {
-      VectorLanes normal, to_viewer;
-      normal.set(surface.normal, n);
-      to_viewer.set(surface.to_viewer, n);
-      SumLanes sum;
-      for (int i = 0; i < n; ++i)
-        sum.d[0][i] = sum.d[1][i] = sum.d[2][i] = sum.s[0][i] = sum.s[1][i] = sum.s[2][i] = 0;
-      const Reflectance tint = model.tints();
-      for (std::size_t l = 0; l < lights.size(); ++l) {
-        light_up(l);
-        const VectorLanes& s = incident.to_light;
-        const LaneInputs in{n,   normal.x, normal.y,    normal.z,    s.x,
-                            s.y, s.z,      to_viewer.x, to_viewer.y, to_viewer.z};
-        float diffuse[kBatchSize], specular[kBatchSize];
-        model.factors(in, diffuse, specular);
-        const Rgb d = incident.radiance * tint.diffuse, sp = incident.radiance * tint.specular;
-        for (int i = 0; i < n; ++i) {
-          const float wd = incident.falloff[i] * diffuse[i];
-          const float ws = incident.falloff[i] * specular[i];
-          sum.d[0][i] += d.x * wd;
-          sum.d[1][i] += d.y * wd;
-          sum.d[2][i] += d.z * wd;
-          sum.s[0][i] += sp.x * ws;
-          sum.s[1][i] += sp.y * ws;
-          sum.s[2][i] += sp.z * ws;
-        }
-      }
-      for (int i = 0; i < n; ++i) {
-        out.diffuse[i] = {sum.d[0][i], sum.d[1][i], sum.d[2][i]};
-        out.specular[i] = {sum.s[0][i], sum.s[1][i], sum.s[2][i]};
-      }
-      return;
-    }
-    for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
-    for (std::size_t l = 0; l < lights.size(); ++l) {
-      light_up(l);
-      auto add = [&](const auto& at_point, int i) {
-        Reflectance r =
-            at_point.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
-        const Rgb arriving = incident.arriving(i);
-        out.diffuse[i] += arriving * r.diffuse;
-        out.specular[i] += arriving * r.specular;
-      };
-      if constexpr (std::is_same_v<std::decay_t<decltype(model)>, CookTorrance>) {
-        if (texels) {
-          for (int i = 0; i < n; ++i)
-            add(model.textured(texels->base_color[i], texels->roughness[i], texels->metallic[i]),
-                i);
-          continue;
-        }
-      }
-      for (int i = 0; i < n; ++i) add(model, i);
-    }
+    if constexpr (FactoredModel<std::decay_t<decltype(model)>>)
+      sum_factored(model, lights, surface, position, out, visibility);
+    else
+      sum_per_point(model, lights, surface, position, out, visibility, texels);
   });
 }
 
 void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
                       const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
-                      std::span<const float* const> visibility, const CookTorranceTexels* texels) {
+                      std::span<const float* const> visibility, const SurfaceTexels* texels) {
   LightSums sums;
   sum_lights(lights, material.brdf, surface, sums, visibility, texels);
   Rgb ambient_term = ambient * material.ka;

@@ -7,6 +7,7 @@
 
 #include <span>
 
+#include "core/batch.h"
 #include "illum/light.h"
 #include "illum/scene.h"
 
@@ -25,10 +26,10 @@ struct LightSums {
   BatchArray<Rgb> specular;
 };
 
-// The texels a textured Cook-Torrance material reads at each point, for
-// per-pixel evaluation (CookTorrance::textured): base colour, and the
-// metallic-roughness map's roughness (green) and metallic (blue).
-struct CookTorranceTexels {
+// The texels a textured material reads at each point, for the models that
+// vary per pixel with them (TexturedModel, illum/brdf.h): base colour, and
+// the metallic-roughness map's roughness (green) and metallic (blue).
+struct SurfaceTexels {
   BatchArray<Rgb> base_color;
   BatchArray<float> roughness;
   BatchArray<float> metallic;
@@ -37,20 +38,20 @@ struct CookTorranceTexels {
 // Dispatches once per light and once on the material's model for the whole
 // batch: no per-pixel switch on types. visibility[i], when given and not
 // null, scales light i's light at each point: its lit fraction (shadows).
-// With `texels`, a Cook-Torrance model is evaluated with each point's texels.
+// With `texels`, a TexturedModel is evaluated with each point's texels.
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
                 LightSums& out, std::span<const float* const> visibility = {},
-                const CookTorranceTexels* texels = nullptr);
+                const SurfaceTexels* texels = nullptr);
 
 // The equation split as texturing needs it (spec, "Gouraud with a texture"):
 // diffuse = I_a k_a + the lights' diffuse terms, which a texel multiplies, and
 // specular = the lights' specular terms, added after. Unclamped. With
-// `texels` (a Cook-Torrance material), they are already in both parts: the
+// `texels` (a TexturedModel), they are already in both parts: the
 // base-colour texel multiplies k_a and the model.
 void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
                       const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
                       std::span<const float* const> visibility = {},
-                      const CookTorranceTexels* texels = nullptr);
+                      const SurfaceTexels* texels = nullptr);
 
 // I for each point of the batch, unclamped.
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,

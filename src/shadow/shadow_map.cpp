@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/overloaded.h"
 #include "raster/rasterizer.h"
 #include "setup/setup_stage.h"
 #include "vertex/vertex_stage.h"
@@ -123,6 +124,73 @@ Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Ve
   return out;
 }
 
+// Parallel rays: an orthographic view along them, fitted across the rays to
+// the casters' footprint within the part of the scene the camera sees.
+void append_orthographic(Vec3 direction, const Scene& scene, const Scene::Bounds& box,
+                         const Frame& camera, int resolution, std::vector<Mat4>& out,
+                         std::vector<float>* texel_sizes) {
+  // Light space: looking along the rays from the origin.
+  Mat4 light_from_world = look_at({}, direction, any_perpendicular_up(direction));
+  Transform to_light(light_from_world);
+  Vec3 scene_lo{1e30f, 1e30f, 1e30f}, scene_hi = -scene_lo;
+  for (Vec3 c : corners(box)) {
+    Vec3 q = to_light.point(c);
+    scene_lo = min(scene_lo, q);
+    scene_hi = max(scene_hi, q);
+  }
+  // A receiver can only be shadowed where a caster lies over it along
+  // the rays, so the map need only cover the casters' footprint.
+  Scene::Bounds casters = caster_footprint(scene, to_light, -direction);
+  if (!casters.empty()) {
+    scene_lo.x = std::max(scene_lo.x, casters.lo.x);
+    scene_lo.y = std::max(scene_lo.y, casters.lo.y);
+    scene_hi.x = std::min(scene_hi.x, casters.hi.x);
+    scene_hi.y = std::min(scene_hi.y, casters.hi.y);
+  }
+  // The part of the scene the camera sees: its frustum's box in light
+  // space, cut by the scene's. Every caster along the rays is kept:
+  // depth spans the whole scene.
+  Mat4 world_from_clip;
+  Vec3 view_lo = scene_lo, view_hi = scene_hi;
+  if (invert(camera.clip_from_world, world_from_clip)) {
+    Vec3 lo{1e30f, 1e30f, 1e30f}, hi = -lo;
+    for (int i = 0; i < 8; ++i) {
+      Vec4 c =
+          world_from_clip * Vec4{i & 1 ? 1.f : -1.f, i & 2 ? 1.f : -1.f, i & 4 ? 1.f : -1.f, 1};
+      Vec3 q = to_light.point(c.xyz() / c.w);
+      lo = min(lo, q);
+      hi = max(hi, q);
+    }
+    view_lo = max(lo, scene_lo);
+    view_hi = min(hi, scene_hi);
+    if (view_lo.x >= view_hi.x || view_lo.y >= view_hi.y) {
+      view_lo = scene_lo;
+      view_hi = scene_hi;
+    }
+  }
+  float extent = std::max({view_hi.x - view_lo.x, view_hi.y - view_lo.y, 1e-4f});
+  float pad = extent * 4.0f / float(resolution);  // room for the filter kernel
+  float depth_pad = (scene_hi.z - scene_lo.z) * 0.01f + 1e-4f;
+  out.push_back(orthographic(view_lo.x - pad, view_hi.x + pad, view_lo.y - pad, view_hi.y + pad,
+                             -scene_hi.z - depth_pad, -scene_lo.z + depth_pad) *
+                light_from_world);
+  if (texel_sizes) texel_sizes->push_back((extent + 2 * pad) / float(resolution));
+}
+
+// A cone of rays: one perspective view down its axis, or a cube when it is
+// wider than one view can reach.
+void append_cone(const ConeOfRays& cone, const Scene::Bounds& box, int resolution,
+                 std::vector<Mat4>& out, std::vector<float>* texel_sizes) {
+  float cutoff = std::acos(std::clamp(cone.cos_half_angle, -1.0f, 1.0f)) * 180 / kPi;
+  if (cutoff > kWidestSpotMap) return append_cube(cone.apex, box, resolution, out, texel_sizes);
+  float near, far;
+  depth_range(cone.apex, box, near, far);
+  float half = std::atan(std::tan(radians(cutoff)) * (1.0f + 4.0f / float(resolution)));
+  out.push_back(perspective(2 * half * 180 / kPi, 1, near, far) *
+                look_at(cone.apex, cone.apex + cone.axis, any_perpendicular_up(cone.axis)));
+  if (texel_sizes) texel_sizes->push_back(2 * std::tan(half) / float(resolution));
+}
+
 }  // namespace
 
 std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
@@ -131,74 +199,16 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
   std::vector<Mat4> out;
   const int resolution = light.shadow->resolution;
   std::visit(
-      [&](const auto& l) {
-        using T = std::decay_t<decltype(l)>;
-        if constexpr (std::is_same_v<T, DirectionalLight>) {
-          // Light space: looking along the rays from the origin.
-          Vec3 forward = -l.to_light;
-          Mat4 light_from_world = look_at({}, forward, any_perpendicular_up(forward));
-          Transform to_light(light_from_world);
-          Vec3 scene_lo{1e30f, 1e30f, 1e30f}, scene_hi = -scene_lo;
-          for (Vec3 c : corners(box)) {
-            Vec3 q = to_light.point(c);
-            scene_lo = min(scene_lo, q);
-            scene_hi = max(scene_hi, q);
-          }
-          // A receiver can only be shadowed where a caster lies over it along
-          // the rays, so the map need only cover the casters' footprint.
-          Scene::Bounds casters = caster_footprint(scene, to_light, l.to_light);
-          if (!casters.empty()) {
-            scene_lo.x = std::max(scene_lo.x, casters.lo.x);
-            scene_lo.y = std::max(scene_lo.y, casters.lo.y);
-            scene_hi.x = std::min(scene_hi.x, casters.hi.x);
-            scene_hi.y = std::min(scene_hi.y, casters.hi.y);
-          }
-          // The part of the scene the camera sees: its frustum's box in light
-          // space, cut by the scene's. Every caster along the rays is kept:
-          // depth spans the whole scene.
-          Mat4 world_from_clip;
-          Vec3 view_lo = scene_lo, view_hi = scene_hi;
-          if (invert(camera.clip_from_world, world_from_clip)) {
-            Vec3 lo{1e30f, 1e30f, 1e30f}, hi = -lo;
-            for (int i = 0; i < 8; ++i) {
-              Vec4 c = world_from_clip *
-                       Vec4{i & 1 ? 1.f : -1.f, i & 2 ? 1.f : -1.f, i & 4 ? 1.f : -1.f, 1};
-              Vec3 q = to_light.point(c.xyz() / c.w);
-              lo = min(lo, q);
-              hi = max(hi, q);
-            }
-            view_lo = max(lo, scene_lo);
-            view_hi = min(hi, scene_hi);
-            if (view_lo.x >= view_hi.x || view_lo.y >= view_hi.y) {
-              view_lo = scene_lo;
-              view_hi = scene_hi;
-            }
-          }
-          float extent = std::max({view_hi.x - view_lo.x, view_hi.y - view_lo.y, 1e-4f});
-          float pad = extent * 4.0f / float(resolution);  // room for the filter kernel
-          float depth_pad = (scene_hi.z - scene_lo.z) * 0.01f + 1e-4f;
-          out.push_back(orthographic(view_lo.x - pad, view_hi.x + pad, view_lo.y - pad,
-                                     view_hi.y + pad, -scene_hi.z - depth_pad,
-                                     -scene_lo.z + depth_pad) *
-                        light_from_world);
-          if (texel_sizes) texel_sizes->push_back((extent + 2 * pad) / float(resolution));
-        } else if constexpr (std::is_same_v<T, SpotLight>) {
-          float cutoff = std::acos(std::clamp(l.cos_cutoff, -1.0f, 1.0f)) * 180 / kPi;
-          if (cutoff > kWidestSpotMap) {
-            append_cube(l.position, box, resolution, out, texel_sizes);
-            return;
-          }
-          float near, far;
-          depth_range(l.position, box, near, far);
-          float half = std::atan(std::tan(radians(cutoff)) * (1.0f + 4.0f / float(resolution)));
-          out.push_back(perspective(2 * half * 180 / kPi, 1, near, far) *
-                        look_at(l.position, l.position + l.axis, any_perpendicular_up(l.axis)));
-          if (texel_sizes) texel_sizes->push_back(2 * std::tan(half) / float(resolution));
-        } else {
-          append_cube(l.position, box, resolution, out, texel_sizes);
-        }
+      Overloaded{
+          [&](const ParallelRays& rays) {
+            append_orthographic(rays.direction, scene, box, camera, resolution, out, texel_sizes);
+          },
+          [&](const ConeOfRays& cone) { append_cone(cone, box, resolution, out, texel_sizes); },
+          [&](const RaysFromPoint& rays) {
+            append_cube(rays.position, box, resolution, out, texel_sizes);
+          },
       },
-      light.kind);
+      light.shadow_coverage());
   return out;
 }
 
@@ -277,9 +287,12 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
     }
     map.settings = *light.shadow;
     map.resolution = light.shadow->resolution;
-    if (const auto* point = std::get_if<PointLight>(&light.kind))
-      map.light_position = point->position;
-    if (const auto* spot = std::get_if<SpotLight>(&light.kind)) map.light_position = spot->position;
+    const ShadowCoverage coverage = light.shadow_coverage();
+    map.light_position =
+        std::visit(Overloaded{[](const ParallelRays&) { return Vec3{}; },
+                              [](const ConeOfRays& cone) { return cone.apex; },
+                              [](const RaysFromPoint& rays) { return rays.position; }},
+                   coverage);
     std::vector<float> texel_sizes;
     std::vector<Mat4> projections = shadow_projections(light, scene, box, camera, &texel_sizes);
     map.views.resize(projections.size());
@@ -300,7 +313,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       ShadowView& view = map.views[v];
       view.clip_from_world = projections[v];
       view.texel_world_size = texel_sizes[v];
-      view.perspective = !std::holds_alternative<DirectionalLight>(light.kind);
+      view.perspective = !std::holds_alternative<ParallelRays>(coverage);
       pass.clip_from_world = projections[v];
       process_vertices(scene, pass, pool, memory_->draws);
       setup_frame(memory_->draws, pass, pool, setup);

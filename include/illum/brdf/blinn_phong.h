@@ -29,21 +29,17 @@ struct BlinnPhong {
     return {kd * n_dot_s, ks * spec};
   }
 
-  // reflect() as k_d * diffuse[i] + k_s * specular[i] at a batch of points.
+  // reflect() as ReflectanceFactors: branch-free, so that it vectorizes.
   Reflectance tints() const { return {kd, ks}; }
-  [[gnu::always_inline]] void factors(const LaneInputs& in, float* __restrict diffuse,
-                                      float* __restrict specular) const {
+  [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 v) const {
     const float p = shininess;
-    for (int i = 0; i < in.count; ++i) {
-      const float ns = in.nx[i] * in.sx[i] + in.ny[i] * in.sy[i] + in.nz[i] * in.sz[i];
-      const float hx = in.sx[i] + in.vx[i], hy = in.sy[i] + in.vy[i], hz = in.sz[i] + in.vz[i];
-      const float h2 = hx * hx + hy * hy + hz * hz;
-      const float nh = (in.nx[i] * hx + in.ny[i] * hy + in.nz[i] * hz) * (1.0f / std::sqrt(h2));
-      const float power = fast::pow(nh > 0 ? nh : 0.0f, p);
-      const float spec = p == 0 ? 1.0f : power;
-      diffuse[i] = ns > 0 ? ns : 0.0f;
-      specular[i] = ns > 0 && h2 > 0 ? spec : 0.0f;
-    }
+    const float ns = n.x * s.x + n.y * s.y + n.z * s.z;
+    const float hx = s.x + v.x, hy = s.y + v.y, hz = s.z + v.z;
+    const float h2 = hx * hx + hy * hy + hz * hz;
+    const float nh = (n.x * hx + n.y * hy + n.z * hz) * (1.0f / std::sqrt(h2));
+    const float power = fast::pow(nh > 0 ? nh : 0.0f, p);
+    const float spec = p == 0 ? 1.0f : power;
+    return {ns > 0 ? ns : 0.0f, ns > 0 && h2 > 0 ? spec : 0.0f};
   }
 };
 

@@ -28,15 +28,11 @@ struct Lambert {
     return {kd * std::max(dot(n, s), 0.0f), {}};
   }
 
-  // reflect() as k_d * diffuse[i] at a batch of points.
+  // reflect() as ReflectanceFactors: branch-free, so that it vectorizes.
   Reflectance tints() const { return {kd, {}}; }
-  [[gnu::always_inline]] void factors(const LaneInputs& in, float* __restrict diffuse,
-                                      float* __restrict specular) const {
-    for (int i = 0; i < in.count; ++i) {
-      const float ns = in.nx[i] * in.sx[i] + in.ny[i] * in.sy[i] + in.nz[i] * in.sz[i];
-      diffuse[i] = ns > 0 ? ns : 0.0f;
-      specular[i] = 0;
-    }
+  [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 /*v*/) const {
+    const float ns = n.x * s.x + n.y * s.y + n.z * s.z;
+    return {ns > 0 ? ns : 0.0f, 0};
   }
 };
 

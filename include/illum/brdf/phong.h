@@ -29,21 +29,16 @@ struct Phong {
     return {kd * n_dot_s, ks * spec};
   }
 
-  // reflect() as k_d * diffuse[i] + k_s * specular[i] at a batch of points.
+  // reflect() as ReflectanceFactors: branch-free, so that it vectorizes.
   Reflectance tints() const { return {kd, ks}; }
-  [[gnu::always_inline]] void factors(const LaneInputs& in, float* __restrict diffuse,
-                                      float* __restrict specular) const {
+  [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 v) const {
     const float p = shininess;
-    for (int i = 0; i < in.count; ++i) {
-      const float ns = in.nx[i] * in.sx[i] + in.ny[i] * in.sy[i] + in.nz[i] * in.sz[i];
-      const float rx = 2 * ns * in.nx[i] - in.sx[i], ry = 2 * ns * in.ny[i] - in.sy[i],
-                  rz = 2 * ns * in.nz[i] - in.sz[i];
-      const float rv = rx * in.vx[i] + ry * in.vy[i] + rz * in.vz[i];
-      const float power = fast::pow(rv > 0 ? rv : 0.0f, p);
-      const float spec = p == 0 ? 1.0f : power;
-      diffuse[i] = ns > 0 ? ns : 0.0f;
-      specular[i] = ns > 0 ? spec : 0.0f;
-    }
+    const float ns = n.x * s.x + n.y * s.y + n.z * s.z;
+    const float rx = 2 * ns * n.x - s.x, ry = 2 * ns * n.y - s.y, rz = 2 * ns * n.z - s.z;
+    const float rv = rx * v.x + ry * v.y + rz * v.z;
+    const float power = fast::pow(rv > 0 ? rv : 0.0f, p);
+    const float spec = p == 0 ? 1.0f : power;
+    return {ns > 0 ? ns : 0.0f, ns > 0 ? spec : 0.0f};
   }
 };
 

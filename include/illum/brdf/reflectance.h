@@ -16,15 +16,12 @@ struct Reflectance {
   Rgb specular;
 };
 
-// A batch of points in structure-of-arrays form, `count` floats in each
-// array, for the models whose bracket is k_d times one factor plus k_s times
-// another (Lambert, Phong, Blinn-Phong): their `factors` loop over it
-// vectorizes.
-struct LaneInputs {
-  int count;
-  const float *nx, *ny, *nz;  // unit normal n
-  const float *sx, *sy, *sz;  // unit direction to the light s
-  const float *vx, *vy, *vz;  // unit direction to the viewer v
+// The models whose bracket is k_d times one factor plus k_s times another
+// (Lambert, Phong, Blinn-Phong) give those factors on their own, with
+// tints() = {k_d, k_s}: reflect(n, s, v) = {k_d * diffuse, k_s * specular}.
+// In that form the shading loops evaluate them in lanes.
+struct ReflectanceFactors {
+  float diffuse, specular;
 };
 
 // Cook-Torrance's normal distribution: GGX (the spec's), or Beckmann (the

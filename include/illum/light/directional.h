@@ -4,7 +4,7 @@
 
 #include <string_view>
 
-#include "illum/light/incident.h"
+#include "illum/light/common.h"
 
 namespace illum {
 
@@ -14,15 +14,18 @@ struct DirectionalLight {
   Vec3 to_light;  // s, unit length
   Rgb radiance;   // I_light = color * intensity
 
-  static DirectionalLight parse(JsonObject& keys, Rgb radiance);
+  [[gnu::always_inline]] Incident at(Vec3 /*p*/) const { return {to_light, 1}; }
 
-  [[gnu::always_inline]] void incident(const VectorLanes& /*points*/, int count,
-                                       IncidentBatch& out) const {
-    out.radiance = radiance;
-    for (int i = 0; i < count; ++i) {
-      out.to_light.set(i, to_light);
-      out.falloff[i] = 1;
-    }
+  ShadowCoverage shadow_coverage() const { return ParallelRays{-to_light}; }
+
+  std::optional<OpenGlLight> opengl() const {
+    OpenGlLight gl;
+    gl.position = {to_light.x, to_light.y, to_light.z, 0};
+    return gl;
+  }
+
+  void move(const PointMap& /*point*/, const DirectionMap& direction) {
+    to_light = direction(to_light);
   }
 };
 

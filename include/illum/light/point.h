@@ -2,10 +2,9 @@
 // with distance. s = normalize(position - p).
 #pragma once
 
-#include <cmath>
 #include <string_view>
 
-#include "illum/light/incident.h"
+#include "illum/light/common.h"
 
 namespace illum {
 
@@ -16,18 +15,22 @@ struct PointLight {
   Rgb radiance;  // I_light
   Attenuation attenuation;
 
-  static PointLight parse(JsonObject& keys, Rgb radiance);
+  [[gnu::always_inline]] Incident at(Vec3 p) const {
+    const Toward s = toward(position, p);
+    return {s.direction, attenuation.factor(s.distance)};
+  }
 
-  [[gnu::always_inline]] void incident(const VectorLanes& points, int count,
-                                       IncidentBatch& out) const {
-    out.radiance = radiance;
-    for (int i = 0; i < count; ++i) {
-      const Toward s = toward(position, points, i);
-      out.to_light.x[i] = s.x;
-      out.to_light.y[i] = s.y;
-      out.to_light.z[i] = s.z;
-      out.falloff[i] = attenuation.factor(s.distance);
-    }
+  ShadowCoverage shadow_coverage() const { return RaysFromPoint{position}; }
+
+  std::optional<OpenGlLight> opengl() const {
+    OpenGlLight gl;
+    gl.position = {position.x, position.y, position.z, 1};
+    gl.attenuation = attenuation;
+    return gl;
+  }
+
+  void move(const PointMap& point, const DirectionMap& /*direction*/) {
+    position = point(position);
   }
 };
 

@@ -6,10 +6,11 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 #include <string_view>
 
 #include "illum/fast_math.h"
-#include "illum/light/incident.h"
+#include "illum/light/common.h"
 
 namespace illum {
 
@@ -24,9 +25,7 @@ struct SpotLight {
   float exponent = 0;
   float cos_inner_cutoff = -1;  // -1: no smooth edge
 
-  static SpotLight parse(JsonObject& keys, Rgb radiance);
-
-  // Branch-free, so that incident()'s loop vectorizes.
+  // Branch-free, so that the lights' loops vectorize.
   [[gnu::always_inline]] float falloff(float c) const {
     const float power = fast::pow(std::max(c, 0.0f), exponent);
     const float f = exponent == 0 ? 1.0f : power;  // 0^0 = 1
@@ -36,17 +35,29 @@ struct SpotLight {
     return c < cos_cutoff ? 0.0f : (smooth ? f * t * t : f);
   }
 
-  [[gnu::always_inline]] void incident(const VectorLanes& points, int count,
-                                       IncidentBatch& out) const {
-    out.radiance = radiance;
-    for (int i = 0; i < count; ++i) {
-      const Toward s = toward(position, points, i);
-      out.to_light.x[i] = s.x;
-      out.to_light.y[i] = s.y;
-      out.to_light.z[i] = s.z;
-      out.falloff[i] =
-          attenuation.factor(s.distance) * falloff(-(s.x * axis.x + s.y * axis.y + s.z * axis.z));
-    }
+  [[gnu::always_inline]] Incident at(Vec3 p) const {
+    const Toward s = toward(position, p);
+    const Vec3 d = s.direction;
+    return {
+        d, attenuation.factor(s.distance) * falloff(-(d.x * axis.x + d.y * axis.y + d.z * axis.z))};
+  }
+
+  ShadowCoverage shadow_coverage() const { return ConeOfRays{position, axis, cos_cutoff}; }
+
+  std::optional<OpenGlLight> opengl() const {
+    OpenGlLight gl;
+    gl.position = {position.x, position.y, position.z, 1};
+    gl.spot_direction = axis;
+    gl.spot_exponent = exponent;
+    gl.spot_cutoff = float(std::acos(double(cos_cutoff)) * 180 / std::numbers::pi);
+    gl.spot_cos_cutoff = cos_cutoff;
+    gl.attenuation = attenuation;
+    return gl;
+  }
+
+  void move(const PointMap& point, const DirectionMap& direction) {
+    position = point(position);
+    axis = direction(axis);
   }
 };
 
