@@ -12,6 +12,7 @@
 #include "illum/texture.h"
 #include "render/frame.h"
 #include "test_support.h"
+#include "texture/texture_lanes.h"
 
 using namespace illum;
 namespace fs = std::filesystem;
@@ -120,7 +121,7 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
   }
   for (const TextureMap& map : maps) {
     FootprintLanes batch;
-    map.footprints(uv, batch);
+    footprints(map, uv, batch);
     for (int i = 0; i < uv.count; ++i) {
       TexelFootprint one =
           map.footprint({uv.u[i], uv.v[i]}, {uv.du_dx[i], uv.dv_dx[i]}, {uv.du_dy[i], uv.dv_dy[i]});
@@ -129,12 +130,12 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
         EXPECT_EQ(batch.texel[k][i], one.texel[k]) << i;
         EXPECT_EQ(batch.weight[k][i], one.weight[k]) << i;
       }
-      EXPECT_EQ(map.image->gather(batch, i), map.image->gather(one)) << i;
+      EXPECT_EQ(gather(*map.image, batch, i), map.image->gather(one)) << i;
     }
   }
   // The sweep covers both magnification (one level) and trilinear blends.
   FootprintLanes batch;
-  maps[0].footprints(uv, batch);
+  footprints(maps[0], uv, batch);
   EXPECT_EQ(batch.taps[3], 4);
   EXPECT_EQ(batch.taps[30], 8);
 }
@@ -163,7 +164,7 @@ TEST(Texture, FarAwayAndNotANumberCoordinatesFindSomeTexel) {
             ++uv.count;
           }
         FootprintLanes batch;
-        map.footprints(uv, batch);
+        footprints(map, uv, batch);
         const std::size_t texel_count = map.image->texels().size();
         for (int i = 0; i < uv.count; ++i) {
           SCOPED_TRACE(std::to_string(uv.u[i]) + ", " + std::to_string(uv.v[i]));

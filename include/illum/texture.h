@@ -13,10 +13,6 @@
 
 #include "illum/math.h"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace illum {
 
 enum class WrapMode { repeat, clamp, mirror };
@@ -39,25 +35,6 @@ struct TexelFootprint {
   int taps = 0;
   uint32_t texel[8];
   float weight[8];
-};
-
-// Texture coordinates at a run of samples, with their changes toward the
-// next sample right (d*_dx) and down (d*_dy), as arrays of floats: the
-// layout in which the level of detail is computed in SIMD lanes.
-struct UvLanes {
-  static constexpr int kCapacity = 64;
-  int count = 0;
-  float u[kCapacity], v[kCapacity];
-  float du_dx[kCapacity], dv_dx[kCapacity], du_dy[kCapacity], dv_dy[kCapacity];
-};
-
-// The footprints of a run of samples, tap-major (texel[k][i] and
-// weight[k][i] are sample i's k-th tap): the layout the lane loops write.
-struct FootprintLanes {
-  static constexpr int kCapacity = UvLanes::kCapacity;
-  int taps[kCapacity];
-  uint32_t texel[8][kCapacity];
-  float weight[8][kCapacity];
 };
 
 class Texture {
@@ -92,47 +69,18 @@ class Texture {
   // The lookup in two steps: where it reads, and the weighted sum there (of
   // this texture or of another of the same size).
   TexelFootprint footprint(Vec2 uv, float lod, const Sampler& sampler) const;
-  Rgb gather(const TexelFootprint& f) const {
-    return weighted_sum(
-        f.taps, [&](int k) { return f.texel[k]; }, [&](int k) { return f.weight[k]; });
-  }
-  // The same for sample i of a run.
-  Rgb gather(const FootprintLanes& f, int i) const {
-    return weighted_sum(
-        f.taps[i], [&](int k) { return f.texel[k][i]; }, [&](int k) { return f.weight[k][i]; });
-  }
-  // footprint() at each of `uv`'s samples, the level of detail given.
-  void footprints(const UvLanes& uv, const float* lod, const Sampler& sampler,
-                  FootprintLanes& out) const;
+  Rgb gather(const TexelFootprint& f) const;
 
   // OpenGL's level of detail (GL 4.6, eq. 8.4-8.6): log2 of the larger of the
   // lengths of the texel-space derivatives of uv along x and y.
   float lod(Vec2 duv_dx, Vec2 duv_dy) const;
-  // lod() at each of `uv`'s samples, into out[0 .. uv.count).
-  void lods(const UvLanes& uv, float* out) const;
+  // Both sides powers of two (so every level's are too): the lookups' fast case.
+  bool sides_are_powers_of_two() const { return power_of_two_; }
 
  private:
   void add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootprint& f) const;
   void add_bilinear(int level, Vec2 uv, const Sampler& sampler, float weight,
                     TexelFootprint& f) const;
-
-  // The sum over k < taps of texels_[texel(k)] * weight(k).
-  template <class TexelOf, class WeightOf>
-  Rgb weighted_sum(int taps, TexelOf texel, WeightOf weight) const {
-#if defined(__SSE2__)
-    // The scalar loop's sums, the three channels in one register.
-    __m128 sum = _mm_setzero_ps();
-    for (int k = 0; k < taps; ++k)
-      sum = _mm_add_ps(sum, _mm_mul_ps(_mm_loadu_ps(&texels_[texel(k)].x), _mm_set1_ps(weight(k))));
-    alignas(16) float out[4];
-    _mm_store_ps(out, sum);
-    return {out[0], out[1], out[2]};
-#else
-    Rgb sum{};
-    for (int k = 0; k < taps; ++k) sum += texels_[texel(k)].xyz() * weight(k);
-    return sum;
-#endif
-  }
 
   std::vector<Level> levels_;
   std::vector<Vec4> texels_;
@@ -183,8 +131,6 @@ struct TextureMap {
                             image->lod(transform.linear(duv_dx), transform.linear(duv_dy)),
                             sampler);
   }
-  // footprint() at each of `uv`'s samples, into out[0 .. uv.count).
-  void footprints(const UvLanes& uv, FootprintLanes& out) const;
   // Whether this map reads where `other` reads at every pixel.
   bool shares_footprint_with(const TextureMap& other) const {
     return image->width() == other.image->width() && image->height() == other.image->height() &&

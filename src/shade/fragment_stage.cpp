@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "illum/texture.h"
 #include "scene/normals.h"
 #include "shade/illumination.h"
 #include "shadow/shadow_map.h"
+#include "texture/texture_lanes.h"
 
 namespace illum {
 
@@ -228,10 +228,10 @@ void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments
     BatchArray<Rgb> sampled;
     auto sample = [&](const TextureMap& map) {
       if (!footprints_of || !map.shares_footprint_with(*footprints_of)) {
-        map.footprints(uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
+        illum::footprints(map, uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
         footprints_of = &map;
       }
-      for (int i = 0; i < count; ++i) sampled[i] = map.image->gather(footprints, i);
+      for (int i = 0; i < count; ++i) sampled[i] = gather(*map.image, footprints, i);
     };
     if (material.texture) {
       sample(material.texture);

@@ -1,5 +1,7 @@
 #include "illum/texture.h"
 
+#include "texture/texture_lanes.h"
+
 #include "illum/fast_math.h"
 
 #include <stb_image.h>
@@ -183,23 +185,29 @@ float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
   return level_of_detail(float(width()), float(height()), duv_dx.x, duv_dx.y, duv_dy.x, duv_dy.y);
 }
 
-void Texture::lods(const UvLanes& uv, float* out) const {
-  const float w = float(width()), h = float(height());
+Rgb Texture::gather(const TexelFootprint& f) const {
+  return weighted_sum(
+      *this, f.taps, [&](int k) { return f.texel[k]; }, [&](int k) { return f.weight[k]; });
+}
+
+void lods(const Texture& texture, const UvLanes& uv, float* out) {
+  const float w = float(texture.width()), h = float(texture.height());
   for (int i = 0; i < uv.count; ++i)
     out[i] = level_of_detail(w, h, uv.du_dx[i], uv.dv_dx[i], uv.du_dy[i], uv.dv_dy[i]);
 }
 
-void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sampler,
-                         FootprintLanes& out) const {
+void footprints(const Texture& texture, const UvLanes& uv, const float* lod, const Sampler& sampler,
+                FootprintLanes& out) {
+  const std::vector<Texture::Level>& levels = texture.levels();
   // The lanes skip held(): they are taken only when no coordinate needs it
   // (|u|, |v| < 2^29 / the longer side keeps |x|, |y| under 2^30).
-  const bool lanes = power_of_two_ && sampler.wrap_u == WrapMode::repeat &&
-                     sampler.wrap_v == WrapMode::repeat &&
-                     sampler.filter != TextureFilter::nearest &&
-                     within(uv, float(1 << 29) / float(std::max(width(), height())));
+  const bool lanes =
+      texture.sides_are_powers_of_two() && sampler.wrap_u == WrapMode::repeat &&
+      sampler.wrap_v == WrapMode::repeat && sampler.filter != TextureFilter::nearest &&
+      within(uv, float(1 << 29) / float(std::max(texture.width(), texture.height())));
   if (!lanes) {
     for (int i = 0; i < uv.count; ++i) {
-      const TexelFootprint f = footprint({uv.u[i], uv.v[i]}, lod[i], sampler);
+      const TexelFootprint f = texture.footprint({uv.u[i], uv.v[i]}, lod[i], sampler);
       out.taps[i] = f.taps;
       for (int k = 0; k < f.taps; ++k) {
         out.texel[k][i] = f.texel[k];
@@ -215,12 +223,11 @@ void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sam
     uint32_t width, height, first;
   };
   LevelShape shape[32];
-  for (std::size_t l = 0; l < levels_.size(); ++l)
-    shape[l] = {uint32_t(levels_[l].width), uint32_t(levels_[l].height),
-                uint32_t(levels_[l].first)};
+  for (std::size_t l = 0; l < levels.size(); ++l)
+    shape[l] = {uint32_t(levels[l].width), uint32_t(levels[l].height), uint32_t(levels[l].first)};
   // Bilinear filtering reads level 0 whatever the level of detail.
-  const float top = sampler.filter == TextureFilter::trilinear ? float(levels_.size() - 1) : 0.0f;
-  const int top_level = int(levels_.size()) - 1;
+  const float top = sampler.filter == TextureFilter::trilinear ? float(levels.size() - 1) : 0.0f;
+  const int top_level = int(levels.size()) - 1;
   auto bilinear = [&](int i, int level, float weight, int tap) {
     const LevelShape l = shape[level];
     const float x = uv.u[i] * float(l.width) - 0.5f, y = (1 - uv.v[i]) * float(l.height) - 0.5f;
@@ -252,11 +259,12 @@ void Texture::footprints(const UvLanes& uv, const float* lod, const Sampler& sam
   }
 }
 
-void TextureMap::footprints(const UvLanes& uv, FootprintLanes& out) const {
+void footprints(const TextureMap& map, const UvLanes& uv, FootprintLanes& out) {
+  const UvTransform& transform = map.transform;
   float lod[UvLanes::kCapacity];
   if (transform.identity()) {
-    image->lods(uv, lod);
-    image->footprints(uv, lod, sampler, out);
+    lods(*map.image, uv, lod);
+    footprints(*map.image, uv, lod, map.sampler, out);
     return;
   }
   UvLanes moved;
@@ -272,8 +280,8 @@ void TextureMap::footprints(const UvLanes& uv, FootprintLanes& out) const {
     moved.du_dy[i] = dy.x;
     moved.dv_dy[i] = dy.y;
   }
-  image->lods(moved, lod);
-  image->footprints(moved, lod, sampler, out);
+  lods(*map.image, moved, lod);
+  footprints(*map.image, moved, lod, map.sampler, out);
 }
 
 namespace {
