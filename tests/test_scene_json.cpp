@@ -364,6 +364,27 @@ TEST(SceneJson, UnknownKeysAreErrorsWithTheirPath) {
       "lights[0].shadow.bais: unknown key");
 }
 
+TEST(SceneJson, DuplicateKeysAreErrorsWithTheirPath) {
+  // nlohmann keeps the last of two equal keys: each of these would render.
+  EXPECT_ERROR(R"({"objects": [{"primitive": "cube"}, {"primitive": "cube"},
+                   {"primitive": "cube", "material": "a", "material": "b"}]})",
+               "objects[2].material: duplicate key");
+  EXPECT_ERROR(with(R"("ambient": [0, 0, 0], "ambient": [1, 1, 1])"), "ambient: duplicate key");
+  EXPECT_ERROR(R"({"materials": {"m": {"kd": [1, 0, 0]}, "m": {"kd": [0, 1, 0]}}, "objects": []})",
+               "materials.m: duplicate key");
+  EXPECT_ERROR(R"({"materials": {"m": {"kd": [1, 0, 0], "kd": [0, 1, 0]}}, "objects": []})",
+               "materials.m.kd: duplicate key");
+  // Array indices count every kind of element before the object.
+  EXPECT_ERROR(R"({"objects": [{"primitive": "cube", "transform": {"scale": [1, [2], {"a": 1}],
+                   "rotate": [0, 0, 0], "rotate": [0, 0, 0]}}]})",
+               "objects[0].transform.rotate: duplicate key");
+  EXPECT_ERROR(R"({"lights": [1, [], {}, {"type": "point", "type": "spot"}], "objects": []})",
+               "lights[3].type: duplicate key");
+  // The same key in different objects is no duplicate.
+  EXPECT_NO_THROW(scene_from(R"({"objects": [{"primitive": "cube", "transform": {"scale": 2}},
+                                             {"primitive": "cube", "transform": {"scale": 2}}]})"));
+}
+
 TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
   EXPECT_ERROR(R"({"format": "illum/2", "objects": []})", "format: must be \"illum/1\"");
   EXPECT_ERROR(R"({"image": {}})", "(top level): a scene needs \"objects\"");

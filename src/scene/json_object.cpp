@@ -1,6 +1,8 @@
 #include "scene/json_object.h"
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "illum/error.h"
 
@@ -10,7 +12,72 @@ namespace {
 std::string type_name(const nlohmann::json& v) {
   return v.type_name();
 }
+// Follows the parser through the document, keeping for each open object
+// the keys seen so far and the current one, for each open array the index
+// of the element being read: together they are the JSON path.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        open_.push_back({event == Event::object_start, {}, {}, 0});
+        break;
+      case Event::key: {
+        Open& object = open_.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second)
+          throw InputError(file_, path(), "duplicate key");
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        open_.pop_back();
+        element_done();
+        break;
+      case Event::value:
+        element_done();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Open {
+    bool is_object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t index;
+  };
+
+  void element_done() {
+    if (!open_.empty() && !open_.back().is_object) ++open_.back().index;
+  }
+
+  std::string path() const {
+    std::string p;
+    for (const Open& o : open_) {
+      if (!o.is_object)
+        p += "[" + std::to_string(o.index) + "]";
+      else
+        p += (p.empty() ? "" : ".") + o.key;
+    }
+    return p;
+  }
+
+  const std::string& file_;
+  std::vector<Open> open_;
+};
+
 }  // namespace
+
+nlohmann::json parse_without_duplicate_keys(std::string_view text, const std::string& file) {
+  DuplicateKeyCheck check(file);
+  return nlohmann::json::parse(text.begin(), text.end(), std::ref(check));
+}
 
 float finite_number(const nlohmann::json& v, const std::string& path, const std::string& file) {
   if (!v.is_number()) throw InputError(file, path, "expected a number, got " + type_name(v));

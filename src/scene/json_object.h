@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 
 #include "illum/math.h"
 
@@ -48,6 +49,12 @@ class JsonObject {
   const std::string* file_;
   std::set<std::string> read_;
 };
+
+// Parses a scene file's text as json::parse does (throwing its parse_error
+// and out_of_range), and throws InputError at the JSON path of a key that an
+// object holds twice ("objects[2].material: duplicate key"): json::parse
+// would keep the last one, silently dropping what the user wrote first.
+nlohmann::json parse_without_duplicate_keys(std::string_view text, const std::string& file);
 
 // Numbers as the scene file uses them: finite, or an error at `path`.
 float finite_number(const nlohmann::json& v, const std::string& path, const std::string& file);

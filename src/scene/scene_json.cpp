@@ -512,7 +512,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
   check_nesting(json_text, file);
   json doc;
   try {
-    doc = json::parse(json_text.begin(), json_text.end());
+    doc = parse_without_duplicate_keys(json_text, file);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's text reads "[json.exception.parse_error.101] parse error at line 1, column 2:
