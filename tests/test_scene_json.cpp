@@ -408,7 +408,15 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
   EXPECT_ERROR(with(R"("ambient": "white")"), "ambient: expected an array of 3 numbers");
   EXPECT_ERROR(with(R"("fog": {"mode": "fast"})"),
                "fog.mode: must be \"linear\", \"exp\" or \"exp2\"");
-  EXPECT_ERROR(with(R"("fog": {"start": 3, "end": 3})"), "fog.end: must differ from start");
+  // Linear fog runs from start to end: reversed or empty, it is an error.
+  EXPECT_ERROR(with(R"("fog": {"start": 3, "end": 3})"),
+               "fog.end: must be greater than start (3), got 3");
+  EXPECT_ERROR(with(R"("fog": {"mode": "linear", "start": 20, "end": 5})"),
+               "fog.end: must be greater than start (20), got 5");
+  EXPECT_ERROR(with(R"("fog": {"end": 2})"), "fog.end: must be greater than start (5), got 2");
+  // exp and exp2 read neither key, so their order is free.
+  EXPECT_EQ(scene_from(with(R"("fog": {"mode": "exp", "start": 20, "end": 5})")).fog.mode,
+            FogMode::exp);
   EXPECT_ERROR(with(R"("lights": [{"color": [1, 1, 1]}])"),
                "lights[0]: a light needs a type (ambient, directional, point, spot)");
   EXPECT_ERROR(with(R"("lights": [{"type": "area"}])"),

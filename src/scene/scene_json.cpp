@@ -1,6 +1,7 @@
 // The JSON scene format, version 1 (shared/spec/scene-format.md): every key,
 // its default and its range. Anything the spec does not allow is an
 // InputError naming the JSON path.
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -87,7 +88,14 @@ Fog parse_fog(JsonObject o) {
   fog.color = o.color("color", fog.color);
   fog.start = o.number("start", fog.start);
   fog.end = o.number("end", fog.end);
-  if (fog.mode == FogMode::linear && fog.end == fog.start) o.fail("end", "must differ from start");
+  // f = (end - z) / (end - start): equal ends divide by zero, and reversed
+  // ones would fog the near and clear the far (docs/spec-notes.md).
+  if (fog.mode == FogMode::linear && !(fog.end > fog.start)) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "must be greater than start (%g), got %g", double(fog.start),
+                  double(fog.end));
+    o.fail("end", buf);
+  }
   fog.density = o.number("density", fog.density, 0);
   o.finish();
   return fog;
