@@ -12,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   auto path = fuzz::write_input(binary ? "fuzz.glb" : "fuzz.gltf", data, size);
   try {
-    load_gltf(path, "fuzz");
+    binary ? load_glb(path, "fuzz") : load_gltf(path, "fuzz");
   } catch (const InputError&) {
   }
   return 0;

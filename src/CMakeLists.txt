@@ -6,6 +6,7 @@ add_library(illum
   scene/json_object.cpp
   scene/scene_json.cpp
   scene/scene.cpp
+  scene/model_loader.cpp
   scene/obj_loader.cpp
   scene/gltf_loader.cpp
   scene/primitives.cpp

@@ -613,23 +613,29 @@ class GltfReader {
   std::vector<UvSlots> uv_slots_;  // per material
 };
 
-}  // namespace
-
-LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name) {
+LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_encoded, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  std::string ext = path.extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                          : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+  bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
+                   : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
   if (!ok) {
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
   return GltfReader(model, name).read();
+}
+
+}  // namespace
+
+LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name) {
+  return load(path, name, false);
+}
+
+LoadedModel load_glb(const std::filesystem::path& path, const std::string& name) {
+  return load(path, name, true);
 }
 
 }  // namespace illum

@@ -3,13 +3,15 @@
 #include <filesystem>
 #include <string>
 
-#include "scene/obj_loader.h"
+#include "scene/model_loader.h"
 
 namespace illum {
 
-// A glTF 2.0 file (.gltf or .glb) as parts in world space of the file (each
-// node's transform applied), one per triangle primitive, with its materials.
-// Throws InputError naming the file and the glTF JSON path.
+// A glTF 2.0 file as parts in world space of the file (each node's
+// transform applied), one per triangle primitive, with its materials.
+// Throws InputError naming the file and the glTF JSON path. load_gltf reads
+// the JSON form (.gltf), load_glb the binary container (.glb).
 LoadedModel load_gltf(const std::filesystem::path& path, const std::string& display_name);
+LoadedModel load_glb(const std::filesystem::path& path, const std::string& display_name);
 
 }  // namespace illum

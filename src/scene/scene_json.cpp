@@ -7,12 +7,12 @@
 #include <sstream>
 
 #include "brdf/brdf_registry.h"
+#include "core/file_names.h"
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
-#include "scene/gltf_loader.h"
 #include "scene/json_object.h"
-#include "scene/obj_loader.h"
+#include "scene/model_loader.h"
 #include "scene/primitives.h"
 #include "scene/tangents.h"
 
@@ -381,10 +381,9 @@ class SceneParser {
   void add_model(JsonObject& o, const std::string& mesh_path, std::optional<uint32_t> material,
                  const Transform& transform) {
     fs::path path = base_dir_ / mesh_path;
-    std::string ext = path.extension().string();
-    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext != ".obj" && ext != ".gltf" && ext != ".glb")
-      o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
+    if (!has_model_extension(path))
+      o.fail("mesh", "unknown mesh format \"" + lower_case_extension(path) + "\" (" +
+                         model_extension_list() + ")");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
     if (fs::file_size(path, ec) > kMaxModelBytes)
@@ -392,8 +391,7 @@ class SceneParser {
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model =
-          ext == ".obj" ? load_obj(path, path.string()) : load_gltf(path, path.string());
+      LoadedModel model = find_model_format(path)->load(path, path.string());
       if (models_.empty()) {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
@@ -547,9 +545,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
 }
 
 bool is_model_file(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  return ext == ".obj" || ext == ".gltf" || ext == ".glb";
+  return has_model_extension(path);
 }
 
 Scene model_scene(const fs::path& model, const LoadLimits& limits) {

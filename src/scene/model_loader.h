@@ -1,0 +1,58 @@
+// Model files, every format through one door: a scene's `mesh` and `illum
+// render MODEL` find the loader of a file here, by its extension and, where
+// a format declares one, the bytes it begins with. A format joins with its
+// own loader (a file pair, returning LoadedModel) and one line in
+// model_loader.cpp's table.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "illum/scene.h"
+
+namespace illum {
+
+struct LoadedModel {
+  struct Part {
+    Mesh mesh;
+    int material = -1;  // index into `materials`, or -1: the file names none
+  };
+  std::vector<Part> parts;  // one per material, in order of first use
+  std::vector<Material> materials;
+  // What a glTF file can also hold: its first perspective camera and its
+  // KHR_lights_punctual lights, used when the file is rendered on its own.
+  std::optional<Camera> camera;
+  std::vector<Light> lights;
+};
+
+// Throws InputError naming `display_name` for anything malformed.
+using ModelLoader = LoadedModel (*)(const std::filesystem::path& path,
+                                    const std::string& display_name);
+
+struct ModelFormat {
+  std::string name;                     // for messages: "Wavefront OBJ"
+  std::vector<std::string> extensions;  // lower case, with the dot: ".obj"
+  // The file's first bytes, or empty. Among formats that share an extension
+  // (ASCII and binary STL), the first whose magic the file begins with wins.
+  std::string magic;
+  ModelLoader load;
+};
+
+// Every format, in the order messages list them.
+const std::vector<ModelFormat>& model_formats();
+
+// Whether some format takes `path`'s extension (any case); the file is not read.
+bool has_model_extension(const std::filesystem::path& path);
+
+// The format that loads `path`: of those taking its extension, in table
+// order, the first without a magic or whose magic the file begins with; if
+// none, the first of them (its loader then says what is wrong with the
+// file); nullptr when no format takes the extension.
+const ModelFormat* find_model_format(const std::filesystem::path& path);
+
+// The extensions of every format, for messages: ".obj, .gltf, .glb".
+std::string model_extension_list();
+
+}  // namespace illum
