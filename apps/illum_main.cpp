@@ -35,8 +35,7 @@ struct RenderCommand {
 // A scene file, or a model file placed in a scene of its own.
 Scene load_input(const std::string& path, const LoadLimits& limits) {
   if (path.empty()) return demo_scene();
-  if (is_model_file(path)) return model_scene(path, limits);
-  return load_scene_file(path, limits);
+  return load_scene_or_model(path, limits);
 }
 
 struct BenchCommand {
@@ -176,6 +175,33 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, Load
       ->capture_default_str();
 }
 
+// `illum render scene.json out.png` reads as if out.png were the output; it
+// is not, and CLI11 would only call it unexpected. Returns the message for
+// arguments the render command took as extras, or "" when there are none.
+std::string unexpected_render_arguments(const CLI::App& render, bool output_given) {
+  std::vector<std::string> extras = render.remaining();
+  if (extras.empty()) return "";
+  if (extras.size() == 1) {
+    std::string message = "unexpected argument \"" + extras[0] + "\"";
+    if (!output_given && extras[0].rfind('-', 0) != 0)
+      message += "; to write the image there, give -o " + extras[0];
+    return message;
+  }
+  std::string list;
+  for (const std::string& e : extras) list += " " + e;
+  return "unexpected arguments:" + list;
+}
+
+// CLI11's own message for a parse error, except that no subcommand at all
+// gets the usage, which lists the subcommands.
+int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
+  if (app.get_subcommands().empty() && dynamic_cast<const CLI::RequiredError*>(&e)) {
+    std::fprintf(stderr, "illum: a subcommand is required\n%s", app.help().c_str());
+    return kExitUsage;
+  }
+  return app.exit(e) == 0 ? kExitOk : kExitUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -187,7 +213,9 @@ int main(int argc, char** argv) {
   CLI::App* render_cmd =
       app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
   add_scene_options(render_cmd, render.scene, render.options, render.limits, render.threads);
-  render_cmd->add_option("-o,--output", render.output, "Output PNG file")->capture_default_str();
+  CLI::Option* output = render_cmd->add_option("-o,--output", render.output, "Output PNG file")
+                            ->capture_default_str();
+  render_cmd->allow_extras();  // for unexpected_render_arguments' message
   render_cmd
       ->add_option("--aov", render.aovs,
                    "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
@@ -226,8 +254,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
+    return report_parse_error(app, e);
+  }
+  if (render_cmd->parsed()) {
+    std::string unexpected = unexpected_render_arguments(*render_cmd, output->count() > 0);
+    if (!unexpected.empty()) {
+      std::fprintf(stderr, "illum: %s\n", unexpected.c_str());
+      return kExitUsage;
+    }
   }
 
   try {

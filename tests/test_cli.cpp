@@ -126,6 +126,63 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("render --threads -1").status, 2);
 }
 
+TEST(Cli, NoArgumentsPrintsTheUsageWithTheSubcommands) {
+  Result r = run("");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out.rfind("illum: a subcommand is required\n", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("Usage: "), std::string::npos) << r.out;
+  for (const char* command : {"render", "bench", "view", "gallery"})
+    EXPECT_NE(r.out.find("\n  " + std::string(command) + " "), std::string::npos) << command;
+}
+
+TEST(Cli, ASecondFileIsNotTheOutputAndSaysSo) {
+  fs::path scene = write("second.json", R"({"objects": [{"primitive": "cube"}]})");
+  fs::path out = dir() / "second.png";
+  fs::remove(out);
+  Result r = run("render " + scene.string() + " " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "illum: unexpected argument \"" + out.string() +
+                       "\"; to write the image there, give -o " + out.string() + "\n");
+  EXPECT_FALSE(fs::exists(out));
+  // With -o given too, the extra file is only unexpected.
+  fs::path named = dir() / "second-named.png";
+  fs::remove(named);
+  r = run("render " + scene.string() + " " + out.string() + " -o " + named.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "illum: unexpected argument \"" + out.string() + "\"\n");
+  EXPECT_FALSE(fs::exists(named));
+  EXPECT_EQ(run("render " + scene.string() + " --colour red -o " + named.string()).status, 2);
+  EXPECT_FALSE(fs::exists(named));
+}
+
+TEST(Cli, AFileThatIsNoSceneSaysWhatItIs) {
+  fs::path out = dir() / "not-a-scene.png";
+  fs::remove(out);
+  fs::path mtl = write("materials.mtl", "newmtl red\nKd 1 0 0\n");
+  Result r = run("render " + mtl.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "illum: " + mtl.string() +
+                       ": an OBJ material library, not a scene; give the .obj that uses it\n");
+  fs::path yaml = write("scene.yaml", "objects: []\n");
+  r = run("render " + yaml.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "illum: " + yaml.string() +
+                       ": not a scene or a model file; illum reads scenes (.json) and models "
+                       "(.obj, .gltf, .glb)\n");
+  r = run("view " + yaml.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("not a scene or a model file"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  // Any case of .json, and a name without an extension (/dev/stdin), is a scene.
+  const std::string cube =
+      R"({"image": {"width": 8, "height": 8}, "objects": [{"primitive": "cube"}]})";
+  for (const char* name : {"UPPER.JSON", "no-extension"}) {
+    r = run("render " + write(name, cube).string() + " -o " + out.string());
+    EXPECT_EQ(r.status, 0) << name << ": " << r.out;
+    EXPECT_EQ(illum::read_png(out).width, 8) << name;
+  }
+}
+
 TEST(Cli, HelpAndVersion) {
   Result help = run("render --help");
   EXPECT_EQ(help.status, 0);

@@ -33,6 +33,13 @@ bool is_model_file(const std::filesystem::path& path);
 // KHR_lights_punctual lights replace the defaults when it has them.
 Scene model_scene(const std::filesystem::path& model, const LoadLimits& limits = {});
 
+// What `illum render FILE` reads: a model file (is_model_file) in a scene of
+// its own, or else a scene file (.json in any case, or a name without an
+// extension, such as /dev/stdin). Any other file is an InputError that says
+// what the file is (an OBJ material library, an image) or which extensions
+// are read, before the file is opened.
+Scene load_scene_or_model(const std::filesystem::path& path, const LoadLimits& limits = {});
+
 // The scene `illum render` draws when it is given none.
 Scene demo_scene();
 std::string_view demo_scene_json();

@@ -557,6 +557,27 @@ Scene model_scene(const fs::path& model, const LoadLimits& limits) {
   return scene;
 }
 
+Scene load_scene_or_model(const fs::path& path, const LoadLimits& limits) {
+  if (is_model_file(path)) return model_scene(path, limits);
+  std::string ext = lower_case_extension(path);
+  if (ext.empty() || ext == ".json") return load_scene_file(path, limits);
+  // Files that a scene or a model uses, given in its place by mistake.
+  static const std::map<std::string, std::string> kNotAScene = {
+      {".mtl", "an OBJ material library, not a scene; give the .obj that uses it"},
+      {".bin", "a glTF buffer, not a scene; give the .gltf that uses it"},
+      {".png", "an image, not a scene"},
+      {".jpg", "an image, not a scene"},
+      {".jpeg", "an image, not a scene"},
+      {".hdr", "an image, not a scene"},
+  };
+  auto known = kNotAScene.find(ext);
+  throw InputError(path.string(), "",
+                   known != kNotAScene.end()
+                       ? known->second
+                       : "not a scene or a model file; illum reads scenes (.json) and models (" +
+                             model_extension_list() + ")");
+}
+
 Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
   std::string name = path.string();
   std::error_code ec;
