@@ -102,14 +102,14 @@ int run_render(const RenderCommand& cmd) {
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   LinearImage image = renderer.render(scene, options);
-  write_png(cmd.output, encode(image, scene.image.encoding));
-  // Each shadow map beside the image: OUT.png -> OUT.shadow-light0.png, ...
+  write_image(cmd.output, encode(image, scene.image.encoding));
+  // Each shadow map beside the image, in its format: OUT.jpg -> OUT.shadow-light0.jpg, ...
   if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end()) {
     std::filesystem::path out(cmd.output);
     for (const NamedImage& map : renderer.shadow_map_images()) {
       std::filesystem::path file = out;
-      file.replace_filename(out.stem().string() + ".shadow-" + map.name + ".png");
-      write_png(file, map.image);
+      file.replace_filename(out.stem().string() + ".shadow-" + map.name + out.extension().string());
+      write_image(file, map.image);
     }
   }
   return kExitOk;
@@ -175,12 +175,22 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, Load
       ->capture_default_str();
 }
 
-// `illum render scene.json out.png` reads as if out.png were the output; it
-// is not, and CLI11 would only call it unexpected. Returns the message for
-// arguments the render command took as extras, or "" when there are none.
-std::string unexpected_render_arguments(const CLI::App& render, bool output_given) {
+// What CLI11 cannot check in `illum render`'s arguments, before anything is
+// read or rendered: the output's format (its extension), and extra
+// arguments, as in `illum render scene.json out.png`, which reads as if
+// out.png were the output (CLI11 would only call it unexpected). Returns the
+// message, or "" when all is well.
+std::string render_argument_error(const CLI::App& render, const std::string& output,
+                                  bool output_given) {
   std::vector<std::string> extras = render.remaining();
-  if (extras.empty()) return "";
+  if (extras.empty()) {
+    if (is_image_file_name(output)) return "";
+    std::string ext = std::filesystem::path(output).extension().string();
+    return output + ": " +
+           (ext.empty() ? "no extension to tell the image format by"
+                        : "unknown image format \"" + std::string(ext) + "\"") +
+           " (" + image_extension_list() + ")";
+  }
   if (extras.size() == 1) {
     std::string message = "unexpected argument \"" + extras[0] + "\"";
     if (!output_given && extras[0].rfind('-', 0) != 0)
@@ -211,15 +221,16 @@ int main(int argc, char** argv) {
 
   RenderCommand render;
   CLI::App* render_cmd =
-      app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
+      app.add_subcommand("render", "Render a scene file (or the built-in demo) to an image");
   add_scene_options(render_cmd, render.scene, render.options, render.limits, render.threads);
-  CLI::Option* output = render_cmd->add_option("-o,--output", render.output, "Output PNG file")
-                            ->capture_default_str();
-  render_cmd->allow_extras();  // for unexpected_render_arguments' message
+  CLI::Option* output =
+      render_cmd->add_option("-o,--output", render.output, "Output image: .png, .jpg or .jpeg")
+          ->capture_default_str();
+  render_cmd->allow_extras();  // for render_argument_error's message
   render_cmd
       ->add_option("--aov", render.aovs,
                    "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
-                   "OUT.shadow-light<i>[_<face>].png")
+                   "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
       ->check(CLI::IsMember({"shadowmap"}));
 
   BenchCommand bench;
@@ -257,9 +268,9 @@ int main(int argc, char** argv) {
     return report_parse_error(app, e);
   }
   if (render_cmd->parsed()) {
-    std::string unexpected = unexpected_render_arguments(*render_cmd, output->count() > 0);
-    if (!unexpected.empty()) {
-      std::fprintf(stderr, "illum: %s\n", unexpected.c_str());
+    std::string error = render_argument_error(*render_cmd, render.output, output->count() > 0);
+    if (!error.empty()) {
+      std::fprintf(stderr, "illum: %s\n", error.c_str());
       return kExitUsage;
     }
   }

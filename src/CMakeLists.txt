@@ -32,6 +32,7 @@ add_library(illum
   resolve/resolve.cpp
   resolve/encode.cpp
   resolve/png_file.cpp
+  resolve/image_file.cpp
   render/renderer.cpp
 )
 target_include_directories(illum

@@ -223,6 +223,60 @@ TEST(Cli, AovShadowmapWritesEachLightsDepthMap) {
   EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --aov normals").status, 2);
 }
 
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, TheOutputsExtensionPicksItsFormat) {
+  fs::path scene = write("formats.json", R"({"image": {"width": 64, "height": 48},
+    "lights": [{"type": "directional", "direction": [-1, -1, -1], "shadow": {"resolution": 32}}],
+    "objects": [{"primitive": "plane", "size": 4}, {"primitive": "sphere", "radius": 0.7}]})");
+  fs::path png = dir() / "formats.png", jpg = dir() / "formats.jpg", jpeg = dir() / "formats.JPEG";
+  ASSERT_EQ(run("render " + scene.string() + " -o " + png.string()).status, 0);
+  for (const fs::path& out : {jpg, jpeg}) {
+    fs::remove(out);
+    Result r = run("render " + scene.string() + " -o " + out.string());
+    ASSERT_EQ(r.status, 0) << out << ": " << r.out;
+    std::string bytes = file_bytes(out);
+    ASSERT_GT(bytes.size(), 100u);
+    EXPECT_EQ(bytes.substr(0, 3), "\xFF\xD8\xFF") << out;  // a JPEG's start of image
+    // The first luminance quantizer of stb's table scaled to quality 95 is
+    // 2 (it is 3 at the default 90): FF DB, a length of 2 bytes, then Pq/Tq.
+    std::size_t dqt = bytes.find("\xFF\xDB");
+    ASSERT_NE(dqt, std::string::npos);
+    EXPECT_EQ(int(uint8_t(bytes[dqt + 5])), 2) << out;
+  }
+  // The same sRGB picture as the PNG, up to JPEG's loss.
+  illum::Image8 a = illum::read_png(png), b = illum::read_png(jpg);
+  ASSERT_EQ(b.width, 64);
+  ASSERT_EQ(b.rgb.size(), a.rgb.size());
+  double error = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) error += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
+  EXPECT_LT(error / double(a.rgb.size()), 2.0);
+  // AOVs beside OUT take its extension and format.
+  fs::remove(dir() / "formats.shadow-light0.jpg");
+  ASSERT_EQ(run("render " + scene.string() + " --aov shadowmap -o " + jpg.string()).status, 0);
+  EXPECT_EQ(file_bytes(dir() / "formats.shadow-light0.jpg").substr(0, 3), "\xFF\xD8\xFF");
+}
+
+TEST(Cli, AnUnknownOutputFormatIsRefusedBeforeAnythingElse) {
+  fs::path scene = write("bmp.json", R"({"objects": [{"primitive": "cube"}]})");
+  fs::path bmp = dir() / "out.bmp";
+  std::ofstream(bmp) << "old";
+  Result r = run("render " + scene.string() + " --aov shadowmap -o " + bmp.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out,
+            "illum: " + bmp.string() + ": unknown image format \".bmp\" (.png, .jpg, .jpeg)\n");
+  EXPECT_TRUE(file_bytes(bmp) == "old");  // not replaced
+  // Checked before the scene is read: a missing scene is not what it says.
+  r = run("render /nonexistent.json -o " + (dir() / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "illum: " + (dir() / "out").string() +
+                       ": no extension to tell the image format by (.png, .jpg, .jpeg)\n");
+  EXPECT_FALSE(fs::exists(dir() / "out"));
+}
+
 TEST(Cli, EveryGltfTestModelRendersOrFailsWithOneMessage) {
   // Every .gltf and .glb of Debian's assimp-testmodels: a picture, or one
   // line and exit status 1; never a crash or a hang (the timeout kills at 20 s).

@@ -45,6 +45,19 @@ std::vector<uint8_t> png_bytes(const Image8& image);
 void write_file_atomically(const std::filesystem::path& path, const std::vector<uint8_t>& bytes);
 void write_png(const std::filesystem::path& path, const Image8& image);
 
+// JPEG at quality 95 through stb_image_write: the same encoded bytes as the
+// PNG, lossily compressed.
+std::vector<uint8_t> jpeg_bytes(const Image8& image);
+
+// The formats an image is written in, told apart by the file's extension
+// in any case: .png, and .jpg or .jpeg for JPEG.
+bool is_image_file_name(const std::filesystem::path& path);
+// ".png, .jpg, .jpeg", for messages.
+std::string image_extension_list();
+// Writes `image` (as write_file_atomically does) in the format of `path`'s
+// extension; throws OutputError for a name is_image_file_name refuses.
+void write_image(const std::filesystem::path& path, const Image8& image);
+
 // Reads an 8-bit PNG as RGB (alpha dropped), for tests and tools; throws
 // InputError naming the file.
 Image8 read_png(const std::filesystem::path& path);
