@@ -22,8 +22,10 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-Result run(const std::string& args) {
-  std::string cmd = "timeout 20 " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+// `env` goes before the command: "env -u DISPLAY", for one.
+Result run(const std::string& args, const std::string& env = "", int seconds = 20) {
+  std::string cmd = env + " timeout " + std::to_string(seconds) + " " + std::string(ILLUM_BINARY) +
+                    " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -362,6 +364,23 @@ TEST(Cli, AStoppedRenderLeavesTheOldOutputOrTheWholeNewOne) {
         fs::remove(e.path());
       }
     }
+}
+
+TEST(Cli, ViewWithoutADisplayRefusesInsteadOfDrawingNowhere) {
+  // Without a display SDL falls back to its offscreen driver (or the dummy
+  // one, when asked), where the viewer would wait forever for a window no one
+  // sees: the timeout's 124 is that failure.
+  const std::string no_display = "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER";
+  Result r = run("view --threads 1", no_display, 10);
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(r.out,
+            "illum: cannot open a window: no display (DISPLAY and WAYLAND_DISPLAY are not set)\n");
+  for (const char* driver : {"dummy", "offscreen"}) {
+    r = run("view --threads 1", no_display + " SDL_VIDEODRIVER=" + driver, 10);
+    EXPECT_EQ(r.status, 3) << driver;
+    EXPECT_EQ(r.out, "illum: cannot open a window: no display (SDL's video driver \"" +
+                         std::string(driver) + "\" draws nowhere)\n");
+  }
 }
 
 TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {

@@ -3,6 +3,7 @@
 #include <SDL.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <memory>
 
 #include "gallery/text.h"
@@ -50,15 +51,39 @@ void overlay(Image8& image, const gallery::Font& font, int y, const std::string&
   font.draw(image, 6, y + 1, text, 14, kWhite);
 }
 
+bool is_set(const char* variable) {
+  const char* value = std::getenv(variable);
+  return value && *value;
+}
+
+// SDL without a display falls back to its offscreen or dummy driver, where
+// the window exists for no one and the viewer would wait forever for input.
+// Without DISPLAY or WAYLAND_DISPLAY it is not even started, unless
+// SDL_VIDEODRIVER names a driver (KMSDRM draws on the console).
+void require_a_display() {
+  if (!is_set("DISPLAY") && !is_set("WAYLAND_DISPLAY") && !is_set("SDL_VIDEODRIVER"))
+    throw OutputError("cannot open a window: no display (DISPLAY and WAYLAND_DISPLAY are not set)");
+}
+
+void require_a_real_driver() {
+  const char* driver = SDL_GetCurrentVideoDriver();
+  std::string name = driver ? driver : "";
+  if (name.empty() || name == "offscreen" || name == "dummy")
+    throw OutputError("cannot open a window: no display (SDL's video driver \"" + name +
+                      "\" draws nowhere)");
+}
+
 }  // namespace
 
 void run(const Scene& scene, const std::string& name, const ViewerOptions& options) {
+  require_a_display();
   gallery::Font font(ILLUM_GALLERY_FONT);
   if (SDL_Init(SDL_INIT_VIDEO) != 0)
     throw OutputError(std::string("cannot open a window: ") + SDL_GetError());
   struct Quit {
     ~Quit() { SDL_Quit(); }
   } quit;
+  require_a_real_driver();
   const int w = options.width, h = options.height;
   WindowPtr window(SDL_CreateWindow(("illum view: " + name).c_str(), SDL_WINDOWPOS_CENTERED,
                                     SDL_WINDOWPOS_CENTERED, w, h, 0));

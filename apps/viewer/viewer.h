@@ -12,7 +12,8 @@ struct ViewerOptions {
 };
 
 // Runs until the window is closed or q / Esc is pressed. Throws OutputError
-// when no window can be opened (no display).
+// when no window can be opened: no display, or only SDL's offscreen or dummy
+// video driver, which show nothing.
 void run(const Scene& scene, const std::string& name, const ViewerOptions& options);
 
 }  // namespace illum::viewer
