@@ -35,8 +35,7 @@ struct RenderCommand {
 // A scene file, or a model file placed in a scene of its own.
 Scene load_input(const std::string& path, const LoadLimits& limits) {
   if (path.empty()) return demo_scene();
-  if (is_model_file(path)) return model_scene(path, limits);
-  return load_scene_file(path, limits);
+  return load_scene_or_model(path, limits);
 }
 
 struct BenchCommand {
@@ -103,14 +102,14 @@ int run_render(const RenderCommand& cmd) {
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   LinearImage image = renderer.render(scene, options);
-  write_png(cmd.output, encode(image, scene.image.encoding));
-  // Each shadow map beside the image: OUT.png -> OUT.shadow-light0.png, ...
+  write_image(cmd.output, encode(image, scene.image.encoding));
+  // Each shadow map beside the image, in its format: OUT.jpg -> OUT.shadow-light0.jpg, ...
   if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end()) {
     std::filesystem::path out(cmd.output);
     for (const NamedImage& map : renderer.shadow_map_images()) {
       std::filesystem::path file = out;
-      file.replace_filename(out.stem().string() + ".shadow-" + map.name + ".png");
-      write_png(file, map.image);
+      file.replace_filename(out.stem().string() + ".shadow-" + map.name + out.extension().string());
+      write_image(file, map.image);
     }
   }
   return kExitOk;
@@ -176,6 +175,43 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, Load
       ->capture_default_str();
 }
 
+// What CLI11 cannot check in `illum render`'s arguments, before anything is
+// read or rendered: the output's format (its extension), and extra
+// arguments, as in `illum render scene.json out.png`, which reads as if
+// out.png were the output (CLI11 would only call it unexpected). Returns the
+// message, or "" when all is well.
+std::string render_argument_error(const CLI::App& render, const std::string& output,
+                                  bool output_given) {
+  std::vector<std::string> extras = render.remaining();
+  if (extras.empty()) {
+    if (is_image_file_name(output)) return "";
+    std::string ext = std::filesystem::path(output).extension().string();
+    return output + ": " +
+           (ext.empty() ? "no extension to tell the image format by"
+                        : "unknown image format \"" + std::string(ext) + "\"") +
+           " (" + image_extension_list() + ")";
+  }
+  if (extras.size() == 1) {
+    std::string message = "unexpected argument \"" + extras[0] + "\"";
+    if (!output_given && extras[0].rfind('-', 0) != 0)
+      message += "; to write the image there, give -o " + extras[0];
+    return message;
+  }
+  std::string list;
+  for (const std::string& e : extras) list += " " + e;
+  return "unexpected arguments:" + list;
+}
+
+// CLI11's own message for a parse error, except that no subcommand at all
+// gets the usage, which lists the subcommands.
+int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
+  if (app.get_subcommands().empty() && dynamic_cast<const CLI::RequiredError*>(&e)) {
+    std::fprintf(stderr, "illum: a subcommand is required\n%s", app.help().c_str());
+    return kExitUsage;
+  }
+  return app.exit(e) == 0 ? kExitOk : kExitUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -185,13 +221,16 @@ int main(int argc, char** argv) {
 
   RenderCommand render;
   CLI::App* render_cmd =
-      app.add_subcommand("render", "Render a scene file (or the built-in demo) to PNG");
+      app.add_subcommand("render", "Render a scene file (or the built-in demo) to an image");
   add_scene_options(render_cmd, render.scene, render.options, render.limits, render.threads);
-  render_cmd->add_option("-o,--output", render.output, "Output PNG file")->capture_default_str();
+  CLI::Option* output =
+      render_cmd->add_option("-o,--output", render.output, "Output image: .png, .jpg or .jpeg")
+          ->capture_default_str();
+  render_cmd->allow_extras();  // for render_argument_error's message
   render_cmd
       ->add_option("--aov", render.aovs,
                    "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
-                   "OUT.shadow-light<i>[_<face>].png")
+                   "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
       ->check(CLI::IsMember({"shadowmap"}));
 
   BenchCommand bench;
@@ -226,8 +265,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitUsage;
+    return report_parse_error(app, e);
+  }
+  if (render_cmd->parsed()) {
+    std::string error = render_argument_error(*render_cmd, render.output, output->count() > 0);
+    if (!error.empty()) {
+      std::fprintf(stderr, "illum: %s\n", error.c_str());
+      return kExitUsage;
+    }
   }
 
   try {

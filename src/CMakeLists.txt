@@ -6,6 +6,7 @@ add_library(illum
   scene/json_object.cpp
   scene/scene_json.cpp
   scene/scene.cpp
+  scene/model_loader.cpp
   scene/obj_loader.cpp
   scene/gltf_loader.cpp
   scene/primitives.cpp
@@ -31,6 +32,7 @@ add_library(illum
   resolve/resolve.cpp
   resolve/encode.cpp
   resolve/png_file.cpp
+  resolve/image_file.cpp
   render/renderer.cpp
 )
 target_include_directories(illum

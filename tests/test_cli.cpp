@@ -22,8 +22,10 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-Result run(const std::string& args) {
-  std::string cmd = "timeout 20 " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+// `env` goes before the command: "env -u DISPLAY", for one.
+Result run(const std::string& args, const std::string& env = "", int seconds = 20) {
+  std::string cmd = env + " timeout " + std::to_string(seconds) + " " + std::string(ILLUM_BINARY) +
+                    " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -126,6 +128,63 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("render --threads -1").status, 2);
 }
 
+TEST(Cli, NoArgumentsPrintsTheUsageWithTheSubcommands) {
+  Result r = run("");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out.rfind("illum: a subcommand is required\n", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("Usage: "), std::string::npos) << r.out;
+  for (const char* command : {"render", "bench", "view", "gallery"})
+    EXPECT_NE(r.out.find("\n  " + std::string(command) + " "), std::string::npos) << command;
+}
+
+TEST(Cli, ASecondFileIsNotTheOutputAndSaysSo) {
+  fs::path scene = write("second.json", R"({"objects": [{"primitive": "cube"}]})");
+  fs::path out = dir() / "second.png";
+  fs::remove(out);
+  Result r = run("render " + scene.string() + " " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "illum: unexpected argument \"" + out.string() +
+                       "\"; to write the image there, give -o " + out.string() + "\n");
+  EXPECT_FALSE(fs::exists(out));
+  // With -o given too, the extra file is only unexpected.
+  fs::path named = dir() / "second-named.png";
+  fs::remove(named);
+  r = run("render " + scene.string() + " " + out.string() + " -o " + named.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "illum: unexpected argument \"" + out.string() + "\"\n");
+  EXPECT_FALSE(fs::exists(named));
+  EXPECT_EQ(run("render " + scene.string() + " --colour red -o " + named.string()).status, 2);
+  EXPECT_FALSE(fs::exists(named));
+}
+
+TEST(Cli, AFileThatIsNoSceneSaysWhatItIs) {
+  fs::path out = dir() / "not-a-scene.png";
+  fs::remove(out);
+  fs::path mtl = write("materials.mtl", "newmtl red\nKd 1 0 0\n");
+  Result r = run("render " + mtl.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "illum: " + mtl.string() +
+                       ": an OBJ material library, not a scene; give the .obj that uses it\n");
+  fs::path yaml = write("scene.yaml", "objects: []\n");
+  r = run("render " + yaml.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "illum: " + yaml.string() +
+                       ": not a scene or a model file; illum reads scenes (.json) and models "
+                       "(.obj, .gltf, .glb)\n");
+  r = run("view " + yaml.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("not a scene or a model file"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  // Any case of .json, and a name without an extension (/dev/stdin), is a scene.
+  const std::string cube =
+      R"({"image": {"width": 8, "height": 8}, "objects": [{"primitive": "cube"}]})";
+  for (const char* name : {"UPPER.JSON", "no-extension"}) {
+    r = run("render " + write(name, cube).string() + " -o " + out.string());
+    EXPECT_EQ(r.status, 0) << name << ": " << r.out;
+    EXPECT_EQ(illum::read_png(out).width, 8) << name;
+  }
+}
+
 TEST(Cli, HelpAndVersion) {
   Result help = run("render --help");
   EXPECT_EQ(help.status, 0);
@@ -164,6 +223,60 @@ TEST(Cli, AovShadowmapWritesEachLightsDepthMap) {
   EXPECT_EQ(illum::read_png(dir() / "shadowed.shadow-light2.png").width, 64);
   EXPECT_FALSE(fs::exists(dir() / "shadowed.shadow-light1.png"));  // the point light casts none
   EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --aov normals").status, 2);
+}
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, TheOutputsExtensionPicksItsFormat) {
+  fs::path scene = write("formats.json", R"({"image": {"width": 64, "height": 48},
+    "lights": [{"type": "directional", "direction": [-1, -1, -1], "shadow": {"resolution": 32}}],
+    "objects": [{"primitive": "plane", "size": 4}, {"primitive": "sphere", "radius": 0.7}]})");
+  fs::path png = dir() / "formats.png", jpg = dir() / "formats.jpg", jpeg = dir() / "formats.JPEG";
+  ASSERT_EQ(run("render " + scene.string() + " -o " + png.string()).status, 0);
+  for (const fs::path& out : {jpg, jpeg}) {
+    fs::remove(out);
+    Result r = run("render " + scene.string() + " -o " + out.string());
+    ASSERT_EQ(r.status, 0) << out << ": " << r.out;
+    std::string bytes = file_bytes(out);
+    ASSERT_GT(bytes.size(), 100u);
+    EXPECT_EQ(bytes.substr(0, 3), "\xFF\xD8\xFF") << out;  // a JPEG's start of image
+    // The first luminance quantizer of stb's table scaled to quality 95 is
+    // 2 (it is 3 at the default 90): FF DB, a length of 2 bytes, then Pq/Tq.
+    std::size_t dqt = bytes.find("\xFF\xDB");
+    ASSERT_NE(dqt, std::string::npos);
+    EXPECT_EQ(int(uint8_t(bytes[dqt + 5])), 2) << out;
+  }
+  // The same sRGB picture as the PNG, up to JPEG's loss.
+  illum::Image8 a = illum::read_png(png), b = illum::read_png(jpg);
+  ASSERT_EQ(b.width, 64);
+  ASSERT_EQ(b.rgb.size(), a.rgb.size());
+  double error = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) error += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
+  EXPECT_LT(error / double(a.rgb.size()), 2.0);
+  // AOVs beside OUT take its extension and format.
+  fs::remove(dir() / "formats.shadow-light0.jpg");
+  ASSERT_EQ(run("render " + scene.string() + " --aov shadowmap -o " + jpg.string()).status, 0);
+  EXPECT_EQ(file_bytes(dir() / "formats.shadow-light0.jpg").substr(0, 3), "\xFF\xD8\xFF");
+}
+
+TEST(Cli, AnUnknownOutputFormatIsRefusedBeforeAnythingElse) {
+  fs::path scene = write("bmp.json", R"({"objects": [{"primitive": "cube"}]})");
+  fs::path bmp = dir() / "out.bmp";
+  std::ofstream(bmp) << "old";
+  Result r = run("render " + scene.string() + " --aov shadowmap -o " + bmp.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out,
+            "illum: " + bmp.string() + ": unknown image format \".bmp\" (.png, .jpg, .jpeg)\n");
+  EXPECT_TRUE(file_bytes(bmp) == "old");  // not replaced
+  // Checked before the scene is read: a missing scene is not what it says.
+  r = run("render /nonexistent.json -o " + (dir() / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "illum: " + (dir() / "out").string() +
+                       ": no extension to tell the image format by (.png, .jpg, .jpeg)\n");
+  EXPECT_FALSE(fs::exists(dir() / "out"));
 }
 
 TEST(Cli, EveryGltfTestModelRendersOrFailsWithOneMessage) {
@@ -251,6 +364,23 @@ TEST(Cli, AStoppedRenderLeavesTheOldOutputOrTheWholeNewOne) {
         fs::remove(e.path());
       }
     }
+}
+
+TEST(Cli, ViewWithoutADisplayRefusesInsteadOfDrawingNowhere) {
+  // Without a display SDL falls back to its offscreen driver (or the dummy
+  // one, when asked), where the viewer would wait forever for a window no one
+  // sees: the timeout's 124 is that failure.
+  const std::string no_display = "env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER";
+  Result r = run("view --threads 1", no_display, 10);
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(r.out,
+            "illum: cannot open a window: no display (DISPLAY and WAYLAND_DISPLAY are not set)\n");
+  for (const char* driver : {"dummy", "offscreen"}) {
+    r = run("view --threads 1", no_display + " SDL_VIDEODRIVER=" + driver, 10);
+    EXPECT_EQ(r.status, 3) << driver;
+    EXPECT_EQ(r.out, "illum: cannot open a window: no display (SDL's video driver \"" +
+                         std::string(driver) + "\" draws nowhere)\n");
+  }
 }
 
 TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {

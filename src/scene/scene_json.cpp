@@ -1,17 +1,18 @@
 // The JSON scene format, version 1 (shared/spec/scene-format.md): every key,
 // its default and its range. Anything the spec does not allow is an
 // InputError naming the JSON path.
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "brdf/brdf_registry.h"
+#include "core/file_names.h"
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
-#include "scene/gltf_loader.h"
 #include "scene/json_object.h"
-#include "scene/obj_loader.h"
+#include "scene/model_loader.h"
 #include "scene/primitives.h"
 #include "scene/tangents.h"
 
@@ -87,7 +88,14 @@ Fog parse_fog(JsonObject o) {
   fog.color = o.color("color", fog.color);
   fog.start = o.number("start", fog.start);
   fog.end = o.number("end", fog.end);
-  if (fog.mode == FogMode::linear && fog.end == fog.start) o.fail("end", "must differ from start");
+  // f = (end - z) / (end - start): equal ends divide by zero, and reversed
+  // ones would fog the near and clear the far (docs/spec-notes.md).
+  if (fog.mode == FogMode::linear && !(fog.end > fog.start)) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "must be greater than start (%g), got %g", double(fog.start),
+                  double(fog.end));
+    o.fail("end", buf);
+  }
   fog.density = o.number("density", fog.density, 0);
   o.finish();
   return fog;
@@ -373,10 +381,9 @@ class SceneParser {
   void add_model(JsonObject& o, const std::string& mesh_path, std::optional<uint32_t> material,
                  const Transform& transform) {
     fs::path path = base_dir_ / mesh_path;
-    std::string ext = path.extension().string();
-    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext != ".obj" && ext != ".gltf" && ext != ".glb")
-      o.fail("mesh", "unknown mesh format \"" + ext + "\" (.obj, .gltf, .glb)");
+    if (!has_model_extension(path))
+      o.fail("mesh", "unknown mesh format \"" + lower_case_extension(path) + "\" (" +
+                         model_extension_list() + ")");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
     if (fs::file_size(path, ec) > kMaxModelBytes)
@@ -384,8 +391,7 @@ class SceneParser {
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model =
-          ext == ".obj" ? load_obj(path, path.string()) : load_gltf(path, path.string());
+      LoadedModel model = find_model_format(path)->load(path, path.string());
       if (models_.empty()) {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
@@ -512,7 +518,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
   check_nesting(json_text, file);
   json doc;
   try {
-    doc = json::parse(json_text.begin(), json_text.end());
+    doc = parse_without_duplicate_keys(json_text, file);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's text reads "[json.exception.parse_error.101] parse error at line 1, column 2:
@@ -539,9 +545,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
 }
 
 bool is_model_file(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-  return ext == ".obj" || ext == ".gltf" || ext == ".glb";
+  return has_model_extension(path);
 }
 
 Scene model_scene(const fs::path& model, const LoadLimits& limits) {
@@ -551,6 +555,27 @@ Scene model_scene(const fs::path& model, const LoadLimits& limits) {
   scene.camera = parser.first_model_camera_;
   if (!parser.first_model_lights_.empty()) scene.lights = parser.first_model_lights_;
   return scene;
+}
+
+Scene load_scene_or_model(const fs::path& path, const LoadLimits& limits) {
+  if (is_model_file(path)) return model_scene(path, limits);
+  std::string ext = lower_case_extension(path);
+  if (ext.empty() || ext == ".json") return load_scene_file(path, limits);
+  // Files that a scene or a model uses, given in its place by mistake.
+  static const std::map<std::string, std::string> kNotAScene = {
+      {".mtl", "an OBJ material library, not a scene; give the .obj that uses it"},
+      {".bin", "a glTF buffer, not a scene; give the .gltf that uses it"},
+      {".png", "an image, not a scene"},
+      {".jpg", "an image, not a scene"},
+      {".jpeg", "an image, not a scene"},
+      {".hdr", "an image, not a scene"},
+  };
+  auto known = kNotAScene.find(ext);
+  throw InputError(path.string(), "",
+                   known != kNotAScene.end()
+                       ? known->second
+                       : "not a scene or a model file; illum reads scenes (.json) and models (" +
+                             model_extension_list() + ")");
 }
 
 Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
