@@ -142,217 +142,292 @@ void uv_lanes(const BatchCorners& corners, int count, Vec2 C::*set, UvLanes& out
   }
 }
 
-// Shades `count` fragments of `draw`. Under flat shading they share one
-// triangle, whose normal and lighting light_flat_triangle prepared.
-void shade_batch(const Frame& frame, const Draw& draw, const Fragment* fragments, int count,
-                 Vec3 flat_normal, ShadingScratch& scratch, Rgb* colors) {
-  static_assert(kBatchSize <= UvLanes::kCapacity);
-  BatchArray<Vec3> position;
-  BatchArray<Vec3> normal;
-  BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
-  BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
-  const std::size_t shadowed = frame.shadowed_maps.size();
-  const Material& material = *draw.material;
+// What shading a draw's batches involves, decided once per draw from the
+// frame's shading model and the material.
+struct BatchPlan {
   // Bump and normal maps change the normal where the equation is evaluated
   // per pixel: Phong shading (Gouraud and flat light vertices and faces).
-  const bool perturbs =
-      frame.shading == ShadingModel::phong && (material.bump || material.normal_map);
-  const bool vertex_colors =
-      frame.shading != ShadingModel::gouraud && !draw.instance->mesh->colors.empty();
-  // A textured material whose model takes texels (Cook-Torrance: the base
-  // colour tints metals' F0 too) is evaluated per pixel with them; elsewhere
-  // texels scale the parts.
-  const bool per_pixel_brdf = frame.shading == ShadingModel::phong && takes_texels(material.brdf) &&
-                              (material.texture || material.metallic_roughness || vertex_colors);
-  SurfaceTexels* brdf_texels = per_pixel_brdf ? &scratch.brdf_texels : nullptr;
-  const bool samples_maps = material.has_colour_maps() || perturbs || per_pixel_brdf;
-  // The point itself is for Phong's lighting, the shadow test and fog.
-  const bool fogged = frame.fog.mode != FogMode::none;
-  const bool needs_position = frame.shading == ShadingModel::phong || shadowed > 0 || fogged;
-
-  // Each step below runs over the whole batch, so that the loads of one
-  // fragment overlap the arithmetic of the next and the level of detail
-  // runs in lanes.
-  const Mesh& mesh = *draw.instance->mesh;
-  const bool second_set = material.reads_second_uv_set();
+  bool perturbs = false;
+  bool vertex_colors = false;  // they scale the texel; under Gouraud, lit at the vertices
+  // A textured material whose model takes texels (TexturedModel: Cook-Torrance's
+  // base colour tints metals' F0 too) is evaluated per pixel with them;
+  // elsewhere texels scale the equation's parts.
+  bool per_pixel_brdf = false;
+  bool samples_maps = false;
+  bool second_set = false;  // a map reads the second uv set
   // The extra varyings exist for meshes with a second uv set, tangents or
   // colours; read for those that the batch uses.
-  const bool reads_extra =
-      !draw.extra.empty() && (vertex_colors || (samples_maps && second_set) ||
-                              (perturbs && material.normal_map && !mesh.tangents.empty()));
+  bool reads_extra = false;
+  bool fogged = false;
+  bool needs_position = false;  // for Phong's lighting, the shadow test and fog
+  bool needs_normal = false;    // for Phong's lighting and the shadow test's offset
+};
+
+BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
+  const Material& material = *draw.material;
+  const Mesh& mesh = *draw.instance->mesh;
+  const bool phong = frame.shading == ShadingModel::phong;
+  const bool shadowed = !frame.shadowed_maps.empty();
+  BatchPlan plan;
+  plan.perturbs = phong && (material.bump || material.normal_map);
+  plan.vertex_colors = frame.shading != ShadingModel::gouraud && !mesh.colors.empty();
+  plan.per_pixel_brdf = phong && takes_texels(material.brdf) &&
+                        (material.texture || material.metallic_roughness || plan.vertex_colors);
+  plan.samples_maps = material.has_colour_maps() || plan.perturbs || plan.per_pixel_brdf;
+  plan.second_set = material.reads_second_uv_set();
+  plan.reads_extra =
+      !draw.extra.empty() && (plan.vertex_colors || (plan.samples_maps && plan.second_set) ||
+                              (plan.perturbs && material.normal_map && !mesh.tangents.empty()));
+  plan.fogged = frame.fog.mode != FogMode::none;
+  plan.needs_position = phong || shadowed || plan.fogged;
+  plan.needs_normal = phong || shadowed;
+  return plan;
+}
+
+// A batch's surface: the fragments on their triangles, the interpolated
+// point and normal, and the texels that scale the equation's parts.
+struct BatchSurface {
+  int count = 0;
   BatchCorners corners;
-  for (int i = 0; i < count; ++i) {
+  BatchArray<Vec3> position;
+  BatchArray<Vec3> normal;         // facing the side being lit
+  BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
+  BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
+  UvLanes uv_sets[2];
+};
+
+// Each fragment's triangle corners and perspective-correct weights, with
+// those of its neighbours where maps are sampled (texture derivatives).
+void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragments,
+                  BatchSurface& b) {
+  for (int i = 0; i < b.count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
     const TriangleVertices vertices{draw, *fragments[i].chunk};
-    for (int k = 0; k < 3; ++k) corners.surface[k][i] = &vertices.surface(t.vertex[k]);
-    if (reads_extra)
-      for (int k = 0; k < 3; ++k) corners.extra[k][i] = &vertices.extra(t.vertex[k]);
-    // Texture derivatives need the weights of the neighbouring samples too.
-    if (samples_maps)
-      corners.weights[i] = perspective_weights_and_neighbours(t, fragments[i].sx, fragments[i].sy);
+    for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = &vertices.surface(t.vertex[k]);
+    if (plan.reads_extra)
+      for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = &vertices.extra(t.vertex[k]);
+    if (plan.samples_maps)
+      b.corners.weights[i] =
+          perspective_weights_and_neighbours(t, fragments[i].sx, fragments[i].sy);
     else
-      corners.weights[i].here = perspective_weights(t, fragments[i].sx, fragments[i].sy);
+      b.corners.weights[i].here = perspective_weights(t, fragments[i].sx, fragments[i].sy);
   }
-  if (needs_position)
-    for (int i = 0; i < count; ++i) position[i] = corners.at(i, &SurfaceVaryings::world_position);
-  if (frame.shading == ShadingModel::flat) {
-    for (int i = 0; i < count; ++i) normal[i] = flat_normal;
-  } else if (frame.shading == ShadingModel::phong || shadowed > 0) {
-    // Phong shading: interpolated normals, renormalized per pixel.
-    for (int i = 0; i < count; ++i) {
-      Vec3 n = normalize(corners.at(i, &SurfaceVaryings::world_normal));
-      normal[i] = fragments[i].triangle->back_facing ? -n : n;
-    }
-  }
-  // Vertex colours scale the texel; under Gouraud they were lit at the vertices.
-  for (int i = 0; i < count; ++i) {
-    texel[i] = vertex_colors ? corners.at(i, &ExtraVaryings::color) : Rgb{1, 1, 1};
-    specular_texel[i] = {1, 1, 1};
-  }
-  if (samples_maps) {
-    UvLanes uv_sets[2];
-    uv_lanes(corners, count, &SurfaceVaryings::uv, uv_sets[0]);
-    if (second_set) {
-      if (reads_extra) {
-        uv_lanes(corners, count, &ExtraVaryings::uv1, uv_sets[1]);
-      } else {
-        // A mesh without the set: (0, 0) everywhere, as its default.
-        uv_sets[1] = {};
-        uv_sets[1].count = count;
-      }
-    }
-    // Maps of one size and sampler read the same texels: the footprints of
-    // the last map looked up serve the next one that shares them.
-    FootprintLanes footprints;
-    const TextureMap* footprints_of = nullptr;
-    BatchArray<Rgb> sampled;
-    auto sample = [&](const TextureMap& map) {
-      if (!footprints_of || !map.shares_footprint_with(*footprints_of)) {
-        illum::footprints(map, uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
-        footprints_of = &map;
-      }
-      for (int i = 0; i < count; ++i) sampled[i] = gather(*map.image, footprints, i);
-    };
-    if (material.texture) {
-      sample(material.texture);
-      for (int i = 0; i < count; ++i) texel[i] = texel[i] * sampled[i];
-    }
-    if (material.specular_map) {
-      sample(material.specular_map);
-      for (int i = 0; i < count; ++i) specular_texel[i] = sampled[i];
-    }
-    if (brdf_texels) {
-      if (material.metallic_roughness) sample(material.metallic_roughness);
-      for (int i = 0; i < count; ++i) {
-        brdf_texels->base_color[i] = texel[i];
-        texel[i] = {1, 1, 1};
-        const Rgb mr = material.metallic_roughness ? sampled[i] : Rgb{1, 1, 1};
-        brdf_texels->roughness[i] = mr.y;
-        brdf_texels->metallic[i] = mr.z;
-      }
-    }
-    if (perturbs) {
-      if (material.normal_map) sample(material.normal_map);
-      const bool has_vertex_tangents = !mesh.tangents.empty();
-      const UvLanes& bump_uv = uv_sets[material.bump.uv_set == 1 ? 1 : 0];
-      // Neighbouring fragments mostly share their triangle: its frame is kept.
-      TangentFrame frame_uv;
-      const SetupTriangle* frame_triangle = nullptr;
-      for (int i = 0; i < count; ++i) {
-        const SetupTriangle& t = *fragments[i].triangle;
-        if (&t != frame_triangle) {
-          frame_uv = tangent_frame(draw, t);
-          frame_triangle = &t;
-        }
-        if (!frame_uv.valid) continue;
-        // Bump and normal maps act on the front side's normal, then the side
-        // being lit is chosen again.
-        Vec3 n = t.back_facing ? -normal[i] : normal[i];
-        if (material.normal_map) {
-          const Vec4 tangent = has_vertex_tangents ? corners.at(i, &ExtraVaryings::world_tangent)
-                                                   : triangle_tangent(frame_uv, n);
-          n = mapped_normal(n, tangent, sampled[i]);
-        }
-        if (material.bump)
-          n = bump_normal(n, frame_uv, material.bump, material.bump_scale,
-                          {bump_uv.u[i], bump_uv.v[i]});
-        normal[i] = t.back_facing ? -n : n;
-      }
-    }
-  }
-  // The shadow test is per pixel in every shading model.
-  for (std::size_t j = 0; j < shadowed; ++j)
-    for (int i = 0; i < count; ++i)
-      scratch.visibility[j * kBatchSize + std::size_t(i)] =
-          frame.shadowed_maps[j]->lit_fraction(position[i], normal[i]);
-  auto visibility = [&](std::size_t j, int i) {
-    return scratch.visibility[j * kBatchSize + std::size_t(i)];
-  };
+}
 
+// The point and normal where the equation is evaluated: the triangle's own
+// normal under flat shading, else the interpolated one, renormalized per
+// pixel (Phong shading); and the vertex colours.
+void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragment* fragments,
+                         Vec3 flat_normal, BatchSurface& b) {
+  const BatchCorners& c = b.corners;
+  if (plan.needs_position)
+    for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);
+  if (frame.shading == ShadingModel::flat) {
+    for (int i = 0; i < b.count; ++i) b.normal[i] = flat_normal;
+  } else if (plan.needs_normal) {
+    for (int i = 0; i < b.count; ++i) {
+      Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
+      b.normal[i] = fragments[i].triangle->back_facing ? -n : n;
+    }
+  }
+  for (int i = 0; i < b.count; ++i) {
+    b.texel[i] = plan.vertex_colors ? c.at(i, &ExtraVaryings::color) : Rgb{1, 1, 1};
+    b.specular_texel[i] = {1, 1, 1};
+  }
+}
+
+// The material's maps at every fragment: the colour and specular maps into
+// the texels, a textured model's texels into `brdf_texels`, the normal
+// map's texels into `normal_texels`.
+void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels* brdf_texels,
+                 BatchSurface& b, BatchArray<Rgb>& normal_texels) {
+  const int count = b.count;
+  uv_lanes(b.corners, count, &SurfaceVaryings::uv, b.uv_sets[0]);
+  if (plan.second_set) {
+    if (plan.reads_extra) {
+      uv_lanes(b.corners, count, &ExtraVaryings::uv1, b.uv_sets[1]);
+    } else {
+      // A mesh without the set: (0, 0) everywhere, as its default.
+      b.uv_sets[1] = {};
+      b.uv_sets[1].count = count;
+    }
+  }
+  // Maps of one size and sampler read the same texels: the footprints of
+  // the last map looked up serve the next one that shares them.
+  FootprintLanes footprints;
+  const TextureMap* footprints_of = nullptr;
+  auto sample = [&](const TextureMap& map, BatchArray<Rgb>& out) {
+    if (!footprints_of || !map.shares_footprint_with(*footprints_of)) {
+      illum::footprints(map, b.uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
+      footprints_of = &map;
+    }
+    for (int i = 0; i < count; ++i) out[i] = gather(*map.image, footprints, i);
+  };
+  BatchArray<Rgb> sampled;
+  if (material.texture) {
+    sample(material.texture, sampled);
+    for (int i = 0; i < count; ++i) b.texel[i] = b.texel[i] * sampled[i];
+  }
+  if (material.specular_map) sample(material.specular_map, b.specular_texel);
+  if (brdf_texels) {
+    if (material.metallic_roughness) sample(material.metallic_roughness, sampled);
+    for (int i = 0; i < count; ++i) {
+      brdf_texels->base_color[i] = b.texel[i];
+      b.texel[i] = {1, 1, 1};
+      const Rgb mr = material.metallic_roughness ? sampled[i] : Rgb{1, 1, 1};
+      brdf_texels->roughness[i] = mr.y;
+      brdf_texels->metallic[i] = mr.z;
+    }
+  }
+  if (plan.perturbs && material.normal_map) sample(material.normal_map, normal_texels);
+}
+
+// Bump and normal maps turn the interpolated normal (Phong shading).
+void perturb_normals(const Draw& draw, const Fragment* fragments,
+                     const BatchArray<Rgb>& normal_texels, BatchSurface& b) {
+  const Material& material = *draw.material;
+  const bool has_vertex_tangents = !draw.instance->mesh->tangents.empty();
+  const UvLanes& bump_uv = b.uv_sets[material.bump.uv_set == 1 ? 1 : 0];
+  // Neighbouring fragments mostly share their triangle: its frame is kept.
+  TangentFrame frame_uv;
+  const SetupTriangle* frame_triangle = nullptr;
+  for (int i = 0; i < b.count; ++i) {
+    const SetupTriangle& t = *fragments[i].triangle;
+    if (&t != frame_triangle) {
+      frame_uv = tangent_frame(draw, t);
+      frame_triangle = &t;
+    }
+    if (!frame_uv.valid) continue;
+    // Bump and normal maps act on the front side's normal, then the side
+    // being lit is chosen again.
+    Vec3 n = t.back_facing ? -b.normal[i] : b.normal[i];
+    if (material.normal_map) {
+      const Vec4 tangent = has_vertex_tangents ? b.corners.at(i, &ExtraVaryings::world_tangent)
+                                               : triangle_tangent(frame_uv, n);
+      n = mapped_normal(n, tangent, normal_texels[i]);
+    }
+    if (material.bump)
+      n = bump_normal(n, frame_uv, material.bump, material.bump_scale,
+                      {bump_uv.u[i], bump_uv.v[i]});
+    b.normal[i] = t.back_facing ? -n : n;
+  }
+}
+
+// The shadow test, per pixel in every shading model: each shadowed light's
+// lit fraction at each fragment, into scratch.visibility's rows.
+void test_shadows(const Frame& frame, const BatchSurface& b, ShadingScratch& scratch) {
+  for (std::size_t j = 0; j < frame.shadowed_maps.size(); ++j)
+    for (int i = 0; i < b.count; ++i)
+      scratch.visibility[j * kBatchSize + std::size_t(i)] =
+          frame.shadowed_maps[j]->lit_fraction(b.position[i], b.normal[i]);
+}
+
+// The three evaluation points of the one equation (style note 3): each
+// combine_* gives the unclamped colour before fog.
+
+// Phong shading: the equation at every pixel.
+void combine_phong(const Frame& frame, const Material& material, const BatchSurface& b,
+                   const SurfaceTexels* brdf_texels, const ShadingScratch& scratch,
+                   BatchArray<Rgb>& lit) {
+  SurfaceBatch surface;
+  surface.count = b.count;
+  for (int i = 0; i < b.count; ++i) {
+    surface.position[i] = b.position[i];
+    surface.normal[i] = b.normal[i];
+    surface.to_viewer[i] = normalize(frame.eye - b.position[i]);
+  }
+  BatchArray<Rgb> diffuse, specular;
+  const bool shadowed = !frame.shadowed_maps.empty();
+  illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
+                   shadowed ? std::span<const float* const>(scratch.light_visibility)
+                            : std::span<const float* const>(),
+                   brdf_texels);
+  // Spec: the texel multiplies k_d and k_a.
+  for (int i = 0; i < b.count; ++i)
+    lit[i] = b.texel[i] * diffuse[i] + b.specular_texel[i] * specular[i];
+}
+
+// Gouraud shading: the equation at the vertices, its colours interpolated.
+// Spec: per pixel I = clamp(T * primary + secondary); each shadowed light's
+// vertex terms interpolated on their own and scaled by the pixel's lit
+// fraction.
+void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragments,
+                     const BatchSurface& b, const ShadingScratch& scratch, BatchArray<Rgb>& lit) {
+  const GouraudLayout& layout = draw.gouraud_layout;
+  const std::size_t shadowed = frame.shadowed_maps.size();
+  const bool clamps = shadowed > 0 || draw.material->has_colour_maps();
+  for (int i = 0; i < b.count; ++i) {
+    const SetupTriangle& t = *fragments[i].triangle;
+    const TriangleVertices vertices{draw, *fragments[i].chunk};
+    const int side = t.back_facing ? 1 : 0;
+    const Rgb* ga = vertices.gouraud(t.vertex[0]);
+    const Rgb* gb = vertices.gouraud(t.vertex[1]);
+    const Rgb* gc = vertices.gouraud(t.vertex[2]);
+    const Weights& w = b.corners.weights[i].here;
+    auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
+    auto term = [&](int k) {
+      Rgb d = interpolate(layout.at(side, k, 0));
+      return layout.parts == 2
+                 ? b.texel[i] * d + b.specular_texel[i] * interpolate(layout.at(side, k, 1))
+                 : b.texel[i] * d;
+    };
+    Rgb color = term(0);
+    for (std::size_t j = 0; j < shadowed; ++j)
+      color += term(1 + int(j)) * scratch.visibility[j * kBatchSize + std::size_t(i)];
+    lit[i] = clamps ? clamp01(color) : color;
+  }
+}
+
+// Flat shading. Spec: "the colour is lit at the centroid; the texel, the
+// shadow test and fog are per pixel".
+void combine_flat(const Frame& frame, const BatchSurface& b, const ShadingScratch& scratch,
+                  BatchArray<Rgb>& lit) {
+  for (int i = 0; i < b.count; ++i) {
+    Rgb color =
+        b.texel[i] * scratch.flat_diffuse[0] + b.specular_texel[i] * scratch.flat_specular[0];
+    for (std::size_t j = 1; j <= frame.shadowed_maps.size(); ++j)
+      color +=
+          (b.texel[i] * scratch.flat_diffuse[j] + b.specular_texel[i] * scratch.flat_specular[j]) *
+          scratch.visibility[(j - 1) * kBatchSize + std::size_t(i)];
+    lit[i] = color;
+  }
+}
+
+// Shades `count` fragments of `draw`. Under flat shading they share one
+// triangle, whose normal and lighting light_flat_triangle prepared. Each
+// step runs over the whole batch, so that the loads of one fragment overlap
+// the arithmetic of the next and the level of detail runs in lanes.
+void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
+                 const Fragment* fragments, int count, Vec3 flat_normal, ShadingScratch& scratch,
+                 Rgb* colors) {
+  static_assert(kBatchSize <= UvLanes::kCapacity);
+  BatchSurface b;
+  b.count = count;
+  SurfaceTexels* brdf_texels = plan.per_pixel_brdf ? &scratch.brdf_texels : nullptr;
+  find_corners(plan, draw, fragments, b);
+  interpolate_surface(plan, frame, fragments, flat_normal, b);
+  if (plan.samples_maps) {
+    BatchArray<Rgb> normal_texels;
+    sample_maps(plan, *draw.material, brdf_texels, b, normal_texels);
+    if (plan.perturbs) perturb_normals(draw, fragments, normal_texels, b);
+  }
+  test_shadows(frame, b, scratch);
   BatchArray<Rgb> lit;
   switch (frame.shading) {
-    case ShadingModel::phong: {
-      SurfaceBatch surface;
-      surface.count = count;
-      for (int i = 0; i < count; ++i) {
-        surface.position[i] = position[i];
-        surface.normal[i] = normal[i];
-        surface.to_viewer[i] = normalize(frame.eye - position[i]);
-      }
-      BatchArray<Rgb> diffuse, specular;
-      illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
-                       shadowed ? std::span<const float* const>(scratch.light_visibility)
-                                : std::span<const float* const>(),
-                       brdf_texels);
-      // Spec: the texel multiplies k_d and k_a.
-      for (int i = 0; i < count; ++i)
-        lit[i] = texel[i] * diffuse[i] + specular_texel[i] * specular[i];
+    case ShadingModel::phong:
+      combine_phong(frame, *draw.material, b, brdf_texels, scratch, lit);
       break;
-    }
-    case ShadingModel::gouraud: {
-      const GouraudLayout& layout = draw.gouraud_layout;
-      for (int i = 0; i < count; ++i) {
-        const SetupTriangle& t = *fragments[i].triangle;
-        const TriangleVertices vertices{draw, *fragments[i].chunk};
-        const int side = t.back_facing ? 1 : 0;
-        const Rgb* ga = vertices.gouraud(t.vertex[0]);
-        const Rgb* gb = vertices.gouraud(t.vertex[1]);
-        const Rgb* gc = vertices.gouraud(t.vertex[2]);
-        const Weights& w = corners.weights[i].here;
-        // Spec: per pixel I = clamp(T * primary + secondary); each shadowed
-        // light's vertex terms interpolated on their own and scaled by the
-        // pixel's lit fraction.
-        auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
-        auto term = [&](int k) {
-          Rgb d = interpolate(layout.at(side, k, 0));
-          return layout.parts == 2
-                     ? texel[i] * d + specular_texel[i] * interpolate(layout.at(side, k, 1))
-                     : texel[i] * d;
-        };
-        Rgb color = term(0);
-        for (std::size_t j = 0; j < shadowed; ++j) color += term(1 + int(j)) * visibility(j, i);
-        lit[i] = shadowed || material.has_colour_maps() ? clamp01(color) : color;
-      }
+    case ShadingModel::gouraud:
+      combine_gouraud(frame, draw, fragments, b, scratch, lit);
       break;
-    }
     case ShadingModel::flat:
-      // Spec: "the colour is lit at the centroid; the texel, the shadow test
-      // and fog are per pixel".
-      for (int i = 0; i < count; ++i) {
-        Rgb color =
-            texel[i] * scratch.flat_diffuse[0] + specular_texel[i] * scratch.flat_specular[0];
-        for (std::size_t j = 1; j <= shadowed; ++j)
-          color +=
-              (texel[i] * scratch.flat_diffuse[j] + specular_texel[i] * scratch.flat_specular[j]) *
-              visibility(j - 1, i);
-        lit[i] = color;
-      }
+      combine_flat(frame, b, scratch, lit);
       break;
   }
   // Fog is per pixel in every shading model, from the eye-to-surface distance.
   for (int i = 0; i < count; ++i)
     colors[fragments[i].index] =
-        fogged ? apply_fog(frame.fog, lit[i], length(position[i] - frame.eye)) : lit[i];
+        plan.fogged ? apply_fog(frame.fog, lit[i], length(b.position[i] - frame.eye)) : lit[i];
 }
 
 }  // namespace
@@ -388,6 +463,7 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
   for (uint32_t d : touched) {
     std::vector<Fragment>& list = by_draw[d];
     const Draw& draw = draws[d];
+    const BatchPlan plan = plan_batches(frame, draw);
     if (frame.shading == ShadingModel::flat) {
       // Flat shading lights each triangle once: its fragments together.
       std::stable_sort(list.begin(), list.end(), [](const Fragment& p, const Fragment& q) {
@@ -398,14 +474,14 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
         while (end < list.size() && list[end].triangle == list[begin].triangle) ++end;
         Vec3 flat_normal = light_flat_triangle(frame, draw, *list[begin].triangle, scratch);
         for (std::size_t b = begin; b < end; b += kBatchSize)
-          shade_batch(frame, draw, &list[b], int(std::min<std::size_t>(kBatchSize, end - b)),
+          shade_batch(frame, draw, plan, &list[b], int(std::min<std::size_t>(kBatchSize, end - b)),
                       flat_normal, scratch, colors);
         begin = end;
       }
     } else {
       for (std::size_t b = 0; b < list.size(); b += kBatchSize)
-        shade_batch(frame, draw, &list[b], int(std::min<std::size_t>(kBatchSize, list.size() - b)),
-                    {}, scratch, colors);
+        shade_batch(frame, draw, plan, &list[b],
+                    int(std::min<std::size_t>(kBatchSize, list.size() - b)), {}, scratch, colors);
     }
     list.clear();
   }
