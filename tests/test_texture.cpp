@@ -349,12 +349,13 @@ float floor_x(float px) {
   return (px / 200 * 2 - 1) * 3 * std::tan(radians(20));
 }
 
-}  // namespace
-
-TEST(BumpMapping, SinusoidalHeightFieldMatchesTheDisplacedSurfacesShading) {
+// The sinusoidal height field H(u) = 1/2 + 1/2 sin(2 pi 4 u) on the floor,
+// height 0.05 H, against the displaced surface's exact Lambert shading. With
+// `mirrored` the floor is scaled by -1 along x, so that its u runs along -x
+// (the texture mirrored on the surface): the bumps must stay bumps.
+void check_sinusoidal_bumps(bool mirrored) {
   fs::path dir = test::output_dir() / "bump";
   fs::create_directories(dir);
-  // H(u) = 1/2 + 1/2 sin(2 pi 4 u), 2048 texels across; height = 0.05 H.
   const int n = 2048;
   std::vector<png_uint_16> heights(std::size_t(n) * 4);
   for (int j = 0; j < 4; ++j)
@@ -362,19 +363,24 @@ TEST(BumpMapping, SinusoidalHeightFieldMatchesTheDisplacedSurfacesShading) {
       heights[std::size_t(j) * n + i] =
           png_uint_16(std::lround((0.5 + 0.5 * std::sin(2 * M_PI * 4 * (i + 0.5) / n)) * 65535));
   write_png16(dir / "sine.png", n, 4, 1, heights);
-  Scene bumped =
-      parse_scene(floor_scene(R"(, "bump": "sine.png", "bump_scale": 0.05)"), "b.json", dir);
-  LinearImage img = test::render(bumped);
-  write_png(dir / "bumped.png", encode(img, Encoding::srgb));
+  std::string scene = floor_scene(R"(, "bump": "sine.png", "bump_scale": 0.05)");
+  if (mirrored) {
+    const std::string plane = R"("primitive": "plane",)";
+    scene.replace(scene.find(plane), plane.size(),
+                  plane + R"( "transform": {"scale": [-1, 1, 1]},)");
+  }
+  LinearImage img = test::render(parse_scene(scene, "b.json", dir));
+  write_png(dir / (mirrored ? "bumped_mirrored.png" : "bumped.png"), encode(img, Encoding::srgb));
   const Vec3 s = normalize(Vec3{1, 1, 0});
+  const float u_along_x = mirrored ? -1.0f : 1.0f;
   int compared = 0, worst = 0;
   for (int y = 20; y < 180; y += 3)
     for (int x = 0; x < 200; ++x) {
       float wx = floor_x(x + 0.5f);
-      float u = wx / 2 + 0.5f;               // the plane's u runs along +x over its size of 2
+      float u = u_along_x * wx / 2 + 0.5f;   // the plane's u runs along +-x over its size of 2
       if (u < 0.05f || u > 0.95f) continue;  // away from the map's edges
-      // The displaced surface y = 0.05 H(u): dh/dx = 0.05 * 0.5 * 2 pi 4 cos(2 pi 4 u) / 2.
-      float dh_dx = 0.05f * 0.5f * 2 * kPi * 4 * std::cos(2 * kPi * 4 * u) / 2;
+      // The displaced surface y = 0.05 H(u(x)): dh/dx = 0.05 H'(u) du/dx.
+      float dh_dx = u_along_x * 0.05f * 0.5f * 2 * kPi * 4 * std::cos(2 * kPi * 4 * u) / 2;
       Vec3 normal = normalize(Vec3{-dh_dx, 1, 0});
       float expected = std::max(dot(normal, s), 0.0f);
       int diff = std::abs(int(quantize(img.at(x, y).x)) - int(quantize(expected)));
@@ -389,6 +395,19 @@ TEST(BumpMapping, SinusoidalHeightFieldMatchesTheDisplacedSurfacesShading) {
   for (int x = 20; x < 180; ++x)
     spread = std::max(spread, std::abs(img.at(x, 100).x - flat.at(x, 100).x));
   EXPECT_GT(spread, 0.2f);
+}
+
+}  // namespace
+
+TEST(BumpMapping, SinusoidalHeightFieldMatchesTheDisplacedSurfacesShading) {
+  check_sinusoidal_bumps(false);
+}
+
+// A bump map on a mirrored surface (a new user's report: a cone turned
+// into a dent, its lit and dark sides swapped, on a plane with scale
+// [-1, 1, 1]); normal maps already took the tangent frame's handedness.
+TEST(BumpMapping, MirroredTextureCoordinatesKeepBumpsBumps) {
+  check_sinusoidal_bumps(true);
 }
 
 TEST(NormalMapping, FlatAndTiltedNormalMaps) {

@@ -73,8 +73,14 @@ Vec3 bump_normal(Vec3 n, const TangentFrame& f, const TextureMap& map, float sca
   auto h = [&](float u, float v) { return heights.sample({u, v}, 0, bilinear).x * scale; };
   float h_u = (h(uv.x + du, uv.y) - h(uv.x - du, uv.y)) / (2 * du);
   float h_v = (h(uv.x, uv.y + dv) - h(uv.x, uv.y - dv)) / (2 * dv);
-  Vec3 base = n * length(cross(f.dp_du, f.dp_dv));
-  return normalize(base + cross(n, f.dp_dv) * h_u + cross(f.dp_du, n) * h_v);
+  // Blinn's normal is P_u x P_v. Where the texture is mirrored on the
+  // surface (a negative scale, u running backwards) that points against n,
+  // and the height's terms turn with it: else a bump becomes a dent.
+  const Vec3 uv_normal = cross(f.dp_du, f.dp_dv);
+  const float handedness = dot(uv_normal, n) < 0 ? -1.0f : 1.0f;
+  Vec3 base = n * length(uv_normal);
+  return normalize(base + cross(n, f.dp_dv) * (h_u * handedness) +
+                   cross(f.dp_du, n) * (h_v * handedness));
 }
 
 // A tangent-space normal map (glTF 2.0, 3.9.3: +x along the tangent, +y
