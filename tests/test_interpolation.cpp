@@ -19,12 +19,12 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
   Frame frame = make_frame(scene, 160, 120, 1, ShadingModel::phong);
   ThreadPool pool(2);
   std::vector<Draw> draws;
-  process_vertices(scene, frame, pool, draws);
+  process_vertices(scene, frame.raster.clip_from_world, &frame, pool, draws);
   SetupFrame setup;
-  setup_frame(draws, frame, pool, setup);
+  setup_frame(draws, frame.raster, pool, setup);
 
   Mat4 world_from_clip;
-  ASSERT_TRUE(invert(frame.clip_from_world, world_from_clip));
+  ASSERT_TRUE(invert(frame.raster.clip_from_world, world_from_clip));
   const Transform& plane_from = scene.instances[0].world_from_object;
   Vec3 plane_point = plane_from.point({0, 0, 0});
   Vec3 plane_normal = plane_from.normal({0, 1, 0});

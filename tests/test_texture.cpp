@@ -281,7 +281,7 @@ TEST(Texture, GrazingCheckerboardMatchesASupersampledReference) {
   // the floor distance between neighbouring pixels' view rays exceeds it.
   Frame frame = make_frame(trilinear, w, h, 1, ShadingModel::phong);
   Mat4 world_from_clip;
-  ASSERT_TRUE(invert(frame.clip_from_world, world_from_clip));
+  ASSERT_TRUE(invert(frame.raster.clip_from_world, world_from_clip));
   auto floor_point = [&](float px, float py, Vec3& p) {
     float nx = px / w * 2 - 1, ny = 1 - py / h * 2;
     Vec4 a = world_from_clip * Vec4{nx, ny, -1, 1}, b = world_from_clip * Vec4{nx, ny, 1, 1};

@@ -1,5 +1,9 @@
-// What every stage of one frame reads: the resolved camera, the lights and
-// the render target's size. Built once per render; immutable while it runs.
+// What the stages of one frame read, split as llvmpipe splits its setup
+// context from its rasterizer state: a RasterPass says how triangles reach
+// a target (projection, size, culling, depth offset), which the shadow
+// pass and the main pass each have; a Frame adds what shading the main
+// pass needs (camera, lights, fog, shadow maps). Built once per render;
+// immutable while it runs.
 #pragma once
 
 #include <vector>
@@ -10,33 +14,43 @@ namespace illum {
 
 struct ShadowMap;
 
+struct RasterPass {
+  Mat4 clip_from_world;
+  int width = 0, height = 0;  // of the target, in pixels
+  int samples_per_side = 1;   // k: samples = k * k per pixel
+  // Back faces are culled unless the material is double-sided, in the
+  // shadow pass as in the main one (spec, Conventions): a face the camera
+  // cannot see from behind does not stop light from behind either.
+  bool cull_back_faces = true;
+  // A shadow pass: the target keeps depths and their slopes, offset as
+  // glPolygonOffset does.
+  bool depth_only = false;
+  float depth_bias = 0;        // added to every depth
+  float depth_slope_bias = 0;  // times the triangle's largest depth slope per sample
+  int sample_width() const { return width * samples_per_side; }
+  int sample_height() const { return height * samples_per_side; }
+};
+
+// The lights split by whether they cast shadows: Gouraud and flat shading
+// light the first group at once and each shadowed light on its own, to be
+// scaled per pixel by its lit fraction (spec, "Gouraud with shadows").
+struct LightGroups {
+  std::vector<Light> unshadowed;
+  std::vector<Light> shadowed;
+  std::vector<const ShadowMap*> maps;  // parallel to `shadowed`
+};
+
 struct Frame {
+  RasterPass raster;  // the main pass's
   Camera camera;
   Vec3 eye;  // camera position in world space
-  Mat4 clip_from_world;
   std::vector<Light> lights;
   Rgb ambient;  // I_a
   Fog fog;
   ShadingModel shading = ShadingModel::phong;
   Rgb background;
-  int width = 0, height = 0;  // of the final image, in pixels
-  int samples_per_side = 1;   // k: samples = k * k per pixel
-  // Rasterization state: the shadow pass draws both sides of every face and
-  // offsets depths as glPolygonOffset does.
-  bool cull_back_faces = true;
-  bool depth_only = false;     // a shadow pass: positions only, no varyings
-  float depth_bias = 0;        // added to every depth
-  float depth_slope_bias = 0;  // times the triangle's largest depth slope per sample
-  // One entry per light: its shadow map, or nullptr.
-  std::vector<const ShadowMap*> shadows;
-  // The lights split by whether they cast shadows: Gouraud and flat shading
-  // light the first group at once and each shadowed light on its own, to be
-  // scaled per pixel by its lit fraction (spec, "Gouraud with shadows").
-  std::vector<Light> unshadowed_lights;
-  std::vector<Light> shadowed_lights;
-  std::vector<const ShadowMap*> shadowed_maps;  // parallel to shadowed_lights
-  int sample_width() const { return width * samples_per_side; }
-  int sample_height() const { return height * samples_per_side; }
+  std::vector<const ShadowMap*> shadows;  // per light: its shadow map, or nullptr
+  LightGroups groups;
 };
 
 Frame make_frame(const Scene& scene, int width, int height, int samples, ShadingModel shading);

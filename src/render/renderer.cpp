@@ -18,16 +18,16 @@ namespace illum {
 
 Frame make_frame(const Scene& scene, int width, int height, int samples, ShadingModel shading) {
   Frame f;
-  f.width = width;
-  f.height = height;
-  f.samples_per_side = samples >= 16 ? 4 : (samples >= 4 ? 2 : 1);
+  f.raster.width = width;
+  f.raster.height = height;
+  f.raster.samples_per_side = samples >= 16 ? 4 : (samples >= 4 ? 2 : 1);
   f.camera = resolve_camera(scene, width, height);
   f.eye = f.camera.position;
-  f.clip_from_world =
+  f.raster.clip_from_world =
       perspective(f.camera.fov_y, float(width) / float(height), f.camera.near, f.camera.far) *
       look_at(f.camera.position, f.camera.target, f.camera.up);
   f.lights = resolve_lights(scene, f.camera);
-  f.unshadowed_lights = f.lights;
+  f.groups.unshadowed = f.lights;
   f.shadows.assign(f.lights.size(), nullptr);
   f.ambient = scene.ambient;
   f.fog = scene.fog;
@@ -78,27 +78,27 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
   memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup);
   const auto shadow_end = std::chrono::steady_clock::now();
-  frame.unshadowed_lights.clear();
+  frame.groups.unshadowed.clear();
   for (std::size_t l = 0; l < frame.lights.size(); ++l) {
     if (maps[l].views.empty()) {
-      frame.unshadowed_lights.push_back(frame.lights[l]);
+      frame.groups.unshadowed.push_back(frame.lights[l]);
       continue;
     }
     frame.shadows[l] = &maps[l];
-    frame.shadowed_lights.push_back(frame.lights[l]);
-    frame.shadowed_maps.push_back(&maps[l]);
+    frame.groups.shadowed.push_back(frame.lights[l]);
+    frame.groups.maps.push_back(&maps[l]);
   }
   if (frame.shading == ShadingModel::gouraud &&
-      frame.shadowed_lights.size() > std::size_t(kMaxGouraudShadowedLights))
+      frame.groups.shadowed.size() > std::size_t(kMaxGouraudShadowedLights))
     throw InputError(scene.source, "lights",
                      "Gouraud shading takes at most " + std::to_string(kMaxGouraudShadowedLights) +
                          " lights with shadows");
 
   std::vector<Draw>& draws = memory_->draws;
-  process_vertices(scene, frame, *pool_, draws);
+  process_vertices(scene, frame.raster.clip_from_world, &frame, *pool_, draws);
   const auto vertex_end = std::chrono::steady_clock::now();
   SetupFrame& setup = memory_->setup;
-  setup_frame(draws, frame, *pool_, setup);
+  setup_frame(draws, frame.raster, *pool_, setup);
   const auto setup_end = std::chrono::steady_clock::now();
 
   image.width = width;
@@ -111,7 +111,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);
     shade_tile(frame, draws, s.tile, s.shading, s.colors);
-    resolve_tile(s.tile, s.colors, frame.samples_per_side, image);
+    resolve_tile(s.tile, s.colors, frame.raster.samples_per_side, image);
     if (stats) {
       // Counted apart: neighbouring tiles' counts share a cache line.
       std::size_t covered = 0;

@@ -75,13 +75,13 @@ void SetupChunk::clear() {
   binned.clear();
 }
 
-void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool,
+void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadPool& pool,
                  SetupFrame& out) {
-  out.viewport = {frame.sample_width(), frame.sample_height()};
+  out.viewport = {pass.sample_width(), pass.sample_height()};
   out.grid = TileGrid::covering(out.viewport);
-  out.depth_bias = frame.depth_bias;
-  out.depth_slope_bias = frame.depth_slope_bias;
-  out.record_slopes = frame.depth_only;
+  out.depth_bias = pass.depth_bias;
+  out.depth_slope_bias = pass.depth_slope_bias;
+  out.record_slopes = pass.depth_only;
   // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
   int side = std::max(out.viewport.width, out.viewport.height);
   ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};
@@ -113,7 +113,7 @@ void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool&
   out.chunks.resize(ranges.size());
   pool.parallel_for(ranges.size(), [&](std::size_t i, int) {
     setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), out.screen[ranges[i].draw], planes,
-                out.viewport, out.grid, frame.cull_back_faces, out.chunks[i]);
+                out.viewport, out.grid, pass.cull_back_faces, out.chunks[i]);
   });
 }
 

@@ -47,7 +47,7 @@ struct SetupFrame {
   Viewport viewport;
   std::vector<ScreenVertices> screen;  // per draw
   TileGrid grid;
-  float depth_bias = 0, depth_slope_bias = 0;  // Frame's polygon offset, for the rasterizer
+  float depth_bias = 0, depth_slope_bias = 0;  // the pass's polygon offset, for the rasterizer
   bool record_slopes = false;                  // a depth-only pass keeps each sample's slope
   std::vector<SetupChunk> chunks;
 };
@@ -74,7 +74,7 @@ struct TriangleVertices {
 };
 
 // Fills `out`, reusing the memory it already holds.
-void setup_frame(const std::vector<Draw>& draws, const Frame& frame, ThreadPool& pool,
+void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadPool& pool,
                  SetupFrame& out);
 
 }  // namespace illum

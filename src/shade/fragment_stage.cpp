@@ -28,17 +28,14 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
   Vec3 n = face_normal(p0, p1, p2);
   surface.normal[0] = t.back_facing ? -n : n;
   surface.to_viewer[0] = normalize(frame.eye - surface.position[0]);
-  const std::size_t groups = 1 + frame.shadowed_lights.size();
+  const std::size_t groups = 1 + frame.groups.shadowed.size();
   scratch.flat_diffuse.resize(groups);
   scratch.flat_specular.resize(groups);
-  illuminate_split(frame.unshadowed_lights, frame.ambient, *draw.material, surface,
-                   &scratch.flat_diffuse[0], &scratch.flat_specular[0]);
-  for (std::size_t j = 1; j < groups; ++j) {
-    LightSums sums;
-    sum_lights(std::span(&frame.shadowed_lights[j - 1], 1), draw.material->brdf, surface, sums);
-    scratch.flat_diffuse[j] = sums.diffuse[0];
-    scratch.flat_specular[j] = sums.specular[0];
-  }
+  illuminate_groups(frame.groups, frame.ambient, *draw.material, surface,
+                    [&](int k, const Rgb* diffuse, const Rgb* specular) {
+                      scratch.flat_diffuse[std::size_t(k)] = diffuse[0];
+                      scratch.flat_specular[std::size_t(k)] = specular[0];
+                    });
   return surface.normal[0];
 }
 
@@ -173,7 +170,7 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
   const Material& material = *draw.material;
   const Mesh& mesh = *draw.instance->mesh;
   const bool phong = frame.shading == ShadingModel::phong;
-  const bool shadowed = !frame.shadowed_maps.empty();
+  const bool shadowed = !frame.groups.maps.empty();
   BatchPlan plan;
   plan.perturbs = phong && (material.bump || material.normal_map);
   plan.vertex_colors = frame.shading != ShadingModel::gouraud && !mesh.colors.empty();
@@ -322,10 +319,10 @@ void perturb_normals(const Draw& draw, const Fragment* fragments,
 // The shadow test, per pixel in every shading model: each shadowed light's
 // lit fraction at each fragment, into scratch.visibility's rows.
 void test_shadows(const Frame& frame, const BatchSurface& b, ShadingScratch& scratch) {
-  for (std::size_t j = 0; j < frame.shadowed_maps.size(); ++j)
+  for (std::size_t j = 0; j < frame.groups.maps.size(); ++j)
     for (int i = 0; i < b.count; ++i)
       scratch.visibility[j * kBatchSize + std::size_t(i)] =
-          frame.shadowed_maps[j]->lit_fraction(b.position[i], b.normal[i]);
+          frame.groups.maps[j]->lit_fraction(b.position[i], b.normal[i]);
 }
 
 // The three evaluation points of the one equation (style note 3): each
@@ -343,7 +340,7 @@ void combine_phong(const Frame& frame, const Material& material, const BatchSurf
     surface.to_viewer[i] = normalize(frame.eye - b.position[i]);
   }
   BatchArray<Rgb> diffuse, specular;
-  const bool shadowed = !frame.shadowed_maps.empty();
+  const bool shadowed = !frame.groups.maps.empty();
   illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
                    shadowed ? std::span<const float* const>(scratch.light_visibility)
                             : std::span<const float* const>(),
@@ -360,7 +357,7 @@ void combine_phong(const Frame& frame, const Material& material, const BatchSurf
 void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragments,
                      const BatchSurface& b, const ShadingScratch& scratch, BatchArray<Rgb>& lit) {
   const GouraudLayout& layout = draw.gouraud_layout;
-  const std::size_t shadowed = frame.shadowed_maps.size();
+  const std::size_t shadowed = frame.groups.maps.size();
   const bool clamps = shadowed > 0 || draw.material->has_colour_maps();
   for (int i = 0; i < b.count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
@@ -391,7 +388,7 @@ void combine_flat(const Frame& frame, const BatchSurface& b, const ShadingScratc
   for (int i = 0; i < b.count; ++i) {
     Rgb color =
         b.texel[i] * scratch.flat_diffuse[0] + b.specular_texel[i] * scratch.flat_specular[0];
-    for (std::size_t j = 1; j <= frame.shadowed_maps.size(); ++j)
+    for (std::size_t j = 1; j <= frame.groups.maps.size(); ++j)
       color +=
           (b.texel[i] * scratch.flat_diffuse[j] + b.specular_texel[i] * scratch.flat_specular[j]) *
           scratch.visibility[(j - 1) * kBatchSize + std::size_t(i)];
@@ -442,7 +439,7 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
                 ShadingScratch& scratch, Rgb* colors) {
   // Each shadowed light's row of lit fractions, and for Phong shading the
   // same rows by light index (null for lights without shadows).
-  const std::size_t shadowed = frame.shadowed_maps.size();
+  const std::size_t shadowed = frame.groups.maps.size();
   scratch.visibility.resize(shadowed * kBatchSize);
   scratch.light_visibility.assign(frame.lights.size(), nullptr);
   for (std::size_t l = 0, j = 0; l < frame.lights.size(); ++l)

@@ -10,6 +10,7 @@
 #include "core/batch.h"
 #include "illum/light.h"
 #include "illum/scene.h"
+#include "render/frame.h"
 
 namespace illum {
 
@@ -52,6 +53,23 @@ void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material
                       const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
                       std::span<const float* const> visibility = {},
                       const SurfaceTexels* texels = nullptr);
+
+// The equation by light group (LightGroups, spec "Gouraud with shadows"):
+// store(0, diffuse, specular) receives illuminate_split's parts for I_a k_a
+// and the unshadowed lights, store(1 + j, diffuse, specular) the sums of
+// shadowed light j alone, to be scaled later by its lit fraction.
+template <class Store>
+void illuminate_groups(const LightGroups& groups, Rgb ambient, const Material& material,
+                       const SurfaceBatch& surface, Store&& store) {
+  BatchArray<Rgb> diffuse, specular;
+  illuminate_split(groups.unshadowed, ambient, material, surface, diffuse, specular);
+  store(0, diffuse, specular);
+  for (std::size_t j = 0; j < groups.shadowed.size(); ++j) {
+    LightSums sums;
+    sum_lights(std::span(&groups.shadowed[j], 1), material.brdf, surface, sums);
+    store(1 + int(j), sums.diffuse, sums.specular);
+  }
+}
 
 // I for each point of the batch, unclamped.
 void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,

@@ -152,7 +152,7 @@ void append_orthographic(Vec3 direction, const Scene& scene, const Scene::Bounds
   // depth spans the whole scene.
   Mat4 world_from_clip;
   Vec3 view_lo = scene_lo, view_hi = scene_hi;
-  if (invert(camera.clip_from_world, world_from_clip)) {
+  if (invert(camera.raster.clip_from_world, world_from_clip)) {
     Vec3 lo{1e30f, 1e30f, 1e30f}, hi = -lo;
     for (int i = 0; i < 8; ++i) {
       Vec4 c =
@@ -301,9 +301,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
     // vertices, depths offset by the bias, and the faces that face the light
     // (both sides for double-sided materials): a surface the camera cannot
     // see from behind does not stop light from behind either.
-    Frame pass;
-    pass.clip_from_world = Mat4::identity();
-    pass.shading = ShadingModel::phong;
+    RasterPass pass;
     pass.width = pass.height = map.resolution;
     pass.cull_back_faces = true;
     pass.depth_only = true;
@@ -315,7 +313,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       view.texel_world_size = texel_sizes[v];
       view.perspective = !std::holds_alternative<ParallelRays>(coverage);
       pass.clip_from_world = projections[v];
-      process_vertices(scene, pass, pool, memory_->draws);
+      process_vertices(scene, pass.clip_from_world, nullptr, pool, memory_->draws);
       setup_frame(memory_->draws, pass, pool, setup);
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));

@@ -44,25 +44,22 @@ void light_vertices(const Frame& frame, const Material& material, const GouraudL
       if (extra)
         for (int i = 0; i < count; ++i) diffuse[i] = diffuse[i] * extra[i].color;
     };
-    BatchArray<Rgb> diffuse, specular;
-    illuminate_split(frame.unshadowed_lights, frame.ambient, material, surface, diffuse, specular);
-    tint(diffuse);
-    store(0, diffuse, specular);
-    for (std::size_t j = 0; j < frame.shadowed_lights.size(); ++j) {
-      LightSums sums;
-      sum_lights(std::span(&frame.shadowed_lights[j], 1), material.brdf, surface, sums);
-      tint(sums.diffuse);
-      store(1 + int(j), sums.diffuse, sums.specular);
-    }
+    illuminate_groups(frame.groups, frame.ambient, material, surface,
+                      [&](int k, Rgb* diffuse, const Rgb* specular) {
+                        tint(diffuse);
+                        store(k, diffuse, specular);
+                      });
   }
 }
 
 }  // namespace
 
-void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
-                      std::vector<Draw>& draws) {
+void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Frame* shading,
+                      ThreadPool& pool, std::vector<Draw>& draws) {
   draws.resize(scene.instances.size());
-  const bool gouraud = frame.shading == ShadingModel::gouraud && !frame.depth_only;
+  const bool depth_only = shading == nullptr;
+  const bool gouraud = shading && shading->shading == ShadingModel::gouraud;
+  const std::size_t shadowed_lights = shading ? shading->groups.shadowed.size() : 0;
   std::vector<WorkItem> items;
   for (std::size_t d = 0; d < draws.size(); ++d) {
     const Instance& inst = scene.instances[d];
@@ -70,13 +67,13 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     draws[d].material = &scene.materials[inst.material];
     std::size_t n = inst.mesh->positions.size();
     draws[d].clip.resize(n);
-    draws[d].surface.resize(frame.depth_only ? 0 : n);
+    draws[d].surface.resize(depth_only ? 0 : n);
     const Mesh& mesh = *inst.mesh;
     const bool extras = !mesh.uvs1.empty() || !mesh.tangents.empty() || !mesh.colors.empty();
-    draws[d].extra.resize(frame.depth_only || !extras ? 0 : n);
+    draws[d].extra.resize(depth_only || !extras ? 0 : n);
     GouraudLayout& layout = draws[d].gouraud_layout;
     layout.sides = draws[d].material->double_sided ? 2 : 1;
-    layout.groups = 1 + int(frame.shadowed_lights.size());
+    layout.groups = 1 + int(shadowed_lights);
     layout.parts = draws[d].material->has_colour_maps() ? 2 : 1;
     draws[d].gouraud.resize(gouraud ? n * std::size_t(layout.stride()) : 0);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
@@ -89,8 +86,8 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     const Transform& world_from_object = draw.instance->world_from_object;
     for (std::size_t i = w.begin; i < w.end; ++i) {
       Vec3 p = world_from_object.point(mesh.positions[i]);
-      draw.clip[i] = frame.clip_from_world * Vec4{p.x, p.y, p.z, 1};
-      if (frame.depth_only) continue;
+      draw.clip[i] = clip_from_world * Vec4{p.x, p.y, p.z, 1};
+      if (depth_only) continue;
       SurfaceVaryings& out = draw.surface[i];
       out.world_position = p;
       out.world_normal = world_from_object.normal(mesh.normals[i]);
@@ -112,7 +109,7 @@ void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
     }
     if (gouraud)
       for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
-        light_vertices(frame, *draw.material, draw.gouraud_layout, &draw.surface[b],
+        light_vertices(*shading, *draw.material, draw.gouraud_layout, &draw.surface[b],
                        mesh.colors.empty() ? nullptr : &draw.extra[b],
                        &draw.gouraud[b * std::size_t(draw.gouraud_layout.stride())],
                        int(std::min<std::size_t>(kBatchSize, w.end - b)));

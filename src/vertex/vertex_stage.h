@@ -101,7 +101,10 @@ struct Draw {
 };
 
 // Fills `draws` (one per instance), reusing the memory it already holds.
-void process_vertices(const Scene& scene, const Frame& frame, ThreadPool& pool,
-                      std::vector<Draw>& draws);
+// Vertices to clip space by `clip_from_world`; with `shading`, the main
+// pass's, also their varyings and (Gouraud) their lit colours; without, a
+// depth-only pass, positions alone.
+void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Frame* shading,
+                      ThreadPool& pool, std::vector<Draw>& draws);
 
 }  // namespace illum
