@@ -156,7 +156,7 @@ class LlvmpipeScene {
     for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
       const Instance& inst = scene_.instances[i];
       const Material& m = scene_.materials[inst.material];
-      m.double_sided ? glDisable(GL_CULL_FACE) : glEnable(GL_CULL_FACE);
+      test::cull_faces_as(m);
       const Program& program = programs_[i];
       glUseProgram(program.id);
       glUniformMatrix4fv(glGetUniformLocation(program.id, "model"), 1, GL_FALSE,
@@ -281,6 +281,7 @@ class LlvmpipeScene {
     test::begin_shadow_pass(s.target, s.settings, depth_program_);
     for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
       const Instance& inst = scene_.instances[i];
+      test::cull_faces_as(scene_.materials[inst.material]);
       Mat4 m = s.clip_from_world * inst.world_from_object.matrix();
       glUniformMatrix4fv(glGetUniformLocation(depth_program_, "light_from_object"), 1, GL_FALSE,
                          &m.m[0][0]);
@@ -377,7 +378,7 @@ class LlvmpipeScene {
     uniform3("ambient", scene_.ambient);
     uniform3("eye", frame_.camera.position);
     glUniformMatrix4fv(glGetUniformLocation(p.id, "clip_from_world"), 1, GL_FALSE,
-                       &frame_.clip_from_world.m[0][0]);
+                       &frame_.raster.clip_from_world.m[0][0]);
     for (std::size_t k = 0; k < shadows_.size(); ++k) {
       const std::string i = "[" + std::to_string(k) + "]";
       glUniform1i(glGetUniformLocation(p.id, ("shadow_map" + i).c_str()), int(2 * k));

@@ -262,6 +262,7 @@ std::pair<GLuint, GLuint> render_shadow_map(const Scene& scene, const Mat4& ligh
   const ShadowTarget target = make_shadow_target(settings.resolution);
   begin_shadow_pass(target, settings, program);
   for (const Instance& inst : scene.instances) {
+    cull_faces_as(scene.materials[inst.material]);
     Mat4 m = light_clip_from_world * inst.world_from_object.matrix();
     glUniformMatrix4fv(glGetUniformLocation(program, "light_from_object"), 1, GL_FALSE, &m.m[0][0]);
     const Mesh& mesh = *inst.mesh;
@@ -534,6 +535,10 @@ unsigned link_depth_program() {
   return p;
 }
 
+void cull_faces_as(const Material& material) {
+  material.double_sided ? glDisable(GL_CULL_FACE) : glEnable(GL_CULL_FACE);
+}
+
 void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& settings,
                        unsigned program) {
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
@@ -543,7 +548,6 @@ void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& setting
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);  // both sides of every face cast
   glUseProgram(program);
   glUniform1f(glGetUniformLocation(program, "bias"), settings.bias);
   glUniform1f(glGetUniformLocation(program, "slope_bias"), settings.slope_bias);
@@ -639,10 +643,7 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
       const Instance& inst = scene.instances[i];
       const Material& m = scene.materials[inst.material];
-      if (m.double_sided)
-        glDisable(GL_CULL_FACE);
-      else
-        glEnable(GL_CULL_FACE);
+      cull_faces_as(m);
       glPushMatrix();
       glMultMatrixf(&inst.world_from_object.matrix().m[0][0]);
       if (fixed) {

@@ -42,10 +42,14 @@ unsigned compile_shader(unsigned kind, const std::string& source);
 // framebuffer of `depth_bits`; throws when there is none.
 osmesa_context* create_gl45_context(int depth_bits);
 
+// Back faces culled unless the material is double-sided, in the shadow pass
+// as in the colour pass (illum's rule, docs/spec-notes.md).
+void cull_faces_as(const Material& material);
+
 // The shadow pass's pieces: a depth texture and a slope texture of
 // resolution^2 in one framebuffer; the depth-with-slope program; and the
-// pass's state (that framebuffer cleared, depth test on, no culling: both
-// sides of every face cast), with the program in use and its biases set.
+// pass's state (that framebuffer cleared, depth test on; culling is set per
+// material by cull_faces_as), with the program in use and its biases set.
 struct ShadowTarget {
   unsigned depth = 0, slope = 0, framebuffer = 0;
 };
@@ -57,13 +61,13 @@ void begin_colour_pass(Rgb background);
 unsigned link_depth_program();
 void begin_shadow_pass(const ShadowTarget& target, const ShadowSettings& settings,
                        unsigned program);
-// Sets the uniforms `lighting` reads of a material and of the lights (at
-// most 8), in the program in use.
 // The lighting GLSL's model_kind of a reflection model and light_type of a
 // light (0 directional, 1 point, 2 spot, by its OpenGL parameters; a light
 // that OpenGL 1.x cannot express throws).
 int model_kind(const Brdf& brdf);
 int light_type(const Light& light);
+// Sets the uniforms `lighting` reads of a material and of the lights (at
+// most 8), in the program in use.
 void set_material_uniforms(unsigned program, const Material& material);
 void set_light_uniforms(unsigned program, const std::vector<Light>& lights);
 

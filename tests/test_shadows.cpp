@@ -44,7 +44,7 @@ struct Agreement {
 Agreement compare_with_traced_shadows(const Scene& scene, const LinearImage& img) {
   Frame frame = make_frame(scene, img.width, img.height, 1, ShadingModel::phong);
   Mat4 world_from_clip;
-  invert(frame.clip_from_world, world_from_clip);
+  invert(frame.raster.clip_from_world, world_from_clip);
   test::RayTracer tracer(scene);
   const Light& light = frame.lights[0];
   Agreement a;
@@ -188,7 +188,7 @@ TEST(Shadows, ShadowTouchesTheBaseOfItsCaster) {
   write_png(test::output_dir() / "shadow_contact.png", encode(img, Encoding::srgb));
   Frame frame = make_frame(scene, 400, 400, 1, ShadingModel::phong);
   for (float z : {-0.3f, 0.0f, 0.3f}) {
-    Vec4 c = frame.clip_from_world * Vec4{1, 0, z, 1};
+    Vec4 c = frame.raster.clip_from_world * Vec4{1, 0, z, 1};
     int row = int((1 - c.y / c.w) / 2 * 400);
     // Walk right from the cube (red: green channel 0) across the floor.
     int x = 0;
@@ -240,4 +240,39 @@ TEST(Shadows, DepthMapsAreAvailableAsImages) {
   // not a blank image.
   std::set<uint8_t> levels(maps[3].image.rgb.begin(), maps[3].image.rgb.end());
   EXPECT_GT(levels.size(), 20u);
+}
+
+// The shadow pass culls as the main pass does (spec, Conventions; the rule is
+// written down in docs/spec-notes.md): a single-sided card casts a shadow
+// only with its front toward the light, a double-sided one either way.
+TEST(Shadows, OnlyTheSidesAMaterialShowsCastShadows) {
+  auto floor_under_card = [](bool front_toward_light, bool double_sided) {
+    const std::string card = std::string(R"({"primitive": "plane", "size": 1, "material": "card",
+        "transform": {"translate": [0, 1, 0], "rotate": [)") +
+                             (front_toward_light ? "0" : "180") + R"(, 0, 0]}})";
+    Scene scene =
+        scene_from(std::string(R"({"image": {"width": 200, "height": 200, "encoding": "linear"},
+      "camera": {"position": [0, 6, 0], "target": [0, 0, 0], "up": [0, 0, -1], "fov_y": 60},
+      "ambient": [0, 0, 0],
+      "lights": [{"type": "directional", "direction": [1, -1, 0], "shadow": {}}],
+      "materials": {"card": {"model": "lambert", "kd": [1, 1, 1], "double_sided": )") +
+                   (double_sided ? "true" : "false") + R"(},
+                    "floor": {"model": "lambert", "kd": [1, 1, 1]}},
+      "objects": [{"primitive": "plane", "size": 6, "material": "floor"}, )" +
+                   card + "]}");
+    LinearImage img = test::render(scene);
+    // The card's shadow falls around (1, 0, 0), beside the card as the
+    // camera sees it; (-1.5, 0, 0) is lit floor.
+    Frame frame = make_frame(scene, 200, 200, 1, ShadingModel::phong);
+    auto at = [&](Vec3 p) {
+      Vec4 c = frame.raster.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+      return img.at(int((c.x / c.w + 1) / 2 * 200), int((1 - c.y / c.w) / 2 * 200)).x;
+    };
+    const float lit = at({-1.5f, 0, 0});
+    EXPECT_NEAR(lit, std::sqrt(0.5f), 0.01f);
+    return at({1, 0, 0}) / lit;
+  };
+  EXPECT_LT(floor_under_card(true, false), 0.01f);   // front toward the light: a shadow
+  EXPECT_GT(floor_under_card(false, false), 0.99f);  // back toward it: culled, no shadow
+  EXPECT_LT(floor_under_card(false, true), 0.01f);   // double-sided: a shadow either way
 }
