@@ -60,3 +60,35 @@ add_executable(test_viewer test_viewer.cpp)
 target_link_libraries(test_viewer PRIVATE illum_viewer illum_test_warnings GTest::gtest_main)
 target_compile_definitions(test_viewer PRIVATE ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 gtest_discover_tests(test_viewer DISCOVERY_TIMEOUT 60)
+
+# A light type added as the registry says, by its own files and the
+# registration alone (tests/added_light/): the library is built again with
+# that folder's two registration headers in front of the project's, and a
+# test renders with the new type. Were a light type to need a change
+# anywhere else, this would not build.
+option(ILLUM_TEST_ADDED_LIGHT "Build the library again with a test-only light type" ON)
+if(ILLUM_TEST_ADDED_LIGHT)
+  get_target_property(illum_sources illum SOURCES)
+  list(TRANSFORM illum_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
+  get_target_property(illum_links illum LINK_LIBRARIES)
+  get_target_property(illum_options illum COMPILE_OPTIONS)
+  add_library(illum_with_beam STATIC ${illum_sources} added_light/beam.cpp)
+  target_include_directories(illum_with_beam BEFORE
+    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/added_light/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/added_light/src)
+  target_include_directories(illum_with_beam
+    PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(illum_with_beam PRIVATE ${illum_links})
+  target_link_libraries(illum_with_beam PUBLIC Threads::Threads)
+  target_compile_options(illum_with_beam PRIVATE ${illum_options})
+  target_compile_definitions(illum_with_beam PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
+  add_executable(test_added_light added_light/test_added_light.cpp)
+  target_include_directories(test_added_light BEFORE PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/added_light/src)
+  target_include_directories(test_added_light PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(test_added_light PRIVATE illum_with_beam illum_test_warnings GTest::gtest_main)
+  target_compile_definitions(test_added_light PRIVATE
+    ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+  gtest_discover_tests(test_added_light DISCOVERY_TIMEOUT 60)
+endif()
