@@ -33,8 +33,10 @@ if(ILLUM_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/packaging.cmake)
 
 if(ILLUM_FUZZ)
   add_subdirectory(fuzz)

@@ -34,11 +34,18 @@ add_library(illum
   render/renderer.cpp
 )
 target_include_directories(illum
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The public headers use C++20 (<numbers>, <bit>, designated initializers).
+target_compile_features(illum PUBLIC cxx_std_20)
+# libillum is a static archive: a program linking it needs the libraries
+# below as well, so the exported target names them (as $<LINK_ONLY:...>) and
+# illumConfig.cmake finds them. nlohmann_json is header-only and stays out of
+# the public headers: only this build needs it.
 target_link_libraries(illum
   PUBLIC Threads::Threads
-  PRIVATE illum_warnings nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB)
+  PRIVATE $<BUILD_INTERFACE:illum_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+          tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB)
 target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
 # Nothing reads errno after a math call or the floating-point exception
 # flags: without them, sqrt in the shading loops is one instruction, both
