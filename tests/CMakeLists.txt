@@ -60,3 +60,20 @@ add_executable(test_viewer test_viewer.cpp)
 target_link_libraries(test_viewer PRIVATE illum_viewer illum_test_warnings GTest::gtest_main)
 target_compile_definitions(test_viewer PRIVATE ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 gtest_discover_tests(test_viewer DISCOVERY_TIMEOUT 60)
+
+# The installed package (cmake/packaging.cmake), from a prefix in the build
+# tree: a program built with find_package(illum), and one with pkg-config.
+set(ILLUM_PACKAGE_TEST_DIR ${PROJECT_BINARY_DIR}/test-output/package)
+foreach(step install cmake pkg-config)
+  add_test(NAME Package.${step}
+           COMMAND ${CMAKE_COMMAND} -DSTEP=${step} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DPREFIX=${ILLUM_PACKAGE_TEST_DIR}/prefix -DWORK_DIR=${ILLUM_PACKAGE_TEST_DIR}
+                   -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+                   -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DVERSION=${PROJECT_VERSION}
+                   -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                   -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DGENERATOR=${CMAKE_GENERATOR}
+                   -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.cmake)
+endforeach()
+set_tests_properties(Package.install PROPERTIES FIXTURES_SETUP illum_installed)
+set_tests_properties(Package.cmake Package.pkg-config PROPERTIES FIXTURES_REQUIRED illum_installed)
