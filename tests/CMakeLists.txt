@@ -77,3 +77,25 @@ foreach(step install cmake pkg-config)
 endforeach()
 set_tests_properties(Package.install PROPERTIES FIXTURES_SETUP illum_installed)
 set_tests_properties(Package.cmake Package.pkg-config PROPERTIES FIXTURES_REQUIRED illum_installed)
+
+# Every public header compiles alone, twice in a row (its include guard), in
+# a translation unit of its own under the library's warnings and -Werror
+# (whatever ILLUM_WERROR says): one generated .cpp per header, so that a
+# header leaning on another's includes breaks the build.
+file(GLOB_RECURSE ILLUM_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/illum/*.h)
+set(ILLUM_HEADER_UNITS "")
+foreach(header ${ILLUM_PUBLIC_HEADERS})
+  set(unit ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${header}.cpp)
+  # Rewritten only when it changes, so that configuring again rebuilds nothing.
+  file(CONFIGURE OUTPUT ${unit} CONTENT "#include \"${header}\"\n#include \"${header}\"\n")
+  list(APPEND ILLUM_HEADER_UNITS ${unit})
+endforeach()
+add_library(illum_header_alone OBJECT ${ILLUM_HEADER_UNITS})
+target_link_libraries(illum_header_alone PRIVATE illum illum_warnings)
+target_compile_options(illum_header_alone PRIVATE -Werror)
+
+# No public header includes an intrinsics header (<emmintrin.h>, ...).
+add_test(NAME Headers.NoneIncludesIntrinsics
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include/illum
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/no_intrinsics.cmake)
