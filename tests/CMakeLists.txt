@@ -5,6 +5,7 @@ set(ILLUM_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian assimp-tes
 
 # One test program per module; they see the library's internal headers.
 set(ILLUM_TESTS
+  test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
   test_scene_json test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_tangents test_microfacet test_robustness test_thread_pool)
 foreach(name ${ILLUM_TESTS})
