@@ -1,5 +1,7 @@
 #include "clip/clip.h"
 
+#include "core/assert.h"
+
 namespace illum {
 
 namespace {
@@ -62,6 +64,7 @@ int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
           next[n++] = lerp(q, p, dq / (dq - dp));
       }
     }
+    ILLUM_ASSERT(n <= count + 1, "a plane adds at most one vertex to a convex polygon");
     std::swap(in, next);
     count = n;
     if (count < 3) return 0;

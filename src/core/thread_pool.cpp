@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "core/assert.h"
+
 namespace illum {
 
 namespace {
@@ -50,6 +52,9 @@ void ThreadPool::drain(const std::function<void(std::size_t, int)>* body, int wo
     for (;;) {
       std::size_t i = share.next.fetch_add(1, std::memory_order_relaxed);
       if (i >= share.end) break;
+      // A worker that woke after its loop ended holds a null body: it must
+      // find every share empty.
+      ILLUM_ASSERT(body != nullptr, "an index is handed out only while its loop runs");
       try {
         (*body)(i, worker);
       } catch (...) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/assert.h"
+
 namespace illum {
 
 void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
@@ -71,6 +73,9 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
 }
 
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
+  ILLUM_ASSERT(
+      tile_x >= 0 && tile_x < setup.grid.tiles_x && tile_y >= 0 && tile_y < setup.grid.tiles_y,
+      "a tile of the frame's grid: t indexes every chunk's tile_start");
   tile.reset(tile_x, tile_y, setup.viewport);
   tile.triangles.clear();
   const int t = tile_y * setup.grid.tiles_x + tile_x;

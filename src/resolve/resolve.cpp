@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/assert.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -31,6 +33,10 @@ static_assert(sizeof(Rgb) == 3 * sizeof(float), "rows of Rgb are copied as float
 }  // namespace
 
 void resolve_tile(const TileBuffer& tile, const Rgb* colors, int k, LinearImage& image) {
+  ILLUM_ASSERT(tile.x0 % k == 0 && tile.y0 % k == 0 && tile.width % k == 0 &&
+                   tile.height % k == 0 && (tile.x0 + tile.width) / k <= image.width &&
+                   (tile.y0 + tile.height) / k <= image.height,
+               "a tile covers whole pixels of the image");
   if (k == 1) {  // one sample a pixel: rows copied as they are
     for (int y = 0; y < tile.height; ++y)
       stream_floats(

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/assert.h"
+
 namespace illum {
 
 namespace {
@@ -26,6 +28,10 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
     if (!setup_triangle(vertices, refs, double_sided, viewport, t)) return;
     t.draw = draw_index;
     t.face = face;
+    // The tile indices below count tile_start[], sized for the grid.
+    ILLUM_ASSERT(t.min_x >= 0 && t.min_y >= 0 && t.max_x < viewport.width &&
+                     t.max_y < viewport.height && t.min_x <= t.max_x && t.min_y <= t.max_y,
+                 "setup_triangle keeps the sample box inside the viewport");
     uint32_t id = uint32_t(chunk.triangles.size());
     chunk.triangles.push_back(t);
     for (int ty = t.min_y / kTileSize; ty <= t.max_y / kTileSize; ++ty)

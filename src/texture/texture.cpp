@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 
+#include "core/assert.h"
 #include "illum/error.h"
 #include "illum/image.h"
 
@@ -120,6 +121,9 @@ void Texture::add_bilinear(int level, Vec2 uv, const Sampler& sampler, float wei
   };
   const auto [ia, ib] = pair(i0, l.width, sampler.wrap_u);
   const auto [ja, jb] = pair(j0, l.height, sampler.wrap_v);
+  ILLUM_ASSERT(ia < uint32_t(l.width) && ib < uint32_t(l.width) && ja < uint32_t(l.height) &&
+                   jb < uint32_t(l.height),
+               "wrap_index folds a texel index into its level");
   const uint32_t w = uint32_t(l.width), row_a = uint32_t(l.first) + ja * w,
                  row_b = uint32_t(l.first) + jb * w;
   const uint32_t texels[4] = {row_a + ia, row_a + ib, row_b + ia, row_b + ib};
