@@ -5,6 +5,7 @@ set(ILLUM_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian assimp-tes
 
 # One test program per module; they see the library's internal headers.
 set(ILLUM_TESTS
+  test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
   test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_tangents test_microfacet test_robustness test_thread_pool)
 foreach(name ${ILLUM_TESTS})
@@ -92,3 +93,42 @@ if(ILLUM_TEST_ADDED_LIGHT)
     ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
   gtest_discover_tests(test_added_light DISCOVERY_TIMEOUT 60)
 endif()
+
+# The installed package (cmake/packaging.cmake), from a prefix in the build
+# tree: a program built with find_package(illum), and one with pkg-config.
+set(ILLUM_PACKAGE_TEST_DIR ${PROJECT_BINARY_DIR}/test-output/package)
+foreach(step install cmake pkg-config)
+  add_test(NAME Package.${step}
+           COMMAND ${CMAKE_COMMAND} -DSTEP=${step} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DPREFIX=${ILLUM_PACKAGE_TEST_DIR}/prefix -DWORK_DIR=${ILLUM_PACKAGE_TEST_DIR}
+                   -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+                   -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DVERSION=${PROJECT_VERSION}
+                   -DCXX=${CMAKE_CXX_COMPILER} "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                   -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DGENERATOR=${CMAKE_GENERATOR}
+                   -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_package.cmake)
+endforeach()
+set_tests_properties(Package.install PROPERTIES FIXTURES_SETUP illum_installed)
+set_tests_properties(Package.cmake Package.pkg-config PROPERTIES FIXTURES_REQUIRED illum_installed)
+
+# Every public header compiles alone, twice in a row (its include guard), in
+# a translation unit of its own under the library's warnings and -Werror
+# (whatever ILLUM_WERROR says): one generated .cpp per header, so that a
+# header leaning on another's includes breaks the build.
+file(GLOB_RECURSE ILLUM_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
+     ${PROJECT_SOURCE_DIR}/include/illum/*.h)
+set(ILLUM_HEADER_UNITS "")
+foreach(header ${ILLUM_PUBLIC_HEADERS})
+  set(unit ${CMAKE_CURRENT_BINARY_DIR}/header_alone/${header}.cpp)
+  # Rewritten only when it changes, so that configuring again rebuilds nothing.
+  file(CONFIGURE OUTPUT ${unit} CONTENT "#include \"${header}\"\n#include \"${header}\"\n")
+  list(APPEND ILLUM_HEADER_UNITS ${unit})
+endforeach()
+add_library(illum_header_alone OBJECT ${ILLUM_HEADER_UNITS})
+target_link_libraries(illum_header_alone PRIVATE illum illum_warnings)
+target_compile_options(illum_header_alone PRIVATE -Werror)
+
+# No public header includes an intrinsics header (<emmintrin.h>, ...).
+add_test(NAME Headers.NoneIncludesIntrinsics
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include/illum
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/no_intrinsics.cmake)
