@@ -243,20 +243,9 @@ class LlvmpipeScene {
   };
 
   void make_targets() {
-    glGenFramebuffers(1, &framebuffer_);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    GLuint color, depth;
-    glGenRenderbuffers(1, &color);
-    glBindRenderbuffer(GL_RENDERBUFFER, color);
     const bool srgb = scene_.image.encoding == Encoding::srgb;
-    glRenderbufferStorage(GL_RENDERBUFFER, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, width_, height_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-    glGenRenderbuffers(1, &depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width_, height_);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("incomplete framebuffer");
+    framebuffer_ =
+        test::make_colour_target(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, width_, height_).framebuffer;
     if (srgb) glEnable(GL_FRAMEBUFFER_SRGB);
     glDisable(GL_DITHER);
   }

@@ -535,6 +535,29 @@ unsigned link_depth_program() {
   return p;
 }
 
+ColourTarget make_colour_target(unsigned colour_format, int width, int height) {
+  ColourTarget t;
+  glGenFramebuffers(1, &t.framebuffer);
+  glBindFramebuffer(GL_FRAMEBUFFER, t.framebuffer);
+  glGenRenderbuffers(1, &t.colour);
+  glBindRenderbuffer(GL_RENDERBUFFER, t.colour);
+  glRenderbufferStorage(GL_RENDERBUFFER, colour_format, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.colour);
+  glGenRenderbuffers(1, &t.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, t.depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("incomplete framebuffer");
+  return t;
+}
+
+void delete_colour_target(const ColourTarget& t) {
+  glDeleteRenderbuffers(1, &t.colour);
+  glDeleteRenderbuffers(1, &t.depth);
+  glDeleteFramebuffers(1, &t.framebuffer);
+}
+
 void cull_faces_as(const Material& material) {
   material.double_sided ? glDisable(GL_CULL_FACE) : glEnable(GL_CULL_FACE);
 }
@@ -571,19 +594,7 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
   }
 
   // A float colour target, so that GL's result is read before quantization.
-  GLuint fbo, color, depth;
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glGenRenderbuffers(1, &color);
-  glBindRenderbuffer(GL_RENDERBUFFER, color);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-  glGenRenderbuffers(1, &depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("incomplete framebuffer");
+  const ColourTarget target = make_colour_target(GL_RGBA32F, width, height);
   glViewport(0, 0, width, height);
   glDisable(GL_DITHER);
   glClampColor(GL_CLAMP_READ_COLOR, GL_FALSE);
@@ -711,9 +722,7 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
     glDeleteTextures(1, &depth_texture);
     glDeleteTextures(1, &slope_texture);
   }
-  glDeleteRenderbuffers(1, &color);
-  glDeleteRenderbuffers(1, &depth);
-  glDeleteFramebuffers(1, &fbo);
+  delete_colour_target(target);
   glUseProgram(0);
   return frame;
 }

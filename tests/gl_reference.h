@@ -42,6 +42,14 @@ unsigned compile_shader(unsigned kind, const std::string& source);
 // framebuffer of `depth_bits`; throws when there is none.
 osmesa_context* create_gl45_context(int depth_bits);
 
+// A framebuffer of a `colour_format` renderbuffer (GL_RGBA32F, GL_SRGB8_ALPHA8,
+// ...) and a 32-bit float depth one, width x height, left bound.
+struct ColourTarget {
+  unsigned framebuffer = 0, colour = 0, depth = 0;
+};
+ColourTarget make_colour_target(unsigned colour_format, int width, int height);
+void delete_colour_target(const ColourTarget& target);
+
 // Back faces culled unless the material is double-sided, in the shadow pass
 // as in the colour pass (illum's rule, docs/spec-notes.md).
 void cull_faces_as(const Material& material);

@@ -32,50 +32,40 @@ bool invert(const Mat4& a, Mat4& out) {
   return true;
 }
 
+namespace {
+
+// A matrix as textbooks print it, row by row.
+Mat4 from_rows(const float (&rows)[4][4]) {
+  Mat4 m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = rows[r][c];
+  return m;
+}
+
+}  // namespace
+
 Mat4 translation(Vec3 t) {
-  Mat4 r = Mat4::identity();
-  r(0, 3) = t.x;
-  r(1, 3) = t.y;
-  r(2, 3) = t.z;
-  return r;
+  return from_rows({{1, 0, 0, t.x}, {0, 1, 0, t.y}, {0, 0, 1, t.z}, {0, 0, 0, 1}});
 }
 
 Mat4 scaling(Vec3 s) {
-  Mat4 r = Mat4::identity();
-  r(0, 0) = s.x;
-  r(1, 1) = s.y;
-  r(2, 2) = s.z;
-  return r;
+  return from_rows({{s.x, 0, 0, 0}, {0, s.y, 0, 0}, {0, 0, s.z, 0}, {0, 0, 0, 1}});
 }
 
+// Right-handed rotations: counter-clockwise seen from the axis's positive end.
 Mat4 rotation_x(float degrees) {
-  float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
-  Mat4 r = Mat4::identity();
-  r(1, 1) = c;
-  r(1, 2) = -s;
-  r(2, 1) = s;
-  r(2, 2) = c;
-  return r;
+  const float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+  return from_rows({{1, 0, 0, 0}, {0, c, -s, 0}, {0, s, c, 0}, {0, 0, 0, 1}});
 }
 
 Mat4 rotation_y(float degrees) {
-  float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
-  Mat4 r = Mat4::identity();
-  r(0, 0) = c;
-  r(0, 2) = s;
-  r(2, 0) = -s;
-  r(2, 2) = c;
-  return r;
+  const float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+  return from_rows({{c, 0, s, 0}, {0, 1, 0, 0}, {-s, 0, c, 0}, {0, 0, 0, 1}});
 }
 
 Mat4 rotation_z(float degrees) {
-  float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
-  Mat4 r = Mat4::identity();
-  r(0, 0) = c;
-  r(0, 1) = -s;
-  r(1, 0) = s;
-  r(1, 1) = c;
-  return r;
+  const float c = std::cos(radians(degrees)), s = std::sin(radians(degrees));
+  return from_rows({{c, -s, 0, 0}, {s, c, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}});
 }
 
 Mat4 look_at(Vec3 eye, Vec3 target, Vec3 up) {

@@ -7,6 +7,7 @@
 #include "core/file_names.h"
 #include "illum/error.h"
 #include "illum/image.h"
+#include "resolve/stb_write.h"
 
 namespace illum {
 
@@ -37,13 +38,8 @@ const ImageFormat* format_of(const std::filesystem::path& path) {
 
 std::vector<uint8_t> jpeg_bytes(const Image8& image) {
   std::vector<uint8_t> bytes;
-  auto append = [](void* context, void* data, int size) {
-    auto* out = static_cast<std::vector<uint8_t>*>(context);
-    auto* p = static_cast<uint8_t*>(data);
-    out->insert(out->end(), p, p + size);
-  };
-  if (!stbi_write_jpg_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(),
-                              kJpegQuality))
+  if (!stbi_write_jpg_to_func(append_to_byte_vector, &bytes, image.width, image.height, 3,
+                              image.rgb.data(), kJpegQuality))
     throw std::runtime_error("JPEG encoding failed");
   return bytes;
 }

@@ -13,18 +13,14 @@
 
 #include "illum/error.h"
 #include "illum/image.h"
+#include "resolve/stb_write.h"
 
 namespace illum {
 
 std::vector<uint8_t> png_bytes(const Image8& image) {
   std::vector<uint8_t> bytes;
-  auto append = [](void* context, void* data, int size) {
-    auto* out = static_cast<std::vector<uint8_t>*>(context);
-    auto* p = static_cast<uint8_t*>(data);
-    out->insert(out->end(), p, p + size);
-  };
-  if (!stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(),
-                              image.width * 3))
+  if (!stbi_write_png_to_func(append_to_byte_vector, &bytes, image.width, image.height, 3,
+                              image.rgb.data(), image.width * 3))
     throw std::runtime_error("PNG encoding failed");
   return bytes;
 }
