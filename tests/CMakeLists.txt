@@ -132,3 +132,7 @@ target_compile_options(illum_header_alone PRIVATE -Werror)
 add_test(NAME Headers.NoneIncludesIntrinsics
          COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include/illum
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/headers/no_intrinsics.cmake)
+
+# The house rule: no function over 100 lines in src/ and apps/ (universal
+# ctags measures them).
+add_test(NAME Source.NoFunctionOver100Lines COMMAND ${PROJECT_SOURCE_DIR}/scripts/long_functions.sh)

@@ -249,6 +249,95 @@ class GltfReader {
     base = buffer.data.data() + start;
   }
 
+  // NORMAL, or the faces' average where it is absent or zero (spec).
+  void read_normals(const tinygltf::Primitive& prim, const Transform& to_world,
+                    const std::string& where, Mesh& mesh) {
+    const std::size_t n = mesh.positions.size();
+    auto normal = prim.attributes.find("NORMAL");
+    if (normal != prim.attributes.end()) {
+      std::vector<float> nrm = read_floats(normal->second, 3, where + ".attributes.NORMAL");
+      if (nrm.size() != 3 * n) fail(where + ".attributes.NORMAL", "count differs from POSITION");
+      mesh.normals.resize(n);
+      std::vector<Vec3> averaged;
+      for (std::size_t i = 0; i < n; ++i) {
+        Vec3 v{nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]};
+        if (dot(v, v) == 0) {  // a zero normal cannot be lit: use the faces' average
+          if (averaged.empty()) averaged = average_face_normals(mesh.positions, mesh.indices);
+          mesh.normals[i] = averaged[i];
+        } else {
+          mesh.normals[i] = to_world.normal(v);
+        }
+      }
+    } else {
+      // Vertex normals from the faces sharing each index (spec).
+      mesh.normals = average_face_normals(mesh.positions, mesh.indices);
+    }
+  }
+
+  // TANGENT, dropped (to be generated) where one spans no frame.
+  void read_tangents(const tinygltf::Primitive& prim, const Transform& to_world,
+                     const std::string& where, Mesh& mesh) {
+    const std::size_t n = mesh.positions.size();
+    auto tangent = prim.attributes.find("TANGENT");
+    if (tangent != prim.attributes.end()) {
+      std::vector<float> tan = read_floats(tangent->second, 4, where + ".attributes.TANGENT");
+      if (tan.size() / 4 != n) fail(where + ".attributes.TANGENT", "count differs from POSITION");
+      mesh.tangents.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        Vec3 t = normalize(to_world.vector({tan[4 * i], tan[4 * i + 1], tan[4 * i + 2]}));
+        float w = (tan[4 * i + 3] < 0) != to_world.mirrors() ? -1.0f : 1.0f;
+        mesh.tangents[i] = {t.x, t.y, t.z, w};
+        // A tangent that is zero or along the normal spans no frame (seen
+        // in AnimatedMorphCube): generate them all (MikkTSpace) instead.
+        Vec3 across = t - mesh.normals[i] * dot(mesh.normals[i], t);
+        if (!(dot(across, across) > 1e-4f)) {
+          mesh.tangents.clear();
+          break;
+        }
+      }
+    }
+  }
+
+  void read_colors(const tinygltf::Primitive& prim, const std::string& where, Mesh& mesh) {
+    const std::size_t n = mesh.positions.size();
+    auto color = prim.attributes.find("COLOR_0");
+    if (color != prim.attributes.end()) {
+      // glTF 2.0, 3.7.2.1: RGB or RGBA, linear; alpha is not used.
+      int accessor = color->second;
+      int components = accessor >= 0 && accessor < int(model_.accessors.size()) &&
+                               model_.accessors[std::size_t(accessor)].type == TINYGLTF_TYPE_VEC4
+                           ? 4
+                           : 3;
+      std::vector<float> c = read_floats(accessor, components, where + ".attributes.COLOR_0");
+      if (c.size() / std::size_t(components) != n)
+        fail(where + ".attributes.COLOR_0", "count differs from POSITION");
+      mesh.colors.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const float* rgb = &c[i * std::size_t(components)];
+        mesh.colors[i] = {std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
+      }
+    }
+  }
+
+  // The texture-coordinate sets the material's maps read (UvSlots), as uvs
+  // and uvs1.
+  void read_uv_sets(const tinygltf::Primitive& prim, const UvSlots& slots, const std::string& where,
+                    Mesh& mesh) {
+    const std::size_t n = mesh.positions.size();
+    for (int slot = 0; slot < 2; ++slot) {
+      if (slot == 1 && slots.set[1] < 0) break;
+      std::string name = "TEXCOORD_" + std::to_string(std::max(slots.set[slot], 0));
+      auto uv = prim.attributes.find(name);
+      if (uv == prim.attributes.end()) continue;
+      std::vector<float> t = read_floats(uv->second, 2, where + ".attributes." + name);
+      if (t.size() / 2 != n) fail(where + ".attributes." + name, "count differs from POSITION");
+      std::vector<Vec2>& out = slot == 0 ? mesh.uvs : mesh.uvs1;
+      out.resize(n);
+      // glTF's (0,0) is the image's top left; illum's, as OpenGL's, the bottom left.
+      for (std::size_t i = 0; i < n; ++i) out[i] = {t[2 * i], 1 - t[2 * i + 1]};
+    }
+  }
+
   void mesh(int index, const Mat4& world) {
     const tinygltf::Mesh& m = model_.meshes[std::size_t(index)];
     Transform to_world(world);
@@ -278,76 +367,13 @@ class GltfReader {
       }
       mesh.indices.resize(mesh.indices.size() / 3 * 3);
       if (mesh.indices.empty()) continue;
-      auto normal = prim.attributes.find("NORMAL");
-      if (normal != prim.attributes.end()) {
-        std::vector<float> nrm = read_floats(normal->second, 3, where + ".attributes.NORMAL");
-        if (nrm.size() != pos.size())
-          fail(where + ".attributes.NORMAL", "count differs from POSITION");
-        mesh.normals.resize(n);
-        std::vector<Vec3> averaged;
-        for (std::size_t i = 0; i < n; ++i) {
-          Vec3 v{nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]};
-          if (dot(v, v) == 0) {  // a zero normal cannot be lit: use the faces' average
-            if (averaged.empty()) averaged = average_face_normals(mesh.positions, mesh.indices);
-            mesh.normals[i] = averaged[i];
-          } else {
-            mesh.normals[i] = to_world.normal(v);
-          }
-        }
-      } else {
-        // Vertex normals from the faces sharing each index (spec).
-        mesh.normals = average_face_normals(mesh.positions, mesh.indices);
-      }
-      auto tangent = prim.attributes.find("TANGENT");
-      if (tangent != prim.attributes.end()) {
-        std::vector<float> tan = read_floats(tangent->second, 4, where + ".attributes.TANGENT");
-        if (tan.size() / 4 != n) fail(where + ".attributes.TANGENT", "count differs from POSITION");
-        mesh.tangents.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          Vec3 t = normalize(to_world.vector({tan[4 * i], tan[4 * i + 1], tan[4 * i + 2]}));
-          float w = (tan[4 * i + 3] < 0) != to_world.mirrors() ? -1.0f : 1.0f;
-          mesh.tangents[i] = {t.x, t.y, t.z, w};
-          // A tangent that is zero or along the normal spans no frame (seen
-          // in AnimatedMorphCube): generate them all (MikkTSpace) instead.
-          Vec3 across = t - mesh.normals[i] * dot(mesh.normals[i], t);
-          if (!(dot(across, across) > 1e-4f)) {
-            mesh.tangents.clear();
-            break;
-          }
-        }
-      }
-      auto color = prim.attributes.find("COLOR_0");
-      if (color != prim.attributes.end()) {
-        // glTF 2.0, 3.7.2.1: RGB or RGBA, linear; alpha is not used.
-        int accessor = color->second;
-        int components = accessor >= 0 && accessor < int(model_.accessors.size()) &&
-                                 model_.accessors[std::size_t(accessor)].type == TINYGLTF_TYPE_VEC4
-                             ? 4
-                             : 3;
-        std::vector<float> c = read_floats(accessor, components, where + ".attributes.COLOR_0");
-        if (c.size() / std::size_t(components) != n)
-          fail(where + ".attributes.COLOR_0", "count differs from POSITION");
-        mesh.colors.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          const float* rgb = &c[i * std::size_t(components)];
-          mesh.colors[i] = {std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
-        }
-      }
+      read_normals(prim, to_world, where, mesh);
+      read_tangents(prim, to_world, where, mesh);
+      read_colors(prim, where, mesh);
       int material = prim.material;
       if (material >= int(out_.materials.size())) fail(where + ".material", "no such material");
-      const UvSlots slots = material >= 0 ? uv_slots_[std::size_t(material)] : UvSlots{};
-      for (int slot = 0; slot < 2; ++slot) {
-        if (slot == 1 && slots.set[1] < 0) break;
-        std::string name = "TEXCOORD_" + std::to_string(std::max(slots.set[slot], 0));
-        auto uv = prim.attributes.find(name);
-        if (uv == prim.attributes.end()) continue;
-        std::vector<float> t = read_floats(uv->second, 2, where + ".attributes." + name);
-        if (t.size() / 2 != n) fail(where + ".attributes." + name, "count differs from POSITION");
-        std::vector<Vec2>& out = slot == 0 ? mesh.uvs : mesh.uvs1;
-        out.resize(n);
-        // glTF's (0,0) is the image's top left; illum's, as OpenGL's, the bottom left.
-        for (std::size_t i = 0; i < n; ++i) out[i] = {t[2 * i], 1 - t[2 * i + 1]};
-      }
+      const UvSlots uv_slots = material >= 0 ? uv_slots_[std::size_t(material)] : UvSlots{};
+      read_uv_sets(prim, uv_slots, where, mesh);
       // The world transform is baked in; a mirroring one reverses the winding (glTF 2.0, 3.7.4).
       if (to_world.mirrors())
         for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3)

@@ -111,27 +111,8 @@ struct Corner {
   auto operator<=>(const Corner&) const = default;
 };
 
-}  // namespace
-
-LoadedModel load_obj(const std::filesystem::path& path, const std::string& name) {
-  std::string text = read_text(path, name);
-  std::istringstream stream(text);
-  MtlReader reader(path.parent_path(), name);
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> materials;
-  std::string warn, err;
-  bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &reader,
-                             /*triangulate=*/false, /*default_vcols_fallback=*/false);
-  if (!reader.error().empty()) throw InputError(name, "", reader.error());
-  if (!ok) {
-    std::string first = err.substr(0, err.find('\n'));
-    throw InputError(name, "", first.empty() ? "not a readable OBJ file" : first);
-  }
-
+std::vector<Vec3> read_positions(const tinyobj::attrib_t& attrib, const std::string& name) {
   const std::size_t vertex_count = attrib.vertices.size() / 3;
-  const std::size_t normal_count = attrib.normals.size() / 3;
-  const std::size_t uv_count = attrib.texcoords.size() / 2;
   std::vector<Vec3> positions(vertex_count);
   for (std::size_t i = 0; i < vertex_count; ++i) {
     positions[i] = {float(attrib.vertices[3 * i]), float(attrib.vertices[3 * i + 1]),
@@ -139,56 +120,71 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name)
     if (!is_finite(positions[i]))
       throw InputError(name, "vertex " + std::to_string(i + 1), "coordinates must be finite");
   }
+  return positions;
+}
 
-  // Fan-triangulate every face and remember each triangle's corners.
+// Every face fan-triangulated (v0, vk, vk+1), each triangle with its
+// corners and material; and the polygons' corners, for the averaged normals.
+struct FanTriangles {
   struct Triangle {
     Corner c[3];
     int material;
   };
   std::vector<Triangle> triangles;
-  std::vector<uint32_t> polygon_corners, polygon_start{0};  // for the averaged normals
+  std::vector<uint32_t> polygon_corners, polygon_start{0};
+};
+
+FanTriangles fan_triangulate(const tinyobj::attrib_t& attrib,
+                             const std::vector<tinyobj::shape_t>& shapes, int material_count,
+                             const std::string& name) {
+  const std::size_t vertex_count = attrib.vertices.size() / 3;
+  const std::size_t normal_count = attrib.normals.size() / 3;
+  const std::size_t uv_count = attrib.texcoords.size() / 2;
+  FanTriangles out;
   int face_number = 0;
   for (const tinyobj::shape_t& shape : shapes) {
     std::size_t offset = 0;
     for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
       ++face_number;
+      auto fail = [&](const char* message) {
+        throw InputError(name, "face " + std::to_string(face_number), message);
+      };
       std::size_t n = shape.mesh.num_face_vertices[f];
       std::vector<Corner> corners;
       for (std::size_t k = 0; k < n; ++k) {
         const tinyobj::index_t& idx = shape.mesh.indices[offset + k];
         if (idx.vertex_index < 0 || std::size_t(idx.vertex_index) >= vertex_count)
-          throw InputError(name, "face " + std::to_string(face_number),
-                           "vertex index out of range");
+          fail("vertex index out of range");
         if (idx.normal_index >= 0 && std::size_t(idx.normal_index) >= normal_count)
-          throw InputError(name, "face " + std::to_string(face_number),
-                           "normal index out of range");
+          fail("normal index out of range");
         if (idx.texcoord_index >= 0 && std::size_t(idx.texcoord_index) >= uv_count)
-          throw InputError(name, "face " + std::to_string(face_number),
-                           "texture coordinate index out of range");
+          fail("texture coordinate index out of range");
         corners.push_back({idx.vertex_index, idx.normal_index, idx.texcoord_index});
       }
       offset += n;
       int material = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
-      if (material >= int(materials.size())) material = -1;
+      if (material >= material_count) material = -1;
       if (n < 3) continue;
       for (std::size_t k = 1; k + 1 < n; ++k)
-        triangles.push_back({{corners[0], corners[k], corners[k + 1]}, material});
-      for (const Corner& c : corners) polygon_corners.push_back(uint32_t(c.v));
-      polygon_start.push_back(uint32_t(polygon_corners.size()));
+        out.triangles.push_back({{corners[0], corners[k], corners[k + 1]}, material});
+      for (const Corner& c : corners) out.polygon_corners.push_back(uint32_t(c.v));
+      out.polygon_start.push_back(uint32_t(out.polygon_corners.size()));
     }
   }
-  if (triangles.empty()) throw InputError(name, "", "the file has no faces");
+  if (out.triangles.empty()) throw InputError(name, "", "the file has no faces");
+  return out;
+}
 
+// One part per material, each an indexed mesh whose vertices are the
+// distinct (v, vn, vt) corners its triangles use.
+void build_parts(const tinyobj::attrib_t& attrib, const std::vector<Vec3>& positions,
+                 const FanTriangles& fan, const std::string& name, LoadedModel& model) {
   // Spec: the unit normals of the faces sharing an OBJ `v` index, each face once.
-  std::vector<Vec3> averaged = average_polygon_normals(positions, polygon_corners, polygon_start);
-
-  LoadedModel model;
-  for (const tinyobj::material_t& m : materials)
-    model.materials.push_back(convert(m, reader, path.parent_path(), name));
-
+  std::vector<Vec3> averaged =
+      average_polygon_normals(positions, fan.polygon_corners, fan.polygon_start);
   std::map<int, std::size_t> part_of_material;
   std::vector<std::map<Corner, uint32_t>> corner_maps;
-  for (const Triangle& t : triangles) {
+  for (const FanTriangles::Triangle& t : fan.triangles) {
     auto [it, added] = part_of_material.try_emplace(t.material, model.parts.size());
     if (added) {
       model.parts.push_back({{}, t.material});
@@ -222,6 +218,31 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name)
       mesh.indices.push_back(vit->second);
     }
   }
+}
+
+}  // namespace
+
+LoadedModel load_obj(const std::filesystem::path& path, const std::string& name) {
+  std::string text = read_text(path, name);
+  std::istringstream stream(text);
+  MtlReader reader(path.parent_path(), name);
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  std::string warn, err;
+  bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &reader,
+                             /*triangulate=*/false, /*default_vcols_fallback=*/false);
+  if (!reader.error().empty()) throw InputError(name, "", reader.error());
+  if (!ok) {
+    std::string first = err.substr(0, err.find('\n'));
+    throw InputError(name, "", first.empty() ? "not a readable OBJ file" : first);
+  }
+  const std::vector<Vec3> positions = read_positions(attrib, name);
+  const FanTriangles fan = fan_triangulate(attrib, shapes, int(materials.size()), name);
+  LoadedModel model;
+  for (const tinyobj::material_t& m : materials)
+    model.materials.push_back(convert(m, reader, path.parent_path(), name));
+  build_parts(attrib, positions, fan, name, model);
   return model;
 }
 
