@@ -3,6 +3,7 @@
 #include <chrono>
 #include <memory>
 
+#include "core/assert.h"
 #include "core/thread_pool.h"
 #include "illum/error.h"
 #include "illum/render.h"
@@ -88,6 +89,10 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     frame.groups.shadowed.push_back(frame.lights[l]);
     frame.groups.maps.push_back(&maps[l]);
   }
+  ILLUM_ASSERT(
+      frame.groups.maps.size() == frame.groups.shadowed.size() &&
+          frame.groups.unshadowed.size() + frame.groups.shadowed.size() == frame.lights.size(),
+      "every light is in one group, each shadowed one with its map");
   if (frame.shading == ShadingModel::gouraud &&
       frame.groups.shadowed.size() > std::size_t(kMaxGouraudShadowedLights))
     throw InputError(scene.source, "lights",

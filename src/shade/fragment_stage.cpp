@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/assert.h"
 #include "scene/normals.h"
 #include "shade/illumination.h"
 #include "shadow/shadow_map.h"
@@ -404,6 +405,12 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
                  const Fragment* fragments, int count, Vec3 flat_normal, ShadingScratch& scratch,
                  Rgb* colors) {
   static_assert(kBatchSize <= UvLanes::kCapacity);
+  ILLUM_ASSERT(count > 0 && count <= kBatchSize, "a batch holds 1 to kBatchSize fragments");
+  ILLUM_ASSERT(
+      frame.shading != ShadingModel::flat ||
+          std::all_of(fragments, fragments + count,
+                      [&](const Fragment& f) { return f.triangle == fragments[0].triangle; }),
+      "a flat-shaded batch lies on one triangle, lit once");
   BatchSurface b;
   b.count = count;
   SurfaceTexels* brdf_texels = plan.per_pixel_brdf ? &scratch.brdf_texels : nullptr;

@@ -6,6 +6,7 @@
 #include <utility>
 #include <variant>
 
+#include "core/assert.h"
 #include "light/incident_lanes.h"
 
 // Function multi-versioning below (GCC, x86-64): what runs inside the
@@ -132,6 +133,9 @@ __attribute__((target_clones("avx2", "default")))
 void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
                 LightSums& out, std::span<const float* const> visibility,
                 const SurfaceTexels* texels) {
+  ILLUM_ASSERT(visibility.empty() || visibility.size() == lights.size(),
+               "lit fractions, when given, are given per light");
+  ILLUM_ASSERT(surface.count >= 0 && surface.count <= kBatchSize, "a batch fits its lanes");
   VectorLanes position;
   position.set(surface.position, surface.count);
   visit_directly(brdf, [&](const auto& model) ILLUM_INLINE {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/assert.h"
 #include "core/overloaded.h"
 #include "raster/rasterizer.h"
 #include "setup/setup_stage.h"
@@ -213,6 +214,7 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
 }
 
 float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
+  ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
   std::size_t face = 0;
   if (views.size() == 6) {
     // The cube face of the major axis of the direction from the light.

@@ -1,5 +1,6 @@
 #include "vertex/vertex_stage.h"
 
+#include "core/assert.h"
 #include "shade/illumination.h"
 
 namespace illum {
@@ -17,6 +18,8 @@ struct WorkItem {
 // `extra` is null for a mesh without colours.
 void light_vertices(const Frame& frame, const Material& material, const GouraudLayout& layout,
                     const SurfaceVaryings* v, const ExtraVaryings* extra, Rgb* out, int count) {
+  ILLUM_ASSERT(layout.groups == 1 + int(frame.groups.shadowed.size()),
+               "a colour block per light group");
   const std::size_t stride = std::size_t(layout.stride());
   SurfaceBatch surface;
   surface.count = count;
