@@ -1,3 +1,7 @@
+# Every source file of light/ (the registry, and one file per light type):
+# adding a light type adds its file without a line here.
+file(GLOB ILLUM_LIGHT_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} light/*.cpp)
+
 # libillum, listed by pipeline stage.
 add_library(illum
   core/math.cpp
@@ -13,11 +17,7 @@ add_library(illum
   scene/normals.cpp
   scene/tangents.cpp
   scene/demo_scene.cpp
-  light/light_registry.cpp
-  light/attenuation.cpp
-  light/directional.cpp
-  light/point.cpp
-  light/spot.cpp
+  ${ILLUM_LIGHT_SOURCES}
   brdf/brdf_registry.cpp
   # the pipeline
   vertex/vertex_stage.cpp

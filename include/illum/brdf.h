@@ -1,6 +1,9 @@
 // The registry of reflection models. Each model is one header in
 // illum/brdf/ (its formula, its citation, how it takes the material's
-// coefficients); adding one means adding it to this list (and its test).
+// coefficients, checked by the concepts below); adding one means adding it
+// to this list, and to its tests: the tests' OpenGL reference
+// (tests/gl_reference.cpp) visits every model and fails to compile until it
+// has the new one's GLSL.
 // The scene's `model` key is matched against each alternative's kModel.
 #pragma once
 

@@ -1,6 +1,8 @@
-// Rendering a loaded scene: the pipeline vertex -> clip -> setup -> raster ->
-// shade -> resolve, tiled and multi-threaded. The image is the same, bit for
-// bit, whatever the number of threads.
+// Rendering a loaded scene: a shadow pass for every light with a shadow
+// block (the same pipeline into a depth-only target), then the pipeline
+// vertex -> clip -> setup -> raster -> shade -> resolve, tiled and
+// multi-threaded (docs/architecture.md). The image is the same, bit for bit,
+// whatever the number of threads.
 #pragma once
 
 #include <memory>
