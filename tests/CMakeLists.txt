@@ -136,3 +136,9 @@ add_test(NAME Headers.NoneIncludesIntrinsics
 # The house rule: no function over 100 lines in src/ and apps/ (universal
 # ctags measures them).
 add_test(NAME Source.NoFunctionOver100Lines COMMAND ${PROJECT_SOURCE_DIR}/scripts/long_functions.sh)
+
+# Commit messages since the convention began: "area: subject" of at most 72
+# characters, a blank line, the body (skipped outside a git checkout).
+add_test(NAME Source.CommitMessagesFollowTheConvention
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_commit_messages.sh)
+set_tests_properties(Source.CommitMessagesFollowTheConvention PROPERTIES SKIP_RETURN_CODE 77)
