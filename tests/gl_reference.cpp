@@ -376,8 +376,6 @@ void set_light_uniforms(GLuint p, const std::vector<Light>& lights) {
   }
 }
 
-namespace {
-
 // OpenGL 1.x lighting: glLight with the light's parameters, positions given
 // under the view matrix so that OpenGL moves them to eye space itself.
 void set_fixed_function_lights(const Scene& scene, const std::vector<Light>& lights) {
@@ -436,6 +434,8 @@ void set_fixed_function_material(const Material& m) {
   glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, shininess);
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, m.double_sided ? GL_TRUE : GL_FALSE);
 }
+
+namespace {
 
 void draw_mesh(const Mesh& mesh) {
   glEnableClientState(GL_VERTEX_ARRAY);

@@ -79,6 +79,12 @@ int light_type(const Light& light);
 void set_material_uniforms(unsigned program, const Material& material);
 void set_light_uniforms(unsigned program, const std::vector<Light>& lights);
 
+// OpenGL 1.x lighting of the lights (under the current modelview matrix,
+// at most 8) and of a material (Blinn-Phong or Lambert; others throw), for
+// the fixed-function path.
+void set_fixed_function_lights(const Scene& scene, const std::vector<Light>& lights);
+void set_fixed_function_material(const Material& material);
+
 GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shading, GlPath path,
                   const std::vector<std::pair<std::size_t, Mat4>>& shadow_views = {});
 
