@@ -6,11 +6,15 @@
 // once). The two final images are compared away from silhouettes, where a
 // pixel's colour depends on which of two surfaces a rasterizer picks.
 //
-// llvmpipe gets the fastest honest program for each scene: the reference's
-// GLSL (tests/gl_reference.cpp, written from the spec) with the model, the
-// shading and the light types baked in as constants, so that LLVM folds the
-// branches and unrolls the light loop; Gouraud lighting in the vertex shader;
-// 8-bit sRGB colour and texture targets where illum's output is sRGB.
+// llvmpipe gets the fastest of several programs for each scene, all timed
+// in the same run, frames alternating: the reference's GLSL
+// (tests/gl_reference.cpp, written from the spec) with its uniforms baked
+// in as constants; GLSL with every light written out and every constant
+// baked (bench/unrolled_glsl.h); and OpenGL 1.x fixed-function lighting
+// where the scene allows it. Each must agree with illum's image; the
+// fastest that agrees is the yardstick (issue 17). Gouraud lighting is in
+// the vertex shader; colour and texture targets are 8-bit sRGB where
+// illum's output is sRGB.
 #define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -30,8 +34,10 @@
 #include "illum/error.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
+#include "minimal_gouraud.h"
 #include "render/frame.h"
 #include "shadow/shadow_map.h"
+#include "unrolled_glsl.h"
 
 namespace illum {
 namespace {
@@ -122,10 +128,14 @@ void main() {
 }
 )glsl";
 
-struct Timings {
-  std::vector<double> frames;
-  LinearImage image;
-};
+// The programs llvmpipe is given.
+enum class Choice { baked_reference, unrolled, fixed_function };
+
+const char* choice_name(Choice c) {
+  return c == Choice::baked_reference ? "baked-reference"
+         : c == Choice::unrolled      ? "unrolled-glsl"
+                                      : "fixed-function";
+}
 
 // llvmpipe's side: a context, the scene's meshes in buffer objects, the
 // shadow map and colour targets, and the programs, all made once.
@@ -145,39 +155,31 @@ class LlvmpipeScene {
     make_targets();
     make_shadow_maps();
     upload_meshes();
+    make_choices();
   }
   ~LlvmpipeScene() { OSMesaDestroyContext(context_); }
 
-  void draw() {
-    for (std::size_t k = 0; k < shadows_.size(); ++k) draw_shadow_map(k);
+  const std::vector<Choice>& choices() const { return choices_; }
+  const Frame& frame() const { return frame_; }
+
+  // One frame of choice k: the shadow maps, the main pass, glFinish.
+  void draw(std::size_t k) {
+    for (std::size_t s = 0; s < shadows_.size(); ++s) draw_shadow_map(s);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     glViewport(0, 0, width_, height_);
+    if (scene_.image.encoding == Encoding::srgb) glEnable(GL_FRAMEBUFFER_SRGB);
     test::begin_colour_pass(scene_.image.background);
-    for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
-      const Instance& inst = scene_.instances[i];
-      const Material& m = scene_.materials[inst.material];
-      test::cull_faces_as(m);
-      const Program& program = programs_[i];
-      glUseProgram(program.id);
-      glUniformMatrix4fv(glGetUniformLocation(program.id, "model"), 1, GL_FALSE,
-                         &inst.world_from_object.matrix().m[0][0]);
-      const Mat4 normals = inst.world_from_object.normal_matrix();
-      float normal_matrix[9];
-      for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) normal_matrix[3 * c + r] = normals.m[c][r];
-      glUniformMatrix3fv(glGetUniformLocation(program.id, "normal_matrix"), 1, GL_FALSE,
-                         normal_matrix);
-      bind_texture(program.id, "color_map", 6, program.color_map);
-      bind_texture(program.id, "normal_map", 7, program.normal_map);
-      glBindVertexArray(meshes_[i].array);
-      glDrawElements(GL_TRIANGLES, GLsizei(inst.mesh->indices.size()), GL_UNSIGNED_INT, nullptr);
-    }
+    if (choices_[k] == Choice::fixed_function)
+      draw_fixed_function();
+    else
+      draw_glsl(programs_[k]);
     glFinish();
   }
 
-  LinearImage read_back() const {
+  // The image of the last frame drawn into `framebuffer` (0: the scene's own).
+  LinearImage read_back(unsigned framebuffer = 0) const {
     std::vector<unsigned char> rgba(std::size_t(width_) * std::size_t(height_) * 4);
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer ? framebuffer : framebuffer_);
     glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
     LinearImage image;
     image.width = width_;
@@ -233,6 +235,7 @@ class LlvmpipeScene {
   };
   struct MeshBuffers {
     GLuint array = 0;
+    GLuint fixed_array = 0;  // the same buffers as glVertexPointer and glNormalPointer
     GLuint buffers[5] = {};
   };
   struct Shadow {
@@ -246,7 +249,6 @@ class LlvmpipeScene {
     const bool srgb = scene_.image.encoding == Encoding::srgb;
     framebuffer_ =
         test::make_colour_target(srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, width_, height_).framebuffer;
-    if (srgb) glEnable(GL_FRAMEBUFFER_SRGB);
     glDisable(GL_DITHER);
   }
 
@@ -321,68 +323,174 @@ class LlvmpipeScene {
     glUniform1i(glGetUniformLocation(program, name), unit);
   }
 
-  Program make_program(const Material& m) {
+  int shading() const {
+    if (frame_.shading == ShadingModel::flat)
+      throw std::runtime_error("the comparison draws Gouraud or Phong shading");
+    if (frame_.lights.size() > 8) throw std::runtime_error("the comparison takes at most 8 lights");
+    if (frame_.shading == ShadingModel::gouraud && !shadows_.empty())
+      throw std::runtime_error("the comparison draws shadows with Phong shading only");
+    return frame_.shading == ShadingModel::gouraud ? 1 : 2;
+  }
+
+  // The reference's GLSL with its code-selecting uniforms made constants.
+  std::string baked_reference(const Material& m) const {
     std::string lighting = test::lighting_glsl();
-    const int model = test::model_kind(m.brdf);
     std::vector<int> types, shadow_index(frame_.lights.size(), -1);
     for (const Light& l : frame_.lights) types.push_back(test::light_type(l));
     for (std::size_t k = 0; k < shadows_.size(); ++k) shadow_index[shadows_[k].light] = int(k);
-    const int shading = frame_.shading == ShadingModel::flat      ? 0
-                        : frame_.shading == ShadingModel::gouraud ? 1
-                                                                  : 2;
-    if (shading == 0) throw std::runtime_error("the comparison draws Gouraud or Phong shading");
-    if (frame_.lights.size() > 8) throw std::runtime_error("the comparison takes at most 8 lights");
-    if (shading == 1 && !shadows_.empty())
-      throw std::runtime_error("the comparison draws shadows with Phong shading only");
     bake(lighting, "uniform int model_kind;",
-         "const int model_kind = " + std::to_string(model) + ";");
+         "const int model_kind = " + std::to_string(test::model_kind(m.brdf)) + ";");
     bake(lighting, "uniform int light_count;",
          "const int light_count = " + std::to_string(frame_.lights.size()) + ";");
     bake(lighting, "uniform int light_type[8];",
          "const int light_type[8] = " + int_array(types) + ";");
-    bake(lighting, "uniform int shading;", "const int shading = " + std::to_string(shading) + ";");
+    bake(lighting, "uniform int shading;",
+         "const int shading = " + std::to_string(shading()) + ";");
     bake(lighting, "uniform int light_shadow[8];",
          "const int light_shadow[8] = " + int_array(shadow_index) + ";");
-    Program p;
-    if (shading == 2) {
-      p.color_map = upload_texture(m.texture, true);
-      p.normal_map = upload_texture(m.normal_map, false);
-    }
+    return lighting;
+  }
+
+  // Every light written out, every constant baked (bench/unrolled_glsl.h).
+  std::string unrolled(const Material& m) const {
+    std::vector<bench::ShadowLookup> lookups;
+    for (const Shadow& s : shadows_)
+      lookups.push_back(
+          {s.light, s.settings.filter == ShadowSettings::Filter::none ? 0 : s.settings.kernel / 2,
+           s.settings.resolution});
+    return "const int shading = " + std::to_string(shading()) + ";\nuniform vec3 eye;\n" +
+           bench::unrolled_lighting_glsl(m, frame_.lights, scene_.ambient, lookups);
+  }
+
+  static void check_maps(const Material& m) {
     for (const TextureMap* map : {&m.texture, &m.normal_map})
       if (*map && (map->uv_set != 0 || map->transform.b.x != 0 || map->transform.b.y != 0 ||
                    map->transform.a[0][0] != 1 || map->transform.a[1][1] != 1))
         throw std::runtime_error("the comparison reads maps on uv set 0 without a transform");
     if (m.bump || m.specular_map || m.metallic_roughness)
       throw std::runtime_error("the comparison takes colour and normal maps only");
+  }
+
+  Program make_program(const Material& m, Choice choice) {
+    check_maps(m);
+    const std::string lighting = choice == Choice::unrolled ? unrolled(m) : baked_reference(m);
+    Program p;
+    if (shading() == 2) {
+      p.color_map = upload_texture(m.texture, true);
+      p.normal_map = upload_texture(m.normal_map, false);
+    }
     std::string header = "#version 450 compatibility\n#define HAS_COLOR_MAP " +
                          std::string(p.color_map ? "true" : "false") + "\n#define HAS_NORMAL_MAP " +
                          std::string(p.normal_map ? "true" : "false") + "\n" + lighting;
     p.id = link(header + kVertex, header + kFragment);
-    glUseProgram(p.id);
-    test::set_material_uniforms(p.id, m);
-    test::set_light_uniforms(p.id, frame_.lights);
+    set_uniforms(p.id, m);
+    return p;
+  }
+
+  // The uniforms of either GLSL program (those a program lacks are ignored).
+  void set_uniforms(GLuint id, const Material& m) {
+    glUseProgram(id);
+    test::set_material_uniforms(id, m);
+    test::set_light_uniforms(id, frame_.lights);
     auto uniform3 = [&](const char* name, Vec3 v) {
-      glUniform3f(glGetUniformLocation(p.id, name), v.x, v.y, v.z);
+      glUniform3f(glGetUniformLocation(id, name), v.x, v.y, v.z);
     };
     uniform3("ambient", scene_.ambient);
     uniform3("eye", frame_.camera.position);
-    glUniformMatrix4fv(glGetUniformLocation(p.id, "clip_from_world"), 1, GL_FALSE,
+    glUniformMatrix4fv(glGetUniformLocation(id, "clip_from_world"), 1, GL_FALSE,
                        &frame_.raster.clip_from_world.m[0][0]);
     for (std::size_t k = 0; k < shadows_.size(); ++k) {
       const std::string i = "[" + std::to_string(k) + "]";
-      glUniform1i(glGetUniformLocation(p.id, ("shadow_map" + i).c_str()), int(2 * k));
-      glUniform1i(glGetUniformLocation(p.id, ("shadow_slope" + i).c_str()), int(2 * k + 1));
-      glUniformMatrix4fv(glGetUniformLocation(p.id, ("shadow_matrix" + i).c_str()), 1, GL_FALSE,
+      glUniform1i(glGetUniformLocation(id, ("shadow_map" + i).c_str()), int(2 * k));
+      glUniform1i(glGetUniformLocation(id, ("shadow_slope" + i).c_str()), int(2 * k + 1));
+      glUniformMatrix4fv(glGetUniformLocation(id, ("shadow_matrix" + i).c_str()), 1, GL_FALSE,
                          &shadows_[k].clip_from_world.m[0][0]);
       const ShadowSettings& s = shadows_[k].settings;
-      glUniform1i(glGetUniformLocation(p.id, ("shadow_radius" + i).c_str()),
+      glUniform1i(glGetUniformLocation(id, ("shadow_radius" + i).c_str()),
                   s.filter == ShadowSettings::Filter::none ? 0 : s.kernel / 2);
       glActiveTexture(GL_TEXTURE0 + GLenum(2 * k));
       glBindTexture(GL_TEXTURE_2D, shadows_[k].target.depth);
       glActiveTexture(GL_TEXTURE0 + GLenum(2 * k + 1));
       glBindTexture(GL_TEXTURE_2D, shadows_[k].target.slope);
     }
-    return p;
+  }
+
+  // Fixed-function OpenGL draws Gouraud Blinn-Phong or Lambert without maps
+  // or shadows; it takes every light type that has glLight terms.
+  void check_fixed_function() const {
+    if (frame_.shading != ShadingModel::gouraud || !shadows_.empty())
+      throw std::runtime_error("not Gouraud shading without shadows");
+    for (const Instance& inst : scene_.instances) {
+      const Material& m = scene_.materials[inst.material];
+      if (m.texture || m.normal_map || m.bump || m.specular_map || m.metallic_roughness)
+        throw std::runtime_error("a material has maps");
+      const int model = test::model_kind(m.brdf);
+      if (model != 0 && model != 2) throw std::runtime_error("not Blinn-Phong or Lambert");
+    }
+    for (const Light& l : frame_.lights) test::light_type(l);
+  }
+
+  void make_choices() {
+    for (Choice c : {Choice::baked_reference, Choice::unrolled, Choice::fixed_function}) {
+      try {
+        std::vector<Program> programs;
+        if (c == Choice::fixed_function) check_fixed_function();
+        for (const Instance& inst : scene_.instances)
+          if (c != Choice::fixed_function)
+            programs.push_back(make_program(scene_.materials[inst.material], c));
+        choices_.push_back(c);
+        programs_.push_back(std::move(programs));
+      } catch (const std::exception& e) {
+        if (c == Choice::baked_reference) throw;  // the scene is beyond the comparison
+        std::fprintf(stderr, "versus_llvmpipe: no %s program: %s\n", choice_name(c), e.what());
+      }
+    }
+  }
+
+  void draw_glsl(const std::vector<Program>& programs) {
+    for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
+      const Instance& inst = scene_.instances[i];
+      test::cull_faces_as(scene_.materials[inst.material]);
+      const Program& program = programs[i];
+      glUseProgram(program.id);
+      glUniformMatrix4fv(glGetUniformLocation(program.id, "model"), 1, GL_FALSE,
+                         &inst.world_from_object.matrix().m[0][0]);
+      const Mat4 normals = inst.world_from_object.normal_matrix();
+      float normal_matrix[9];
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) normal_matrix[3 * c + r] = normals.m[c][r];
+      glUniformMatrix3fv(glGetUniformLocation(program.id, "normal_matrix"), 1, GL_FALSE,
+                         normal_matrix);
+      bind_texture(program.id, "color_map", 6, program.color_map);
+      bind_texture(program.id, "normal_map", 7, program.normal_map);
+      glBindVertexArray(meshes_[i].array);
+      glDrawElements(GL_TRIANGLES, GLsizei(inst.mesh->indices.size()), GL_UNSIGNED_INT, nullptr);
+    }
+  }
+
+  // OpenGL 1.x lighting happens in eye space: the view and the projection
+  // go to their own matrices, the lights under the view.
+  void draw_fixed_function() {
+    const Camera& c = frame_.camera;
+    const Mat4 projection = perspective(c.fov_y, float(width_) / float(height_), c.near, c.far);
+    const Mat4 view = look_at(c.position, c.target, c.up);
+    glUseProgram(0);
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(&projection.m[0][0]);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixf(&view.m[0][0]);
+    test::set_fixed_function_lights(scene_, frame_.lights);
+    for (std::size_t i = 0; i < scene_.instances.size(); ++i) {
+      const Instance& inst = scene_.instances[i];
+      const Material& m = scene_.materials[inst.material];
+      test::cull_faces_as(m);
+      test::set_fixed_function_material(m);
+      const Mat4 model_view = view * inst.world_from_object.matrix();
+      glLoadMatrixf(&model_view.m[0][0]);
+      glBindVertexArray(meshes_[i].fixed_array);
+      glDrawElements(GL_TRIANGLES, GLsizei(inst.mesh->indices.size()), GL_UNSIGNED_INT, nullptr);
+    }
+    glDisable(GL_LIGHTING);
   }
 
   void upload_meshes() {
@@ -406,9 +514,21 @@ class LlvmpipeScene {
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.buffers[4]);
       glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)),
                    mesh.indices.data(), GL_STATIC_DRAW);
+      make_fixed_array(b);
       meshes_.push_back(b);
-      programs_.push_back(make_program(scene_.materials[inst.material]));
     }
+  }
+
+  static void make_fixed_array(MeshBuffers& b) {
+    glGenVertexArrays(1, &b.fixed_array);
+    glBindVertexArray(b.fixed_array);
+    glBindBuffer(GL_ARRAY_BUFFER, b.buffers[0]);
+    glVertexPointer(3, GL_FLOAT, 0, nullptr);
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glBindBuffer(GL_ARRAY_BUFFER, b.buffers[1]);
+    glNormalPointer(GL_FLOAT, 0, nullptr);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.buffers[4]);
   }
 
   const Scene& scene_;
@@ -419,7 +539,8 @@ class LlvmpipeScene {
   GLuint framebuffer_ = 0, depth_program_ = 0;
   std::vector<Shadow> shadows_;
   std::vector<MeshBuffers> meshes_;
-  std::vector<Program> programs_;
+  std::vector<Choice> choices_;
+  std::vector<std::vector<Program>> programs_;  // per choice, per instance
 };
 
 template <class DrawFrame>
@@ -464,59 +585,158 @@ Agreement compare(const LinearImage& ours, const LinearImage& theirs,
   return out;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"Renders a scene with illum and with Mesa's llvmpipe, side by side"};
+// Frames of every choice, alternating, so that the machine's slow spells
+// fall on all of them alike.
+std::vector<std::vector<double>> time_choices(LlvmpipeScene& gl, int frames) {
+  const std::size_t n = gl.choices().size();
+  for (std::size_t k = 0; k < n; ++k) gl.draw(k);  // warm-up
+  std::vector<std::vector<double>> ms(n);
+  for (int i = 0; i < frames; ++i)
+    for (std::size_t k = 0; k < n; ++k) {
+      auto start = Clock::now();
+      gl.draw(k);
+      ms[k].push_back(milliseconds(start, Clock::now()));
+    }
+  return ms;
+}
+
+struct Options {
   std::string scene_path, image_dir;
   int threads = 2, frames = 10;
   std::optional<int> width, height;
-  app.add_option("scene", scene_path, "scene file")->required();
-  app.add_option("--threads", threads, "threads of each renderer (LP_NUM_THREADS)")
-      ->check(CLI::Range(1, 64));
-  app.add_option("--frames", frames, "timed frames of each")->check(CLI::Range(1, 1000));
-  app.add_option("--width", width, "overrides image.width")->check(CLI::Range(1, 16384));
-  app.add_option("--height", height, "overrides image.height")->check(CLI::Range(1, 16384));
-  app.add_option("--images", image_dir, "writes <dir>/<name>_illum.png and _llvmpipe.png");
-  CLI11_PARSE(app, argc, argv);
+  bool yardstick = false;
+};
+
+struct Outcome {
+  std::size_t winner = 0;
+  std::vector<double> winner_ms;
+  std::vector<Agreement> agreement;  // per choice
+  std::string programs;              // every choice's median, for the report line
+};
+
+// The fastest choice whose image agrees with illum's (the fastest of all
+// when none does, so that the line says DISAGREE).
+Outcome choose(LlvmpipeScene& gl, const std::vector<std::vector<double>>& ms,
+               const LinearImage& ours, Encoding encoding, double required) {
+  Outcome out;
+  const std::vector<bool> silhouette = [&] {
+    gl.draw(0);
+    return gl.silhouettes();
+  }();
+  bool any_agrees = false;
+  for (std::size_t k = 0; k < ms.size(); ++k) {
+    gl.draw(k);
+    out.agreement.push_back(compare(ours, gl.read_back(), silhouette, encoding));
+    any_agrees |= out.agreement[k].psnr >= required;
+  }
+  char text[96];
+  for (std::size_t k = 0; k < ms.size(); ++k) {
+    const bool agrees = out.agreement[k].psnr >= required;
+    if ((agrees || !any_agrees) &&
+        (out.winner_ms.empty() || median(ms[k]) < median(out.winner_ms))) {
+      out.winner = k;
+      out.winner_ms = ms[k];
+    }
+    std::snprintf(text, sizeof text, "%s%s %.1f%s", k ? " / " : "", choice_name(gl.choices()[k]),
+                  median(ms[k]), agrees ? "" : " (disagrees)");
+    out.programs += text;
+  }
+  return out;
+}
+
+// Issue 17's check: the chosen program within 1.3x of the minimal one,
+// frames alternating in this process. Returns whether it holds.
+bool check_yardstick(LlvmpipeScene& gl, const Scene& scene, std::size_t winner, int frames,
+                     const LinearImage& ours, int w, int h) {
+  const Frame& f = gl.frame();
+  bench::MinimalGouraud minimal(scene, f.lights, f.camera, f.raster.clip_from_world, w, h);
+  std::vector<double> minimal_ms, chosen_ms;
+  minimal.draw();
+  gl.draw(winner);
+  for (int i = 0; i < frames; ++i) {
+    auto start = Clock::now();
+    minimal.draw();
+    minimal_ms.push_back(milliseconds(start, Clock::now()));
+    start = Clock::now();
+    gl.draw(winner);
+    chosen_ms.push_back(milliseconds(start, Clock::now()));
+  }
+  const std::vector<bool> silhouette = gl.silhouettes();
+  minimal.draw();
+  const Agreement a =
+      compare(ours, gl.read_back(minimal.framebuffer()), silhouette, scene.image.encoding);
+  const double ratio = median(chosen_ms) / median(minimal_ms);
+  const bool ok = ratio <= 1.3 && a.psnr >= 40;
+  std::printf(
+      "yardstick: minimal GLSL %.1f ms (PSNR %.1f dB), %s %.1f ms, ratio %.2f (limit 1.30): %s\n",
+      median(minimal_ms), a.psnr, choice_name(gl.choices()[winner]), median(chosen_ms), ratio,
+      ok ? "ok" : "SLOW");
+  return ok;
+}
+
+int run(const Options& o) {
   // llvmpipe reads it when its screen is made, with the first context.
-  setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+  setenv("LP_NUM_THREADS", std::to_string(o.threads).c_str(), 1);
 
-  Scene scene = load_scene_file(scene_path);
+  Scene scene = load_scene_file(o.scene_path);
   RenderOptions options;
-  options.width = width;
-  options.height = height;
-  const int w = width.value_or(scene.image.width), h = height.value_or(scene.image.height);
+  options.width = o.width;
+  options.height = o.height;
+  const int w = o.width.value_or(scene.image.width), h = o.height.value_or(scene.image.height);
 
-  Renderer renderer(threads);
+  Renderer renderer(o.threads);
   LinearImage ours;
   std::vector<double> illum_ms =
-      time_frames(frames, [&] { renderer.render(scene, options, ours); });
+      time_frames(o.frames, [&] { renderer.render(scene, options, ours); });
 
-  LlvmpipeScene gl(scene, w, h);
-  std::vector<double> gl_ms = time_frames(frames, [&] { gl.draw(); });
-  LinearImage theirs = gl.read_back();
-  Agreement a = compare(ours, theirs, gl.silhouettes(), scene.image.encoding);
-
-  if (!image_dir.empty()) {
-    std::string stem = image_dir + "/" + std::filesystem::path(scene_path).stem().string();
-    write_png(stem + "_illum.png", encode(ours, scene.image.encoding));
-    write_png(stem + "_llvmpipe.png", encode(theirs, scene.image.encoding));
-  }
-  const double ours_median = median(illum_ms), theirs_median = median(gl_ms);
   // Issue 7: the images agree to 40 dB, 30 dB where shadow edges may fall
   // on other pixels.
   bool shadows = false;
   for (const Light& l : resolve_lights(scene, resolve_camera(scene, w, h)))
     shadows |= bool(l.shadow);
   const double required = shadows ? 30 : 40;
+
+  LlvmpipeScene gl(scene, w, h);
+  const Outcome c = choose(gl, time_choices(gl, o.frames), ours, scene.image.encoding, required);
+  const Agreement& a = c.agreement[c.winner];
+  gl.draw(c.winner);
+  const LinearImage theirs = gl.read_back();
+
+  if (!o.image_dir.empty()) {
+    std::string stem = o.image_dir + "/" + std::filesystem::path(o.scene_path).stem().string();
+    write_png(stem + "_illum.png", encode(ours, scene.image.encoding));
+    write_png(stem + "_llvmpipe.png", encode(theirs, scene.image.encoding));
+  }
+  const double ours_median = median(illum_ms), theirs_median = median(c.winner_ms);
   // One line, for bench/run.sh's table.
   std::printf(
-      "%s %dx%d threads %d: illum %.1f ms (min %.1f), llvmpipe %.1f ms (min %.1f), "
-      "ratio %.2f, PSNR %.1f dB over %zu pixels (%zu differ, by at most %d): %s\n",
-      std::filesystem::path(scene_path).stem().c_str(), w, h, threads, ours_median,
+      "%s %dx%d threads %d: illum %.1f ms (min %.1f), llvmpipe %.1f ms (min %.1f) by %s, "
+      "ratio %.2f, programs %s ms, PSNR %.1f dB over %zu pixels (%zu differ, by at most %d): %s\n",
+      std::filesystem::path(o.scene_path).stem().c_str(), w, h, o.threads, ours_median,
       *std::min_element(illum_ms.begin(), illum_ms.end()), theirs_median,
-      *std::min_element(gl_ms.begin(), gl_ms.end()), theirs_median / ours_median, a.psnr,
+      *std::min_element(c.winner_ms.begin(), c.winner_ms.end()),
+      choice_name(gl.choices()[c.winner]), theirs_median / ours_median, c.programs.c_str(), a.psnr,
       a.compared, a.differing, a.worst, a.psnr >= required ? "agree" : "DISAGREE");
-  return a.psnr >= required ? 0 : 1;
+  bool ok = a.psnr >= required;
+  if (o.yardstick) ok &= check_yardstick(gl, scene, c.winner, o.frames, ours, w, h);
+  return ok ? 0 : 1;
+}
+
+int parse_and_run(int argc, char** argv) {
+  CLI::App app{"Renders a scene with illum and with Mesa's llvmpipe, side by side"};
+  Options o;
+  app.add_option("scene", o.scene_path, "scene file")->required();
+  app.add_option("--threads", o.threads, "threads of each renderer (LP_NUM_THREADS)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--frames", o.frames, "timed frames of each")->check(CLI::Range(1, 1000));
+  app.add_option("--width", o.width, "overrides image.width")->check(CLI::Range(1, 16384));
+  app.add_option("--height", o.height, "overrides image.height")->check(CLI::Range(1, 16384));
+  app.add_option("--images", o.image_dir, "writes <dir>/<name>_illum.png and _llvmpipe.png");
+  app.add_flag("--yardstick", o.yardstick,
+               "also times the minimal Gouraud program and fails when the chosen one is more "
+               "than 1.3x slower");
+  CLI11_PARSE(app, argc, argv);
+  return run(o);
 }
 
 }  // namespace
@@ -524,7 +744,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
-    return illum::run(argc, argv);
+    return illum::parse_and_run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "versus_llvmpipe: %s\n", e.what());
     return 1;
