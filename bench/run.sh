@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Issue 7's suite, each scene rendered by illum and by Mesa's llvmpipe in the
 # same process (bench/versus_llvmpipe.cpp), at 2 threads and at 1, printed
-# as a table. Builds the release preset first if needed.
+# as a table. llvmpipe's time is that of the fastest of several programs
+# timed in the same run (the "program" column). Issue 17's yardstick check:
+# for gouraud, the chosen program must stay within 1.3x of the minimal
+# unrolled GLSL program (bench/minimal_gouraud.h) timed alongside it, or the
+# run fails. Builds the release preset first if needed.
 #
 #   bench/run.sh [--frames N] [--threads "2 1"] [--only REGEX] [--images DIR]
 set -euo pipefail
@@ -43,24 +47,29 @@ for n in 10k 100k 1M 4M; do add "phong_$n" "$scaled/phong_$n.json"; done
 add "phong_640x480" bench/phong.json "640 480"
 add "phong_3840x2160" bench/phong.json "3840 2160"
 
-status=0
-printf '| scene | threads | illum ms | llvmpipe ms | ratio | PSNR dB |\n|---|---|---|---|---|---|\n'
+status=0 checks=()
+printf '| scene | threads | illum ms | llvmpipe ms | program | ratio | PSNR dB |\n|---|---|---|---|---|---|---|\n'
 for row in "${rows[@]}"; do
   IFS='|' read -r name scene size <<<"$row"
   [[ -n "$only" && ! "$name" =~ $only ]] && continue
   extra=()
   if [[ -n "$size" ]]; then read -r w h <<<"$size"; extra+=(--width "$w" --height "$h"); fi
   if [[ -n "$images" ]]; then mkdir -p "$images/$name"; extra+=(--images "$images/$name"); fi
+  [[ "$name" == gouraud ]] && extra+=(--yardstick)
   for t in $threads; do
-    line=$(${VERSUS:-build/release/bench/versus_llvmpipe} "$scene" --threads "$t" --frames "$frames" "${extra[@]}") ||
+    out=$(${VERSUS:-build/release/bench/versus_llvmpipe} "$scene" --threads "$t" --frames "$frames" "${extra[@]}") ||
       status=1
+    line=$(head -n 1 <<<"$out")
+    while read -r check; do checks+=("$name, $t threads: $check"); done < <(grep '^yardstick' <<<"$out" || true)
     # "... illum A ms (min ..), llvmpipe B ms (min ..), ratio R, PSNR P dB ..."
     illum=$(sed -E 's/.*illum ([0-9.]+) ms.*/\1/' <<<"$line")
     gl=$(sed -E 's/.*llvmpipe ([0-9.]+) ms.*/\1/' <<<"$line")
+    program=$(sed -E 's/.* by ([a-z-]+), ratio.*/\1/' <<<"$line")
     ratio=$(sed -E 's/.*ratio ([0-9.]+),.*/\1/' <<<"$line")
     psnr=$(sed -E 's/.*PSNR ([0-9.]+) dB.*/\1/' <<<"$line")
     agree=$(sed -E 's/.*: (agree|DISAGREE)$/\1/' <<<"$line")
-    printf '| %s | %s | %s | %s | %s | %s %s |\n' "$name" "$t" "$illum" "$gl" "$ratio" "$psnr" "$agree"
+    printf '| %s | %s | %s | %s | %s | %s | %s %s |\n' "$name" "$t" "$illum" "$gl" "$program" "$ratio" "$psnr" "$agree"
   done
 done
+for check in "${checks[@]}"; do echo "$check"; done
 exit $status
