@@ -19,7 +19,10 @@ foreach(name ${ILLUM_TESTS})
 endforeach()
 target_compile_definitions(test_robustness PRIVATE
   ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance"
-  ILLUM_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/regressions")
+  ILLUM_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/regressions"
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>")
+# Hostile inputs that could hang or crash run through the command line under `timeout`.
+add_dependencies(test_robustness illum_cli)
 find_package(PNG REQUIRED)
 target_link_libraries(test_texture PRIVATE PNG::PNG PkgConfig::STB)
 

@@ -4,7 +4,9 @@
 // fuzzers once failed on (fuzz/regressions). Each must end in one InputError
 // that names the file, or in a scene that renders to finite pixels.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -228,6 +230,73 @@ TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
   });
   EXPECT_NE(message.find("objects[1]: the scene has more than 20 triangles"), std::string::npos)
       << message;
+}
+
+struct CliResult {
+  int status;       // -1: killed (a crash or the timeout)
+  std::string out;  // stdout and stderr together
+};
+
+// The command line under `timeout`: what could hang or crash here must not
+// take the test binary with it.
+CliResult run_cli(const std::string& args, int seconds = 20) {
+  std::string cmd =
+      "timeout " + std::to_string(seconds) + " " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A one-triangle glTF; `extras` is put in its asset object.
+std::string triangle_gltf(const std::string& extras = "null") {
+  return R"({"asset": {"version": "2.0", "extras": )" + extras +
+         R"(},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)"
+         R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+}
+
+// The binary container around `json` (no BIN chunk: the buffer is a data URI).
+std::string glb_of(std::string json) {
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  auto u32 = [](std::size_t v) {
+    std::string s(4, '\0');
+    for (int i = 0; i < 4; ++i) s[std::size_t(i)] = char((v >> (8 * i)) & 0xff);
+    return s;
+  };
+  return "glTF" + u32(2) + u32(20 + json.size()) + u32(json.size()) + "JSON" + json;
+}
+
+TEST(BadFiles, DeeplyNestedGltfIsRefusedBeforeParsing) {
+  std::string deep = std::string(20000, '[') + std::string(20000, ']');
+  fs::path gltf = write_file("deep.gltf", triangle_gltf(deep));
+  fs::path glb = write_file("deep.glb", glb_of(triangle_gltf(deep)));
+  fs::path scene = write_file("deep-mesh.json", R"({"objects": [{"mesh": "deep.glb"}]})");
+  fs::path out = corpus_dir() / "deep.png";
+  fs::remove(out);
+  const std::string reason = ": line 1, column 102: nested deeper than 64 levels\n";
+  const std::string to = " -o " + out.string();
+  for (const std::string& command : {"render " + gltf.string() + to, "render " + glb.string() + to,
+                                     "render " + scene.string() + to, "view " + gltf.string()}) {
+    CliResult r = run_cli(command);
+    EXPECT_EQ(r.status, 1) << command << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << command;
+  }
+  EXPECT_EQ(run_cli("render " + gltf.string() + " -o " + out.string()).out,
+            "illum: " + gltf.string() + reason);
+  EXPECT_EQ(run_cli("render " + glb.string() + " -o " + out.string()).out,
+            "illum: " + glb.string() + reason);
+  // Under the limit, the same file loads.
+  std::string shallow = std::string(60, '[') + std::string(60, ']');
+  EXPECT_EQ(check_model(write_file("shallow.gltf", triangle_gltf(shallow))), Outcome::rendered);
+  EXPECT_EQ(check_model(write_file("shallow.glb", glb_of(triangle_gltf(shallow)))),
+            Outcome::rendered);
 }
 
 TEST(BadFiles, DeepNestingIsRefusedWithItsPosition) {

@@ -6,10 +6,14 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <limits>
 #include <set>
+#include <sstream>
 
 #include "illum/error.h"
+#include "scene/json_object.h"
 #include "scene/normals.h"
 
 namespace illum {
@@ -639,13 +643,45 @@ class GltfReader {
   std::vector<UvSlots> uv_slots_;  // per material
 };
 
+std::string read_bytes(const std::filesystem::path& path, const std::string& name) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(name, "", "cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The JSON of a .glb: its first chunk, when the header and the chunk's
+// declared length fit the file (else tinygltf says what is wrong).
+std::string_view glb_json_chunk(const std::string& bytes) {
+  if (bytes.size() < 20) return {};
+  auto u32 = [&](std::size_t at) {
+    uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return std::size_t(v);
+  };
+  std::size_t length = std::min(u32(12), bytes.size() - 20);
+  return std::string_view(bytes).substr(20, length);
+}
+
 LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary) {
+  std::string bytes = read_bytes(path, name);
+  // tinygltf's JSON parser recurses per level: check before it sees the text.
+  check_json_nesting(binary ? glb_json_chunk(bytes) : std::string_view(bytes), name);
+  if (bytes.size() > std::numeric_limits<unsigned int>::max())
+    throw InputError(name, "", "larger than 4 GiB");
+  if (bytes.empty()) throw InputError(name, "", "Empty file.");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_encoded, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                   : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+  const std::string base_dir = path.parent_path().string();
+  const auto length = static_cast<unsigned int>(bytes.size());
+  bool ok = binary
+                ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                              reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              length, base_dir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), length, base_dir);
   if (!ok) {
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();

@@ -56,6 +56,16 @@ class JsonObject {
 // would keep the last one, silently dropping what the user wrote first.
 nlohmann::json parse_without_duplicate_keys(std::string_view text, const std::string& file);
 
+// JSON (a scene file, a glTF file or a .glb's JSON chunk) whose arrays and
+// objects nest deeper than 64 levels is refused with an InputError at the
+// first bracket too deep, before any parser sees it: parsers recurse per
+// level, and a few kilobytes of brackets overflow the stack.
+constexpr int kMaxJsonDepth = 64;
+void check_json_nesting(std::string_view text, const std::string& file);
+
+// "line 3, column 7" of a byte offset in `text`, for messages.
+std::string json_line_and_column(std::string_view text, std::size_t byte);
+
 // Numbers as the scene file uses them: finite, or an error at `path`.
 float finite_number(const nlohmann::json& v, const std::string& path, const std::string& file);
 Vec3 vec3_value(const nlohmann::json& v, const std::string& path, const std::string& file);

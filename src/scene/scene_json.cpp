@@ -27,7 +27,6 @@ using nlohmann::json;
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxSegments = 4096;
 constexpr std::size_t kMaxSceneBytes = 64u << 20;
-constexpr int kMaxJsonDepth = 64;
 constexpr std::uintmax_t kMaxModelBytes = std::uintmax_t(2) << 30;
 
 // The value of a key that names one of `choices` (the fallback when the key is
@@ -470,52 +469,13 @@ class SceneParser {
   std::vector<Light> first_model_lights_;
 };
 
-std::string line_and_column(std::string_view text, std::size_t byte);
-
-// Arrays and objects nested deeper than any scene needs are refused before
-// parsing: nlohmann's values are recursive structures.
-void check_nesting(std::string_view text, const std::string& file) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
-    if (in_string) {
-      if (c == '\\')
-        ++i;
-      else if (c == '"')
-        in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth)
-        throw InputError(file, line_and_column(text, i),
-                         "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-}
-
-std::string line_and_column(std::string_view text, std::size_t byte) {
-  std::size_t line = 1, column = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 }  // namespace
 
 Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir,
                   const LoadLimits& limits) {
   if (json_text.size() > kMaxSceneBytes)
     throw InputError(file, "", "scene file larger than 64 MiB");
-  check_nesting(json_text, file);
+  check_json_nesting(json_text, file);
   json doc;
   try {
     doc = parse_without_duplicate_keys(json_text, file);
@@ -526,7 +486,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
     // location.
     std::size_t detail = what.find(": ");
     std::string reason = detail == std::string::npos ? what : what.substr(detail + 2);
-    throw InputError(file, line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
+    throw InputError(file, json_line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
                      "invalid JSON: " + reason);
   } catch (const json::out_of_range& e) {
     // A number too large for a double ("number overflow parsing '1e999'"):
@@ -536,7 +496,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
     std::string where;
     if (open != std::string::npos && close > open) {
       std::size_t at = json_text.find(what.substr(open + 1, close - open - 1));
-      if (at != std::string_view::npos) where = line_and_column(json_text, at);
+      if (at != std::string_view::npos) where = json_line_and_column(json_text, at);
     }
     throw InputError(file, where, "invalid JSON: number out of range");
   }
