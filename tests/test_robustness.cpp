@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -297,6 +298,76 @@ TEST(BadFiles, DeeplyNestedGltfIsRefusedBeforeParsing) {
   EXPECT_EQ(check_model(write_file("shallow.gltf", triangle_gltf(shallow))), Outcome::rendered);
   EXPECT_EQ(check_model(write_file("shallow.glb", glb_of(triangle_gltf(shallow)))),
             Outcome::rendered);
+}
+
+// `levels` nodes, each drawing the triangle and naming the next twice as its
+// children: 2^levels - 1 instances from a file of a kilobyte.
+std::string doubling_gltf(int levels) {
+  std::string nodes;
+  for (int i = 0; i < levels; ++i) {
+    nodes += (i ? ", " : "") + std::string(R"({"mesh": 0)");
+    if (i + 1 < levels)
+      nodes += R"(, "children": [)" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]";
+    nodes += "}";
+  }
+  std::string text = triangle_gltf();
+  std::size_t at = text.find(R"("nodes": [{"mesh": 0}])");
+  return text.replace(at, std::string(R"("nodes": [{"mesh": 0}])").size(),
+                      R"("nodes": [)" + nodes + "]");
+}
+
+double seconds_of(const std::function<void()>& f) {
+  auto start = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TEST(BadFiles, InstancingExplosionIsRefusedBeforeInstantiating) {
+  fs::path out = corpus_dir() / "explosion.png";
+  fs::remove(out);
+  fs::path gltf = write_file("explosion.gltf", doubling_gltf(24));
+  CliResult r;
+  double seconds =
+      seconds_of([&] { r = run_cli("render " + gltf.string() + " -o " + out.string()); });
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_LT(seconds, 1.0) << r.out;
+  EXPECT_EQ(r.out, "illum: " + gltf.string() +
+                       ": nodes[3]: the node hierarchy makes more than 1048576 instances\n");
+  EXPECT_FALSE(fs::exists(out));
+  // Instances count their triangles against the limit: 1023 of them here.
+  fs::path small = write_file("doubling.gltf", doubling_gltf(10));
+  r = run_cli("render " + small.string() + " --max-triangles 1000 -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_EQ(r.out, "illum: " + small.string() +
+                       ": nodes[0]: the model has more than 1000 triangles over its instances "
+                       "(the limit; see --max-triangles)\n");
+  EXPECT_FALSE(fs::exists(out));
+  r = run_cli("render " + small.string() + " --max-triangles 1023 -o " + out.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  // In a scene, the model gets what the scene's other objects leave.
+  fs::path scene = write_file("doubling.json", R"({"objects": [{"primitive": "cube"},
+                                                              {"mesh": "doubling.gltf"}]})");
+  r = run_cli("render " + scene.string() + " --max-triangles 1030 -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("doubling.gltf: nodes[0]: the model has more than 1018 triangles"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(BadFiles, PrimitivesAreCountedBeforeAnyIsGenerated) {
+  // Three spheres of 8.4 million triangles against a limit two of them meet:
+  // the third must be refused before the first two are made.
+  LoadLimits limits;
+  limits.max_triangles = 2 * 2 * 2048 * 2048;
+  std::string sphere = R"({"primitive": "sphere", "segments": 2048, "rings": 2048})";
+  std::string text = R"({"objects": [)" + sphere + ", " + sphere + ", " + sphere + "]}";
+  std::string message;
+  double seconds =
+      seconds_of([&] { message = error_of([&] { parse_scene(text, "s.json", ".", limits); }); });
+  EXPECT_EQ(message,
+            "s.json: objects[2]: the scene has more than 16777216 triangles "
+            "(the limit; see --max-triangles)");
+  EXPECT_LT(seconds, 0.5);
 }
 
 TEST(BadFiles, DeepNestingIsRefusedWithItsPosition) {

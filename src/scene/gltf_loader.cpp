@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -24,6 +25,22 @@ constexpr int kMaxNodeDepth = 256;
 // An accessor with no buffer view is all zeros: its memory is not bounded by
 // the file's size, so by this.
 constexpr std::size_t kMaxBufferlessElements = std::size_t(1) << 24;
+// Nodes may name one child many times, and each path from a root is an
+// instance: 24 nodes can make 2^23. Each costs a mesh of its own.
+constexpr std::size_t kMaxInstances = std::size_t(1) << 20;
+
+std::size_t saturating_add(std::size_t a, std::size_t b) {
+  return b > std::size_t(-1) - a ? std::size_t(-1) : a + b;
+}
+
+// What a node's subtree makes: its instances and their triangles.
+struct Load {
+  std::size_t instances = 0, triangles = 0;
+  void add(const Load& o) {
+    instances = saturating_add(instances, o.instances);
+    triangles = saturating_add(triangles, o.triangles);
+  }
+};
 
 // tinygltf hands every image's encoded bytes here; keep them for illum's
 // decoder (which knows sRGB from data maps) instead of decoding twice.
@@ -57,7 +74,8 @@ struct UvSlots {
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, const std::string& name) : model_(model), name_(name) {}
+  GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles)
+      : model_(model), name_(name), max_triangles_(max_triangles) {}
 
   LoadedModel read() {
     if (!model_.asset.version.starts_with("2"))
@@ -66,18 +84,16 @@ class GltfReader {
                " is not supported: only glTF 2.0");
     for (std::size_t i = 0; i < model_.materials.size(); ++i)
       out_.materials.push_back(material(int(i)));
-    if (model_.scenes.empty()) {
-      // No scene: every root node (a node nobody names as a child).
-      std::set<int> children;
-      for (const auto& n : model_.nodes) children.insert(n.children.begin(), n.children.end());
-      for (int i = 0; i < int(model_.nodes.size()); ++i)
-        if (!children.count(i)) visit(i, Mat4::identity(), 0);
-    } else {
-      int s = model_.defaultScene >= 0 && model_.defaultScene < int(model_.scenes.size())
-                  ? model_.defaultScene
-                  : 0;
-      for (int n : model_.scenes[std::size_t(s)].nodes) visit(n, Mat4::identity(), 0);
+    std::vector<int> roots = root_nodes();
+    // Counted before any instance is made: the hierarchy can multiply a
+    // kilobyte into millions.
+    subtree_.assign(model_.nodes.size(), std::nullopt);
+    Load total;
+    for (int n : roots) {
+      total.add(count(n, 0));
+      check_load(total, "nodes[" + std::to_string(n) + "]");
     }
+    for (int n : roots) visit(n, Mat4::identity(), 0);
     if (out_.parts.empty()) fail("", "the file has no triangles to draw");
     return std::move(out_);
   }
@@ -85,6 +101,73 @@ class GltfReader {
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& message) const {
     throw InputError(name_, where, message);
+  }
+
+  std::vector<int> root_nodes() const {
+    std::vector<int> roots;
+    if (model_.scenes.empty()) {
+      // No scene: every root node (a node nobody names as a child).
+      std::set<int> children;
+      for (const auto& n : model_.nodes) children.insert(n.children.begin(), n.children.end());
+      for (int i = 0; i < int(model_.nodes.size()); ++i)
+        if (!children.count(i)) roots.push_back(i);
+    } else {
+      int s = model_.defaultScene >= 0 && model_.defaultScene < int(model_.scenes.size())
+                  ? model_.defaultScene
+                  : 0;
+      roots = model_.scenes[std::size_t(s)].nodes;
+    }
+    return roots;
+  }
+
+  // The node's index checked, and the node put on the path from the root.
+  const tinygltf::Node& enter(int index, int depth, const std::string& where) {
+    if (index < 0 || index >= int(model_.nodes.size())) fail(where, "no such node");
+    if (depth > kMaxNodeDepth || on_path_.count(index))
+      fail(where,
+           "the node hierarchy has a cycle or is deeper than " + std::to_string(kMaxNodeDepth));
+    on_path_.insert(index);
+    return model_.nodes[std::size_t(index)];
+  }
+
+  void check_load(const Load& load, const std::string& where) const {
+    if (load.instances > kMaxInstances)
+      fail(where,
+           "the node hierarchy makes more than " + std::to_string(kMaxInstances) + " instances");
+    if (load.triangles > max_triangles_)
+      fail(where, "the model has more than " + std::to_string(max_triangles_) +
+                      " triangles over its instances (the limit; see --max-triangles)");
+  }
+
+  // The triangles a mesh's primitives declare (an upper bound: read_floats
+  // and read_indices check the accessors later).
+  std::size_t mesh_triangles(int index) const {
+    if (index < 0 || index >= int(model_.meshes.size())) return 0;
+    std::size_t n = 0;
+    for (const tinygltf::Primitive& prim : model_.meshes[std::size_t(index)].primitives) {
+      auto position = prim.attributes.find("POSITION");
+      int accessor = prim.indices >= 0                   ? prim.indices
+                     : position != prim.attributes.end() ? position->second
+                                                         : -1;
+      if (accessor >= 0 && accessor < int(model_.accessors.size()))
+        n = saturating_add(n, model_.accessors[std::size_t(accessor)].count / 3);
+    }
+    return n;
+  }
+
+  // A subtree's instances and triangles, each node's counted once however
+  // often it is instanced.
+  Load count(int index, int depth) {
+    if (index >= 0 && index < int(subtree_.size()) && subtree_[std::size_t(index)])
+      return *subtree_[std::size_t(index)];
+    std::string where = "nodes[" + std::to_string(index) + "]";
+    const tinygltf::Node& node = enter(index, depth, where);
+    Load load{1, mesh_triangles(node.mesh)};
+    for (int child : node.children) load.add(count(child, depth + 1));
+    check_load(load, where);
+    on_path_.erase(index);
+    subtree_[std::size_t(index)] = load;
+    return load;
   }
 
   // glTF 2.0, 3.5.3: a node's local transform is its matrix, or T * R * S.
@@ -119,12 +202,7 @@ class GltfReader {
 
   void visit(int index, const Mat4& parent, int depth) {
     std::string where = "nodes[" + std::to_string(index) + "]";
-    if (index < 0 || index >= int(model_.nodes.size())) fail(where, "no such node");
-    if (depth > kMaxNodeDepth || on_path_.count(index))
-      fail(where,
-           "the node hierarchy has a cycle or is deeper than " + std::to_string(kMaxNodeDepth));
-    on_path_.insert(index);
-    const tinygltf::Node& node = model_.nodes[std::size_t(index)];
+    const tinygltf::Node& node = enter(index, depth, where);
     Mat4 world = parent * local(node, where);
     for (int k = 0; k < 16; ++k)
       if (!std::isfinite(world.m[std::size_t(k / 4)][std::size_t(k % 4)]))
@@ -637,6 +715,8 @@ class GltfReader {
 
   const tinygltf::Model& model_;
   std::string name_;
+  std::size_t max_triangles_;
+  std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
@@ -664,7 +744,8 @@ std::string_view glb_json_chunk(const std::string& bytes) {
   return std::string_view(bytes).substr(20, length);
 }
 
-LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary) {
+LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary,
+                 std::size_t max_triangles) {
   std::string bytes = read_bytes(path, name);
   // tinygltf's JSON parser recurses per level: check before it sees the text.
   check_json_nesting(binary ? glb_json_chunk(bytes) : std::string_view(bytes), name);
@@ -687,17 +768,19 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
-  return GltfReader(model, name).read();
+  return GltfReader(model, name, max_triangles).read();
 }
 
 }  // namespace
 
-LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name) {
-  return load(path, name, false);
+LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name,
+                      std::size_t max_triangles) {
+  return load(path, name, false, max_triangles);
 }
 
-LoadedModel load_glb(const std::filesystem::path& path, const std::string& name) {
-  return load(path, name, true);
+LoadedModel load_glb(const std::filesystem::path& path, const std::string& name,
+                     std::size_t max_triangles) {
+  return load(path, name, true, max_triangles);
 }
 
 }  // namespace illum

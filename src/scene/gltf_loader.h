@@ -11,7 +11,12 @@ namespace illum {
 // transform applied), one per triangle primitive, with its materials.
 // Throws InputError naming the file and the glTF JSON path. load_gltf reads
 // the JSON form (.gltf), load_glb the binary container (.glb).
-LoadedModel load_gltf(const std::filesystem::path& path, const std::string& display_name);
-LoadedModel load_glb(const std::filesystem::path& path, const std::string& display_name);
+// A node hierarchy that instances meshes more than 2^20 times, or their
+// triangles more than `max_triangles` times, is refused before any instance
+// is made.
+LoadedModel load_gltf(const std::filesystem::path& path, const std::string& display_name,
+                      std::size_t max_triangles = kNoTriangleLimit);
+LoadedModel load_glb(const std::filesystem::path& path, const std::string& display_name,
+                     std::size_t max_triangles = kNoTriangleLimit);
 
 }  // namespace illum

@@ -27,9 +27,12 @@ struct LoadedModel {
   std::vector<Light> lights;
 };
 
-// Throws InputError naming `display_name` for anything malformed.
+// Throws InputError naming `display_name` for anything malformed, and for
+// a model of more than `max_triangles` triangles over all its instances
+// (counted before any is made, where a format can instance a mesh).
 using ModelLoader = LoadedModel (*)(const std::filesystem::path& path,
-                                    const std::string& display_name);
+                                    const std::string& display_name, std::size_t max_triangles);
+constexpr std::size_t kNoTriangleLimit = std::size_t(-1);
 
 struct ModelFormat {
   std::string name;                     // for messages: "Wavefront OBJ"

@@ -222,7 +222,7 @@ void build_parts(const tinyobj::attrib_t& attrib, const std::vector<Vec3>& posit
 
 }  // namespace
 
-LoadedModel load_obj(const std::filesystem::path& path, const std::string& name) {
+LoadedModel load_obj(const std::filesystem::path& path, const std::string& name, std::size_t) {
   std::string text = read_text(path, name);
   std::istringstream stream(text);
   MtlReader reader(path.parent_path(), name);

@@ -226,25 +226,26 @@ float positive(JsonObject& o, const char* key, float fallback) {
 }
 
 // `reserve` is told the primitive's triangle count (an upper bound) before
-// any memory is allocated for it.
+// any memory is allocated for it; the primitive is made only if it returns
+// true.
 template <class Reserve>
-Mesh parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) {
+std::optional<Mesh> parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) {
   auto count = [](int a, int b) { return std::size_t(a) * std::size_t(b); };
   if (kind == "sphere") {
     float radius = positive(o, "radius", 1);
     int segments = o.integer("segments", 32, 3, kMaxSegments);
     int rings = o.integer("rings", 16, 2, kMaxSegments);
-    reserve(2 * count(segments, rings));
+    if (!reserve(2 * count(segments, rings))) return std::nullopt;
     return make_sphere(radius, segments, rings);
   }
   if (kind == "cube") {
-    reserve(12);
+    if (!reserve(12)) return std::nullopt;
     return make_cube(positive(o, "size", 1));
   }
   if (kind == "plane") {
     float size = positive(o, "size", 1);
     int subdivisions = o.integer("subdivisions", 1, 1, kMaxSegments);
-    reserve(2 * count(subdivisions, subdivisions));
+    if (!reserve(2 * count(subdivisions, subdivisions))) return std::nullopt;
     return make_plane(size, subdivisions);
   }
   if (kind == "torus") {
@@ -252,14 +253,14 @@ Mesh parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) 
     float tube = positive(o, "tube", 0.4f);
     int segments = o.integer("segments", 48, 3, kMaxSegments);
     int rings = o.integer("rings", 12, 3, kMaxSegments);
-    reserve(2 * count(segments, rings));
+    if (!reserve(2 * count(segments, rings))) return std::nullopt;
     return make_torus(radius, tube, segments, rings);
   }
   if (kind == "cylinder") {
     float radius = positive(o, "radius", 1);
     float height = positive(o, "height", 1);
     int segments = o.integer("segments", 32, 3, kMaxSegments);
-    reserve(4 * std::size_t(segments));
+    if (!reserve(4 * std::size_t(segments))) return std::nullopt;
     return make_cylinder(radius, height, segments);
   }
   o.fail("primitive", "unknown primitive \"" + kind + "\" (sphere, cube, plane, torus, cylinder)");
@@ -300,6 +301,7 @@ class SceneParser {
     const json* objects = top.find("objects");
     if (!objects) top.fail_here("a scene needs \"objects\"");
     if (!objects->is_array()) top.fail("objects", "expected an array");
+    count_primitives(*objects);
     for (std::size_t i = 0; i < objects->size(); ++i)
       parse_object(JsonObject((*objects)[i], "objects[" + std::to_string(i) + "]", file_));
     top.finish();
@@ -368,8 +370,9 @@ class SceneParser {
     if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
     if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
     if (primitive) {
+      // Counted by count_primitives.
       auto shape = std::make_shared<const Mesh>(
-          parse_primitive(o, *primitive, [&](std::size_t n) { reserve(o, n); }));
+          *parse_primitive(o, *primitive, [](std::size_t) { return true; }));
       add(shape, material.value_or(0), transform);
     } else {
       add_model(o, *mesh, material, transform);
@@ -390,7 +393,8 @@ class SceneParser {
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model = find_model_format(path)->load(path, path.string());
+      LoadedModel model =
+          find_model_format(path)->load(path, path.string(), limits_.max_triangles - triangles_);
       if (models_.empty()) {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
@@ -409,6 +413,28 @@ class SceneParser {
     for (const auto& part : cached->second.parts) {
       reserve(o, part.mesh->triangle_count());
       add(part.mesh, material.value_or(part.material), transform);
+    }
+  }
+
+  // Every primitive's triangles against the limit before any is made: each
+  // may be under it and their sum far over. A malformed object is skipped
+  // here, for parse_object to report.
+  void count_primitives(const json& objects) {
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (!objects[i].is_object()) continue;
+      JsonObject o(objects[i], "objects[" + std::to_string(i) + "]", file_);
+      std::size_t triangles = 0;
+      try {
+        std::optional<std::string> primitive = o.optional_string("primitive");
+        if (!primitive) continue;
+        parse_primitive(o, *primitive, [&](std::size_t n) {
+          triangles = n;
+          return false;
+        });
+      } catch (const InputError&) {
+        continue;
+      }
+      reserve(o, triangles);
     }
   }
 
