@@ -2,6 +2,7 @@
 add_library(illum
   core/math.cpp
   core/thread_pool.cpp
+  core/read_file.cpp
   # scene loading
   scene/json_object.cpp
   scene/scene_json.cpp

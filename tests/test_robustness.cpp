@@ -4,8 +4,10 @@
 // fuzzers once failed on (fuzz/regressions). Each must end in one InputError
 // that names the file, or in a scene that renders to finite pixels.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -240,9 +242,9 @@ struct CliResult {
 
 // The command line under `timeout`: what could hang or crash here must not
 // take the test binary with it.
-CliResult run_cli(const std::string& args, int seconds = 20) {
-  std::string cmd =
-      "timeout " + std::to_string(seconds) + " " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+CliResult run_cli(const std::string& args, int seconds = 20, const std::string& input = "") {
+  std::string cmd = (input.empty() ? "" : input + " | ") + "timeout " + std::to_string(seconds) +
+                    " " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -368,6 +370,88 @@ TEST(BadFiles, PrimitivesAreCountedBeforeAnyIsGenerated) {
             "s.json: objects[2]: the scene has more than 16777216 triangles "
             "(the limit; see --max-triangles)");
   EXPECT_LT(seconds, 0.5);
+}
+
+// A folder of its own for the FIFOs: nothing else there may be a FIFO by
+// mistake, and no writer ever opens them (opening one to read would wait).
+fs::path fifo_dir() {
+  fs::path d = corpus_dir() / "fifo";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  for (const char* name : {"scene.json", "texture.png", "library.mtl", "buffer.bin", "image.png"})
+    EXPECT_EQ(mkfifo((d / name).c_str(), 0600), 0) << name;
+  return d;
+}
+
+TEST(BadFiles, FifosAndDevicesAreRefusedWithoutReading) {
+  fs::path d = fifo_dir();
+  fs::path out = d / "out.png";
+  auto write_in = [&](const std::string& name, const std::string& text) {
+    std::ofstream(d / name, std::ios::binary) << text;
+    return d / name;
+  };
+  fs::path textured = write_in("textured.json", R"({"materials": {"m": {"texture": "texture.png"}},
+    "objects": [{"primitive": "cube", "material": "m"}]})");
+  fs::path obj =
+      write_in("fifo-mtl.obj", "mtllib library.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  fs::path zero_mtl =
+      write_in("zero-mtl.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  std::string gltf = triangle_gltf();
+  std::size_t uri = gltf.find("data:");
+  fs::path buffer = write_in("fifo-buffer.gltf",
+                             gltf.substr(0, uri) + "buffer.bin" + gltf.substr(gltf.find('"', uri)));
+  std::string with_image = triangle_gltf();
+  with_image.replace(with_image.find(R"("meshes")"), 0,
+                     R"("images": [{"uri": "image.png"}], "textures": [{"source": 0}],
+                        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],)");
+  with_image.replace(with_image.find(R"("attributes")"), 0, R"("material": 0, )");
+  fs::path image = write_in("fifo-image.gltf", with_image);
+  const std::string fifo = ": not a regular file (a FIFO)";
+  const std::string device = ": not a regular file (a device)";
+  const std::vector<std::pair<fs::path, std::string>> cases = {
+      {d / "scene.json", (d / "scene.json").string() + fifo},
+      {textured,
+       textured.string() + ": materials.m.texture: " + (d / "texture.png").string() + fifo},
+      {obj, obj.string() + ": material library 'library.mtl'" + fifo},
+      {zero_mtl, zero_mtl.string() + ": material library '/dev/zero'" + device},
+      {buffer, (d / "buffer.bin").string() + " :" + fifo.substr(1)},
+      {image, image.string() +
+                  ": materials[0].baseColorTexture: image 0 has no data: File read "
+                  "error : " +
+                  (d / "image.png").string() + " :" + fifo.substr(1)},
+      {"/dev/zero", "/dev/zero" + device},
+  };
+  for (const auto& [input, message] : cases) {
+    CliResult r;
+    double seconds =
+        seconds_of([&] { r = run_cli("render " + input.string() + " -o " + out.string(), 10); });
+    EXPECT_EQ(r.status, 1) << input << ": " << r.out;
+    EXPECT_LT(seconds, 2.0) << input;
+    EXPECT_NE(r.out.find(message), std::string::npos) << input << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << input;
+  }
+}
+
+TEST(BadFiles, EndlessInputIsCutAtItsLimitWhileReading) {
+  // A pipe as the scene is allowed (/dev/stdin, <(...)), but read only up to
+  // the 64 MiB a scene may have.
+  CliResult r;
+  double seconds = seconds_of([&] {
+    r = run_cli("render /dev/stdin -o " + (corpus_dir() / "endless.png").string(), 10,
+                "cat /dev/zero");
+  });
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_EQ(r.out, "illum: /dev/stdin: larger than 64 MiB\n");
+  EXPECT_LT(seconds, 3.0);
+  // A pipe that ends is read as the scene it holds.
+  r = run_cli("render /dev/stdin -o " + (corpus_dir() / "piped.png").string(), 10,
+              R"(echo '{"image": {"width": 8, "height": 8}, "objects": [{"primitive": "cube"}]}')");
+  EXPECT_EQ(r.status, 0) << r.out;
+  // The device itself is refused before anything is read.
+  r = run_cli("render /dev/stdin -o " + (corpus_dir() / "endless.png").string() + " < /dev/zero",
+              10);
+  EXPECT_EQ(r.out, "illum: /dev/stdin: not a regular file (a device)\n");
 }
 
 TEST(BadFiles, DeepNestingIsRefusedWithItsPosition) {

@@ -476,7 +476,7 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
   EXPECT_ERROR(R"({"objects": [{"primitive": "cube", "transform": {"scale": 0}}]})",
                "objects[0].transform.scale: must not be zero");
   EXPECT_ERROR(R"({"materials": {"m": {"texture": "none.png"}}, "objects": []})",
-               "materials.m.texture: ./none.png: cannot read image: can't fopen");
+               "materials.m.texture: ./none.png: cannot open file");
   EXPECT_ERROR(R"({"materials": {"m": {"texture_filter": "aniso"}}, "objects": []})",
                "materials.m.texture_filter: must be \"nearest\", \"bilinear\" or \"trilinear\"");
   EXPECT_ERROR(R"({"materials": {"m": {"distribution": "phong"}}, "objects": []})",

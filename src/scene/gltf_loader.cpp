@@ -6,13 +6,12 @@
 #include <tiny_gltf.h>
 
 #include <cstring>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <optional>
 #include <set>
-#include <sstream>
 
+#include "core/read_file.h"
 #include "illum/error.h"
 #include "scene/json_object.h"
 #include "scene/normals.h"
@@ -74,8 +73,10 @@ struct UvSlots {
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles)
-      : model_(model), name_(name), max_triangles_(max_triangles) {}
+  // `warnings` are tinygltf's: an external image it could not read is one.
+  GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles,
+             std::string warnings)
+      : model_(model), name_(name), max_triangles_(max_triangles), warnings_(std::move(warnings)) {}
 
   LoadedModel read() {
     if (!model_.asset.version.starts_with("2"))
@@ -484,10 +485,22 @@ class GltfReader {
       bytes = data.data() + view.byteOffset;
       size = view.byteLength;
     }
-    if (size == 0) fail(where, "image " + std::to_string(source) + " has no data");
+    if (size == 0)
+      fail(where, "image " + std::to_string(source) + " has no data" + read_error(image));
     auto t = load_texture_from_memory(bytes, size, image_name, srgb);
     images_.emplace(key, t);
     return t;
+  }
+
+  // Why tinygltf could not read an image's file, as ": reason", or "".
+  std::string read_error(const tinygltf::Image& image) const {
+    if (image.uri.empty()) return "";
+    std::size_t at = warnings_.find("File read error : ");
+    for (; at != std::string::npos; at = warnings_.find("File read error : ", at + 1)) {
+      std::string line = warnings_.substr(at, warnings_.find('\n', at) - at);
+      if (line.find(image.uri) != std::string::npos) return ": " + line;
+    }
+    return "";
   }
 
   // glTF 2.0, 5.26: a sampler's filters and wraps. A minification filter
@@ -716,6 +729,7 @@ class GltfReader {
   const tinygltf::Model& model_;
   std::string name_;
   std::size_t max_triangles_;
+  std::string warnings_;
   std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
@@ -723,12 +737,23 @@ class GltfReader {
   std::vector<UvSlots> uv_slots_;  // per material
 };
 
-std::string read_bytes(const std::filesystem::path& path, const std::string& name) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(name, "", "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// tinygltf's own file callbacks open with fopen, which waits forever on a
+// FIFO, and read without a bound: buffers and images come through
+// read_regular_file instead.
+bool file_exists(const std::string& path, void*) {
+  return path_exists(path);
+}
+
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void*) {
+  try {
+    std::string bytes = read_regular_file(path, "", kMaxModelFileBytes);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    *err = e.what();
+    return false;
+  }
 }
 
 // The JSON of a .glb: its first chunk, when the header and the chunk's
@@ -746,7 +771,7 @@ std::string_view glb_json_chunk(const std::string& bytes) {
 
 LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary,
                  std::size_t max_triangles) {
-  std::string bytes = read_bytes(path, name);
+  std::string bytes = read_regular_file(path, name, kMaxModelFileBytes);
   // tinygltf's JSON parser recurses per level: check before it sees the text.
   check_json_nesting(binary ? glb_json_chunk(bytes) : std::string_view(bytes), name);
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
@@ -754,6 +779,8 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
   if (bytes.empty()) throw InputError(name, "", "Empty file.");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_encoded, nullptr);
+  loader.SetFsCallbacks(
+      {file_exists, tinygltf::ExpandFilePath, read_whole_file, tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = path.parent_path().string();
@@ -768,7 +795,7 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
-  return GltfReader(model, name, max_triangles).read();
+  return GltfReader(model, name, max_triangles, warn).read();
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/read_file.h"
 #include "illum/error.h"
 #include "scene/normals.h"
 
@@ -15,11 +16,7 @@ namespace illum {
 namespace {
 
 std::string read_text(const std::filesystem::path& path, const std::string& name) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(name, "", "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return read_regular_file(path, name, kMaxModelFileBytes);
 }
 
 // Reads the MTL files an OBJ names, relative to the OBJ's folder, and notes
@@ -34,15 +31,19 @@ class MtlReader : public tinyobj::MaterialReader {
                   std::map<std::string, int>* material_map, std::string* warn,
                   std::string* err) override {
     std::filesystem::path path = folder_ / mtl_name;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
+    if (!path_exists(path)) {
       error_ = "material library '" + mtl_name + "' not found next to the OBJ";
       return false;
     }
-    std::ostringstream text;
-    text << in.rdbuf();
-    note_ambient(text.str());
-    std::istringstream stream(text.str());
+    std::string text;
+    try {
+      text = read_regular_file(path, "material library '" + mtl_name + "'", kMaxModelFileBytes);
+    } catch (const InputError& e) {
+      error_ = e.what();
+      return false;
+    }
+    note_ambient(text);
+    std::istringstream stream(text);
     tinyobj::LoadMtl(material_map, materials, &stream, warn, err);
     return true;
   }

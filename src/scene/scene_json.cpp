@@ -8,6 +8,7 @@
 
 #include "brdf/brdf_registry.h"
 #include "core/file_names.h"
+#include "core/read_file.h"
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
@@ -26,8 +27,6 @@ using nlohmann::json;
 // Limits that keep a hostile file from asking for unbounded work.
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxSegments = 4096;
-constexpr std::size_t kMaxSceneBytes = 64u << 20;
-constexpr std::uintmax_t kMaxModelBytes = std::uintmax_t(2) << 30;
 
 // The value of a key that names one of `choices` (the fallback when the key is
 // absent), or the error that lists them: must be "a", "b" or "c".
@@ -388,7 +387,7 @@ class SceneParser {
                          model_extension_list() + ")");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
-    if (fs::file_size(path, ec) > kMaxModelBytes)
+    if (fs::file_size(path, ec) > kMaxModelFileBytes)
       o.fail("mesh", "\"" + path.string() + "\" is larger than 2 GiB");
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
@@ -499,7 +498,7 @@ class SceneParser {
 
 Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir,
                   const LoadLimits& limits) {
-  if (json_text.size() > kMaxSceneBytes)
+  if (json_text.size() > kMaxSceneFileBytes)
     throw InputError(file, "", "scene file larger than 64 MiB");
   check_json_nesting(json_text, file);
   json doc;
@@ -568,11 +567,9 @@ Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
   std::string name = path.string();
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(name, "", "is a folder, not a scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(name, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), name, path.parent_path(), limits);
+  // Pipes are scenes too: `illum render /dev/stdin`, `<(...)`.
+  std::string text = read_regular_file(path, name, kMaxSceneFileBytes, Pipes::allow);
+  return parse_scene(text, name, path.parent_path(), limits);
 }
 
 }  // namespace illum

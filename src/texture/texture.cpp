@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "core/assert.h"
+#include "core/read_file.h"
 #include "illum/error.h"
 #include "illum/image.h"
 
@@ -290,34 +291,29 @@ void footprints(const TextureMap& map, const UvLanes& uv, FootprintLanes& out) {
 
 namespace {
 
-// Decodes through stb_image from a file or from memory alike.
+// Decodes through stb_image from memory: files are read by
+// read_regular_file, which refuses FIFOs and devices and bounds the size.
 struct ImageSource {
   const std::string& name;
-  const unsigned char* bytes = nullptr;  // null: read the file `name`
+  const unsigned char* bytes = nullptr;
   std::size_t size = 0;
 
   bool info(int& w, int& h, int& c) const {
-    return bytes ? stbi_info_from_memory(bytes, int(size), &w, &h, &c) != 0
-                 : stbi_info(name.c_str(), &w, &h, &c) != 0;
+    return stbi_info_from_memory(bytes, int(size), &w, &h, &c) != 0;
   }
-  bool is_16_bit() const {
-    return bytes ? stbi_is_16_bit_from_memory(bytes, int(size)) != 0
-                 : stbi_is_16_bit(name.c_str()) != 0;
-  }
+  bool is_16_bit() const { return stbi_is_16_bit_from_memory(bytes, int(size)) != 0; }
   stbi_us* load_16(int& w, int& h, int& c) const {
-    return bytes ? stbi_load_16_from_memory(bytes, int(size), &w, &h, &c, 3)
-                 : stbi_load_16(name.c_str(), &w, &h, &c, 3);
+    return stbi_load_16_from_memory(bytes, int(size), &w, &h, &c, 3);
   }
   stbi_uc* load_8(int& w, int& h, int& c) const {
-    return bytes ? stbi_load_from_memory(bytes, int(size), &w, &h, &c, 3)
-                 : stbi_load(name.c_str(), &w, &h, &c, 3);
+    return stbi_load_from_memory(bytes, int(size), &w, &h, &c, 3);
   }
 };
 
 std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
   const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
-  if (src.bytes && src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
+  if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
   if (!src.info(w, h, channels))
     throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
   if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
@@ -352,7 +348,9 @@ std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
 
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
   const std::string name = path.string();
-  return decode(ImageSource{name}, srgb);
+  std::string bytes = read_regular_file(path, name, kMaxImageFileBytes);
+  return decode(
+      ImageSource{name, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, srgb);
 }
 
 std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* bytes,
