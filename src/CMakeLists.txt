@@ -6,6 +6,7 @@ file(GLOB ILLUM_LIGHT_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_
 add_library(illum
   core/math.cpp
   core/thread_pool.cpp
+  core/read_file.cpp
   # scene loading
   scene/json_object.cpp
   scene/scene_json.cpp

@@ -4,7 +4,12 @@
 // fuzzers once failed on (fuzz/regressions). Each must end in one InputError
 // that names the file, or in a scene that renders to finite pixels.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -228,6 +233,225 @@ TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
   });
   EXPECT_NE(message.find("objects[1]: the scene has more than 20 triangles"), std::string::npos)
       << message;
+}
+
+struct CliResult {
+  int status;       // -1: killed (a crash or the timeout)
+  std::string out;  // stdout and stderr together
+};
+
+// The command line under `timeout`: what could hang or crash here must not
+// take the test binary with it.
+CliResult run_cli(const std::string& args, int seconds = 20, const std::string& input = "") {
+  std::string cmd = (input.empty() ? "" : input + " | ") + "timeout " + std::to_string(seconds) +
+                    " " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A one-triangle glTF; `extras` is put in its asset object.
+std::string triangle_gltf(const std::string& extras = "null") {
+  return R"({"asset": {"version": "2.0", "extras": )" + extras +
+         R"(},
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)"
+         R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+}
+
+// The binary container around `json` (no BIN chunk: the buffer is a data URI).
+std::string glb_of(std::string json) {
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  auto u32 = [](std::size_t v) {
+    std::string s(4, '\0');
+    for (int i = 0; i < 4; ++i) s[std::size_t(i)] = char((v >> (8 * i)) & 0xff);
+    return s;
+  };
+  return "glTF" + u32(2) + u32(20 + json.size()) + u32(json.size()) + "JSON" + json;
+}
+
+TEST(BadFiles, DeeplyNestedGltfIsRefusedBeforeParsing) {
+  std::string deep = std::string(20000, '[') + std::string(20000, ']');
+  fs::path gltf = write_file("deep.gltf", triangle_gltf(deep));
+  fs::path glb = write_file("deep.glb", glb_of(triangle_gltf(deep)));
+  fs::path scene = write_file("deep-mesh.json", R"({"objects": [{"mesh": "deep.glb"}]})");
+  fs::path out = corpus_dir() / "deep.png";
+  fs::remove(out);
+  const std::string reason = ": line 1, column 102: nested deeper than 64 levels\n";
+  const std::string to = " -o " + out.string();
+  for (const std::string& command : {"render " + gltf.string() + to, "render " + glb.string() + to,
+                                     "render " + scene.string() + to, "view " + gltf.string()}) {
+    CliResult r = run_cli(command);
+    EXPECT_EQ(r.status, 1) << command << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << command;
+  }
+  EXPECT_EQ(run_cli("render " + gltf.string() + " -o " + out.string()).out,
+            "illum: " + gltf.string() + reason);
+  EXPECT_EQ(run_cli("render " + glb.string() + " -o " + out.string()).out,
+            "illum: " + glb.string() + reason);
+  // Under the limit, the same file loads.
+  std::string shallow = std::string(60, '[') + std::string(60, ']');
+  EXPECT_EQ(check_model(write_file("shallow.gltf", triangle_gltf(shallow))), Outcome::rendered);
+  EXPECT_EQ(check_model(write_file("shallow.glb", glb_of(triangle_gltf(shallow)))),
+            Outcome::rendered);
+}
+
+// `levels` nodes, each drawing the triangle and naming the next twice as its
+// children: 2^levels - 1 instances from a file of a kilobyte.
+std::string doubling_gltf(int levels) {
+  std::string nodes;
+  for (int i = 0; i < levels; ++i) {
+    nodes += (i ? ", " : "") + std::string(R"({"mesh": 0)");
+    if (i + 1 < levels)
+      nodes += R"(, "children": [)" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]";
+    nodes += "}";
+  }
+  std::string text = triangle_gltf();
+  std::size_t at = text.find(R"("nodes": [{"mesh": 0}])");
+  return text.replace(at, std::string(R"("nodes": [{"mesh": 0}])").size(),
+                      R"("nodes": [)" + nodes + "]");
+}
+
+double seconds_of(const std::function<void()>& f) {
+  auto start = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TEST(BadFiles, InstancingExplosionIsRefusedBeforeInstantiating) {
+  fs::path out = corpus_dir() / "explosion.png";
+  fs::remove(out);
+  fs::path gltf = write_file("explosion.gltf", doubling_gltf(24));
+  CliResult r;
+  double seconds =
+      seconds_of([&] { r = run_cli("render " + gltf.string() + " -o " + out.string()); });
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_LT(seconds, 1.0) << r.out;
+  EXPECT_EQ(r.out, "illum: " + gltf.string() +
+                       ": nodes[3]: the node hierarchy makes more than 1048576 instances\n");
+  EXPECT_FALSE(fs::exists(out));
+  // Instances count their triangles against the limit: 1023 of them here.
+  fs::path small = write_file("doubling.gltf", doubling_gltf(10));
+  r = run_cli("render " + small.string() + " --max-triangles 1000 -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_EQ(r.out, "illum: " + small.string() +
+                       ": nodes[0]: the model has more than 1000 triangles over its instances "
+                       "(the limit; see --max-triangles)\n");
+  EXPECT_FALSE(fs::exists(out));
+  r = run_cli("render " + small.string() + " --max-triangles 1023 -o " + out.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  // In a scene, the model gets what the scene's other objects leave.
+  fs::path scene = write_file("doubling.json", R"({"objects": [{"primitive": "cube"},
+                                                              {"mesh": "doubling.gltf"}]})");
+  r = run_cli("render " + scene.string() + " --max-triangles 1030 -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("doubling.gltf: nodes[0]: the model has more than 1018 triangles"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(BadFiles, PrimitivesAreCountedBeforeAnyIsGenerated) {
+  // Three spheres of 8.4 million triangles against a limit two of them meet:
+  // the third must be refused before the first two are made.
+  LoadLimits limits;
+  limits.max_triangles = 2 * 2 * 2048 * 2048;
+  std::string sphere = R"({"primitive": "sphere", "segments": 2048, "rings": 2048})";
+  std::string text = R"({"objects": [)" + sphere + ", " + sphere + ", " + sphere + "]}";
+  std::string message;
+  double seconds =
+      seconds_of([&] { message = error_of([&] { parse_scene(text, "s.json", ".", limits); }); });
+  EXPECT_EQ(message,
+            "s.json: objects[2]: the scene has more than 16777216 triangles "
+            "(the limit; see --max-triangles)");
+  EXPECT_LT(seconds, 0.5);
+}
+
+// A folder of its own for the FIFOs: nothing else there may be a FIFO by
+// mistake, and no writer ever opens them (opening one to read would wait).
+fs::path fifo_dir() {
+  fs::path d = corpus_dir() / "fifo";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  for (const char* name : {"scene.json", "texture.png", "library.mtl", "buffer.bin", "image.png"})
+    EXPECT_EQ(mkfifo((d / name).c_str(), 0600), 0) << name;
+  return d;
+}
+
+TEST(BadFiles, FifosAndDevicesAreRefusedWithoutReading) {
+  fs::path d = fifo_dir();
+  fs::path out = d / "out.png";
+  auto write_in = [&](const std::string& name, const std::string& text) {
+    std::ofstream(d / name, std::ios::binary) << text;
+    return d / name;
+  };
+  fs::path textured = write_in("textured.json", R"({"materials": {"m": {"texture": "texture.png"}},
+    "objects": [{"primitive": "cube", "material": "m"}]})");
+  fs::path obj =
+      write_in("fifo-mtl.obj", "mtllib library.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  fs::path zero_mtl =
+      write_in("zero-mtl.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  std::string gltf = triangle_gltf();
+  std::size_t uri = gltf.find("data:");
+  fs::path buffer = write_in("fifo-buffer.gltf",
+                             gltf.substr(0, uri) + "buffer.bin" + gltf.substr(gltf.find('"', uri)));
+  std::string with_image = triangle_gltf();
+  with_image.replace(with_image.find(R"("meshes")"), 0,
+                     R"("images": [{"uri": "image.png"}], "textures": [{"source": 0}],
+                        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],)");
+  with_image.replace(with_image.find(R"("attributes")"), 0, R"("material": 0, )");
+  fs::path image = write_in("fifo-image.gltf", with_image);
+  const std::string fifo = ": not a regular file (a FIFO)";
+  const std::string device = ": not a regular file (a device)";
+  const std::vector<std::pair<fs::path, std::string>> cases = {
+      {d / "scene.json", (d / "scene.json").string() + fifo},
+      {textured,
+       textured.string() + ": materials.m.texture: " + (d / "texture.png").string() + fifo},
+      {obj, obj.string() + ": material library 'library.mtl'" + fifo},
+      {zero_mtl, zero_mtl.string() + ": material library '/dev/zero'" + device},
+      {buffer, (d / "buffer.bin").string() + " :" + fifo.substr(1)},
+      {image, image.string() +
+                  ": materials[0].baseColorTexture: image 0 has no data: File read "
+                  "error : " +
+                  (d / "image.png").string() + " :" + fifo.substr(1)},
+      {"/dev/zero", "/dev/zero" + device},
+  };
+  for (const auto& [input, message] : cases) {
+    CliResult r;
+    double seconds =
+        seconds_of([&] { r = run_cli("render " + input.string() + " -o " + out.string(), 10); });
+    EXPECT_EQ(r.status, 1) << input << ": " << r.out;
+    EXPECT_LT(seconds, 2.0) << input;
+    EXPECT_NE(r.out.find(message), std::string::npos) << input << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_FALSE(fs::exists(out)) << input;
+  }
+}
+
+TEST(BadFiles, EndlessInputIsCutAtItsLimitWhileReading) {
+  // A pipe as the scene is allowed (/dev/stdin, <(...)), but read only up to
+  // the 64 MiB a scene may have.
+  CliResult r;
+  double seconds = seconds_of([&] {
+    r = run_cli("render /dev/stdin -o " + (corpus_dir() / "endless.png").string(), 10,
+                "cat /dev/zero");
+  });
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_EQ(r.out, "illum: /dev/stdin: larger than 64 MiB\n");
+  EXPECT_LT(seconds, 3.0);
+  // A pipe that ends is read as the scene it holds.
+  r = run_cli("render /dev/stdin -o " + (corpus_dir() / "piped.png").string(), 10,
+              R"(echo '{"image": {"width": 8, "height": 8}, "objects": [{"primitive": "cube"}]}')");
+  EXPECT_EQ(r.status, 0) << r.out;
+  // The device itself is refused before anything is read.
+  r = run_cli("render /dev/stdin -o " + (corpus_dir() / "endless.png").string() + " < /dev/zero",
+              10);
+  EXPECT_EQ(r.out, "illum: /dev/stdin: not a regular file (a device)\n");
 }
 
 TEST(BadFiles, DeepNestingIsRefusedWithItsPosition) {

@@ -7,9 +7,13 @@
 
 #include <cstring>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <set>
 
+#include "core/read_file.h"
 #include "illum/error.h"
+#include "scene/json_object.h"
 #include "scene/normals.h"
 
 namespace illum {
@@ -20,6 +24,22 @@ constexpr int kMaxNodeDepth = 256;
 // An accessor with no buffer view is all zeros: its memory is not bounded by
 // the file's size, so by this.
 constexpr std::size_t kMaxBufferlessElements = std::size_t(1) << 24;
+// Nodes may name one child many times, and each path from a root is an
+// instance: 24 nodes can make 2^23. Each costs a mesh of its own.
+constexpr std::size_t kMaxInstances = std::size_t(1) << 20;
+
+std::size_t saturating_add(std::size_t a, std::size_t b) {
+  return b > std::size_t(-1) - a ? std::size_t(-1) : a + b;
+}
+
+// What a node's subtree makes: its instances and their triangles.
+struct Load {
+  std::size_t instances = 0, triangles = 0;
+  void add(const Load& o) {
+    instances = saturating_add(instances, o.instances);
+    triangles = saturating_add(triangles, o.triangles);
+  }
+};
 
 // tinygltf hands every image's encoded bytes here; keep them for illum's
 // decoder (which knows sRGB from data maps) instead of decoding twice.
@@ -53,7 +73,10 @@ struct UvSlots {
 
 class GltfReader {
  public:
-  GltfReader(const tinygltf::Model& model, const std::string& name) : model_(model), name_(name) {}
+  // `warnings` are tinygltf's: an external image it could not read is one.
+  GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles,
+             std::string warnings)
+      : model_(model), name_(name), max_triangles_(max_triangles), warnings_(std::move(warnings)) {}
 
   LoadedModel read() {
     if (!model_.asset.version.starts_with("2"))
@@ -62,18 +85,16 @@ class GltfReader {
                " is not supported: only glTF 2.0");
     for (std::size_t i = 0; i < model_.materials.size(); ++i)
       out_.materials.push_back(material(int(i)));
-    if (model_.scenes.empty()) {
-      // No scene: every root node (a node nobody names as a child).
-      std::set<int> children;
-      for (const auto& n : model_.nodes) children.insert(n.children.begin(), n.children.end());
-      for (int i = 0; i < int(model_.nodes.size()); ++i)
-        if (!children.count(i)) visit(i, Mat4::identity(), 0);
-    } else {
-      int s = model_.defaultScene >= 0 && model_.defaultScene < int(model_.scenes.size())
-                  ? model_.defaultScene
-                  : 0;
-      for (int n : model_.scenes[std::size_t(s)].nodes) visit(n, Mat4::identity(), 0);
+    std::vector<int> roots = root_nodes();
+    // Counted before any instance is made: the hierarchy can multiply a
+    // kilobyte into millions.
+    subtree_.assign(model_.nodes.size(), std::nullopt);
+    Load total;
+    for (int n : roots) {
+      total.add(count(n, 0));
+      check_load(total, "nodes[" + std::to_string(n) + "]");
     }
+    for (int n : roots) visit(n, Mat4::identity(), 0);
     if (out_.parts.empty()) fail("", "the file has no triangles to draw");
     return std::move(out_);
   }
@@ -81,6 +102,73 @@ class GltfReader {
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& message) const {
     throw InputError(name_, where, message);
+  }
+
+  std::vector<int> root_nodes() const {
+    std::vector<int> roots;
+    if (model_.scenes.empty()) {
+      // No scene: every root node (a node nobody names as a child).
+      std::set<int> children;
+      for (const auto& n : model_.nodes) children.insert(n.children.begin(), n.children.end());
+      for (int i = 0; i < int(model_.nodes.size()); ++i)
+        if (!children.count(i)) roots.push_back(i);
+    } else {
+      int s = model_.defaultScene >= 0 && model_.defaultScene < int(model_.scenes.size())
+                  ? model_.defaultScene
+                  : 0;
+      roots = model_.scenes[std::size_t(s)].nodes;
+    }
+    return roots;
+  }
+
+  // The node's index checked, and the node put on the path from the root.
+  const tinygltf::Node& enter(int index, int depth, const std::string& where) {
+    if (index < 0 || index >= int(model_.nodes.size())) fail(where, "no such node");
+    if (depth > kMaxNodeDepth || on_path_.count(index))
+      fail(where,
+           "the node hierarchy has a cycle or is deeper than " + std::to_string(kMaxNodeDepth));
+    on_path_.insert(index);
+    return model_.nodes[std::size_t(index)];
+  }
+
+  void check_load(const Load& load, const std::string& where) const {
+    if (load.instances > kMaxInstances)
+      fail(where,
+           "the node hierarchy makes more than " + std::to_string(kMaxInstances) + " instances");
+    if (load.triangles > max_triangles_)
+      fail(where, "the model has more than " + std::to_string(max_triangles_) +
+                      " triangles over its instances (the limit; see --max-triangles)");
+  }
+
+  // The triangles a mesh's primitives declare (an upper bound: read_floats
+  // and read_indices check the accessors later).
+  std::size_t mesh_triangles(int index) const {
+    if (index < 0 || index >= int(model_.meshes.size())) return 0;
+    std::size_t n = 0;
+    for (const tinygltf::Primitive& prim : model_.meshes[std::size_t(index)].primitives) {
+      auto position = prim.attributes.find("POSITION");
+      int accessor = prim.indices >= 0                   ? prim.indices
+                     : position != prim.attributes.end() ? position->second
+                                                         : -1;
+      if (accessor >= 0 && accessor < int(model_.accessors.size()))
+        n = saturating_add(n, model_.accessors[std::size_t(accessor)].count / 3);
+    }
+    return n;
+  }
+
+  // A subtree's instances and triangles, each node's counted once however
+  // often it is instanced.
+  Load count(int index, int depth) {
+    if (index >= 0 && index < int(subtree_.size()) && subtree_[std::size_t(index)])
+      return *subtree_[std::size_t(index)];
+    std::string where = "nodes[" + std::to_string(index) + "]";
+    const tinygltf::Node& node = enter(index, depth, where);
+    Load load{1, mesh_triangles(node.mesh)};
+    for (int child : node.children) load.add(count(child, depth + 1));
+    check_load(load, where);
+    on_path_.erase(index);
+    subtree_[std::size_t(index)] = load;
+    return load;
   }
 
   // glTF 2.0, 3.5.3: a node's local transform is its matrix, or T * R * S.
@@ -115,12 +203,7 @@ class GltfReader {
 
   void visit(int index, const Mat4& parent, int depth) {
     std::string where = "nodes[" + std::to_string(index) + "]";
-    if (index < 0 || index >= int(model_.nodes.size())) fail(where, "no such node");
-    if (depth > kMaxNodeDepth || on_path_.count(index))
-      fail(where,
-           "the node hierarchy has a cycle or is deeper than " + std::to_string(kMaxNodeDepth));
-    on_path_.insert(index);
-    const tinygltf::Node& node = model_.nodes[std::size_t(index)];
+    const tinygltf::Node& node = enter(index, depth, where);
     Mat4 world = parent * local(node, where);
     for (int k = 0; k < 16; ++k)
       if (!std::isfinite(world.m[std::size_t(k / 4)][std::size_t(k % 4)]))
@@ -402,10 +485,22 @@ class GltfReader {
       bytes = data.data() + view.byteOffset;
       size = view.byteLength;
     }
-    if (size == 0) fail(where, "image " + std::to_string(source) + " has no data");
+    if (size == 0)
+      fail(where, "image " + std::to_string(source) + " has no data" + read_error(image));
     auto t = load_texture_from_memory(bytes, size, image_name, srgb);
     images_.emplace(key, t);
     return t;
+  }
+
+  // Why tinygltf could not read an image's file, as ": reason", or "".
+  std::string read_error(const tinygltf::Image& image) const {
+    if (image.uri.empty()) return "";
+    std::size_t at = warnings_.find("File read error : ");
+    for (; at != std::string::npos; at = warnings_.find("File read error : ", at + 1)) {
+      std::string line = warnings_.substr(at, warnings_.find('\n', at) - at);
+      if (line.find(image.uri) != std::string::npos) return ": " + line;
+    }
+    return "";
   }
 
   // glTF 2.0, 5.26: a sampler's filters and wraps. A minification filter
@@ -633,35 +728,86 @@ class GltfReader {
 
   const tinygltf::Model& model_;
   std::string name_;
+  std::size_t max_triangles_;
+  std::string warnings_;
+  std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
   std::vector<UvSlots> uv_slots_;  // per material
 };
 
-LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary) {
+// tinygltf's own file callbacks open with fopen, which waits forever on a
+// FIFO, and read without a bound: buffers and images come through
+// read_regular_file instead.
+bool file_exists(const std::string& path, void*) {
+  return path_exists(path);
+}
+
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void*) {
+  try {
+    std::string bytes = read_regular_file(path, "", kMaxModelFileBytes);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const InputError& e) {
+    *err = e.what();
+    return false;
+  }
+}
+
+// The JSON of a .glb: its first chunk, when the header and the chunk's
+// declared length fit the file (else tinygltf says what is wrong).
+std::string_view glb_json_chunk(const std::string& bytes) {
+  if (bytes.size() < 20) return {};
+  auto u32 = [&](std::size_t at) {
+    uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return std::size_t(v);
+  };
+  std::size_t length = std::min(u32(12), bytes.size() - 20);
+  return std::string_view(bytes).substr(20, length);
+}
+
+LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary,
+                 std::size_t max_triangles) {
+  std::string bytes = read_regular_file(path, name, kMaxModelFileBytes);
+  // tinygltf's JSON parser recurses per level: check before it sees the text.
+  check_json_nesting(binary ? glb_json_chunk(bytes) : std::string_view(bytes), name);
+  if (bytes.size() > std::numeric_limits<unsigned int>::max())
+    throw InputError(name, "", "larger than 4 GiB");
+  if (bytes.empty()) throw InputError(name, "", "Empty file.");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_encoded, nullptr);
+  loader.SetFsCallbacks(
+      {file_exists, tinygltf::ExpandFilePath, read_whole_file, tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model model;
   std::string err, warn;
-  bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                   : loader.LoadASCIIFromFile(&model, &err, &warn, path.string());
+  const std::string base_dir = path.parent_path().string();
+  const auto length = static_cast<unsigned int>(bytes.size());
+  bool ok = binary
+                ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                              reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              length, base_dir)
+                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), length, base_dir);
   if (!ok) {
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
-  return GltfReader(model, name).read();
+  return GltfReader(model, name, max_triangles, warn).read();
 }
 
 }  // namespace
 
-LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name) {
-  return load(path, name, false);
+LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name,
+                      std::size_t max_triangles) {
+  return load(path, name, false, max_triangles);
 }
 
-LoadedModel load_glb(const std::filesystem::path& path, const std::string& name) {
-  return load(path, name, true);
+LoadedModel load_glb(const std::filesystem::path& path, const std::string& name,
+                     std::size_t max_triangles) {
+  return load(path, name, true, max_triangles);
 }
 
 }  // namespace illum

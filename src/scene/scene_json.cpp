@@ -8,6 +8,7 @@
 
 #include "brdf/brdf_registry.h"
 #include "core/file_names.h"
+#include "core/read_file.h"
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
@@ -26,9 +27,6 @@ using nlohmann::json;
 // Limits that keep a hostile file from asking for unbounded work.
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxSegments = 4096;
-constexpr std::size_t kMaxSceneBytes = 64u << 20;
-constexpr int kMaxJsonDepth = 64;
-constexpr std::uintmax_t kMaxModelBytes = std::uintmax_t(2) << 30;
 
 // The value of a key that names one of `choices` (the fallback when the key is
 // absent), or the error that lists them: must be "a", "b" or "c".
@@ -227,25 +225,26 @@ float positive(JsonObject& o, const char* key, float fallback) {
 }
 
 // `reserve` is told the primitive's triangle count (an upper bound) before
-// any memory is allocated for it.
+// any memory is allocated for it; the primitive is made only if it returns
+// true.
 template <class Reserve>
-Mesh parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) {
+std::optional<Mesh> parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) {
   auto count = [](int a, int b) { return std::size_t(a) * std::size_t(b); };
   if (kind == "sphere") {
     float radius = positive(o, "radius", 1);
     int segments = o.integer("segments", 32, 3, kMaxSegments);
     int rings = o.integer("rings", 16, 2, kMaxSegments);
-    reserve(2 * count(segments, rings));
+    if (!reserve(2 * count(segments, rings))) return std::nullopt;
     return make_sphere(radius, segments, rings);
   }
   if (kind == "cube") {
-    reserve(12);
+    if (!reserve(12)) return std::nullopt;
     return make_cube(positive(o, "size", 1));
   }
   if (kind == "plane") {
     float size = positive(o, "size", 1);
     int subdivisions = o.integer("subdivisions", 1, 1, kMaxSegments);
-    reserve(2 * count(subdivisions, subdivisions));
+    if (!reserve(2 * count(subdivisions, subdivisions))) return std::nullopt;
     return make_plane(size, subdivisions);
   }
   if (kind == "torus") {
@@ -253,14 +252,14 @@ Mesh parse_primitive(JsonObject& o, const std::string& kind, Reserve&& reserve) 
     float tube = positive(o, "tube", 0.4f);
     int segments = o.integer("segments", 48, 3, kMaxSegments);
     int rings = o.integer("rings", 12, 3, kMaxSegments);
-    reserve(2 * count(segments, rings));
+    if (!reserve(2 * count(segments, rings))) return std::nullopt;
     return make_torus(radius, tube, segments, rings);
   }
   if (kind == "cylinder") {
     float radius = positive(o, "radius", 1);
     float height = positive(o, "height", 1);
     int segments = o.integer("segments", 32, 3, kMaxSegments);
-    reserve(4 * std::size_t(segments));
+    if (!reserve(4 * std::size_t(segments))) return std::nullopt;
     return make_cylinder(radius, height, segments);
   }
   o.fail("primitive", "unknown primitive \"" + kind + "\" (sphere, cube, plane, torus, cylinder)");
@@ -301,6 +300,7 @@ class SceneParser {
     const json* objects = top.find("objects");
     if (!objects) top.fail_here("a scene needs \"objects\"");
     if (!objects->is_array()) top.fail("objects", "expected an array");
+    count_primitives(*objects);
     for (std::size_t i = 0; i < objects->size(); ++i)
       parse_object(JsonObject((*objects)[i], "objects[" + std::to_string(i) + "]", file_));
     top.finish();
@@ -369,8 +369,9 @@ class SceneParser {
     if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
     if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
     if (primitive) {
+      // Counted by count_primitives.
       auto shape = std::make_shared<const Mesh>(
-          parse_primitive(o, *primitive, [&](std::size_t n) { reserve(o, n); }));
+          *parse_primitive(o, *primitive, [](std::size_t) { return true; }));
       add(shape, material.value_or(0), transform);
     } else {
       add_model(o, *mesh, material, transform);
@@ -386,12 +387,13 @@ class SceneParser {
                          model_extension_list() + ")");
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
-    if (fs::file_size(path, ec) > kMaxModelBytes)
+    if (fs::file_size(path, ec) > kMaxModelFileBytes)
       o.fail("mesh", "\"" + path.string() + "\" is larger than 2 GiB");
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model = find_model_format(path)->load(path, path.string());
+      LoadedModel model =
+          find_model_format(path)->load(path, path.string(), limits_.max_triangles - triangles_);
       if (models_.empty()) {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
@@ -410,6 +412,28 @@ class SceneParser {
     for (const auto& part : cached->second.parts) {
       reserve(o, part.mesh->triangle_count());
       add(part.mesh, material.value_or(part.material), transform);
+    }
+  }
+
+  // Every primitive's triangles against the limit before any is made: each
+  // may be under it and their sum far over. A malformed object is skipped
+  // here, for parse_object to report.
+  void count_primitives(const json& objects) {
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      if (!objects[i].is_object()) continue;
+      JsonObject o(objects[i], "objects[" + std::to_string(i) + "]", file_);
+      std::size_t triangles = 0;
+      try {
+        std::optional<std::string> primitive = o.optional_string("primitive");
+        if (!primitive) continue;
+        parse_primitive(o, *primitive, [&](std::size_t n) {
+          triangles = n;
+          return false;
+        });
+      } catch (const InputError&) {
+        continue;
+      }
+      reserve(o, triangles);
     }
   }
 
@@ -470,52 +494,13 @@ class SceneParser {
   std::vector<Light> first_model_lights_;
 };
 
-std::string line_and_column(std::string_view text, std::size_t byte);
-
-// Arrays and objects nested deeper than any scene needs are refused before
-// parsing: nlohmann's values are recursive structures.
-void check_nesting(std::string_view text, const std::string& file) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    char c = text[i];
-    if (in_string) {
-      if (c == '\\')
-        ++i;
-      else if (c == '"')
-        in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth)
-        throw InputError(file, line_and_column(text, i),
-                         "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-}
-
-std::string line_and_column(std::string_view text, std::size_t byte) {
-  std::size_t line = 1, column = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 }  // namespace
 
 Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir,
                   const LoadLimits& limits) {
-  if (json_text.size() > kMaxSceneBytes)
+  if (json_text.size() > kMaxSceneFileBytes)
     throw InputError(file, "", "scene file larger than 64 MiB");
-  check_nesting(json_text, file);
+  check_json_nesting(json_text, file);
   json doc;
   try {
     doc = parse_without_duplicate_keys(json_text, file);
@@ -526,7 +511,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
     // location.
     std::size_t detail = what.find(": ");
     std::string reason = detail == std::string::npos ? what : what.substr(detail + 2);
-    throw InputError(file, line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
+    throw InputError(file, json_line_and_column(json_text, e.byte == 0 ? 0 : e.byte - 1),
                      "invalid JSON: " + reason);
   } catch (const json::out_of_range& e) {
     // A number too large for a double ("number overflow parsing '1e999'"):
@@ -536,7 +521,7 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
     std::string where;
     if (open != std::string::npos && close > open) {
       std::size_t at = json_text.find(what.substr(open + 1, close - open - 1));
-      if (at != std::string_view::npos) where = line_and_column(json_text, at);
+      if (at != std::string_view::npos) where = json_line_and_column(json_text, at);
     }
     throw InputError(file, where, "invalid JSON: number out of range");
   }
@@ -582,11 +567,9 @@ Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
   std::string name = path.string();
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(name, "", "is a folder, not a scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(name, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), name, path.parent_path(), limits);
+  // Pipes are scenes too: `illum render /dev/stdin`, `<(...)`.
+  std::string text = read_regular_file(path, name, kMaxSceneFileBytes, Pipes::allow);
+  return parse_scene(text, name, path.parent_path(), limits);
 }
 
 }  // namespace illum
