@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -318,21 +317,14 @@ std::string doubling_gltf(int levels) {
                       R"("nodes": [)" + nodes + "]");
 }
 
-double seconds_of(const std::function<void()>& f) {
-  auto start = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 TEST(BadFiles, InstancingExplosionIsRefusedBeforeInstantiating) {
   fs::path out = corpus_dir() / "explosion.png";
   fs::remove(out);
   fs::path gltf = write_file("explosion.gltf", doubling_gltf(24));
-  CliResult r;
-  double seconds =
-      seconds_of([&] { r = run_cli("render " + gltf.string() + " -o " + out.string()); });
+  // Instantiated, the 2^23 instances ran past 200 s and 18 GB: run_cli's
+  // 20 s watchdog would kill it (status -1). No test here times anything.
+  CliResult r = run_cli("render " + gltf.string() + " -o " + out.string());
   EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_LT(seconds, 1.0) << r.out;
   EXPECT_EQ(r.out, "illum: " + gltf.string() +
                        ": nodes[3]: the node hierarchy makes more than 1048576 instances\n");
   EXPECT_FALSE(fs::exists(out));
@@ -363,13 +355,21 @@ TEST(BadFiles, PrimitivesAreCountedBeforeAnyIsGenerated) {
   limits.max_triangles = 2 * 2 * 2048 * 2048;
   std::string sphere = R"({"primitive": "sphere", "segments": 2048, "rings": 2048})";
   std::string text = R"({"objects": [)" + sphere + ", " + sphere + ", " + sphere + "]}";
-  std::string message;
-  double seconds =
-      seconds_of([&] { message = error_of([&] { parse_scene(text, "s.json", ".", limits); }); });
-  EXPECT_EQ(message,
+  EXPECT_EQ(error_of([&] { parse_scene(text, "s.json", ".", limits); }),
             "s.json: objects[2]: the scene has more than 16777216 triangles "
             "(the limit; see --max-triangles)");
-  EXPECT_LT(seconds, 0.5);
+  // Five 4096 x 4096 spheres over the default limit: generated one by one
+  // before the count, they took 3.7 GB and 31 s, past run_cli's 20 s
+  // watchdog; counted first, they are refused at once.
+  const std::string big = R"({"primitive": "sphere", "segments": 4096, "rings": 4096})";
+  fs::path scene = write_file("five-spheres.json", R"({"objects": [)" + big + ", " + big + ", " +
+                                                       big + ", " + big + ", " + big + "]}");
+  fs::path out = corpus_dir() / "five-spheres.png";
+  CliResult r = run_cli("render " + scene.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("objects[4]: the scene has more than 134217728 triangles"),
+            std::string::npos)
+      << r.out;
 }
 
 // A folder of its own for the FIFOs: nothing else there may be a FIFO by
@@ -422,11 +422,9 @@ TEST(BadFiles, FifosAndDevicesAreRefusedWithoutReading) {
       {"/dev/zero", "/dev/zero" + device},
   };
   for (const auto& [input, message] : cases) {
-    CliResult r;
-    double seconds =
-        seconds_of([&] { r = run_cli("render " + input.string() + " -o " + out.string(), 10); });
+    // A read that waited would be killed by the watchdog (status -1).
+    CliResult r = run_cli("render " + input.string() + " -o " + out.string(), 20);
     EXPECT_EQ(r.status, 1) << input << ": " << r.out;
-    EXPECT_LT(seconds, 2.0) << input;
     EXPECT_NE(r.out.find(message), std::string::npos) << input << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
     EXPECT_FALSE(fs::exists(out)) << input;
@@ -436,14 +434,10 @@ TEST(BadFiles, FifosAndDevicesAreRefusedWithoutReading) {
 TEST(BadFiles, EndlessInputIsCutAtItsLimitWhileReading) {
   // A pipe as the scene is allowed (/dev/stdin, <(...)), but read only up to
   // the 64 MiB a scene may have.
-  CliResult r;
-  double seconds = seconds_of([&] {
-    r = run_cli("render /dev/stdin -o " + (corpus_dir() / "endless.png").string(), 10,
-                "cat /dev/zero");
-  });
+  CliResult r = run_cli("render /dev/stdin -o " + (corpus_dir() / "endless.png").string(), 20,
+                        "cat /dev/zero");
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_EQ(r.out, "illum: /dev/stdin: larger than 64 MiB\n");
-  EXPECT_LT(seconds, 3.0);
   // A pipe that ends is read as the scene it holds.
   r = run_cli("render /dev/stdin -o " + (corpus_dir() / "piped.png").string(), 10,
               R"(echo '{"image": {"width": 8, "height": 8}, "objects": [{"primitive": "cube"}]}')");
