@@ -423,16 +423,14 @@ class SceneParser {
       if (!objects[i].is_object()) continue;
       JsonObject o(objects[i], "objects[" + std::to_string(i) + "]", file_);
       std::size_t triangles = 0;
-      try {
-        std::optional<std::string> primitive = o.optional_string("primitive");
-        if (!primitive) continue;
-        parse_primitive(o, *primitive, [&](std::size_t n) {
-          triangles = n;
-          return false;
-        });
-      } catch (const InputError&) {
-        continue;
-      }
+      // A primitive's own error is raised here, before any is generated:
+      // else the objects before it would be made first, however large.
+      std::optional<std::string> primitive = o.optional_string("primitive");
+      if (!primitive) continue;
+      parse_primitive(o, *primitive, [&](std::size_t n) {
+        triangles = n;
+        return false;
+      });
       reserve(o, triangles);
     }
   }
