@@ -12,26 +12,18 @@
 #include <set>
 
 #include "illum/image.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out;  // stdout and stderr together
-};
+using Result = illum::test::CommandResult;  // stdout and stderr together
 
 // `env` goes before the command: "env -u DISPLAY", for one.
 Result run(const std::string& args, const std::string& env = "", int seconds = 20) {
-  std::string cmd = env + " timeout " + std::to_string(seconds) + " " + std::string(ILLUM_BINARY) +
-                    " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return illum::test::run_command(env + " timeout " + std::to_string(seconds) + " " +
+                                  std::string(ILLUM_BINARY) + " " + args + " 2>&1");
 }
 
 fs::path dir() {

@@ -234,22 +234,14 @@ TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
       << message;
 }
 
-struct CliResult {
-  int status;       // -1: killed (a crash or the timeout)
-  std::string out;  // stdout and stderr together
-};
+using CliResult = test::CommandResult;  // status -1: killed (a crash or the timeout)
 
 // The command line under `timeout`: what could hang or crash here must not
 // take the test binary with it.
 CliResult run_cli(const std::string& args, int seconds = 20, const std::string& input = "") {
-  std::string cmd = (input.empty() ? "" : input + " | ") + "timeout " + std::to_string(seconds) +
-                    " " + std::string(ILLUM_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::run_command((input.empty() ? "" : input + " | ") + "timeout " +
+                           std::to_string(seconds) + " " + std::string(ILLUM_BINARY) + " " + args +
+                           " 2>&1");
 }
 
 // A one-triangle glTF; `extras` is put in its asset object.

@@ -3,7 +3,10 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -32,6 +35,21 @@ inline void expect_near(Vec3 a, Vec3 b, float eps = 1e-5f) {
 inline LinearImage render(const Scene& scene, int threads = 2, RenderOptions options = {}) {
   Renderer renderer(threads);
   return renderer.render(scene, options);
+}
+
+// A shell command's exit status (-1 when a signal ended it) and what it
+// printed; the command redirects its stderr where it wants it read too.
+struct CommandResult {
+  int status;
+  std::string out;
+};
+inline CommandResult run_command(const std::string& command) {
+  FILE* p = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 }  // namespace illum::test
