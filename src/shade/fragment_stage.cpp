@@ -165,6 +165,9 @@ struct BatchPlan {
   bool fogged = false;
   bool needs_position = false;  // for Phong's lighting, the shadow test and fog
   bool needs_normal = false;    // for Phong's lighting and the shadow test's offset
+  // Gouraud shading with nothing per pixel but the interpolation: no maps,
+  // shadows or fog (shade_plain_gouraud).
+  bool plain_gouraud = false;
 };
 
 BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
@@ -185,6 +188,8 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
   plan.fogged = frame.fog.mode != FogMode::none;
   plan.needs_position = phong || shadowed || plan.fogged;
   plan.needs_normal = phong || shadowed;
+  plan.plain_gouraud =
+      frame.shading == ShadingModel::gouraud && !plan.samples_maps && !shadowed && !plan.fogged;
   return plan;
 }
 
@@ -382,6 +387,27 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
   }
 }
 
+// combine_gouraud where the texels are 1, nothing is shadowed, clamped or
+// fogged: the vertex colours interpolated, in one pass per fragment. The
+// same arithmetic (1 * d is d), so the same image, without the batch's
+// general steps: the most common case of the big meshes.
+void shade_plain_gouraud(const Draw& draw, const Fragment* fragments, int count, Rgb* colors) {
+  const GouraudLayout& layout = draw.gouraud_layout;
+  for (int i = 0; i < count; ++i) {
+    const SetupTriangle& t = *fragments[i].triangle;
+    const TriangleVertices vertices{draw, *fragments[i].chunk};
+    const int side = t.back_facing ? 1 : 0;
+    const Rgb* ga = vertices.gouraud(t.vertex[0]);
+    const Rgb* gb = vertices.gouraud(t.vertex[1]);
+    const Rgb* gc = vertices.gouraud(t.vertex[2]);
+    const Weights w = perspective_weights(t, fragments[i].sx, fragments[i].sy);
+    auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
+    Rgb color = interpolate(layout.at(side, 0, 0));
+    if (layout.parts == 2) color = color + interpolate(layout.at(side, 0, 1));
+    colors[fragments[i].index] = color;
+  }
+}
+
 // Flat shading. Spec: "the colour is lit at the centroid; the texel, the
 // shadow test and fog are per pixel".
 void combine_flat(const Frame& frame, const BatchSurface& b, const ShadingScratch& scratch,
@@ -411,6 +437,10 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
           std::all_of(fragments, fragments + count,
                       [&](const Fragment& f) { return f.triangle == fragments[0].triangle; }),
       "a flat-shaded batch lies on one triangle, lit once");
+  if (plan.plain_gouraud) {
+    shade_plain_gouraud(draw, fragments, count, colors);
+    return;
+  }
   BatchSurface b;
   b.count = count;
   SurfaceTexels* brdf_texels = plan.per_pixel_brdf ? &scratch.brdf_texels : nullptr;
