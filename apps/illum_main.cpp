@@ -11,6 +11,8 @@
 
 #include "gallery/gallery.h"
 #include "illum/error.h"
+#include "illum/image.h"
+#include "illum/output.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
 #include "viewer/viewer.h"
@@ -23,6 +25,9 @@ const std::map<std::string, ShadingModel> kShadingNames = {{"flat", ShadingModel
                                                            {"gouraud", ShadingModel::gouraud},
                                                            {"phong", ShadingModel::phong}};
 
+// `-o -`: the image, as PNG, on standard output.
+const std::string kStandardOutput = "-";
+
 struct RenderCommand {
   std::string scene;
   std::string output = "illum.png";
@@ -30,6 +35,7 @@ struct RenderCommand {
   LoadLimits limits;
   int threads = 0;
   std::vector<std::string> aovs;
+  bool no_fsync = false;
 };
 
 // A scene file, or a model file placed in a scene of its own.
@@ -102,16 +108,24 @@ int run_render(const RenderCommand& cmd) {
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   LinearImage image = renderer.render(scene, options);
-  write_image(cmd.output, encode(image, scene.image.encoding));
+  Image8 encoded = encode(image, scene.image.encoding);
+  if (cmd.output == kStandardOutput) {
+    write_to_standard_output(png_bytes(encoded));
+    return kExitOk;
+  }
+  // The image and its AOVs are replaced together, or none of them.
+  OutputSet files({.sync = !cmd.no_fsync});
+  files.add(cmd.output, image_file_bytes(cmd.output, encoded));
   // Each shadow map beside the image, in its format: OUT.jpg -> OUT.shadow-light0.jpg, ...
   if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end()) {
     std::filesystem::path out(cmd.output);
     for (const NamedImage& map : renderer.shadow_map_images()) {
       std::filesystem::path file = out;
       file.replace_filename(out.stem().string() + ".shadow-" + map.name + out.extension().string());
-      write_image(file, map.image);
+      files.add(file, image_file_bytes(file, map.image));
     }
   }
+  files.commit();
   return kExitOk;
 }
 
@@ -134,6 +148,7 @@ int run_view(const ViewCommand& cmd) {
 struct GalleryCommand {
   std::string output;
   int threads = 0;
+  bool no_fsync = false;
 };
 
 // A progress bar on stderr, redrawn in place; only when stderr is a terminal.
@@ -150,6 +165,7 @@ void show_progress(int done, int total) {
 int run_gallery(const GalleryCommand& cmd) {
   gallery::GalleryOptions options;
   options.threads = cmd.threads;
+  options.output.sync = !cmd.no_fsync;
   if (isatty(STDERR_FILENO)) options.progress = show_progress;
   gallery::write_gallery(cmd.output, options);
   return kExitOk;
@@ -180,10 +196,13 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, Load
 // arguments, as in `illum render scene.json out.png`, which reads as if
 // out.png were the output (CLI11 would only call it unexpected). Returns the
 // message, or "" when all is well.
-std::string render_argument_error(const CLI::App& render, const std::string& output,
+std::string render_argument_error(const CLI::App& render, const RenderCommand& cmd,
                                   bool output_given) {
+  const std::string& output = cmd.output;
   std::vector<std::string> extras = render.remaining();
   if (extras.empty()) {
+    if (output == kStandardOutput)
+      return cmd.aovs.empty() ? "" : "--aov writes files beside -o's: give -o a file name, not -";
     if (is_image_file_name(output)) return "";
     std::string ext = std::filesystem::path(output).extension().string();
     return output + ": " +
@@ -201,6 +220,10 @@ std::string render_argument_error(const CLI::App& render, const std::string& out
   for (const std::string& e : extras) list += " " + e;
   return "unexpected arguments:" + list;
 }
+
+const char* const kNoFsyncHelp =
+    "Skip the fsync of each output and its folder: faster, and still never a partial file, "
+    "but a crash of the machine may lose what was written";
 
 // CLI11's own message for a parse error, except that no subcommand at all
 // gets the usage, which lists the subcommands.
@@ -224,7 +247,9 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "Render a scene file (or the built-in demo) to an image");
   add_scene_options(render_cmd, render.scene, render.options, render.limits, render.threads);
   CLI::Option* output =
-      render_cmd->add_option("-o,--output", render.output, "Output image: .png, .jpg or .jpeg")
+      render_cmd
+          ->add_option("-o,--output", render.output,
+                       "Output image: .png, .jpg or .jpeg; '-' writes a PNG to standard output")
           ->capture_default_str();
   render_cmd->allow_extras();  // for render_argument_error's message
   render_cmd
@@ -232,6 +257,7 @@ int main(int argc, char** argv) {
                    "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
                    "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
       ->check(CLI::IsMember({"shadowmap"}));
+  render_cmd->add_flag("--no-fsync", render.no_fsync, kNoFsyncHelp);
 
   BenchCommand bench;
   CLI::App* bench_cmd =
@@ -261,6 +287,7 @@ int main(int argc, char** argv) {
   gallery_cmd->add_option("--threads", gallery_args.threads, "Worker threads (0: one per core)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
+  gallery_cmd->add_flag("--no-fsync", gallery_args.no_fsync, kNoFsyncHelp);
 
   try {
     app.parse(argc, argv);
@@ -268,7 +295,7 @@ int main(int argc, char** argv) {
     return report_parse_error(app, e);
   }
   if (render_cmd->parsed()) {
-    std::string error = render_argument_error(*render_cmd, render.output, output->count() > 0);
+    std::string error = render_argument_error(*render_cmd, render, output->count() > 0);
     if (!error.empty()) {
       std::fprintf(stderr, "illum: %s\n", error.c_str());
       return kExitUsage;

@@ -34,6 +34,7 @@ add_library(illum
   resolve/encode.cpp
   resolve/png_file.cpp
   resolve/image_file.cpp
+  resolve/output_file.cpp
   render/renderer.cpp
 )
 target_include_directories(illum

@@ -35,6 +35,16 @@ target_compile_definitions(test_cli PRIVATE
 add_dependencies(test_cli illum_cli)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 
+# The robustness suite's hostile file systems: outputs through links, onto
+# FIFOs and devices, under `ulimit -f`, several at once (OutputSet).
+add_executable(test_outputs test_outputs.cpp)
+target_link_libraries(test_outputs PRIVATE illum illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_outputs PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_outputs illum_cli)
+gtest_discover_tests(test_outputs DISCOVERY_TIMEOUT 60)
+
 # Conformance against Mesa's OpenGL through OSMesa (Debian libosmesa6-dev).
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 add_executable(test_conformance test_conformance.cpp gl_reference.cpp)

@@ -49,6 +49,7 @@ void write_gallery(const std::filesystem::path& dir, const GalleryOptions& optio
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError(dir.string() + ": cannot make the folder: " + ec.message());
   Renderer renderer(options.threads);
+  OutputSet files(options.output);
   std::vector<Plate> plates = lecture_plates();
   int total = 0, done = 0;
   for (const Plate& p : plates) total += int(p.panels.size());
@@ -81,14 +82,15 @@ void write_gallery(const std::filesystem::path& dir, const GalleryOptions& optio
                 kGreyInk);
       if (options.progress) options.progress(++done, total);
     }
-    write_png(dir / (plate.file + ".png"), sheet);
+    files.add(dir / (plate.file + ".png"), png_bytes(sheet));
     html << "<figure><img src=\"" << plate.file << ".png\" alt=\"" << html_escaped(plate.title)
          << "\"><figcaption><b>" << html_escaped(plate.title) << ".</b> "
          << html_escaped(plate.explanation) << "</figcaption></figure>\n";
   }
   html << "</body>\n</html>\n";
   std::string text = html.str();
-  write_file_atomically(dir / "index.html", std::vector<uint8_t>(text.begin(), text.end()));
+  files.add(dir / "index.html", std::vector<uint8_t>(text.begin(), text.end()));
+  files.commit();
 }
 
 }  // namespace illum::gallery

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "illum/math.h"
+#include "illum/output.h"
 #include "illum/scene.h"
 
 namespace illum {
@@ -39,11 +40,9 @@ Image8 encode(const LinearImage& image, Encoding encoding);
 
 // PNG through stb_image_write (Debian libstb-dev).
 std::vector<uint8_t> png_bytes(const Image8& image);
-// Writes a temporary file beside `path` and renames it into place, so that an
-// existing file is either replaced whole or left untouched. Throws
-// OutputError naming the path on failure.
-void write_file_atomically(const std::filesystem::path& path, const std::vector<uint8_t>& bytes);
-void write_png(const std::filesystem::path& path, const Image8& image);
+// Writes the PNG as write_file_atomically does (illum/output.h): the file is
+// replaced whole or left untouched; throws OutputError naming the path.
+void write_png(const std::filesystem::path& path, const Image8& image, OutputOptions options = {});
 
 // JPEG at quality 95 through stb_image_write: the same encoded bytes as the
 // PNG, lossily compressed.
@@ -54,9 +53,13 @@ std::vector<uint8_t> jpeg_bytes(const Image8& image);
 bool is_image_file_name(const std::filesystem::path& path);
 // ".png, .jpg, .jpeg", for messages.
 std::string image_extension_list();
+// `image` encoded in the format of `path`'s extension, for an OutputSet;
+// throws OutputError for a name is_image_file_name refuses.
+std::vector<uint8_t> image_file_bytes(const std::filesystem::path& path, const Image8& image);
 // Writes `image` (as write_file_atomically does) in the format of `path`'s
 // extension; throws OutputError for a name is_image_file_name refuses.
-void write_image(const std::filesystem::path& path, const Image8& image);
+void write_image(const std::filesystem::path& path, const Image8& image,
+                 OutputOptions options = {});
 
 // Reads an 8-bit PNG as RGB (alpha dropped), for tests and tools; throws
 // InputError naming the file.

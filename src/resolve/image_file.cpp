@@ -55,12 +55,16 @@ std::string image_extension_list() {
   return list;
 }
 
-void write_image(const std::filesystem::path& path, const Image8& image) {
+std::vector<uint8_t> image_file_bytes(const std::filesystem::path& path, const Image8& image) {
   const ImageFormat* format = format_of(path);
   if (!format)
     throw OutputError(path.string() + ": unknown image format \"" + path.extension().string() +
                       "\" (" + image_extension_list() + ")");
-  write_file_atomically(path, format->encode(image));
+  return format->encode(image);
+}
+
+void write_image(const std::filesystem::path& path, const Image8& image, OutputOptions options) {
+  write_file_atomically(path, image_file_bytes(path, image), options);
 }
 
 }  // namespace illum
