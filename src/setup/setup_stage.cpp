@@ -34,9 +34,12 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
                  "setup_triangle keeps the sample box inside the viewport");
     uint32_t id = uint32_t(chunk.triangles.size());
     chunk.triangles.push_back(t);
-    for (int ty = t.min_y / kTileSize; ty <= t.max_y / kTileSize; ++ty)
-      for (int tx = t.min_x / kTileSize; tx <= t.max_x / kTileSize; ++tx)
-        binned.push_back({uint32_t(ty * grid.tiles_x + tx), id});
+    // The box is inside the viewport: unsigned division is a shift.
+    const unsigned tx_begin = unsigned(t.min_x) / kTileSize, tx_end = unsigned(t.max_x) / kTileSize;
+    const unsigned ty_begin = unsigned(t.min_y) / kTileSize, ty_end = unsigned(t.max_y) / kTileSize;
+    for (unsigned ty = ty_begin; ty <= ty_end; ++ty)
+      for (unsigned tx = tx_begin; tx <= tx_end; ++tx)
+        binned.push_back({ty * unsigned(grid.tiles_x) + tx, id});
   };
   for (std::size_t f = range.begin; f < range.end; ++f) {
     const uint32_t* idx = draw.triangle(f);
@@ -44,6 +47,12 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
                    cc = screen.outcodes[idx[2]];
     if (ca & cb & cc) continue;  // wholly outside one plane
     if ((ca | cb | cc) == 0) {
+      // Most triangles of a closed mesh that are culled face away: tested
+      // before anything is copied.
+      if (culled_by_area(twice_signed_area(screen.vertices[idx[0]], screen.vertices[idx[1]],
+                                           screen.vertices[idx[2]]),
+                         double_sided))
+        continue;
       const uint32_t refs[3] = {idx[0], idx[1], idx[2]};
       const ScreenVertex v[3] = {screen.vertices[idx[0]], screen.vertices[idx[1]],
                                  screen.vertices[idx[2]]};

@@ -42,13 +42,10 @@ bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool doubl
 
 bool setup_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3], bool double_sided,
                     Viewport viewport, SetupTriangle& t) {
-  const int64_t area = (int64_t(v[1].x) - v[0].x) * (int64_t(v[2].y) - v[0].y) -
-                       (int64_t(v[2].x) - v[0].x) * (int64_t(v[1].y) - v[0].y);
-  if (area == 0) return false;
-  // With y down, a face that is counter-clockwise in the camera's view has a
-  // positive area here: culled before anything else is computed.
+  const int64_t area = twice_signed_area(v[0], v[1], v[2]);
+  // Culled before anything else is computed.
+  if (culled_by_area(area, double_sided)) return false;
   t.back_facing = area > 0;
-  if (t.back_facing && !double_sided) return false;
   // Clockwise on screen: a front face swaps its last two vertices.
   const int order[3] = {0, t.back_facing ? 1 : 2, t.back_facing ? 2 : 1};
   for (int i = 0; i < 3; ++i) {

@@ -73,6 +73,19 @@ struct ScreenVertex {
 // Only for a vertex inside the guard band with w > 0 (clipping made sure).
 ScreenVertex to_screen(const Vec4& clip, Viewport viewport);
 
+// Twice the signed area of the snapped triangle (a, b, c); with y down, a
+// face counter-clockwise in the camera's view is positive.
+inline int64_t twice_signed_area(const ScreenVertex& a, const ScreenVertex& b,
+                                 const ScreenVertex& c) {
+  return (int64_t(b.x) - a.x) * (int64_t(c.y) - a.y) - (int64_t(c.x) - a.x) * (int64_t(b.y) - a.y);
+}
+
+// Whether a triangle of that area is culled: degenerate after snapping, or
+// a back face (GL's glCullFace(GL_BACK)) where back faces are not drawn.
+inline bool culled_by_area(int64_t twice_area, bool double_sided) {
+  return twice_area == 0 || (twice_area > 0 && !double_sided);
+}
+
 // Sets up a triangle from its snapped vertices, as below.
 bool setup_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3], bool double_sided,
                     Viewport viewport, SetupTriangle& out);
