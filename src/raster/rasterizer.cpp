@@ -111,16 +111,6 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
   }
 }
 
-namespace {
-
-// b_i = q_i / sum_j q_j with q_i = edge_i * inv_w_i.
-Weights normalized(const double (&q)[3]) {
-  const double inv_sum = 1 / (q[0] + q[1] + q[2]);
-  return {{float(q[0] * inv_sum), float(q[1] * inv_sum), float(q[2] * inv_sum)}};
-}
-
-}  // namespace
-
 NeighbourWeights perspective_weights_and_neighbours(const SetupTriangle& t, int sx, int sy) {
   const int64_t px = sample_centre(sx), py = sample_centre(sy);
   double here[3], right[3], down[3];
@@ -134,15 +124,7 @@ NeighbourWeights perspective_weights_and_neighbours(const SetupTriangle& t, int 
     right[i] = double(e + step_x) * t.inv_w[i];
     down[i] = double(e + step_y) * t.inv_w[i];
   }
-  return {normalized(here), normalized(right), normalized(down)};
-}
-
-Weights perspective_weights(const SetupTriangle& t, int sx, int sy) {
-  const int64_t px = sample_centre(sx), py = sample_centre(sy);
-  // lambda_i's common factor 1 / area cancels in the quotient.
-  double q[3];
-  for (int i = 0; i < 3; ++i) q[i] = double(t.edge(i, px, py)) * t.inv_w[i];
-  return normalized(q);
+  return {normalized_weights(here), normalized_weights(right), normalized_weights(down)};
 }
 
 }  // namespace illum

@@ -50,7 +50,21 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
 struct Weights {
   float b[3];
 };
-Weights perspective_weights(const SetupTriangle& t, int sx, int sy);
+
+// b_i = q_i / sum_j q_j with q_i = edge_i * inv_w_i.
+inline Weights normalized_weights(const double (&q)[3]) {
+  const double inv_sum = 1 / (q[0] + q[1] + q[2]);
+  return {{float(q[0] * inv_sum), float(q[1] * inv_sum), float(q[2] * inv_sum)}};
+}
+
+// Inline: the fragment stage calls it for every sample.
+inline Weights perspective_weights(const SetupTriangle& t, int sx, int sy) {
+  const int64_t px = sample_centre(sx), py = sample_centre(sy);
+  // lambda_i's common factor 1 / area cancels in the quotient.
+  double q[3];
+  for (int i = 0; i < 3; ++i) q[i] = double(t.edge(i, px, py)) * t.inv_w[i];
+  return normalized_weights(q);
+}
 
 // The same at a sample and at its right and lower neighbours (texture
 // derivatives), from one evaluation of the edge functions and their steps.
