@@ -7,6 +7,7 @@ add_library(illum
   core/math.cpp
   core/thread_pool.cpp
   core/read_file.cpp
+  core/message_text.cpp
   # scene loading
   scene/json_object.cpp
   scene/scene_json.cpp

@@ -31,12 +31,10 @@ class InputError : public std::runtime_error {
       : std::runtime_error(format(file, where, message)) {}
 
  private:
+  // "file: where: message", made one short printable line: values longer
+  // than 100 characters cut, control and non-UTF-8 bytes as \xNN.
   static std::string format(const std::string& file, const std::string& where,
-                            const std::string& message) {
-    std::string s = file;
-    if (!where.empty()) s += (s.empty() ? "" : ": ") + where;
-    return s + (s.empty() ? "" : ": ") + message;
-  }
+                            const std::string& message);
 };
 
 }  // namespace illum
