@@ -1,6 +1,7 @@
 // The illum command line: a thin layer over libillum (CLI11, Debian libcli11-dev).
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -155,6 +156,50 @@ int run_gallery(const GalleryCommand& cmd) {
   return kExitOk;
 }
 
+// "4G", "512M", "64k", "1000000": bytes, with a binary suffix (K, M, G, T,
+// as KiB...), or nothing when the text is not such a count.
+std::optional<std::uint64_t> parse_byte_count(const std::string& text) {
+  std::size_t digits = 0;
+  while (digits < text.size() && std::isdigit(static_cast<unsigned char>(text[digits]))) ++digits;
+  if (digits == 0 || digits > 19) return std::nullopt;
+  std::string suffix = text.substr(digits);
+  for (char& c : suffix) c = char(std::toupper(static_cast<unsigned char>(c)));
+  static const std::map<std::string, int> kShifts = {
+      {"", 0},     {"B", 0},  {"K", 10},  {"KB", 10},  {"KIB", 10}, {"M", 20},  {"MB", 20},
+      {"MIB", 20}, {"G", 30}, {"GB", 30}, {"GIB", 30}, {"T", 40},   {"TB", 40}, {"TIB", 40}};
+  auto shift = kShifts.find(suffix);
+  if (shift == kShifts.end()) return std::nullopt;
+  std::uint64_t count = std::stoull(text.substr(0, digits));
+  if (count == 0 || count > (std::uint64_t(-1) >> shift->second)) return std::nullopt;
+  return count << shift->second;
+}
+
+// What every command that loads a scene takes besides it: the memory
+// budget (for loading and, with `options`, for each frame) and the folder
+// the scene's files must be in.
+void add_load_options(CLI::App* cmd, LoadLimits& limits, RenderOptions* options) {
+  limits.max_memory = default_memory_budget();
+  if (options) options->max_memory = limits.max_memory;
+  cmd->add_option_function<std::string>(
+      "--max-memory",
+      [&limits, options](const std::string& text) {
+        std::optional<std::uint64_t> bytes = parse_byte_count(text);
+        if (!bytes)
+          throw CLI::ValidationError(
+              "--max-memory",
+              "expected a number of bytes such as 512M or 4G, got \"" + text + "\"");
+        limits.max_memory = *bytes;
+        if (options) options->max_memory = *bytes;
+      },
+      "Refuse scenes whose meshes, textures, shadow maps and image need more memory (bytes; "
+      "K, M, G, T suffixes); default: 80% of the smaller of the physical memory and ulimit -v");
+  cmd->add_option_function<std::string>(
+         "--confine", [&limits](const std::string& dir) { limits.confine_to = dir; },
+         "Read only files inside DIR (after symlinks): the scene or model and every file it "
+         "names")
+      ->check(CLI::ExistingDirectory);
+}
+
 // What both commands take: the scene, the spec's overrides, the threads.
 void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, LoadLimits& limits,
                        int& threads) {
@@ -173,6 +218,7 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, Load
   cmd->add_option("--threads", threads, "Worker threads (0: one per core)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
+  add_load_options(cmd, limits, &o);
 }
 
 // What CLI11 cannot check in `illum render`'s arguments, before anything is
@@ -253,6 +299,7 @@ int main(int argc, char** argv) {
       ->add_option("--max-triangles", view.limits.max_triangles,
                    "Refuse scenes with more triangles, over all objects")
       ->check(CLI::PositiveNumber);
+  add_load_options(view_cmd, view.limits, nullptr);
 
   GalleryCommand gallery_args;
   CLI::App* gallery_cmd = app.add_subcommand(

@@ -7,6 +7,8 @@ add_library(illum
   core/math.cpp
   core/thread_pool.cpp
   core/read_file.cpp
+  core/file_access.cpp
+  core/memory_budget.cpp
   core/message_text.cpp
   # scene loading
   scene/json_object.cpp
@@ -36,6 +38,7 @@ add_library(illum
   resolve/png_file.cpp
   resolve/image_file.cpp
   render/renderer.cpp
+  render/memory_estimate.cpp
 )
 target_include_directories(illum
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

@@ -23,6 +23,15 @@ target_compile_definitions(test_robustness PRIVATE
   ILLUM_BINARY="$<TARGET_FILE:illum_cli>")
 # Hostile inputs that could hang or crash run through the command line under `timeout`.
 add_dependencies(test_robustness illum_cli)
+# --confine, file names, messages and the memory budget: the command line too.
+add_executable(test_paths test_paths.cpp)
+target_include_directories(test_paths PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_paths PRIVATE illum illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_paths PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_paths illum_cli)
+gtest_discover_tests(test_paths DISCOVERY_TIMEOUT 60)
 find_package(PNG REQUIRED)
 target_link_libraries(test_texture PRIVATE PNG::PNG PkgConfig::STB)
 

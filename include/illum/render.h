@@ -5,6 +5,7 @@
 // whatever the number of threads.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,7 +23,16 @@ struct FrameMemory;
 struct RenderOptions {
   std::optional<int> width, height, samples;
   std::optional<ShadingModel> shading;
+  // Bytes a frame may need: the scene's meshes and textures, shadow maps,
+  // the per-frame vertex and triangle buffers, the image. A frame whose
+  // estimate exceeds it is refused (InputError) before anything is
+  // allocated; `illum render --max-memory`.
+  std::uint64_t max_memory = std::uint64_t(-1);
 };
+
+// `illum`'s default memory budget: 80% of the smaller of the physical
+// memory and the address-space limit (RLIMIT_AS).
+std::uint64_t default_memory_budget();
 
 struct NamedImage {
   std::string name;

@@ -3,7 +3,9 @@
 // the file and the JSON path or line.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -15,6 +17,13 @@ namespace illum {
 // (docs/spec-notes.md, "Limits"; `illum render --max-triangles`).
 struct LoadLimits {
   std::size_t max_triangles = std::size_t(1) << 27;  // over all instances
+  // Bytes the scene's meshes and textures may take, each counted before it
+  // is made (a texture from its image header); `illum render --max-memory`.
+  std::uint64_t max_memory = std::uint64_t(-1);
+  // When set, every file the scene or model reads (itself, meshes, MTL
+  // libraries, glTF buffers and images, textures) must resolve, symlinks
+  // followed, inside this folder (`illum render --confine`).
+  std::optional<std::filesystem::path> confine_to;
 };
 
 Scene load_scene_file(const std::filesystem::path& path, const LoadLimits& limits = {});

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -140,16 +141,24 @@ struct TextureMap {
   }
 };
 
+// Called with an image's size, from its header, and the bytes decoding it
+// takes at most (the decoder's output, the level-0 texels, the pyramid),
+// before any is allocated; it throws to refuse the image (a memory budget).
+using TextureReservation = std::function<void(int width, int height, std::uint64_t bytes)>;
+
 // Loads a PNG or JPEG (8 or 16 bits; grey, grey + alpha, RGB or RGBA; alpha
 // ignored) through stb_image. Colour maps are sRGB-decoded to linear (`srgb`),
-// data maps (heights, normals) are not. Throws InputError naming the file.
-std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb);
+// data maps (heights, normals) are not. Throws InputError naming the file,
+// and std::bad_alloc when memory runs out while decoding.
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb,
+                                            const TextureReservation& reserve = {});
 
 // The same for an image already in memory (a glTF buffer or data URI);
 // `name` is used in messages.
 std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* bytes,
                                                         std::size_t size, const std::string& name,
-                                                        bool srgb);
+                                                        bool srgb,
+                                                        const TextureReservation& reserve = {});
 
 // The largest texture side accepted, checked before decoding.
 inline constexpr int kMaxTextureSide = 16384;

@@ -9,6 +9,7 @@
 #include "illum/render.h"
 #include "raster/rasterizer.h"
 #include "render/frame.h"
+#include "render/memory_estimate.h"
 #include "resolve/resolve.h"
 #include "setup/setup_stage.h"
 #include "shade/fragment_stage.h"
@@ -72,8 +73,11 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   const auto frame_start = std::chrono::steady_clock::now();
   const int width = options.width.value_or(scene.image.width);
   const int height = options.height.value_or(scene.image.height);
-  Frame frame = make_frame(scene, width, height, options.samples.value_or(scene.image.samples),
-                           options.shading.value_or(scene.shading));
+  const int samples = options.samples.value_or(scene.image.samples);
+  const ShadingModel shading = options.shading.value_or(scene.shading);
+  // Before anything is allocated: a frame over the budget is refused at once.
+  check_frame_memory(scene, width, height, samples, shading, options.max_memory);
+  Frame frame = make_frame(scene, width, height, samples, shading);
 
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;

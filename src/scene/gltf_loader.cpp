@@ -75,8 +75,12 @@ class GltfReader {
  public:
   // `warnings` are tinygltf's: an external image it could not read is one.
   GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles,
-             std::string warnings)
-      : model_(model), name_(name), max_triangles_(max_triangles), warnings_(std::move(warnings)) {}
+             std::string warnings, MemoryLedger* memory)
+      : model_(model),
+        name_(name),
+        max_triangles_(max_triangles),
+        warnings_(std::move(warnings)),
+        memory_(memory) {}
 
   LoadedModel read() {
     if (!model_.asset.version.starts_with("2"))
@@ -487,9 +491,18 @@ class GltfReader {
     }
     if (size == 0)
       fail(where, "image " + std::to_string(source) + " has no data" + read_error(image));
-    auto t = load_texture_from_memory(bytes, size, image_name, srgb);
+    auto t = load_texture_from_memory(bytes, size, image_name, srgb, reservation(image_name));
     images_.emplace(key, t);
     return t;
+  }
+
+  // An image's decoding charged to the memory budget, from its header.
+  TextureReservation reservation(const std::string& image_name) const {
+    if (!memory_) return {};
+    return [this, image_name](int w, int h, std::uint64_t bytes) {
+      memory_->charge(bytes, "a " + std::to_string(w) + " x " + std::to_string(h) + " texture",
+                      image_name);
+    };
   }
 
   // Why tinygltf could not read an image's file, as ": reason", or "".
@@ -730,6 +743,7 @@ class GltfReader {
   std::string name_;
   std::size_t max_triangles_;
   std::string warnings_;
+  MemoryLedger* memory_;
   std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
@@ -741,13 +755,16 @@ class GltfReader {
 // FIFO, and read without a bound: buffers and images come through
 // read_regular_file instead.
 bool file_exists(const std::string& path, void*) {
-  return path_exists(path);
+  // A name with a NUL byte "exists" so that reading it says what is wrong.
+  return path.find('\0') != std::string::npos || path_exists(path);
 }
 
+// `files` is the load's FileAccess: a buffer or image outside --confine's
+// folder is refused like any other file.
 bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                     void*) {
+                     void* files) {
   try {
-    std::string bytes = read_regular_file(path, "", kMaxModelFileBytes);
+    std::string bytes = static_cast<const FileAccess*>(files)->read(path, "", kMaxModelFileBytes);
     out->assign(bytes.begin(), bytes.end());
     return true;
   } catch (const InputError& e) {
@@ -770,8 +787,8 @@ std::string_view glb_json_chunk(const std::string& bytes) {
 }
 
 LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary,
-                 std::size_t max_triangles) {
-  std::string bytes = read_regular_file(path, name, kMaxModelFileBytes);
+                 const ModelLoadContext& context) {
+  std::string bytes = context.files.read(path, name, kMaxModelFileBytes);
   // tinygltf's JSON parser recurses per level: check before it sees the text.
   check_json_nesting(binary ? glb_json_chunk(bytes) : std::string_view(bytes), name);
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
@@ -779,8 +796,8 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
   if (bytes.empty()) throw InputError(name, "", "Empty file.");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_encoded, nullptr);
-  loader.SetFsCallbacks(
-      {file_exists, tinygltf::ExpandFilePath, read_whole_file, tinygltf::WriteWholeFile, nullptr});
+  loader.SetFsCallbacks({file_exists, tinygltf::ExpandFilePath, read_whole_file,
+                         tinygltf::WriteWholeFile, const_cast<FileAccess*>(&context.files)});
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = path.parent_path().string();
@@ -795,19 +812,19 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
-  return GltfReader(model, name, max_triangles, warn).read();
+  return GltfReader(model, name, context.max_triangles, warn, context.memory).read();
 }
 
 }  // namespace
 
 LoadedModel load_gltf(const std::filesystem::path& path, const std::string& name,
-                      std::size_t max_triangles) {
-  return load(path, name, false, max_triangles);
+                      const ModelLoadContext& context) {
+  return load(path, name, false, context);
 }
 
 LoadedModel load_glb(const std::filesystem::path& path, const std::string& name,
-                     std::size_t max_triangles) {
-  return load(path, name, true, max_triangles);
+                     const ModelLoadContext& context) {
+  return load(path, name, true, context);
 }
 
 }  // namespace illum

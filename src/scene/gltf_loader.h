@@ -15,8 +15,8 @@ namespace illum {
 // triangles more than `max_triangles` times, is refused before any instance
 // is made.
 LoadedModel load_gltf(const std::filesystem::path& path, const std::string& display_name,
-                      std::size_t max_triangles = kNoTriangleLimit);
+                      const ModelLoadContext& context = {});
 LoadedModel load_glb(const std::filesystem::path& path, const std::string& display_name,
-                     std::size_t max_triangles = kNoTriangleLimit);
+                     const ModelLoadContext& context = {});
 
 }  // namespace illum

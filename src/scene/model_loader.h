@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/file_access.h"
+#include "core/memory_budget.h"
 #include "illum/scene.h"
 
 namespace illum {
@@ -27,12 +29,24 @@ struct LoadedModel {
   std::vector<Light> lights;
 };
 
+constexpr std::size_t kNoTriangleLimit = std::size_t(-1);
+
+// What a loader is given besides the file: the triangles left under the
+// limit, where it may read the files the model names, and the memory
+// ledger that its images are charged to before they are decoded (none: no
+// budget).
+struct ModelLoadContext {
+  std::size_t max_triangles = kNoTriangleLimit;
+  FileAccess files;
+  MemoryLedger* memory = nullptr;
+};
+
 // Throws InputError naming `display_name` for anything malformed, and for
 // a model of more than `max_triangles` triangles over all its instances
 // (counted before any is made, where a format can instance a mesh).
 using ModelLoader = LoadedModel (*)(const std::filesystem::path& path,
-                                    const std::string& display_name, std::size_t max_triangles);
-constexpr std::size_t kNoTriangleLimit = std::size_t(-1);
+                                    const std::string& display_name,
+                                    const ModelLoadContext& context);
 
 struct ModelFormat {
   std::string name;                     // for messages: "Wavefront OBJ"

@@ -2,6 +2,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
@@ -15,8 +16,18 @@ namespace illum {
 
 namespace {
 
-std::string read_text(const std::filesystem::path& path, const std::string& name) {
-  return read_regular_file(path, name, kMaxModelFileBytes);
+// The file's text. A NUL byte is refused at its line: tinyobjloader reads
+// each line as a C string, so "map_Kd a.png\0../../b" would silently name
+// a.png.
+std::string read_text(const FileAccess& files, const std::filesystem::path& path,
+                      const std::string& name) {
+  std::string text = files.read(path, name, kMaxModelFileBytes);
+  std::size_t nul = text.find('\0');
+  if (nul != std::string::npos) {
+    auto line = std::count(text.begin(), text.begin() + std::ptrdiff_t(nul), '\n') + 1;
+    throw InputError(name, "line " + std::to_string(line), "holds a NUL byte");
+  }
+  return text;
 }
 
 // Reads the MTL files an OBJ names, relative to the OBJ's folder, and notes
@@ -24,20 +35,21 @@ std::string read_text(const std::filesystem::path& path, const std::string& name
 // absent Ka from tinyobjloader's default of zero.
 class MtlReader : public tinyobj::MaterialReader {
  public:
-  MtlReader(std::filesystem::path folder, std::string obj_name)
-      : folder_(std::move(folder)), obj_name_(std::move(obj_name)) {}
+  MtlReader(std::filesystem::path folder, std::string obj_name, const FileAccess& files)
+      : folder_(std::move(folder)), obj_name_(std::move(obj_name)), files_(files) {}
 
   bool operator()(const std::string& mtl_name, std::vector<tinyobj::material_t>* materials,
                   std::map<std::string, int>* material_map, std::string* warn,
                   std::string* err) override {
-    std::filesystem::path path = folder_ / mtl_name;
-    if (!path_exists(path)) {
-      error_ = "material library '" + mtl_name + "' not found next to the OBJ";
-      return false;
-    }
+    const std::string library = "material library '" + mtl_name + "'";
     std::string text;
     try {
-      text = read_regular_file(path, "material library '" + mtl_name + "'", kMaxModelFileBytes);
+      std::filesystem::path path = files_.check(folder_ / mtl_name, library);
+      if (!path_exists(path)) {
+        error_ = library + " not found next to the OBJ";
+        return false;
+      }
+      text = read_text(files_, path, library);
     } catch (const InputError& e) {
       error_ = e.what();
       return false;
@@ -72,6 +84,7 @@ class MtlReader : public tinyobj::MaterialReader {
 
   std::filesystem::path folder_;
   std::string obj_name_;
+  const FileAccess& files_;
   std::string error_;
   std::set<std::string> with_ka_;
 };
@@ -223,10 +236,11 @@ void build_parts(const tinyobj::attrib_t& attrib, const std::vector<Vec3>& posit
 
 }  // namespace
 
-LoadedModel load_obj(const std::filesystem::path& path, const std::string& name, std::size_t) {
-  std::string text = read_text(path, name);
+LoadedModel load_obj(const std::filesystem::path& path, const std::string& name,
+                     const ModelLoadContext& context) {
+  std::string text = read_text(context.files, path, name);
   std::istringstream stream(text);
-  MtlReader reader(path.parent_path(), name);
+  MtlReader reader(path.parent_path(), name, context.files);
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;

@@ -14,6 +14,6 @@ namespace illum {
 // An OBJ draws each face once: its triangles are bounded by its size, and
 // the scene counts them after loading.
 LoadedModel load_obj(const std::filesystem::path& path, const std::string& display_name,
-                     std::size_t max_triangles = kNoTriangleLimit);
+                     const ModelLoadContext& context = {});
 
 }  // namespace illum

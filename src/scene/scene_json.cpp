@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "brdf/brdf_registry.h"
+#include "core/file_access.h"
 #include "core/file_names.h"
+#include "core/memory_budget.h"
 #include "core/read_file.h"
 #include "illum/error.h"
 #include "illum/scene_loader.h"
@@ -135,6 +137,22 @@ bool parse_light(JsonObject o, Light& light, Rgb& ambient) {
   return true;
 }
 
+// A key's value that names a file: an empty name would name the folder
+// (and was once skipped as if absent), and the system reads a name only up
+// to a NUL byte, which JSON's \u0000 can put anywhere.
+const std::string& file_path_value(JsonObject& o, const std::string& key,
+                                   const std::string& value) {
+  if (value.empty()) o.fail(key, "must name a file, not be empty");
+  if (value.find('\0') != std::string::npos) o.fail(key, "holds a NUL byte (\\u0000)");
+  return value;
+}
+
+// What a mesh takes in memory: positions, normals and uvs per vertex, three
+// indices per triangle (Mesh).
+std::uint64_t mesh_bytes(std::uint64_t vertices, std::uint64_t triangles) {
+  return vertices * (2 * sizeof(Vec3) + sizeof(Vec2)) + triangles * 3 * sizeof(uint32_t);
+}
+
 Material parse_material(JsonObject o, const std::string& name, const fs::path& base_dir) {
   MaterialCoefficients c;
   std::string model = o.string("model", "blinn-phong");
@@ -178,7 +196,7 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   m.double_sided = o.boolean("double_sided", false);
   auto path_key = [&](const char* key) {
     std::optional<std::string> p = o.optional_string(key);
-    return p ? (base_dir / *p).string() : std::string();
+    return p ? (base_dir / file_path_value(o, key, *p)).string() : std::string();
   };
   // Extensions: the maps' sampler. Defaults as glTF's "auto" sampler.
   Sampler sampler;
@@ -278,7 +296,11 @@ std::shared_ptr<const Mesh> with_winding_for(std::shared_ptr<const Mesh> mesh, c
 class SceneParser {
  public:
   SceneParser(const std::string& file, const fs::path& base_dir, const LoadLimits& limits)
-      : file_(file), base_dir_(base_dir), limits_(limits) {}
+      : file_(file),
+        base_dir_(base_dir),
+        limits_(limits),
+        files_(limits.confine_to),
+        memory_(limits.max_memory) {}
 
   Scene parse(const json& doc) {
     JsonObject top(doc, "", file_);
@@ -338,7 +360,7 @@ class SceneParser {
       auto cached = textures_.find(cache_key);
       if (cached == textures_.end()) {
         try {
-          cached = textures_.emplace(cache_key, load_texture(path, srgb)).first;
+          cached = textures_.emplace(cache_key, read_texture(path, srgb)).first;
         } catch (const InputError& e) {
           throw InputError(file, where + key, e.what());
         }
@@ -355,6 +377,18 @@ class SceneParser {
     load_map(m.specular_map, true, "specular_map");
   }
 
+  // An image file through the load's FileAccess, charged to the memory
+  // budget from its header before it is decoded.
+  std::shared_ptr<const Texture> read_texture(const std::string& path, bool srgb) {
+    std::string bytes = files_.read(path, path, kMaxImageFileBytes);
+    return load_texture_from_memory(
+        reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path, srgb,
+        [&](int w, int h, std::uint64_t n) {
+          memory_.charge(n, "a " + std::to_string(w) + " x " + std::to_string(h) + " texture",
+                         path);
+        });
+  }
+
   void parse_object(JsonObject o) {
     std::optional<uint32_t> material;
     if (std::optional<std::string> name = o.optional_string("material")) {
@@ -366,6 +400,7 @@ class SceneParser {
     if (auto t = o.optional_object("transform")) transform = parse_transform(*t);
     std::optional<std::string> mesh = o.optional_string("mesh");
     std::optional<std::string> primitive = o.optional_string("primitive");
+    if (mesh) file_path_value(o, "mesh", *mesh);
     if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
     if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
     if (primitive) {
@@ -385,6 +420,11 @@ class SceneParser {
     if (!has_model_extension(path))
       o.fail("mesh", "unknown mesh format \"" + lower_case_extension(path) + "\" (" +
                          model_extension_list() + ")");
+    try {
+      path = files_.check(path, path.string());
+    } catch (const InputError& e) {
+      o.fail("mesh", e.what());
+    }
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
     if (fs::file_size(path, ec) > kMaxModelFileBytes)
@@ -392,8 +432,11 @@ class SceneParser {
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model =
-          find_model_format(path)->load(path, path.string(), limits_.max_triangles - triangles_);
+      LoadedModel model = find_model_format(path)->load(
+          path, path.string(), {limits_.max_triangles - triangles_, files_, &memory_});
+      std::uint64_t bytes = 0;
+      for (const LoadedModel::Part& part : model.parts) bytes += mesh_bytes(part.mesh);
+      memory_.charge(bytes, "the model's meshes", path.string());
       if (models_.empty()) {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
@@ -432,6 +475,9 @@ class SceneParser {
         return false;
       });
       reserve(o, triangles);
+      // A grid of t triangles has about t/2 vertices, a cube 2t: t + 24 holds.
+      std::uint64_t bytes = mesh_bytes(triangles + 24, triangles);
+      memory_.charge(bytes, "the " + *primitive + "'s mesh", file_, o.path());
     }
   }
 
@@ -478,6 +524,8 @@ class SceneParser {
   std::string file_;
   fs::path base_dir_;
   LoadLimits limits_;
+  FileAccess files_;
+  MemoryLedger memory_;
   std::size_t triangles_ = 0;
   Scene scene_;
   std::map<std::string, uint32_t> material_index_;
@@ -565,8 +613,10 @@ Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
   std::string name = path.string();
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw InputError(name, "", "is a folder, not a scene file");
-  // Pipes are scenes too: `illum render /dev/stdin`, `<(...)`.
-  std::string text = read_regular_file(path, name, kMaxSceneFileBytes, Pipes::allow);
+  // Pipes are scenes too: `illum render /dev/stdin`, `<(...)` (but not
+  // under --confine: they resolve to no folder).
+  std::string text =
+      FileAccess(limits.confine_to).read(path, name, kMaxSceneFileBytes, Pipes::allow);
   return parse_scene(text, name, path.parent_path(), limits);
 }
 

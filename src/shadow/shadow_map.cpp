@@ -263,6 +263,18 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
   return float(lit) / float(taps);
 }
 
+int shadow_view_count(const Light& light) {
+  return std::visit(Overloaded{[](const ParallelRays&) { return 1; },
+                               [](const ConeOfRays& cone) {
+                                 float cutoff =
+                                     std::acos(std::clamp(cone.cos_half_angle, -1.0f, 1.0f)) * 180 /
+                                     kPi;
+                                 return cutoff > kWidestSpotMap ? 6 : 1;
+                               },
+                               [](const RaysFromPoint&) { return 6; }},
+                    light.shadow_coverage());
+}
+
 struct ShadowPassMemory {
   std::vector<Draw> draws;  // positions only: the main pass's keep their varyings
   std::vector<std::unique_ptr<TileBuffer>> tiles;

@@ -47,6 +47,10 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
                                      const Scene::Bounds& box, const Frame& camera_frame,
                                      std::vector<float>* texel_sizes);
 
+// How many depth views the light's shadow takes: 1, or 6 for a cube (a
+// point light, a spot light wider than one view reaches).
+int shadow_view_count(const Light& light);
+
 struct ShadowPassMemory;
 struct SetupFrame;
 

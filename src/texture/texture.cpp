@@ -10,6 +10,9 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdlib>
+#include <new>
+#include <string_view>
 
 #include "core/assert.h"
 #include "core/read_file.h"
@@ -310,31 +313,60 @@ struct ImageSource {
   }
 };
 
-std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
+// Whether stb_image's failure on a w x h image is memory running out: it
+// names a failed malloc "outofmem", but sets no reason at all when its
+// inflate buffer cannot be had (the one left is stale). So: when what it
+// needed at once (inflated rows and output) cannot be allocated now either.
+bool memory_ran_out(int w, int h, bool wide) {
+  const char* reason = stbi_failure_reason();
+  if (reason && std::string_view(reason) == "outofmem") return true;
+  const std::size_t output = std::size_t(w) * std::size_t(h) * 3 * (wide ? 2 : 1);
+  void* volatile probe = std::malloc(2 * output + std::size_t(h));
+  const bool failed = probe == nullptr;
+  std::free(probe);
+  return failed;
+}
+
+// Running out of memory is not the file's fault: std::bad_alloc (exit 4),
+// not an InputError (exit 1).
+[[noreturn]] void fail_decoding(const std::string& name, int w, int h, bool wide) {
+  if (w > 0 && h > 0 && memory_ran_out(w, h, wide)) throw std::bad_alloc();
+  const char* reason = stbi_failure_reason();
+  throw InputError(name, "", std::string("cannot read image: ") + (reason ? reason : "unknown"));
+}
+
+// At most what decoding a w x h image holds at once: stb's output and its
+// inflated rows (3 channels of up to 2 bytes each), the level-0 texels
+// (Rgb) and the pyramid (a Vec4 per texel, 4/3 of level 0's).
+std::uint64_t decoding_bytes(int w, int h) {
+  const std::uint64_t texels = std::uint64_t(w) * std::uint64_t(h);
+  return texels * (2 * 6 + sizeof(Rgb)) + texels * sizeof(Vec4) * 4 / 3;
+}
+
+std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb,
+                                      const TextureReservation& reserve) {
   const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
   if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
-  if (!src.info(w, h, channels))
-    throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+  if (!src.info(w, h, channels)) fail_decoding(name, 0, 0, false);
   if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
     throw InputError(name, "",
                      "image of " + std::to_string(w) + " x " + std::to_string(h) +
                          " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
+  if (reserve) reserve(w, h, decoding_bytes(w, h));
   const std::size_t count = std::size_t(w) * std::size_t(h);
   std::vector<Rgb> texels(count);
   auto decode_channel = [&](float v) { return srgb ? linear_from_srgb(v) : v; };
   if (src.is_16_bit()) {
     stbi_us* data = src.load_16(w, h, channels);
-    if (!data)
-      throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+    if (!data) fail_decoding(name, w, h, true);
     for (std::size_t i = 0; i < count; ++i)
       for (int c = 0; c < 3; ++c)
         texels[i][c] = decode_channel(float(data[3 * i + std::size_t(c)]) / 65535.0f);
     stbi_image_free(data);
   } else {
     stbi_uc* data = src.load_8(w, h, channels);
-    if (!data)
-      throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+    if (!data) fail_decoding(name, w, h, false);
     std::array<float, 256> table;
     for (int v = 0; v < 256; ++v) table[std::size_t(v)] = decode_channel(float(v) / 255.0f);
     for (std::size_t i = 0; i < count; ++i)
@@ -346,17 +378,20 @@ std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
 
 }  // namespace
 
-std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb,
+                                            const TextureReservation& reserve) {
   const std::string name = path.string();
   std::string bytes = read_regular_file(path, name, kMaxImageFileBytes);
   return decode(
-      ImageSource{name, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, srgb);
+      ImageSource{name, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, srgb,
+      reserve);
 }
 
 std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* bytes,
                                                         std::size_t size, const std::string& name,
-                                                        bool srgb) {
-  return decode(ImageSource{name, bytes, size}, srgb);
+                                                        bool srgb,
+                                                        const TextureReservation& reserve) {
+  return decode(ImageSource{name, bytes, size}, srgb, reserve);
 }
 
 }  // namespace illum
