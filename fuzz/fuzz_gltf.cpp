@@ -12,7 +12,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   auto path = fuzz::write_input(binary ? "fuzz.glb" : "fuzz.gltf", data, size);
   try {
-    binary ? load_glb(path, "fuzz") : load_gltf(path, "fuzz");
+    // Images over a budget are refused from their headers (as `illum
+    // render --max-memory` does), not decoded.
+    MemoryLedger budget(std::uint64_t(256) << 20);
+    ModelLoadContext context;
+    context.memory = &budget;
+    binary ? load_glb(path, "fuzz", context) : load_gltf(path, "fuzz", context);
   } catch (const InputError&) {
   }
   return 0;

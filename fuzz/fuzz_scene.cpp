@@ -12,8 +12,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   using namespace illum;
   Scene scene;
   try {
+    // Meshes and textures within a budget, as `illum render --max-memory`.
+    LoadLimits limits;
+    limits.max_memory = std::uint64_t(256) << 20;
     scene = parse_scene(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.json",
-                        fuzz::work_dir());
+                        fuzz::work_dir(), limits);
   } catch (const InputError&) {
     return 0;
   }

@@ -30,7 +30,7 @@ seed() {  # target, then files
 seed scene tests/conformance/*.json tests/conformance/*/*.json fuzz/seeds/scene/*
 seed obj "$models"/OBJ/*.obj fuzz/seeds/obj/*
 seed gltf $(find "$models/glTF2" -name '*.gltf' -o -name '*.glb') fuzz/seeds/gltf/*
-seed image tests/conformance/textures/*.png $(find "$models" -iname '*.png' -o -iname '*.jpg' | head -40)
+seed image fuzz/seeds/image/* tests/conformance/textures/*.png $(find "$models" -iname '*.png' -o -iname '*.jpg' | head -40)
 
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
