@@ -287,30 +287,21 @@ TEST(Paths, MaxMemoryTakesBytesWithSuffixes) {
         << good;
 }
 
-// Memory running out inside stb is not the file's fault: std::bad_alloc
-// (the command line's exit 4), never an InputError (exit 1). Run in a child
-// whose address space leaves room for illum's texels (12 bytes a texel)
-// but not for stb's buffers besides (3 more each).
-TEST(Paths, RunningOutOfMemoryInsideStbIsBadAlloc) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  GTEST_SKIP() << "sanitizers reserve more address space than any limit here allows";
-#else
-  const int side = 2048;
-  const std::string bytes = png(side, side);
+// The exit status of `body` run in a child whose address space leaves
+// `headroom` bytes beyond what it has mapped: 4 for std::bad_alloc, 1 for
+// an InputError (its message on stderr), 0 for neither.
+int status_with_headroom(std::uint64_t headroom, const std::function<void()>& body) {
   pid_t child = fork();
-  ASSERT_GE(child, 0);
   if (child == 0) {
     std::ifstream status("/proc/self/status");
     std::string line;
     std::uint64_t used = 0;
     while (std::getline(status, line))
       if (line.rfind("VmSize:", 0) == 0) used = std::stoull(line.substr(7)) * 1024;
-    const std::uint64_t texels = std::uint64_t(side) * side;
-    struct rlimit limit = {used + 15 * texels, used + 15 * texels};
+    struct rlimit limit = {used + headroom, used + headroom};
     setrlimit(RLIMIT_AS, &limit);
     try {
-      load_texture_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(),
-                               "big.png", true);
+      body();
       _exit(0);
     } catch (const std::bad_alloc&) {
       _exit(4);
@@ -321,8 +312,42 @@ TEST(Paths, RunningOutOfMemoryInsideStbIsBadAlloc) {
   }
   int status = 0;
   waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 4);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// tinygltf catches what its JSON parser throws, std::bad_alloc too, and
+// reports it as an error in the file: 2^21 numbers take some 32 MiB as
+// nlohmann values, given 24 MiB beyond the file's text.
+TEST(Paths, RunningOutOfMemoryInsideTinygltfIsBadAlloc) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizers reserve more address space than any limit here allows";
+#else
+  fs::path d = fresh_dir("tinygltf_oom");
+  std::string numbers;
+  for (int i = 0; i < (1 << 21); ++i) numbers += i ? ",0" : "0";
+  write(d / "big.gltf", R"({"asset": {"version": "2.0", "extras": [)" + numbers + "]}}");
+  EXPECT_EQ(status_with_headroom(std::uint64_t(24) << 20, [&] { model_scene(d / "big.gltf"); }), 4);
+#endif
+}
+
+// Memory running out inside stb is not the file's fault: std::bad_alloc
+// (the command line's exit 4), never an InputError (exit 1). Run in a child
+// whose address space leaves room for illum's texels (12 bytes a texel)
+// but not for stb's buffers besides (3 more each).
+TEST(Paths, RunningOutOfMemoryInsideStbIsBadAlloc) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizers reserve more address space than any limit here allows";
+#else
+  const int side = 2048;
+  const std::string bytes = png(side, side);
+  const std::uint64_t texels = std::uint64_t(side) * side;
+  EXPECT_EQ(status_with_headroom(15 * texels,
+                                 [&] {
+                                   load_texture_from_memory(
+                                       reinterpret_cast<const unsigned char*>(bytes.data()),
+                                       bytes.size(), "big.png", true);
+                                 }),
+            4);
 #endif
 }
 

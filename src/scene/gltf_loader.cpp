@@ -8,6 +8,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <new>
 #include <optional>
 #include <set>
 
@@ -808,6 +809,9 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
                                               length, base_dir)
                 : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), length, base_dir);
   if (!ok) {
+    // tinygltf's JSON parse catches every std::exception into `err`: memory
+    // running out there is not the file's fault (exit 4, not 1).
+    if (err.find("std::bad_alloc") != std::string::npos) throw std::bad_alloc();
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
