@@ -287,6 +287,37 @@ TEST(Paths, MaxMemoryTakesBytesWithSuffixes) {
         << good;
 }
 
+TEST(Paths, ModelMeshesAreChargedBeforeTheyAreMade) {
+  fs::path d = fresh_dir("budget_models");
+  // 16 levels of nodes naming their child twice: 2^16 instances of a mesh
+  // of 1000 triangles (zeros: an accessor without a buffer), 2^26 in all,
+  // under the triangle limit; baked, they would take gigabytes.
+  std::string nodes;
+  for (int i = 0; i < 16; ++i)
+    nodes += "{\"children\": [" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]},";
+  nodes += R"({"mesh": 0})";
+  write(d / "doubling.gltf",
+        R"({"asset": {"version": "2.0"}, "accessors": [{"componentType": 5126,
+        "count": 3000, "type": "VEC3"}], "meshes": [{"primitives": [{"attributes":
+        {"POSITION": 0}}]}], "nodes": [)" +
+            nodes + R"(], "scenes": [{"nodes": [0]}]})");
+  test::CommandResult r = run_cli("render " + (d / "doubling.gltf").string() + kSmall +
+                                  "--max-memory 1G -o " + (d / "out.png").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("doubling.gltf: the meshes of the model's 131071 instances needs 2.7 GiB"),
+            std::string::npos)
+      << r.out;
+
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int i = 0; i < 10000; ++i) obj += "f 1 2 3\n";
+  write(d / "faces.obj", obj);
+  r = run_cli("render " + (d / "faces.obj").string() + kSmall + "--max-memory 100K -o " +
+              (d / "out.png").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("faces.obj: the model's meshes needs 429.7 KiB"), std::string::npos)
+      << r.out;
+}
+
 // The exit status of `body` run in a child whose address space leaves
 // `headroom` bytes beyond what it has mapped: 4 for std::bad_alloc, 1 for
 // an InputError (its message on stderr), 0 for neither.

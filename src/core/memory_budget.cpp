@@ -35,6 +35,12 @@ std::uint64_t mesh_bytes(const Mesh& m) {
          m.colors.size() * sizeof(Rgb) + m.indices.size() * sizeof(uint32_t);
 }
 
+std::uint64_t mesh_bytes_estimate(std::uint64_t vertices, std::uint64_t triangles) {
+  const std::uint64_t a = saturating_product(vertices, 2 * sizeof(Vec3) + sizeof(Vec2));
+  const std::uint64_t b = saturating_product(triangles, 3 * sizeof(uint32_t));
+  return a > kNoMemoryLimit - b ? kNoMemoryLimit : a + b;
+}
+
 void MemoryLedger::charge(std::uint64_t bytes, const std::string& what, const std::string& file,
                           const std::string& where) {
   if (bytes > budget_ || used_ > budget_ - bytes)

@@ -19,6 +19,9 @@ std::uint64_t saturating_product(std::uint64_t a, std::uint64_t b);
 struct Mesh;
 // The bytes of a mesh's arrays.
 std::uint64_t mesh_bytes(const Mesh& mesh);
+// What a mesh will take before it is made: positions, normals and uvs per
+// vertex, three indices per triangle.
+std::uint64_t mesh_bytes_estimate(std::uint64_t vertices, std::uint64_t triangles);
 
 // What a load has charged so far against the budget.
 class MemoryLedger {

@@ -99,6 +99,11 @@ class GltfReader {
       total.add(count(n, 0));
       check_load(total, "nodes[" + std::to_string(n) + "]");
     }
+    // Each instance bakes a mesh of its own: about a vertex per triangle.
+    if (memory_)
+      memory_->charge(mesh_bytes_estimate(total.triangles, total.triangles),
+                      "the meshes of the model's " + std::to_string(total.instances) + " instances",
+                      name_);
     for (int n : roots) visit(n, Mat4::identity(), 0);
     if (out_.parts.empty()) fail("", "the file has no triangles to draw");
     return std::move(out_);

@@ -257,6 +257,10 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name,
   LoadedModel model;
   for (const tinyobj::material_t& m : materials)
     model.materials.push_back(convert(m, reader, path.parent_path(), name));
+  // Each part's vertices are its distinct corners: about one per triangle.
+  if (context.memory)
+    context.memory->charge(mesh_bytes_estimate(fan.triangles.size(), fan.triangles.size()),
+                           "the model's meshes", name);
   build_parts(attrib, positions, fan, name, model);
   return model;
 }

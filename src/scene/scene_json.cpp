@@ -147,12 +147,6 @@ const std::string& file_path_value(JsonObject& o, const std::string& key,
   return value;
 }
 
-// What a mesh takes in memory: positions, normals and uvs per vertex, three
-// indices per triangle (Mesh).
-std::uint64_t mesh_bytes(std::uint64_t vertices, std::uint64_t triangles) {
-  return vertices * (2 * sizeof(Vec3) + sizeof(Vec2)) + triangles * 3 * sizeof(uint32_t);
-}
-
 Material parse_material(JsonObject o, const std::string& name, const fs::path& base_dir) {
   MaterialCoefficients c;
   std::string model = o.string("model", "blinn-phong");
@@ -434,9 +428,6 @@ class SceneParser {
     if (cached == models_.end()) {
       LoadedModel model = find_model_format(path)->load(
           path, path.string(), {limits_.max_triangles - triangles_, files_, &memory_});
-      std::uint64_t bytes = 0;
-      for (const LoadedModel::Part& part : model.parts) bytes += mesh_bytes(part.mesh);
-      memory_.charge(bytes, "the model's meshes", path.string());
       if (models_.empty()) {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
@@ -476,7 +467,7 @@ class SceneParser {
       });
       reserve(o, triangles);
       // A grid of t triangles has about t/2 vertices, a cube 2t: t + 24 holds.
-      std::uint64_t bytes = mesh_bytes(triangles + 24, triangles);
+      std::uint64_t bytes = mesh_bytes_estimate(triangles + 24, triangles);
       memory_.charge(bytes, "the " + *primitive + "'s mesh", file_, o.path());
     }
   }
