@@ -240,6 +240,9 @@ TEST(Paths, AnImageIsChargedToTheBudgetFromItsHeader) {
       << r.out;
   // The default budget is 80% of the address-space limit, where that is the
   // smaller: 2 GiB here.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizers reserve more address space than ulimit -v allows here";
+#endif
   r = test::run_command("ulimit -v 2621440 && " + std::string(ILLUM_BINARY) + " " + render +
                         " 2>&1");
   EXPECT_EQ(r.status, 1) << r.out;
