@@ -2,18 +2,21 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(ILLUM_ASSIMP_MODELS "/usr/share/assimp/models" CACHE PATH "Debian assimp-testmodels")
+set(ILLUM_REALWORLD_MODELS "${PROJECT_SOURCE_DIR}/../shared/realworld/gltf-sample-models"
+    CACHE PATH "The Khronos glTF 2.0 sample models, beside the repository")
 
 # One test program per module; they see the library's internal headers.
 set(ILLUM_TESTS
   test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
-  test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_tangents test_microfacet test_robustness test_thread_pool)
+  test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool)
 foreach(name ${ILLUM_TESTS})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE illum illum_test_warnings GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     ILLUM_ASSIMP_MODELS="${ILLUM_ASSIMP_MODELS}"
+    ILLUM_REALWORLD_MODELS="${ILLUM_REALWORLD_MODELS}"
     ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -369,5 +369,51 @@ TEST(VertexColors, ScaleTheDiffuseColourInEveryShadingModel) {
   }
 }
 
+std::string gltf_error(const fs::path& path) {
+  try {
+    path.extension() == ".glb" ? load_glb(path, path.filename().string())
+                               : load_gltf(path, path.filename().string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Gltf, ARequiredExtensionIllumDoesNotReadIsRefusedByName) {
+  auto requiring = [](const std::string& name, const std::string& extension) {
+    return write_triangle_gltf(name, "",
+                               R"("nodes": [{"mesh": 0}], "extensionsUsed": [")" + extension +
+                                   R"("], "extensionsRequired": ["KHR_texture_transform", ")" +
+                                   extension + R"("])");
+  };
+  EXPECT_EQ(gltf_error(requiring("basisu.gltf", "KHR_texture_basisu")),
+            "basisu.gltf: extensionsRequired[1]: the file requires the extension "
+            "KHR_texture_basisu, which illum does not read (Basis Universal (KTX2) textures are "
+            "not decoded)");
+  EXPECT_EQ(gltf_error(requiring("webp.gltf", "EXT_texture_webp")),
+            "webp.gltf: extensionsRequired[1]: the file requires the extension EXT_texture_webp, "
+            "which illum does not read (WebP textures are not decoded)");
+  EXPECT_EQ(gltf_error(requiring("meshopt.gltf", "EXT_meshopt_compression")),
+            "meshopt.gltf: extensionsRequired[1]: the file requires the extension "
+            "EXT_meshopt_compression, which illum does not read (meshoptimizer-compressed buffers "
+            "are not decoded yet)");
+  EXPECT_EQ(gltf_error(requiring("unknown.gltf", "VENDOR_made_up")),
+            "unknown.gltf: extensionsRequired[1]: the file requires the extension "
+            "VENDOR_made_up, which illum does not read (illum does not implement it)");
+  // Extensions illum reads may be required.
+  EXPECT_EQ(gltf_error(requiring("requires_lights.gltf", "KHR_lights_punctual")), "(no error)");
+}
+
+TEST(Gltf, Version1IsRefusedSayingWhichVersionIsRead) {
+  const fs::path v1 = fs::path(ILLUM_ASSIMP_MODELS) / "glTF";
+  const std::string message = "asset.version: glTF 1.0 is not supported; illum reads glTF 2.0";
+  // asset.version "1.0"; the number 1 (tinygltf refuses it first); binary glTF version 1.
+  EXPECT_EQ(gltf_error(v1 / "BoxTextured-glTF/BoxTextured.gltf"), "BoxTextured.gltf: " + message);
+  EXPECT_EQ(gltf_error(v1 / "CesiumMilkTruck/CesiumMilkTruck.gltf"),
+            "CesiumMilkTruck.gltf: " + message);
+  EXPECT_EQ(gltf_error(v1 / "BoxTextured-glTF-Binary/BoxTextured.glb"),
+            "BoxTextured.glb: " + message);
+}
+
 }  // namespace
 }  // namespace illum

@@ -5,11 +5,13 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <limits>
 #include <optional>
 #include <set>
+#include <string_view>
 
 #include "core/read_file.h"
 #include "illum/error.h"
@@ -71,6 +73,44 @@ struct UvSlots {
   }
 };
 
+// The extensions illum reads, so that a file may require them
+// (extensionsRequired, glTF 2.0, 3.12). KHR_mesh_quantization only widens
+// the component types an attribute may have, which read_floats takes all.
+constexpr std::string_view kImplementedExtensions[] = {
+    "KHR_lights_punctual", "KHR_materials_pbrSpecularGlossiness", "KHR_mesh_quantization",
+    "KHR_texture_transform"};
+
+// Why a required extension cannot be read, for the ones users meet.
+std::string why_not_read(const std::string& extension) {
+  if (extension == "KHR_draco_mesh_compression")
+    return "Draco-compressed meshes are not decoded yet";
+  if (extension == "EXT_meshopt_compression")
+    return "meshoptimizer-compressed buffers are not decoded yet";
+  if (extension == "KHR_texture_basisu") return "Basis Universal (KTX2) textures are not decoded";
+  if (extension == "EXT_texture_webp") return "WebP textures are not decoded";
+  return "illum does not implement it";
+}
+
+// Refuses, naming the file, a glTF other than 2.0 and one that requires an
+// extension illum does not read: both before anything else is read.
+void check_version_and_extensions(const std::string& version,
+                                  const std::vector<std::string>& required,
+                                  const std::string& name) {
+  if (!version.starts_with("2"))
+    throw InputError(
+        name, "asset.version",
+        "glTF " + (version.empty() || version.starts_with("1") ? std::string("1.0") : version) +
+            " is not supported; illum reads glTF 2.0");
+  for (std::size_t i = 0; i < required.size(); ++i) {
+    const std::string& e = required[i];
+    if (std::find(std::begin(kImplementedExtensions), std::end(kImplementedExtensions), e) ==
+        std::end(kImplementedExtensions))
+      throw InputError(name, "extensionsRequired[" + std::to_string(i) + "]",
+                       "the file requires the extension " + e + ", which illum does not read (" +
+                           why_not_read(e) + ")");
+  }
+}
+
 class GltfReader {
  public:
   // `warnings` are tinygltf's: an external image it could not read is one.
@@ -79,10 +119,7 @@ class GltfReader {
       : model_(model), name_(name), max_triangles_(max_triangles), warnings_(std::move(warnings)) {}
 
   LoadedModel read() {
-    if (!model_.asset.version.starts_with("2"))
-      fail("asset.version",
-           "glTF " + (model_.asset.version.empty() ? std::string("1.0") : model_.asset.version) +
-               " is not supported: only glTF 2.0");
+    check_version_and_extensions(model_.asset.version, model_.extensionsRequired, name_);
     for (std::size_t i = 0; i < model_.materials.size(); ++i)
       out_.materials.push_back(material(int(i)));
     std::vector<int> roots = root_nodes();
@@ -769,6 +806,35 @@ std::string_view glb_json_chunk(const std::string& bytes) {
   return std::string_view(bytes).substr(20, length);
 }
 
+// When tinygltf refuses a file, refuses it first with a clearer message if
+// check_version_and_extensions would: a glTF 1.0 file (a binary glTF of
+// version 1, or an asset.version that is a number) or one requiring an
+// extension (Draco's accessors have no buffer view, which tinygltf refuses).
+void explain_refusal(const std::string& bytes, bool binary, const std::string& name) {
+  if (binary && bytes.size() >= 8) {
+    uint32_t version;
+    std::memcpy(&version, bytes.data() + 4, 4);
+    if (version == 1) check_version_and_extensions("1.0", {}, name);
+  }
+  const nlohmann::json doc = nlohmann::json::parse(
+      binary ? glb_json_chunk(bytes) : std::string_view(bytes), nullptr, false);
+  if (!doc.is_object()) return;
+  std::string version = "2.0";  // unknown: tinygltf's message stands
+  auto asset = doc.find("asset");
+  if (asset != doc.end() && asset->is_object() && asset->contains("version")) {
+    const nlohmann::json& v = (*asset)["version"];
+    version = v.is_string() ? v.get<std::string>() : v.dump();
+  } else if (asset == doc.end() && doc.contains("accessors") && doc["accessors"].is_object()) {
+    version = "1.0";  // glTF 1.0 keeps its accessors in an object, 2.0 in an array
+  }
+  std::vector<std::string> required;
+  auto listed = doc.find("extensionsRequired");
+  if (listed != doc.end() && listed->is_array())
+    for (const nlohmann::json& e : *listed)
+      if (e.is_string()) required.push_back(e.get<std::string>());
+  check_version_and_extensions(version, required, name);
+}
+
 LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary,
                  std::size_t max_triangles) {
   std::string bytes = read_regular_file(path, name, kMaxModelFileBytes);
@@ -791,6 +857,7 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
                                               length, base_dir)
                 : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), length, base_dir);
   if (!ok) {
+    explain_refusal(bytes, binary, name);
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
