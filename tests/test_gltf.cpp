@@ -379,6 +379,18 @@ std::string gltf_error(const fs::path& path) {
   return "(no error)";
 }
 
+// write_triangle_gltf's triangle with material 0 given by `material`.
+fs::path write_material_gltf(const std::string& name, const std::string& material,
+                             const std::string& extra = "") {
+  fs::path path = write_triangle_gltf(
+      name, "", R"("nodes": [{"mesh": 0}], "materials": [)" + material + "]" + extra);
+  std::ifstream in(path);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  json.replace(json.find(R"("attributes")"), 0, R"("material": 0, )");
+  std::ofstream(path) << json;
+  return path;
+}
+
 TEST(Gltf, ARequiredExtensionIllumDoesNotReadIsRefusedByName) {
   auto requiring = [](const std::string& name, const std::string& extension) {
     return write_triangle_gltf(name, "",
@@ -413,6 +425,14 @@ TEST(Gltf, Version1IsRefusedSayingWhichVersionIsRead) {
             "CesiumMilkTruck.gltf: " + message);
   EXPECT_EQ(gltf_error(v1 / "BoxTextured-glTF-Binary/BoxTextured.glb"),
             "BoxTextured.glb: " + message);
+}
+
+TEST(Gltf, AMissingImageFileIsNamedAsLookedFor) {
+  fs::path path = write_material_gltf(
+      "missing-image.gltf", R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})",
+      R"(, "images": [{"uri": "no%20such.png"}], "textures": [{"source": 0}])");
+  EXPECT_EQ(gltf_error(path), "missing-image.gltf: materials[0].baseColorTexture: image 0's file " +
+                                  (path.parent_path() / "no such.png").string() + " is missing");
 }
 
 }  // namespace

@@ -42,5 +42,18 @@ TEST(RealWorld, ADracoModelIsRefusedNamingTheExtension) {
                 "are not decoded yet)");
 }
 
+TEST(RealWorld, IncompleteModelsNameTheFileTheyLack) {
+  REQUIRE_MODELS();
+  fs::path lantern = kModels / "Lantern/glTF/Lantern.gltf";
+  EXPECT_EQ(load_error(lantern),
+            lantern.string() + ": materials[0].baseColorTexture: image 0's file " +
+                (lantern.parent_path() / "Lantern_baseColor.png").string() + " is missing");
+  fs::path boombox = kModels / "BoomBox/glTF/BoomBox.gltf";
+  EXPECT_NE(load_error(boombox).find("BoomBox_occlusionRoughnessMetallic.png is missing"),
+            std::string::npos)
+      << load_error(boombox);
+  EXPECT_NE(load_error(kModels / "Sponza/glTF/Sponza.gltf").find("Sponza.bin"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace illum

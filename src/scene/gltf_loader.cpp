@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -114,9 +115,14 @@ void check_version_and_extensions(const std::string& version,
 class GltfReader {
  public:
   // `warnings` are tinygltf's: an external image it could not read is one.
+  // `folder` is the glTF file's, where external images are looked for.
   GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles,
-             std::string warnings)
-      : model_(model), name_(name), max_triangles_(max_triangles), warnings_(std::move(warnings)) {}
+             std::string warnings, std::filesystem::path folder)
+      : model_(model),
+        name_(name),
+        max_triangles_(max_triangles),
+        warnings_(std::move(warnings)),
+        folder_(std::move(folder)) {}
 
   LoadedModel read() {
     check_version_and_extensions(model_.asset.version, model_.extensionsRequired, name_);
@@ -522,11 +528,36 @@ class GltfReader {
       bytes = data.data() + view.byteOffset;
       size = view.byteLength;
     }
-    if (size == 0)
-      fail(where, "image " + std::to_string(source) + " has no data" + read_error(image));
+    if (size == 0) fail(where, no_data(source, image));
     auto t = load_texture_from_memory(bytes, size, image_name, srgb);
     images_.emplace(key, t);
     return t;
+  }
+
+  // Why an image has no bytes: its file missing (named as looked for, in
+  // the glTF file's folder), unreadable, or empty.
+  std::string no_data(int source, const tinygltf::Image& image) const {
+    std::string reason = read_error(image);
+    if (reason.empty() && !image.uri.empty() && !image.uri.starts_with("data:"))
+      return "image " + std::to_string(source) + "'s file " +
+             (folder_ / percent_decoded(image.uri)).string() + " is missing";
+    return "image " + std::to_string(source) + " has no data" + reason;
+  }
+
+  // A URI's %XX escapes decoded (RFC 3986, 2.1), as tinygltf does before
+  // looking for the file.
+  static std::string percent_decoded(const std::string& uri) {
+    std::string out;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+      if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uint8_t(uri[i + 1])) &&
+          std::isxdigit(uint8_t(uri[i + 2]))) {
+        out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      } else {
+        out += uri[i];
+      }
+    }
+    return out;
   }
 
   // Why tinygltf could not read an image's file, as ": reason", or "".
@@ -767,6 +798,7 @@ class GltfReader {
   std::string name_;
   std::size_t max_triangles_;
   std::string warnings_;
+  std::filesystem::path folder_;
   std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
@@ -862,7 +894,7 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
-  return GltfReader(model, name, max_triangles, warn).read();
+  return GltfReader(model, name, max_triangles, warn, path.parent_path()).read();
 }
 
 }  // namespace
