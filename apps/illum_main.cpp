@@ -35,7 +35,10 @@ struct RenderCommand {
 // A scene file, or a model file placed in a scene of its own.
 Scene load_input(const std::string& path, const LoadLimits& limits) {
   if (path.empty()) return demo_scene();
-  return load_scene_or_model(path, limits);
+  Scene scene = load_scene_or_model(path, limits);
+  for (const std::string& w : scene.warnings)
+    std::fprintf(stderr, "illum: warning: %s\n", w.c_str());
+  return scene;
 }
 
 struct BenchCommand {

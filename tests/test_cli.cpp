@@ -77,6 +77,19 @@ TEST(Cli, RendersAModelFileDirectly) {
   EXPECT_EQ(illum::read_png(out).width, 64);
 }
 
+TEST(Cli, AnObjWhoseMaterialLibraryIsMissingRendersWithOneWarning) {
+  // As Blender and three.js do: the geometry, the default material, one line.
+  fs::path out = dir() / "no_mtl.png";
+  fs::remove(out);
+  const std::string obj = "/usr/share/assimp/models/OBJ/cube_mtllib_after_g.obj";
+  Result r = run("render " + obj + " --width 64 --height 48 -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out, "illum: warning: " + obj +
+                       ": material library 'cube_mtllib_after_g.mat' not found next to the OBJ; "
+                       "drawn with the default material\n");
+  EXPECT_EQ(illum::read_png(out).width, 64);
+}
+
 TEST(Cli, BadSceneGivesOneMessageExitOneAndKeepsTheOldOutput) {
   fs::path scene = write("typo.json", R"({"objects": [{"primitive": "sphere", "materail": "x"}]})");
   fs::path out = dir() / "kept.png";

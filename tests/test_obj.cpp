@@ -119,9 +119,6 @@ TEST(Obj, BrokenFilesAreErrorsNamingTheFile) {
   std::string malformed = load_error(model("invalid/malformed.obj"));
   EXPECT_EQ(malformed.rfind("malformed.obj: ", 0), 0u) << malformed;
   EXPECT_NE(malformed.find("line 28"), std::string::npos) << malformed;
-  EXPECT_EQ(load_error(model("OBJ/cube_mtllib_after_g.obj")),
-            "cube_mtllib_after_g.obj: material library 'cube_mtllib_after_g.mat' not found next to "
-            "the OBJ");
   EXPECT_EQ(load_error(write("range.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n")),
             "range.obj: face 1: vertex index out of range");
   EXPECT_EQ(load_error(write("nan.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n")),
@@ -140,4 +137,15 @@ TEST(Obj, SceneObjectUsesTheFileOrTheOverrideMaterial) {
                               "objects": [{"mesh": "cube_usemtl.obj", "material": "red"}]})",
                            "s.json", dir);
   for (const Instance& i : over.instances) EXPECT_EQ(over.materials[i.material].name, "red");
+}
+
+TEST(Obj, AMissingMaterialLibraryLoadsWithTheDefaultMaterialAndAWarning) {
+  LoadedModel m = load_obj(model("OBJ/cube_mtllib_after_g.obj"), "cube_mtllib_after_g.obj");
+  ASSERT_FALSE(m.parts.empty());
+  for (const auto& part : m.parts) EXPECT_EQ(part.material, -1);  // the default material
+  EXPECT_EQ(triangles(m), 12u);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0],
+            "cube_mtllib_after_g.obj: material library 'cube_mtllib_after_g.mat' not found next "
+            "to the OBJ; drawn with the default material");
 }

@@ -115,6 +115,10 @@ struct Scene {
   std::optional<std::vector<Light>> lights;  // none: the spec's default light
   std::vector<Material> materials;           // [0] is the default material
   std::vector<Instance> instances;           // in file order: depth ties go to the first
+  // What loading read past rather than refused (an OBJ whose MTL file is
+  // missing draws with the default material), one line each naming the
+  // file, for the caller to show.
+  std::vector<std::string> warnings;
 
   // Bounding box of all instances in world space; empty when lo > hi.
   struct Bounds {

@@ -25,6 +25,9 @@ struct LoadedModel {
   // KHR_lights_punctual lights, used when the file is rendered on its own.
   std::optional<Camera> camera;
   std::vector<Light> lights;
+  // What was read past rather than refused (an OBJ's missing MTL), one line
+  // each naming the file.
+  std::vector<std::string> warnings;
 };
 
 // Throws InputError naming `display_name` for anything malformed, and for

@@ -32,7 +32,8 @@ class MtlReader : public tinyobj::MaterialReader {
                   std::string* err) override {
     std::filesystem::path path = folder_ / mtl_name;
     if (!path_exists(path)) {
-      error_ = "material library '" + mtl_name + "' not found next to the OBJ";
+      // As Blender and three.js do: the geometry with the default material.
+      missing_.push_back(mtl_name);
       return false;
     }
     std::string text;
@@ -49,6 +50,14 @@ class MtlReader : public tinyobj::MaterialReader {
   }
 
   const std::string& error() const { return error_; }
+  // The one warning line for the libraries that were not found, or "".
+  std::string missing_warning() const {
+    if (missing_.empty()) return "";
+    std::string names;
+    for (const std::string& m : missing_) names += (names.empty() ? "'" : ", '") + m + "'";
+    return "material librar" + std::string(missing_.size() == 1 ? "y " : "ies ") + names +
+           " not found next to the OBJ; drawn with the default material";
+  }
   bool states_ambient(const std::string& material) const { return with_ka_.count(material) > 0; }
 
  private:
@@ -73,6 +82,7 @@ class MtlReader : public tinyobj::MaterialReader {
   std::filesystem::path folder_;
   std::string obj_name_;
   std::string error_;
+  std::vector<std::string> missing_;
   std::set<std::string> with_ka_;
 };
 
@@ -244,6 +254,8 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name,
   for (const tinyobj::material_t& m : materials)
     model.materials.push_back(convert(m, reader, path.parent_path(), name));
   build_parts(attrib, positions, fan, name, model);
+  std::string missing = reader.missing_warning();
+  if (!missing.empty()) model.warnings.push_back(InputError(name, "", missing).what());
   return model;
 }
 

@@ -398,6 +398,7 @@ class SceneParser {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
       }
+      scene_.warnings.insert(scene_.warnings.end(), model.warnings.begin(), model.warnings.end());
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
       for (Material& m : model.materials) {
