@@ -3,6 +3,7 @@
 // assimp-testmodels and on small files written here.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -433,6 +434,42 @@ TEST(Gltf, AMissingImageFileIsNamedAsLookedFor) {
       R"(, "images": [{"uri": "no%20such.png"}], "textures": [{"source": 0}])");
   EXPECT_EQ(gltf_error(path), "missing-image.gltf: materials[0].baseColorTexture: image 0's file " +
                                   (path.parent_path() / "no such.png").string() + " is missing");
+}
+
+TEST(Gltf, SparseValuesReplaceElementsOfAnAccessorWithoutABufferView) {
+  // POSITION has no buffer view (zeros, glTF 2.0 3.6.2.4) but three sparse
+  // values: the triangle (0,0,0) (1,0,0) (0,1,0) in bytes 0-36, replacing
+  // elements 0, 1, 2 (uint16, bytes 36-42).
+  std::vector<float> data = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  data.push_back(std::bit_cast<float>(uint32_t(0) | uint32_t(1) << 16));
+  data.push_back(std::bit_cast<float>(uint32_t(2)));
+  auto write = [&](int sparse_count) {
+    fs::path path = test::output_dir() / "gltf" / "sparse.gltf";
+    fs::create_directories(path.parent_path());
+    std::ofstream(path) << R"({"asset": {"version": "2.0"},
+      "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
+                               base64(data) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+      "accessors": [{"componentType": 5126, "count": 3, "type": "VEC3",
+                     "sparse": {"count": )" +
+                               std::to_string(sparse_count) +
+                               R"(, "indices": {"bufferView": 1, "componentType": 5123},
+                                "values": {"bufferView": 0}}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+    return path;
+  };
+  LoadedModel model = load_gltf(write(3), "sparse.gltf");
+  ASSERT_EQ(model.parts.size(), 1u);
+  const Mesh& mesh = model.parts[0].mesh;
+  ASSERT_EQ(mesh.positions.size(), 3u);
+  test::expect_near(mesh.positions[1], {1, 0, 0});
+  test::expect_near(mesh.positions[2], {0, 1, 0});
+  // More sparse values than elements is an error at its path.
+  EXPECT_EQ(gltf_error(write(4)),
+            "sparse.gltf: meshes[0].primitives[0].attributes.POSITION.sparse.count: exceeds the "
+            "accessor's count");
 }
 
 }  // namespace

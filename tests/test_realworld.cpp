@@ -4,10 +4,12 @@
 // written to the test output folder, to be looked at beside the screenshots.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
 #include "illum/error.h"
+#include "illum/image.h"
 #include "illum/scene_loader.h"
 #include "scene/gltf_loader.h"
 #include "test_support.h"
@@ -32,6 +34,39 @@ std::string load_error(const fs::path& path) {
   return "(no error)";
 }
 
+// The model rendered as `illum render MODEL` would, at a small size, written
+// out as NAME.png to be looked at.
+LinearImage render_model(const fs::path& path, const std::string& name, int width = 320,
+                         int height = 240) {
+  Scene scene = load_scene_or_model(path);
+  RenderOptions options;
+  options.width = width;
+  options.height = height;
+  LinearImage image = test::render(scene, 2, options);
+  fs::create_directories(test::output_dir() / "realworld");
+  write_png(test::output_dir() / "realworld" / (name + ".png"), encode(image, Encoding::srgb));
+  return image;
+}
+
+float luminance(Rgb c) {
+  return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
+}
+
+// The box of the pixels brighter than the background (black).
+struct PixelBox {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+PixelBox lit_box(const LinearImage& image) {
+  PixelBox b;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      if (luminance(image.at(x, y)) > 1e-3f) {
+        b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x);
+        b.y0 = std::min(b.y0, y), b.y1 = std::max(b.y1, y);
+      }
+  return b;
+}
+
 TEST(RealWorld, ADracoModelIsRefusedNamingTheExtension) {
   REQUIRE_MODELS();
   fs::path draco = kModels / "2CylinderEngine/glTF-Draco/2CylinderEngine.gltf";
@@ -53,6 +88,24 @@ TEST(RealWorld, IncompleteModelsNameTheFileTheyLack) {
             std::string::npos)
       << load_error(boombox);
   EXPECT_NE(load_error(kModels / "Sponza/glTF/Sponza.gltf").find("Sponza.bin"), std::string::npos);
+}
+
+TEST(RealWorld, SparseAccessorsRaiseThePeaks) {
+  REQUIRE_MODELS();
+  fs::path path = kModels / "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf";
+  // Base positions: a 6 x 1 strip; the sparse values move vertices 8, 10
+  // and 12 to (1, 2), (3, 3) and (5, 4).
+  LoadedModel model = load_gltf(path, "sparse");
+  float top = 0;
+  for (const auto& part : model.parts)
+    for (Vec3 p : part.mesh.positions) top = std::max(top, p.y);
+  EXPECT_FLOAT_EQ(top, 4);
+  // Rendered, the strip is two thirds as tall as it is wide, not one sixth.
+  PixelBox box = lit_box(render_model(path, "SimpleSparseAccessor"));
+  ASSERT_GT(box.x1, box.x0);
+  float aspect = float(box.y1 - box.y0 + 1) / float(box.x1 - box.x0 + 1);
+  EXPECT_GT(aspect, 0.5f) << "the peaks are missing";
+  EXPECT_LT(aspect, 0.8f);
 }
 
 }  // namespace

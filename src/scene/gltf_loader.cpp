@@ -265,7 +265,8 @@ class GltfReader {
   }
 
   // The accessor's elements as floats, `components` per element (glTF 2.0,
-  // 3.6.2: normalized integers map to [0, 1] or [-1, 1]).
+  // 3.6.2: normalized integers map to [0, 1] or [-1, 1]), with its sparse
+  // substitutions applied (3.6.2.3).
   std::vector<float> read_floats(int accessor, int components, const std::string& where) const {
     if (accessor < 0 || accessor >= int(model_.accessors.size())) fail(where, "no such accessor");
     const tinygltf::Accessor& a = model_.accessors[std::size_t(accessor)];
@@ -282,9 +283,18 @@ class GltfReader {
     else if (a.count > kMaxBufferlessElements)
       fail(where, "count " + std::to_string(a.count) + " without a buffer view is too large");
     std::vector<float> out(a.count * std::size_t(components), 0.0f);
-    if (a.bufferView < 0) return out;  // all zeros (glTF 2.0, 3.6.2.4); sparse is not read
+    // Without a buffer view, all zeros (glTF 2.0, 3.6.2.4) but for the sparse ones.
+    if (a.bufferView >= 0) read_elements(a, base, stride, a.count, components, where, out.data());
+    if (a.sparse.isSparse) apply_sparse(a, components, where + ".sparse", out);
+    return out;
+  }
+
+  // `count` elements from `base`, `stride` bytes apart, into `out`.
+  void read_elements(const tinygltf::Accessor& a, const uint8_t* base, std::size_t stride,
+                     std::size_t count, int components, const std::string& where,
+                     float* out) const {
     int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-    for (std::size_t e = 0; e < a.count; ++e)
+    for (std::size_t e = 0; e < count; ++e)
       for (int c = 0; c < components; ++c) {
         const uint8_t* p = base + e * stride + std::size_t(c * size);
         float v = 0;
@@ -316,7 +326,57 @@ class GltfReader {
         if (!std::isfinite(v)) fail(where, "element " + std::to_string(e) + " is not finite");
         out[e * std::size_t(components) + std::size_t(c)] = v;
       }
-    return out;
+  }
+
+  // glTF 2.0, 3.6.2.3: `count` indices (unsigned, increasing) and as many
+  // values, tightly packed in the accessor's own type, replace the elements
+  // at those indices.
+  void apply_sparse(const tinygltf::Accessor& a, int components, const std::string& where,
+                    std::vector<float>& out) const {
+    if (a.sparse.count < 1) fail(where + ".count", "must be at least 1");
+    const std::size_t count = std::size_t(a.sparse.count);
+    if (count > a.count) fail(where + ".count", "exceeds the accessor's count");
+    const int index_type = a.sparse.indices.componentType;
+    std::size_t index_size = index_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                             : index_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                             : index_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                                    : 0;
+    if (index_size == 0)
+      fail(where + ".indices.componentType", "must be an unsigned byte, short or int");
+    const std::size_t element_size =
+        std::size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType)) * components);
+    const uint8_t* indices = view_bytes(a.sparse.indices.bufferView, a.sparse.indices.byteOffset,
+                                        count, index_size, where + ".indices");
+    const uint8_t* values = view_bytes(a.sparse.values.bufferView, a.sparse.values.byteOffset,
+                                       count, element_size, where + ".values");
+    std::vector<float> replaced(count * std::size_t(components));
+    read_elements(a, values, element_size, count, components, where + ".values", replaced.data());
+    for (std::size_t k = 0; k < count; ++k) {
+      uint32_t i = 0;
+      std::memcpy(&i, indices + k * index_size, index_size);  // little-endian (glTF 2.0, 3.6.2.1)
+      if (i >= a.count)
+        fail(where + ".indices", "index " + std::to_string(i) + " is past the accessor's count");
+      std::copy_n(&replaced[k * std::size_t(components)], components,
+                  &out[std::size_t(i) * std::size_t(components)]);
+    }
+  }
+
+  // The address of `count` packed elements of `size` bytes at `offset` in a
+  // buffer view, checked to lie within the view and its buffer.
+  const uint8_t* view_bytes(int view_index, long long offset, std::size_t count, std::size_t size,
+                            const std::string& where) const {
+    if (view_index < 0 || view_index >= int(model_.bufferViews.size()))
+      fail(where + ".bufferView", "no such buffer view");
+    const tinygltf::BufferView& view = model_.bufferViews[std::size_t(view_index)];
+    if (view.buffer < 0 || view.buffer >= int(model_.buffers.size()))
+      fail(where + ".bufferView", "no such buffer");
+    const std::vector<unsigned char>& data = model_.buffers[std::size_t(view.buffer)].data;
+    // In this order, so that no sum or product of declared sizes can wrap.
+    if (offset < 0 || view.byteOffset > data.size() ||
+        view.byteLength > data.size() - view.byteOffset || std::size_t(offset) > view.byteLength ||
+        count > (view.byteLength - std::size_t(offset)) / std::max<std::size_t>(size, 1))
+      fail(where, "reaches past the end of its buffer view");
+    return data.data() + view.byteOffset + std::size_t(offset);
   }
 
   std::vector<uint32_t> read_indices(int accessor, const std::string& where) const {
@@ -324,6 +384,7 @@ class GltfReader {
     const tinygltf::Accessor& a = model_.accessors[std::size_t(accessor)];
     if (a.type != TINYGLTF_TYPE_SCALAR || a.bufferView < 0)
       fail(where, "indices must be scalars in a buffer");
+    if (a.sparse.isSparse) fail(where + ".sparse", "sparse indices are not read");
     const uint8_t* base;
     std::size_t stride;
     locate(a, where, base, stride);
