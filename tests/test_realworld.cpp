@@ -67,6 +67,15 @@ PixelBox lit_box(const LinearImage& image) {
   return b;
 }
 
+// The mean luminance of the pixels in columns [x0, x1): a dark object
+// lowers it however many of its pixels are lit.
+float mean_luminance(const LinearImage& image, int x0, int x1) {
+  double sum = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = x0; x < x1; ++x) sum += luminance(image.at(x, y));
+  return float(sum / (double(x1 - x0) * image.height));
+}
+
 TEST(RealWorld, ADracoModelIsRefusedNamingTheExtension) {
   REQUIRE_MODELS();
   fs::path draco = kModels / "2CylinderEngine/glTF-Draco/2CylinderEngine.gltf";
@@ -106,6 +115,20 @@ TEST(RealWorld, SparseAccessorsRaiseThePeaks) {
   float aspect = float(box.y1 - box.y0 + 1) / float(box.x1 - box.x0 + 1);
   EXPECT_GT(aspect, 0.5f) << "the peaks are missing";
   EXPECT_LT(aspect, 0.8f);
+}
+
+TEST(RealWorld, TheSpecularGlossinessBottleIsAsBrightAsItsMetalRoughTwin) {
+  REQUIRE_MODELS();
+  // Two water bottles side by side, metal-rough at x = -0.08 (left, seen
+  // down -z) and specular-glossiness at +0.08 (right): the model's README
+  // says they must look almost exactly the same.
+  LinearImage image =
+      render_model(kModels / "SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf",
+                   "SpecGlossVsMetalRough", 480, 360);
+  float metal_rough = mean_luminance(image, 0, image.width / 2);
+  float spec_gloss = mean_luminance(image, image.width / 2, image.width);
+  ASSERT_GT(metal_rough, 0.005f);
+  EXPECT_NEAR(spec_gloss / metal_rough, 1, 0.2) << spec_gloss << " vs " << metal_rough;
 }
 
 }  // namespace

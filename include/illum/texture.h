@@ -151,6 +151,12 @@ std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* byt
                                                         std::size_t size, const std::string& name,
                                                         bool srgb);
 
+// An image's alpha channel (linear, in r, g and b of each texel) as a data
+// map, or nullptr when the image has no alpha channel (the glossiness of a
+// glTF specularGlossinessTexture). `name` is for messages.
+std::shared_ptr<const Texture> load_alpha_from_memory(const unsigned char* bytes, std::size_t size,
+                                                      const std::string& name);
+
 // The largest texture side accepted, checked before decoding.
 inline constexpr int kMaxTextureSide = 16384;
 

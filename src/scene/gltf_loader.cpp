@@ -112,6 +112,45 @@ void check_version_and_extensions(const std::string& version,
   }
 }
 
+// KHR_materials_pbrSpecularGlossiness's parameters at a point.
+struct SpecularGlossiness {
+  Rgb diffuse, specular;
+  float glossiness;
+};
+
+// Cook-Torrance's parameters from specular-glossiness ones, by the conversion
+// in Khronos's glTF-Sample-Viewer and gltf-pipeline: roughness = 1 -
+// glossiness; metallic solved from the perceived brightness of the diffuse
+// and specular colours (with dielectric F0 = 0.04); base colour blended from
+// both.
+struct MetalRough {
+  Rgb base;
+  float metallic, roughness;
+
+  static MetalRough from_specular_glossiness(Rgb diffuse, Rgb specular, float glossiness) {
+    auto brightness = [](Rgb v) {
+      return std::sqrt(0.299f * v.x * v.x + 0.587f * v.y * v.y + 0.114f * v.z * v.z);
+    };
+    constexpr float kDielectric = 0.04f;
+    float max_specular = std::max({specular.x, specular.y, specular.z});
+    float d = brightness(diffuse), s = brightness(specular);
+    float metallic = 0;
+    if (s >= kDielectric) {
+      float a = kDielectric;
+      float b = d * (1 - max_specular) / (1 - kDielectric) + s - 2 * kDielectric;
+      float c = kDielectric - s;
+      metallic =
+          std::clamp((-b + std::sqrt(std::max(b * b - 4 * a * c, 0.0f))) / (2 * a), 0.0f, 1.0f);
+    }
+    Rgb from_diffuse =
+        diffuse * ((1 - max_specular) / (1 - kDielectric) / std::max(1 - metallic, 1e-4f));
+    Rgb from_specular = (specular - Rgb{1, 1, 1} * (kDielectric * (1 - metallic))) *
+                        (1 / std::max(metallic, 1e-4f));
+    return {clamp01(lerp(from_diffuse, from_specular, metallic * metallic)), metallic,
+            std::clamp(1 - glossiness, 0.0f, 1.0f)};
+  }
+};
+
 class GltfReader {
  public:
   // `warnings` are tinygltf's: an external image it could not read is one.
@@ -574,8 +613,28 @@ class GltfReader {
     auto key = std::make_pair(source, srgb);
     auto cached = images_.find(key);
     if (cached != images_.end()) return cached->second;
-    const tinygltf::Image& image = model_.images[std::size_t(source)];
     std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
+    auto [bytes, size] = image_bytes(source, where);
+    auto t = load_texture_from_memory(bytes, size, image_name, srgb);
+    images_.emplace(key, t);
+    return t;
+  }
+
+  // The alpha channel of an image (load_alpha_from_memory), or nullptr.
+  std::shared_ptr<const Texture> alpha_image(int source, const std::string& where) {
+    if (source < 0 || source >= int(model_.images.size())) fail(where, "texture has no image");
+    auto cached = alphas_.find(source);
+    if (cached != alphas_.end()) return cached->second;
+    std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
+    auto [bytes, size] = image_bytes(source, where);
+    auto t = load_alpha_from_memory(bytes, size, image_name);
+    alphas_.emplace(source, t);
+    return t;
+  }
+
+  // An image's encoded bytes: from its file or data URI, or its buffer view.
+  std::pair<const unsigned char*, std::size_t> image_bytes(int source, const std::string& where) {
+    const tinygltf::Image& image = model_.images[std::size_t(source)];
     const unsigned char* bytes = image.image.data();
     std::size_t size = image.image.size();
     if (image.bufferView >= 0) {
@@ -590,9 +649,7 @@ class GltfReader {
       size = view.byteLength;
     }
     if (size == 0) fail(where, no_data(source, image));
-    auto t = load_texture_from_memory(bytes, size, image_name, srgb);
-    images_.emplace(key, t);
-    return t;
+    return {bytes, size};
   }
 
   // Why an image has no bytes: its file missing (named as looked for, in
@@ -740,55 +797,93 @@ class GltfReader {
     return out;
   }
 
-  // KHR_materials_pbrSpecularGlossiness as metallic-roughness, by the
-  // conversion in Khronos's glTF-Sample-Viewer and gltf-pipeline: roughness
-  // = 1 - glossiness; metallic solved from the perceived brightness of the
-  // diffuse and specular colours (with dielectric F0 = 0.04); base colour
-  // blended from both. The diffuse texture is the colour map;
-  // specularGlossinessTexture is not read (documented).
+  // Component `i` of the number array `key` of an extension, or `fallback`.
+  static double number_at(const tinygltf::Value& e, const char* key, int i, double fallback) {
+    if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() <= std::size_t(i))
+      return fallback;
+    const tinygltf::Value& v = e.Get(key).Get(i);
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+  }
+
+  // A texture reference inside an extension's object (which tinygltf leaves
+  // as JSON), or none.
+  static std::optional<tinygltf::TextureInfo> texture_info(const tinygltf::Value& e,
+                                                           const char* key) {
+    if (!e.Has(key) || !e.Get(key).Has("index")) return std::nullopt;
+    tinygltf::TextureInfo info;
+    const tinygltf::Value& t = e.Get(key);
+    info.index = t.Get("index").GetNumberAsInt();
+    if (t.Has("texCoord")) info.texCoord = t.Get("texCoord").GetNumberAsInt();
+    return info;
+  }
+
+  // KHR_materials_pbrSpecularGlossiness as metallic-roughness (see
+  // MetalRough::from_specular_glossiness). The diffuse texture is the colour
+  // map; with a specularGlossinessTexture, both maps are converted texel by
+  // texel (bake_specular_glossiness).
   void specular_glossiness(const tinygltf::Value& e, const std::string& where, Rgb& base,
                            MaterialCoefficients& c, Material& out, UvSlots& uv_slots) {
-    auto colour = [&](const char* key, Rgb fallback) {
-      if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() < 3) return fallback;
-      const tinygltf::Value& v = e.Get(key);
-      return Rgb{float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()),
-                 float(v.Get(2).GetNumberAsDouble())};
+    auto colour = [&](const char* key) {
+      return Rgb{float(number_at(e, key, 0, 1)), float(number_at(e, key, 1, 1)),
+                 float(number_at(e, key, 2, 1))};
     };
-    Rgb diffuse = colour("diffuseFactor", {1, 1, 1});
-    Rgb specular = colour("specularFactor", {1, 1, 1});
+    Rgb diffuse = colour("diffuseFactor");
+    Rgb specular = colour("specularFactor");
     float glossiness =
         e.Has("glossinessFactor") ? float(e.Get("glossinessFactor").GetNumberAsDouble()) : 1.0f;
     if (!is_finite(diffuse) || !is_finite(specular) || !std::isfinite(glossiness))
       fail(where, "factors must be finite");
-    auto brightness = [](Rgb v) {
-      return std::sqrt(0.299f * v.x * v.x + 0.587f * v.y * v.y + 0.114f * v.z * v.z);
-    };
-    constexpr float kDielectric = 0.04f;
-    float max_specular = std::max({specular.x, specular.y, specular.z});
-    float d = brightness(diffuse), s = brightness(specular);
-    float metallic = 0;
-    if (s >= kDielectric) {
-      float a = kDielectric;
-      float b = d * (1 - max_specular) / (1 - kDielectric) + s - 2 * kDielectric;
-      float cc = kDielectric - s;
-      metallic =
-          std::clamp((-b + std::sqrt(std::max(b * b - 4 * a * cc, 0.0f))) / (2 * a), 0.0f, 1.0f);
-    }
-    Rgb from_diffuse =
-        diffuse * ((1 - max_specular) / (1 - kDielectric) / std::max(1 - metallic, 1e-4f));
-    Rgb from_specular = (specular - Rgb{1, 1, 1} * (kDielectric * (1 - metallic))) *
-                        (1 / std::max(metallic, 1e-4f));
-    base = clamp01(lerp(from_diffuse, from_specular, metallic * metallic));
-    c.metallic = metallic;
-    c.roughness = std::clamp(1 - glossiness, 0.0f, 1.0f);
     out.metallic_roughness = {};
-    if (e.Has("diffuseTexture") && e.Get("diffuseTexture").Has("index")) {
-      tinygltf::TextureInfo info;
-      const tinygltf::Value& t = e.Get("diffuseTexture");
-      info.index = t.Get("index").GetNumberAsInt();
-      if (t.Has("texCoord")) info.texCoord = t.Get("texCoord").GetNumberAsInt();
-      out.texture = texture_map(info, true, where + ".diffuseTexture", uv_slots);
+    out.texture = {};
+    if (auto info = texture_info(e, "diffuseTexture"))
+      out.texture = texture_map(*info, true, where + ".diffuseTexture", uv_slots);
+    if (auto info = texture_info(e, "specularGlossinessTexture")) {
+      bake_specular_glossiness(*info, where + ".specularGlossinessTexture",
+                               {diffuse, specular, glossiness}, out, uv_slots);
+      base = {1, 1, 1};  // the maps hold the values
+      c.metallic = c.roughness = 1;
+      return;
     }
+    MetalRough mr = MetalRough::from_specular_glossiness(diffuse, specular, glossiness);
+    base = mr.base;
+    c.metallic = mr.metallic;
+    c.roughness = mr.roughness;
+  }
+
+  // specularGlossinessTexture (RGB the specular colour, sRGB; A the
+  // glossiness, linear: the extension's README) times its factors, and the
+  // diffuse colour map times diffuseFactor sampled at each of its texel
+  // centres, converted per texel into a base-colour map and a
+  // metallic-roughness map (green roughness, blue metallic) on the
+  // specular-glossiness texture's coordinates.
+  void bake_specular_glossiness(const tinygltf::TextureInfo& info, const std::string& where,
+                                const SpecularGlossiness& factors, Material& out,
+                                UvSlots& uv_slots) {
+    TextureMap sg = texture_map(info, true, where, uv_slots);
+    const TextureMap& diffuse = out.texture;
+    if (diffuse && (diffuse.uv_set != sg.uv_set || !(diffuse.transform == sg.transform)))
+      fail(where, "must read the diffuseTexture's texture coordinates");
+    std::shared_ptr<const Texture> gloss =
+        alpha_image(model_.textures[std::size_t(info.index)].source, where);
+    const int w = sg.image->width(), h = sg.image->height();
+    std::vector<Rgb> base(std::size_t(w) * std::size_t(h)), mr(base.size());
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        // Texel (i, j), row j from the top, at illum's uv (v up the image).
+        const Vec2 uv{(float(i) + 0.5f) / float(w), 1 - (float(j) + 0.5f) / float(h)};
+        Rgb d = factors.diffuse;
+        if (diffuse) d = d * diffuse.image->sample(uv, 0, diffuse.sampler);
+        const Rgb s = factors.specular * sg.image->at(0, i, j);
+        const float g = factors.glossiness * (gloss ? gloss->at(0, i, j).x : 1.0f);
+        const MetalRough t = MetalRough::from_specular_glossiness(d, s, g);
+        const std::size_t k = std::size_t(j) * std::size_t(w) + std::size_t(i);
+        base[k] = t.base;
+        mr[k] = {0, t.roughness, t.metallic};
+      }
+    out.texture = sg;
+    out.texture.image = std::make_shared<const Texture>(w, h, std::move(base));
+    out.metallic_roughness = sg;
+    out.metallic_roughness.image = std::make_shared<const Texture>(w, h, std::move(mr));
   }
 
   // glTF 2.0, 3.10: the first perspective camera, looking down the node's -z
@@ -864,7 +959,8 @@ class GltfReader {
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
-  std::vector<UvSlots> uv_slots_;  // per material
+  std::map<int, std::shared_ptr<const Texture>> alphas_;  // nullptr: no alpha channel
+  std::vector<UvSlots> uv_slots_;                         // per material
 };
 
 // tinygltf's own file callbacks open with fopen, which waits forever on a

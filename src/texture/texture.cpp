@@ -344,7 +344,39 @@ std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
   return std::make_shared<const Texture>(w, h, std::move(texels));
 }
 
+// The image's alpha channel as a data map (alpha in r, g and b), or nullptr
+// when it has none.
+std::shared_ptr<const Texture> decode_alpha(const ImageSource& src) {
+  const std::string& name = src.name;
+  int w = 0, h = 0, channels = 0;
+  if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
+  if (!src.info(w, h, channels))
+    throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+  const bool has_alpha = channels == 2 || channels == 4;
+  if (!has_alpha) return nullptr;
+  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
+    throw InputError(name, "",
+                     "image of " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
+  // 8 bits per channel: a 16-bit image's alpha is rounded to 1/255.
+  stbi_uc* data = stbi_load_from_memory(src.bytes, int(src.size), &w, &h, &channels, 4);
+  if (!data) throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
+  const std::size_t count = std::size_t(w) * std::size_t(h);
+  std::vector<Rgb> texels(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const float a = float(data[4 * i + 3]) / 255.0f;
+    texels[i] = {a, a, a};
+  }
+  stbi_image_free(data);
+  return std::make_shared<const Texture>(w, h, std::move(texels));
+}
+
 }  // namespace
+
+std::shared_ptr<const Texture> load_alpha_from_memory(const unsigned char* bytes, std::size_t size,
+                                                      const std::string& name) {
+  return decode_alpha(ImageSource{name, bytes, size});
+}
 
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
   const std::string name = path.string();
