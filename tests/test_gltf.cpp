@@ -472,5 +472,27 @@ TEST(Gltf, SparseValuesReplaceElementsOfAnAccessorWithoutABufferView) {
             "accessor's count");
 }
 
+TEST(Gltf, EmissionAndAlphaArriveInTheMaterial) {
+  fs::path path = write_material_gltf("emissive.gltf", R"({
+      "emissiveFactor": [0.5, 0.25, 1],
+      "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 4}},
+      "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.3]},
+      "alphaMode": "MASK", "alphaCutoff": 0.125})");
+  LoadedModel model = load_gltf(path, "emissive.gltf");
+  const Material& m = model.materials.at(0);
+  test::expect_near(m.emission, {2, 1, 4});
+  EXPECT_FLOAT_EQ(m.opacity, 0.3f);
+  EXPECT_EQ(m.alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.125f);
+  // Defaults: opaque, cutoff 0.5, no emission.
+  LoadedModel plain = load_gltf(write_material_gltf("plain.gltf", "{}"), "plain.gltf");
+  EXPECT_EQ(plain.materials.at(0).alpha_mode, AlphaMode::opaque);
+  EXPECT_FLOAT_EQ(plain.materials.at(0).alpha_cutoff, 0.5f);
+  EXPECT_FLOAT_EQ(plain.materials.at(0).opacity, 1);
+  test::expect_near(plain.materials.at(0).emission, {0, 0, 0});
+  EXPECT_EQ(gltf_error(write_material_gltf("clear.gltf", R"({"alphaMode": "CLEAR"})")),
+            "clear.gltf: materials[0].alphaMode: must be \"OPAQUE\", \"MASK\" or \"BLEND\"");
+}
+
 }  // namespace
 }  // namespace illum

@@ -149,3 +149,27 @@ TEST(Obj, AMissingMaterialLibraryLoadsWithTheDefaultMaterialAndAWarning) {
             "cube_mtllib_after_g.obj: material library 'cube_mtllib_after_g.mat' not found next "
             "to the OBJ; drawn with the default material");
 }
+
+TEST(Obj, DissolveTransparencyAndEmissionArriveInTheMaterials) {
+  write("alpha.mtl",
+        "newmtl solid\nKd 1 0 0\n"
+        "newmtl quarter\nKd 1 1 1\nd 0.25\n"
+        "newmtl tr\nTr 0.75\n"
+        "newmtl mapped\nmap_d alpha.png\nKe 0.5 0.25 1\nmap_Ke glow.png\n");
+  fs::path obj = write("alpha.obj",
+                       "mtllib alpha.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                       "usemtl solid\nf 1 2 3\nusemtl quarter\nf 1 2 3\n"
+                       "usemtl tr\nf 1 2 3\nusemtl mapped\nf 1 2 3\n");
+  LoadedModel m = load_obj(obj, "alpha.obj");
+  ASSERT_EQ(m.materials.size(), 4u);
+  EXPECT_EQ(m.materials[0].alpha_mode, AlphaMode::opaque);
+  EXPECT_FLOAT_EQ(m.materials[0].opacity, 1);
+  EXPECT_EQ(m.materials[1].alpha_mode, AlphaMode::blend);
+  EXPECT_FLOAT_EQ(m.materials[1].opacity, 0.25f);
+  EXPECT_FLOAT_EQ(m.materials[2].opacity, 0.25f);  // Tr = 1 - d
+  EXPECT_EQ(m.materials[3].alpha_mode, AlphaMode::blend);
+  EXPECT_EQ(fs::path(m.materials[3].opacity_map.path), obj.parent_path() / "alpha.png");
+  EXPECT_EQ(fs::path(m.materials[3].emission_map.path), obj.parent_path() / "glow.png");
+  EXPECT_FLOAT_EQ(m.materials[3].emission.z, 1);
+  EXPECT_TRUE(m.warnings.empty());
+}

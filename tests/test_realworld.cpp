@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "illum/error.h"
@@ -129,6 +130,37 @@ TEST(RealWorld, TheSpecularGlossinessBottleIsAsBrightAsItsMetalRoughTwin) {
   float spec_gloss = mean_luminance(image, image.width / 2, image.width);
   ASSERT_GT(metal_rough, 0.005f);
   EXPECT_NEAR(spec_gloss / metal_rough, 1, 0.2) << spec_gloss << " vs " << metal_rough;
+}
+
+TEST(RealWorld, AlphaModesAndCutoffsArriveInTheMaterials) {
+  REQUIRE_MODELS();
+  LoadedModel model =
+      load_glb(kModels / "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb", "alpha");
+  std::map<std::string, const Material*> by_name;
+  for (const Material& m : model.materials) by_name[m.name] = &m;
+  ASSERT_TRUE(by_name.count("MatBlend") && by_name.count("MatCutoff25") &&
+              by_name.count("MatOpaque"));
+  EXPECT_EQ(by_name["MatBlend"]->alpha_mode, AlphaMode::blend);
+  EXPECT_TRUE(by_name["MatBlend"]->opacity_map);  // the base colour texture's alpha
+  EXPECT_EQ(by_name["MatCutoff25"]->alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(by_name["MatCutoff25"]->alpha_cutoff, 0.25f);
+  EXPECT_EQ(by_name["MatOpaque"]->alpha_mode, AlphaMode::opaque);
+  EXPECT_FALSE(by_name["MatOpaque"]->opacity_map);  // opaque: alpha ignored, not decoded
+}
+
+TEST(RealWorld, EmissionAndOcclusionMapsArriveInTheMaterials) {
+  REQUIRE_MODELS();
+  LoadedModel helmet = load_gltf(kModels / "DamagedHelmet/glTF/DamagedHelmet.gltf", "helmet");
+  ASSERT_EQ(helmet.materials.size(), 1u);
+  const Material& m = helmet.materials[0];
+  EXPECT_TRUE(m.emission_map);
+  EXPECT_TRUE(m.occlusion_map);
+  test::expect_near(m.emission, {1, 1, 1});
+  // MultiUVTest's emissive logo reads the second texture-coordinate set.
+  LoadedModel multi = load_glb(kModels / "MultiUVTest/glTF-Binary/MultiUVTest.glb", "multi");
+  ASSERT_FALSE(multi.materials.empty());
+  EXPECT_TRUE(multi.materials[0].emission_map);
+  EXPECT_EQ(multi.materials[0].emission_map.uv_set, 1);
 }
 
 }  // namespace

@@ -47,6 +47,10 @@ struct Fog {
   float density = 1;
 };
 
+// How a material's alpha (opacity times its map) is used (spec, "Additions:
+// transparency"): ignored, a cutoff, or blending.
+enum class AlphaMode { opaque, mask, blend };
+
 struct Material {
   std::string name;
   Rgb ka{0.8f, 0.8f, 0.8f};  // ambient reflectance
@@ -66,6 +70,19 @@ struct Material {
   // glTF's metallicRoughnessTexture: green scales Cook-Torrance's roughness,
   // blue its metallic (glTF 2.0, 3.9.2), per pixel under Phong shading.
   TextureMap metallic_roughness;
+  // The spec's "Additions: transparency, emission": `emission` (linear RGB,
+  // times emission_map, sRGB-decoded), `occlusion_map` (its red channel,
+  // blended toward 1 by occlusion_strength: glTF 2.0, 3.9.3), `opacity`
+  // times opacity_map (an alpha channel as data: the base-colour texture's,
+  // or MTL map_d), used as alpha_mode says with alpha_cutoff.
+  Rgb emission{0, 0, 0};
+  TextureMap emission_map;
+  TextureMap occlusion_map;
+  float occlusion_strength = 1;
+  float opacity = 1;
+  TextureMap opacity_map;
+  AlphaMode alpha_mode = AlphaMode::opaque;
+  float alpha_cutoff = 0.5f;
 
   bool has_colour_maps() const { return texture || specular_map; }
   bool reads_second_uv_set() const {

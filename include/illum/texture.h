@@ -152,10 +152,14 @@ std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* byt
                                                         bool srgb);
 
 // An image's alpha channel (linear, in r, g and b of each texel) as a data
-// map, or nullptr when the image has no alpha channel (the glossiness of a
-// glTF specularGlossinessTexture). `name` is for messages.
+// map, or nullptr when the image has no alpha channel: glTF's base-colour
+// alpha and the alpha of specularGlossinessTexture. `name` is for messages.
 std::shared_ptr<const Texture> load_alpha_from_memory(const unsigned char* bytes, std::size_t size,
                                                       const std::string& name);
+
+// An MTL map_d: the image's alpha channel where it has one, else its first
+// (grey or red) channel, as a data map.
+std::shared_ptr<const Texture> load_opacity_map(const std::filesystem::path& path);
 
 // The largest texture side accepted, checked before decoding.
 inline constexpr int kMaxTextureSide = 16384;

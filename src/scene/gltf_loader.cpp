@@ -78,8 +78,8 @@ struct UvSlots {
 // (extensionsRequired, glTF 2.0, 3.12). KHR_mesh_quantization only widens
 // the component types an attribute may have, which read_floats takes all.
 constexpr std::string_view kImplementedExtensions[] = {
-    "KHR_lights_punctual", "KHR_materials_pbrSpecularGlossiness", "KHR_mesh_quantization",
-    "KHR_texture_transform"};
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_pbrSpecularGlossiness",
+    "KHR_mesh_quantization", "KHR_texture_transform"};
 
 // Why a required extension cannot be read, for the ones users meet.
 std::string why_not_read(const std::string& extension) {
@@ -781,10 +781,17 @@ class GltfReader {
     out.texture = texture_map(pbr.baseColorTexture, true, where + ".baseColorTexture", uv_slots);
     out.metallic_roughness = texture_map(pbr.metallicRoughnessTexture, false,
                                          where + ".metallicRoughnessTexture", uv_slots);
+    // The base colour's alpha: its factor's fourth component, its texture's alpha channel.
+    double alpha = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+    int alpha_texture = pbr.baseColorTexture.index;
     auto gloss = m.extensions.find("KHR_materials_pbrSpecularGlossiness");
-    if (gloss != m.extensions.end())
-      specular_glossiness(gloss->second, where + ".extensions.KHR_materials_pbrSpecularGlossiness",
-                          base, c, out, uv_slots);
+    if (gloss != m.extensions.end()) {
+      const std::string at = where + ".extensions.KHR_materials_pbrSpecularGlossiness";
+      specular_glossiness(gloss->second, at, base, c, out, uv_slots);
+      alpha = number_at(gloss->second, "diffuseFactor", 3, 1.0);
+      auto diffuse = texture_info(gloss->second, "diffuseTexture");
+      alpha_texture = diffuse ? diffuse->index : -1;
+    }
     if (!is_finite(base) || base.x < 0 || base.y < 0 || base.z < 0)
       fail(where + ".baseColorFactor", "must be finite and >= 0");
     c.base_color = base;
@@ -793,8 +800,66 @@ class GltfReader {
     out.ka = base;  // spec: Cook-Torrance's ka defaults to base_color
     out.double_sided = m.doubleSided;
     out.normal_map = texture_map(m.normalTexture, false, where + ".normalTexture", uv_slots);
+    read_alpha(m, where, alpha, alpha_texture, out);
+    read_emission_and_occlusion(m, where, out, uv_slots);
     uv_slots_.push_back(uv_slots);
     return out;
+  }
+
+  // glTF 2.0, 3.9.5: alphaMode, alphaCutoff and the base colour's alpha
+  // (`alpha`, and the alpha channel of texture `alpha_texture` read through
+  // the colour map's coordinates) as the spec's alpha_mode, alpha_cutoff,
+  // opacity and its map. An opaque material's alpha is ignored (3.9.5), so
+  // its map is not decoded.
+  void read_alpha(const tinygltf::Material& m, const std::string& where, double alpha,
+                  int alpha_texture, Material& out) {
+    if (m.alphaMode == "OPAQUE" || m.alphaMode.empty())
+      out.alpha_mode = AlphaMode::opaque;
+    else if (m.alphaMode == "MASK")
+      out.alpha_mode = AlphaMode::mask;
+    else if (m.alphaMode == "BLEND")
+      out.alpha_mode = AlphaMode::blend;
+    else
+      fail(where + ".alphaMode", "must be \"OPAQUE\", \"MASK\" or \"BLEND\"");
+    if (!(m.alphaCutoff >= 0) || !std::isfinite(m.alphaCutoff))
+      fail(where + ".alphaCutoff", "must be finite and >= 0");
+    out.alpha_cutoff = float(m.alphaCutoff);
+    if (!std::isfinite(alpha)) fail(where + ".baseColorFactor", "alpha must be finite");
+    out.opacity = std::clamp(float(alpha), 0.0f, 1.0f);
+    if (out.alpha_mode == AlphaMode::opaque || alpha_texture < 0 || !out.texture) return;
+    const tinygltf::Texture& texture = model_.textures[std::size_t(alpha_texture)];
+    std::shared_ptr<const Texture> a = alpha_image(texture.source, where);
+    if (!a) return;  // an image without alpha is opaque
+    out.opacity_map = out.texture;
+    out.opacity_map.image = a;
+  }
+
+  // emissiveFactor times KHR_materials_emissive_strength's emissiveStrength
+  // (the extension's README: it multiplies the factor) as `emission`;
+  // emissiveTexture (sRGB) and occlusionTexture (data; its strength, glTF
+  // 2.0, 3.9.3) as emission_map and occlusion_map.
+  void read_emission_and_occlusion(const tinygltf::Material& m, const std::string& where,
+                                   Material& out, UvSlots& uv_slots) {
+    Rgb emission{0, 0, 0};
+    if (m.emissiveFactor.size() >= 3)
+      emission = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]),
+                  float(m.emissiveFactor[2])};
+    float strength = 1;
+    auto ext = m.extensions.find("KHR_materials_emissive_strength");
+    if (ext != m.extensions.end() && ext->second.Has("emissiveStrength"))
+      strength = float(ext->second.Get("emissiveStrength").GetNumberAsDouble());
+    if (!std::isfinite(strength) || strength < 0)
+      fail(where + ".extensions.KHR_materials_emissive_strength.emissiveStrength",
+           "must be finite and >= 0");
+    if (!is_finite(emission) || emission.x < 0 || emission.y < 0 || emission.z < 0)
+      fail(where + ".emissiveFactor", "must be finite and >= 0");
+    out.emission = emission * strength;
+    out.emission_map = texture_map(m.emissiveTexture, true, where + ".emissiveTexture", uv_slots);
+    out.occlusion_map =
+        texture_map(m.occlusionTexture, false, where + ".occlusionTexture", uv_slots);
+    if (!std::isfinite(m.occlusionTexture.strength))
+      fail(where + ".occlusionTexture.strength", "must be finite");
+    out.occlusion_strength = std::clamp(float(m.occlusionTexture.strength), 0.0f, 1.0f);
   }
 
   // Component `i` of the number array `key` of an extension, or `fallback`.

@@ -114,6 +114,15 @@ Material convert(const tinyobj::material_t& m, const MtlReader& reader,
   out.bump_scale = float(m.bump_texopt.bump_multiplier);
   out.normal_map.path = map_path(m.normal_texname);
   out.specular_map.path = map_path(m.specular_texname);
+  // Ke and map_Ke: the spec's emission and emission_map.
+  out.emission = check(rgb(m.emission), "Ke");
+  out.emission_map.path = map_path(m.emissive_texname);
+  // d, the dissolve (Tr is 1 - d: tinyobjloader reads either into it), and
+  // map_d: opacity and its map; below 1, or with a map, the material blends,
+  // as three.js's MTLLoader makes it transparent.
+  out.opacity = std::isfinite(m.dissolve) ? std::clamp(float(m.dissolve), 0.0f, 1.0f) : 1.0f;
+  out.opacity_map.path = map_path(m.alpha_texname);
+  if (out.opacity < 1 || !out.opacity_map.path.empty()) out.alpha_mode = AlphaMode::blend;
   return out;
 }
 

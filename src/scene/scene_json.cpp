@@ -353,6 +353,22 @@ class SceneParser {
     load_map(m.bump, false, "bump");
     load_map(m.normal_map, false, "normal_map");
     load_map(m.specular_map, true, "specular_map");
+    load_map(m.emission_map, true, "emission_map");
+    // An MTL map_d: its alpha channel, or its grey value (load_opacity_map).
+    if (!m.opacity_map.path.empty()) {
+      auto cached = textures_.find(m.opacity_map.path + "#opacity");
+      if (cached == textures_.end()) {
+        try {
+          cached =
+              textures_
+                  .emplace(m.opacity_map.path + "#opacity", load_opacity_map(m.opacity_map.path))
+                  .first;
+        } catch (const InputError& e) {
+          throw InputError(file, where + "opacity_map", e.what());
+        }
+      }
+      m.opacity_map.image = cached->second;
+    }
   }
 
   void parse_object(JsonObject o) {

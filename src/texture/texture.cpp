@@ -345,15 +345,16 @@ std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb) {
 }
 
 // The image's alpha channel as a data map (alpha in r, g and b), or nullptr
-// when it has none.
-std::shared_ptr<const Texture> decode_alpha(const ImageSource& src) {
+// when it has none. With `grey_without_alpha`, an image without alpha gives
+// its first channel instead (an MTL map_d may be either kind).
+std::shared_ptr<const Texture> decode_alpha(const ImageSource& src, bool grey_without_alpha) {
   const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
   if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
   if (!src.info(w, h, channels))
     throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
   const bool has_alpha = channels == 2 || channels == 4;
-  if (!has_alpha) return nullptr;
+  if (!has_alpha && !grey_without_alpha) return nullptr;
   if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
     throw InputError(name, "",
                      "image of " + std::to_string(w) + " x " + std::to_string(h) +
@@ -362,9 +363,10 @@ std::shared_ptr<const Texture> decode_alpha(const ImageSource& src) {
   stbi_uc* data = stbi_load_from_memory(src.bytes, int(src.size), &w, &h, &channels, 4);
   if (!data) throw InputError(name, "", std::string("cannot read image: ") + stbi_failure_reason());
   const std::size_t count = std::size_t(w) * std::size_t(h);
+  const std::size_t channel = has_alpha ? 3 : 0;
   std::vector<Rgb> texels(count);
   for (std::size_t i = 0; i < count; ++i) {
-    const float a = float(data[4 * i + 3]) / 255.0f;
+    const float a = float(data[4 * i + channel]) / 255.0f;
     texels[i] = {a, a, a};
   }
   stbi_image_free(data);
@@ -375,7 +377,14 @@ std::shared_ptr<const Texture> decode_alpha(const ImageSource& src) {
 
 std::shared_ptr<const Texture> load_alpha_from_memory(const unsigned char* bytes, std::size_t size,
                                                       const std::string& name) {
-  return decode_alpha(ImageSource{name, bytes, size});
+  return decode_alpha(ImageSource{name, bytes, size}, false);
+}
+
+std::shared_ptr<const Texture> load_opacity_map(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::string bytes = read_regular_file(path, name, kMaxImageFileBytes);
+  return decode_alpha(
+      ImageSource{name, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, true);
 }
 
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb) {
