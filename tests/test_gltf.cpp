@@ -3,6 +3,7 @@
 // assimp-testmodels and on small files written here.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -367,6 +368,130 @@ TEST(VertexColors, ScaleTheDiffuseColourInEveryShadingModel) {
     EXPECT_LT(worst, 1e-5f) << shading;
     EXPECT_GT(sum, 10) << shading;  // the plane is lit and in view
   }
+}
+
+std::string gltf_error(const fs::path& path) {
+  try {
+    path.extension() == ".glb" ? load_glb(path, path.filename().string())
+                               : load_gltf(path, path.filename().string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// write_triangle_gltf's triangle with material 0 given by `material`.
+fs::path write_material_gltf(const std::string& name, const std::string& material,
+                             const std::string& extra = "") {
+  fs::path path = write_triangle_gltf(
+      name, "", R"("nodes": [{"mesh": 0}], "materials": [)" + material + "]" + extra);
+  std::ifstream in(path);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  json.replace(json.find(R"("attributes")"), 0, R"("material": 0, )");
+  std::ofstream(path) << json;
+  return path;
+}
+
+TEST(Gltf, ARequiredExtensionIllumDoesNotReadIsRefusedByName) {
+  auto requiring = [](const std::string& name, const std::string& extension) {
+    return write_triangle_gltf(name, "",
+                               R"("nodes": [{"mesh": 0}], "extensionsUsed": [")" + extension +
+                                   R"("], "extensionsRequired": ["KHR_texture_transform", ")" +
+                                   extension + R"("])");
+  };
+  EXPECT_EQ(gltf_error(requiring("basisu.gltf", "KHR_texture_basisu")),
+            "basisu.gltf: extensionsRequired[1]: the file requires the extension "
+            "KHR_texture_basisu, which illum does not read (Basis Universal (KTX2) textures are "
+            "not decoded)");
+  EXPECT_EQ(gltf_error(requiring("webp.gltf", "EXT_texture_webp")),
+            "webp.gltf: extensionsRequired[1]: the file requires the extension EXT_texture_webp, "
+            "which illum does not read (WebP textures are not decoded)");
+  EXPECT_EQ(gltf_error(requiring("meshopt.gltf", "EXT_meshopt_compression")),
+            "meshopt.gltf: extensionsRequired[1]: the file requires the extension "
+            "EXT_meshopt_compression, which illum does not read (meshoptimizer-compressed buffers "
+            "are not decoded yet)");
+  EXPECT_EQ(gltf_error(requiring("unknown.gltf", "VENDOR_made_up")),
+            "unknown.gltf: extensionsRequired[1]: the file requires the extension "
+            "VENDOR_made_up, which illum does not read (illum does not implement it)");
+  // Extensions illum reads may be required.
+  EXPECT_EQ(gltf_error(requiring("requires_lights.gltf", "KHR_lights_punctual")), "(no error)");
+}
+
+TEST(Gltf, Version1IsRefusedSayingWhichVersionIsRead) {
+  const fs::path v1 = fs::path(ILLUM_ASSIMP_MODELS) / "glTF";
+  const std::string message = "asset.version: glTF 1.0 is not supported; illum reads glTF 2.0";
+  // asset.version "1.0"; the number 1 (tinygltf refuses it first); binary glTF version 1.
+  EXPECT_EQ(gltf_error(v1 / "BoxTextured-glTF/BoxTextured.gltf"), "BoxTextured.gltf: " + message);
+  EXPECT_EQ(gltf_error(v1 / "CesiumMilkTruck/CesiumMilkTruck.gltf"),
+            "CesiumMilkTruck.gltf: " + message);
+  EXPECT_EQ(gltf_error(v1 / "BoxTextured-glTF-Binary/BoxTextured.glb"),
+            "BoxTextured.glb: " + message);
+}
+
+TEST(Gltf, AMissingImageFileIsNamedAsLookedFor) {
+  fs::path path = write_material_gltf(
+      "missing-image.gltf", R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}})",
+      R"(, "images": [{"uri": "no%20such.png"}], "textures": [{"source": 0}])");
+  EXPECT_EQ(gltf_error(path), "missing-image.gltf: materials[0].baseColorTexture: image 0's file " +
+                                  (path.parent_path() / "no such.png").string() + " is missing");
+}
+
+TEST(Gltf, SparseValuesReplaceElementsOfAnAccessorWithoutABufferView) {
+  // POSITION has no buffer view (zeros, glTF 2.0 3.6.2.4) but three sparse
+  // values: the triangle (0,0,0) (1,0,0) (0,1,0) in bytes 0-36, replacing
+  // elements 0, 1, 2 (uint16, bytes 36-42).
+  std::vector<float> data = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  data.push_back(std::bit_cast<float>(uint32_t(0) | uint32_t(1) << 16));
+  data.push_back(std::bit_cast<float>(uint32_t(2)));
+  auto write = [&](int sparse_count) {
+    fs::path path = test::output_dir() / "gltf" / "sparse.gltf";
+    fs::create_directories(path.parent_path());
+    std::ofstream(path) << R"({"asset": {"version": "2.0"},
+      "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
+                               base64(data) + R"("}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36},
+                      {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+      "accessors": [{"componentType": 5126, "count": 3, "type": "VEC3",
+                     "sparse": {"count": )" +
+                               std::to_string(sparse_count) +
+                               R"(, "indices": {"bufferView": 1, "componentType": 5123},
+                                "values": {"bufferView": 0}}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+    return path;
+  };
+  LoadedModel model = load_gltf(write(3), "sparse.gltf");
+  ASSERT_EQ(model.parts.size(), 1u);
+  const Mesh& mesh = model.parts[0].mesh;
+  ASSERT_EQ(mesh.positions.size(), 3u);
+  test::expect_near(mesh.positions[1], {1, 0, 0});
+  test::expect_near(mesh.positions[2], {0, 1, 0});
+  // More sparse values than elements is an error at its path.
+  EXPECT_EQ(gltf_error(write(4)),
+            "sparse.gltf: meshes[0].primitives[0].attributes.POSITION.sparse.count: exceeds the "
+            "accessor's count");
+}
+
+TEST(Gltf, EmissionAndAlphaArriveInTheMaterial) {
+  fs::path path = write_material_gltf("emissive.gltf", R"({
+      "emissiveFactor": [0.5, 0.25, 1],
+      "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 4}},
+      "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.3]},
+      "alphaMode": "MASK", "alphaCutoff": 0.125})");
+  LoadedModel model = load_gltf(path, "emissive.gltf");
+  const Material& m = model.materials.at(0);
+  test::expect_near(m.emission, {2, 1, 4});
+  EXPECT_FLOAT_EQ(m.opacity, 0.3f);
+  EXPECT_EQ(m.alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.125f);
+  // Defaults: opaque, cutoff 0.5, no emission.
+  LoadedModel plain = load_gltf(write_material_gltf("plain.gltf", "{}"), "plain.gltf");
+  EXPECT_EQ(plain.materials.at(0).alpha_mode, AlphaMode::opaque);
+  EXPECT_FLOAT_EQ(plain.materials.at(0).alpha_cutoff, 0.5f);
+  EXPECT_FLOAT_EQ(plain.materials.at(0).opacity, 1);
+  test::expect_near(plain.materials.at(0).emission, {0, 0, 0});
+  EXPECT_EQ(gltf_error(write_material_gltf("clear.gltf", R"({"alphaMode": "CLEAR"})")),
+            "clear.gltf: materials[0].alphaMode: must be \"OPAQUE\", \"MASK\" or \"BLEND\"");
 }
 
 }  // namespace

@@ -119,9 +119,6 @@ TEST(Obj, BrokenFilesAreErrorsNamingTheFile) {
   std::string malformed = load_error(model("invalid/malformed.obj"));
   EXPECT_EQ(malformed.rfind("malformed.obj: ", 0), 0u) << malformed;
   EXPECT_NE(malformed.find("line 28"), std::string::npos) << malformed;
-  EXPECT_EQ(load_error(model("OBJ/cube_mtllib_after_g.obj")),
-            "cube_mtllib_after_g.obj: material library 'cube_mtllib_after_g.mat' not found next to "
-            "the OBJ");
   EXPECT_EQ(load_error(write("range.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n")),
             "range.obj: face 1: vertex index out of range");
   EXPECT_EQ(load_error(write("nan.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n")),
@@ -140,4 +137,39 @@ TEST(Obj, SceneObjectUsesTheFileOrTheOverrideMaterial) {
                               "objects": [{"mesh": "cube_usemtl.obj", "material": "red"}]})",
                            "s.json", dir);
   for (const Instance& i : over.instances) EXPECT_EQ(over.materials[i.material].name, "red");
+}
+
+TEST(Obj, AMissingMaterialLibraryLoadsWithTheDefaultMaterialAndAWarning) {
+  LoadedModel m = load_obj(model("OBJ/cube_mtllib_after_g.obj"), "cube_mtllib_after_g.obj");
+  ASSERT_FALSE(m.parts.empty());
+  for (const auto& part : m.parts) EXPECT_EQ(part.material, -1);  // the default material
+  EXPECT_EQ(triangles(m), 12u);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0],
+            "cube_mtllib_after_g.obj: material library 'cube_mtllib_after_g.mat' not found next "
+            "to the OBJ; drawn with the default material");
+}
+
+TEST(Obj, DissolveTransparencyAndEmissionArriveInTheMaterials) {
+  write("alpha.mtl",
+        "newmtl solid\nKd 1 0 0\n"
+        "newmtl quarter\nKd 1 1 1\nd 0.25\n"
+        "newmtl tr\nTr 0.75\n"
+        "newmtl mapped\nmap_d alpha.png\nKe 0.5 0.25 1\nmap_Ke glow.png\n");
+  fs::path obj = write("alpha.obj",
+                       "mtllib alpha.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                       "usemtl solid\nf 1 2 3\nusemtl quarter\nf 1 2 3\n"
+                       "usemtl tr\nf 1 2 3\nusemtl mapped\nf 1 2 3\n");
+  LoadedModel m = load_obj(obj, "alpha.obj");
+  ASSERT_EQ(m.materials.size(), 4u);
+  EXPECT_EQ(m.materials[0].alpha_mode, AlphaMode::opaque);
+  EXPECT_FLOAT_EQ(m.materials[0].opacity, 1);
+  EXPECT_EQ(m.materials[1].alpha_mode, AlphaMode::blend);
+  EXPECT_FLOAT_EQ(m.materials[1].opacity, 0.25f);
+  EXPECT_FLOAT_EQ(m.materials[2].opacity, 0.25f);  // Tr = 1 - d
+  EXPECT_EQ(m.materials[3].alpha_mode, AlphaMode::blend);
+  EXPECT_EQ(fs::path(m.materials[3].opacity_map.path), obj.parent_path() / "alpha.png");
+  EXPECT_EQ(fs::path(m.materials[3].emission_map.path), obj.parent_path() / "glow.png");
+  EXPECT_FLOAT_EQ(m.materials[3].emission.z, 1);
+  EXPECT_TRUE(m.warnings.empty());
 }

@@ -5,12 +5,15 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <functional>
 #include <limits>
 #include <new>
 #include <optional>
 #include <set>
+#include <string_view>
 
 #include "core/read_file.h"
 #include "illum/error.h"
@@ -72,22 +75,98 @@ struct UvSlots {
   }
 };
 
+// The extensions illum reads, so that a file may require them
+// (extensionsRequired, glTF 2.0, 3.12). KHR_mesh_quantization only widens
+// the component types an attribute may have, which read_floats takes all.
+constexpr std::string_view kImplementedExtensions[] = {
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_pbrSpecularGlossiness",
+    "KHR_mesh_quantization", "KHR_texture_transform"};
+
+// Why a required extension cannot be read, for the ones users meet.
+std::string why_not_read(const std::string& extension) {
+  if (extension == "KHR_draco_mesh_compression")
+    return "Draco-compressed meshes are not decoded yet";
+  if (extension == "EXT_meshopt_compression")
+    return "meshoptimizer-compressed buffers are not decoded yet";
+  if (extension == "KHR_texture_basisu") return "Basis Universal (KTX2) textures are not decoded";
+  if (extension == "EXT_texture_webp") return "WebP textures are not decoded";
+  return "illum does not implement it";
+}
+
+// Refuses, naming the file, a glTF other than 2.0 and one that requires an
+// extension illum does not read: both before anything else is read.
+void check_version_and_extensions(const std::string& version,
+                                  const std::vector<std::string>& required,
+                                  const std::string& name) {
+  if (!version.starts_with("2"))
+    throw InputError(
+        name, "asset.version",
+        "glTF " + (version.empty() || version.starts_with("1") ? std::string("1.0") : version) +
+            " is not supported; illum reads glTF 2.0");
+  for (std::size_t i = 0; i < required.size(); ++i) {
+    const std::string& e = required[i];
+    if (std::find(std::begin(kImplementedExtensions), std::end(kImplementedExtensions), e) ==
+        std::end(kImplementedExtensions))
+      throw InputError(name, "extensionsRequired[" + std::to_string(i) + "]",
+                       "the file requires the extension " + e + ", which illum does not read (" +
+                           why_not_read(e) + ")");
+  }
+}
+
+// KHR_materials_pbrSpecularGlossiness's parameters at a point.
+struct SpecularGlossiness {
+  Rgb diffuse, specular;
+  float glossiness;
+};
+
+// Cook-Torrance's parameters from specular-glossiness ones, by the conversion
+// in Khronos's glTF-Sample-Viewer and gltf-pipeline: roughness = 1 -
+// glossiness; metallic solved from the perceived brightness of the diffuse
+// and specular colours (with dielectric F0 = 0.04); base colour blended from
+// both.
+struct MetalRough {
+  Rgb base;
+  float metallic, roughness;
+
+  static MetalRough from_specular_glossiness(Rgb diffuse, Rgb specular, float glossiness) {
+    auto brightness = [](Rgb v) {
+      return std::sqrt(0.299f * v.x * v.x + 0.587f * v.y * v.y + 0.114f * v.z * v.z);
+    };
+    constexpr float kDielectric = 0.04f;
+    float max_specular = std::max({specular.x, specular.y, specular.z});
+    float d = brightness(diffuse), s = brightness(specular);
+    float metallic = 0;
+    if (s >= kDielectric) {
+      float a = kDielectric;
+      float b = d * (1 - max_specular) / (1 - kDielectric) + s - 2 * kDielectric;
+      float c = kDielectric - s;
+      metallic =
+          std::clamp((-b + std::sqrt(std::max(b * b - 4 * a * c, 0.0f))) / (2 * a), 0.0f, 1.0f);
+    }
+    Rgb from_diffuse =
+        diffuse * ((1 - max_specular) / (1 - kDielectric) / std::max(1 - metallic, 1e-4f));
+    Rgb from_specular = (specular - Rgb{1, 1, 1} * (kDielectric * (1 - metallic))) *
+                        (1 / std::max(metallic, 1e-4f));
+    return {clamp01(lerp(from_diffuse, from_specular, metallic * metallic)), metallic,
+            std::clamp(1 - glossiness, 0.0f, 1.0f)};
+  }
+};
+
 class GltfReader {
  public:
   // `warnings` are tinygltf's: an external image it could not read is one.
+  // `folder` is the glTF file's, where external images are looked for.
   GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles,
-             std::string warnings, MemoryLedger* memory)
+             std::string warnings, MemoryLedger* memory, std::filesystem::path folder)
       : model_(model),
         name_(name),
         max_triangles_(max_triangles),
         warnings_(std::move(warnings)),
-        memory_(memory) {}
+        memory_(memory),
+        folder_(std::move(folder)) {}
 
   LoadedModel read() {
-    if (!model_.asset.version.starts_with("2"))
-      fail("asset.version",
-           "glTF " + (model_.asset.version.empty() ? std::string("1.0") : model_.asset.version) +
-               " is not supported: only glTF 2.0");
+    check_version_and_extensions(model_.asset.version, model_.extensionsRequired, name_);
     for (std::size_t i = 0; i < model_.materials.size(); ++i)
       out_.materials.push_back(material(int(i)));
     std::vector<int> roots = root_nodes();
@@ -232,7 +311,8 @@ class GltfReader {
   }
 
   // The accessor's elements as floats, `components` per element (glTF 2.0,
-  // 3.6.2: normalized integers map to [0, 1] or [-1, 1]).
+  // 3.6.2: normalized integers map to [0, 1] or [-1, 1]), with its sparse
+  // substitutions applied (3.6.2.3).
   std::vector<float> read_floats(int accessor, int components, const std::string& where) const {
     if (accessor < 0 || accessor >= int(model_.accessors.size())) fail(where, "no such accessor");
     const tinygltf::Accessor& a = model_.accessors[std::size_t(accessor)];
@@ -249,9 +329,18 @@ class GltfReader {
     else if (a.count > kMaxBufferlessElements)
       fail(where, "count " + std::to_string(a.count) + " without a buffer view is too large");
     std::vector<float> out(a.count * std::size_t(components), 0.0f);
-    if (a.bufferView < 0) return out;  // all zeros (glTF 2.0, 3.6.2.4); sparse is not read
+    // Without a buffer view, all zeros (glTF 2.0, 3.6.2.4) but for the sparse ones.
+    if (a.bufferView >= 0) read_elements(a, base, stride, a.count, components, where, out.data());
+    if (a.sparse.isSparse) apply_sparse(a, components, where + ".sparse", out);
+    return out;
+  }
+
+  // `count` elements from `base`, `stride` bytes apart, into `out`.
+  void read_elements(const tinygltf::Accessor& a, const uint8_t* base, std::size_t stride,
+                     std::size_t count, int components, const std::string& where,
+                     float* out) const {
     int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-    for (std::size_t e = 0; e < a.count; ++e)
+    for (std::size_t e = 0; e < count; ++e)
       for (int c = 0; c < components; ++c) {
         const uint8_t* p = base + e * stride + std::size_t(c * size);
         float v = 0;
@@ -283,7 +372,57 @@ class GltfReader {
         if (!std::isfinite(v)) fail(where, "element " + std::to_string(e) + " is not finite");
         out[e * std::size_t(components) + std::size_t(c)] = v;
       }
-    return out;
+  }
+
+  // glTF 2.0, 3.6.2.3: `count` indices (unsigned, increasing) and as many
+  // values, tightly packed in the accessor's own type, replace the elements
+  // at those indices.
+  void apply_sparse(const tinygltf::Accessor& a, int components, const std::string& where,
+                    std::vector<float>& out) const {
+    if (a.sparse.count < 1) fail(where + ".count", "must be at least 1");
+    const std::size_t count = std::size_t(a.sparse.count);
+    if (count > a.count) fail(where + ".count", "exceeds the accessor's count");
+    const int index_type = a.sparse.indices.componentType;
+    std::size_t index_size = index_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                             : index_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                             : index_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                                    : 0;
+    if (index_size == 0)
+      fail(where + ".indices.componentType", "must be an unsigned byte, short or int");
+    const std::size_t element_size =
+        std::size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType)) * components);
+    const uint8_t* indices = view_bytes(a.sparse.indices.bufferView, a.sparse.indices.byteOffset,
+                                        count, index_size, where + ".indices");
+    const uint8_t* values = view_bytes(a.sparse.values.bufferView, a.sparse.values.byteOffset,
+                                       count, element_size, where + ".values");
+    std::vector<float> replaced(count * std::size_t(components));
+    read_elements(a, values, element_size, count, components, where + ".values", replaced.data());
+    for (std::size_t k = 0; k < count; ++k) {
+      uint32_t i = 0;
+      std::memcpy(&i, indices + k * index_size, index_size);  // little-endian (glTF 2.0, 3.6.2.1)
+      if (i >= a.count)
+        fail(where + ".indices", "index " + std::to_string(i) + " is past the accessor's count");
+      std::copy_n(&replaced[k * std::size_t(components)], components,
+                  &out[std::size_t(i) * std::size_t(components)]);
+    }
+  }
+
+  // The address of `count` packed elements of `size` bytes at `offset` in a
+  // buffer view, checked to lie within the view and its buffer.
+  const uint8_t* view_bytes(int view_index, long long offset, std::size_t count, std::size_t size,
+                            const std::string& where) const {
+    if (view_index < 0 || view_index >= int(model_.bufferViews.size()))
+      fail(where + ".bufferView", "no such buffer view");
+    const tinygltf::BufferView& view = model_.bufferViews[std::size_t(view_index)];
+    if (view.buffer < 0 || view.buffer >= int(model_.buffers.size()))
+      fail(where + ".bufferView", "no such buffer");
+    const std::vector<unsigned char>& data = model_.buffers[std::size_t(view.buffer)].data;
+    // In this order, so that no sum or product of declared sizes can wrap.
+    if (offset < 0 || view.byteOffset > data.size() ||
+        view.byteLength > data.size() - view.byteOffset || std::size_t(offset) > view.byteLength ||
+        count > (view.byteLength - std::size_t(offset)) / std::max<std::size_t>(size, 1))
+      fail(where, "reaches past the end of its buffer view");
+    return data.data() + view.byteOffset + std::size_t(offset);
   }
 
   std::vector<uint32_t> read_indices(int accessor, const std::string& where) const {
@@ -291,6 +430,7 @@ class GltfReader {
     const tinygltf::Accessor& a = model_.accessors[std::size_t(accessor)];
     if (a.type != TINYGLTF_TYPE_SCALAR || a.bufferView < 0)
       fail(where, "indices must be scalars in a buffer");
+    if (a.sparse.isSparse) fail(where + ".sparse", "sparse indices are not read");
     const uint8_t* base;
     std::size_t stride;
     locate(a, where, base, stride);
@@ -480,8 +620,28 @@ class GltfReader {
     auto key = std::make_pair(source, srgb);
     auto cached = images_.find(key);
     if (cached != images_.end()) return cached->second;
-    const tinygltf::Image& image = model_.images[std::size_t(source)];
     std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
+    auto [bytes, size] = image_bytes(source, where);
+    auto t = load_texture_from_memory(bytes, size, image_name, srgb, reservation(image_name));
+    images_.emplace(key, t);
+    return t;
+  }
+
+  // The alpha channel of an image (load_alpha_from_memory), or nullptr.
+  std::shared_ptr<const Texture> alpha_image(int source, const std::string& where) {
+    if (source < 0 || source >= int(model_.images.size())) fail(where, "texture has no image");
+    auto cached = alphas_.find(source);
+    if (cached != alphas_.end()) return cached->second;
+    std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
+    auto [bytes, size] = image_bytes(source, where);
+    auto t = load_alpha_from_memory(bytes, size, image_name, reservation(image_name));
+    alphas_.emplace(source, t);
+    return t;
+  }
+
+  // An image's encoded bytes: from its file or data URI, or its buffer view.
+  std::pair<const unsigned char*, std::size_t> image_bytes(int source, const std::string& where) {
+    const tinygltf::Image& image = model_.images[std::size_t(source)];
     const unsigned char* bytes = image.image.data();
     std::size_t size = image.image.size();
     if (image.bufferView >= 0) {
@@ -495,11 +655,34 @@ class GltfReader {
       bytes = data.data() + view.byteOffset;
       size = view.byteLength;
     }
-    if (size == 0)
-      fail(where, "image " + std::to_string(source) + " has no data" + read_error(image));
-    auto t = load_texture_from_memory(bytes, size, image_name, srgb, reservation(image_name));
-    images_.emplace(key, t);
-    return t;
+    if (size == 0) fail(where, no_data(source, image));
+    return {bytes, size};
+  }
+
+  // Why an image has no bytes: its file missing (named as looked for, in
+  // the glTF file's folder), unreadable, or empty.
+  std::string no_data(int source, const tinygltf::Image& image) const {
+    std::string reason = read_error(image);
+    if (reason.empty() && !image.uri.empty() && !image.uri.starts_with("data:"))
+      return "image " + std::to_string(source) + "'s file " +
+             (folder_ / percent_decoded(image.uri)).string() + " is missing";
+    return "image " + std::to_string(source) + " has no data" + reason;
+  }
+
+  // A URI's %XX escapes decoded (RFC 3986, 2.1), as tinygltf does before
+  // looking for the file.
+  static std::string percent_decoded(const std::string& uri) {
+    std::string out;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+      if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uint8_t(uri[i + 1])) &&
+          std::isxdigit(uint8_t(uri[i + 2]))) {
+        out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      } else {
+        out += uri[i];
+      }
+    }
+    return out;
   }
 
   // An image's decoding charged to the memory budget, from its header.
@@ -614,10 +797,17 @@ class GltfReader {
     out.texture = texture_map(pbr.baseColorTexture, true, where + ".baseColorTexture", uv_slots);
     out.metallic_roughness = texture_map(pbr.metallicRoughnessTexture, false,
                                          where + ".metallicRoughnessTexture", uv_slots);
+    // The base colour's alpha: its factor's fourth component, its texture's alpha channel.
+    double alpha = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+    int alpha_texture = pbr.baseColorTexture.index;
     auto gloss = m.extensions.find("KHR_materials_pbrSpecularGlossiness");
-    if (gloss != m.extensions.end())
-      specular_glossiness(gloss->second, where + ".extensions.KHR_materials_pbrSpecularGlossiness",
-                          base, c, out, uv_slots);
+    if (gloss != m.extensions.end()) {
+      const std::string at = where + ".extensions.KHR_materials_pbrSpecularGlossiness";
+      specular_glossiness(gloss->second, at, base, c, out, uv_slots);
+      alpha = number_at(gloss->second, "diffuseFactor", 3, 1.0);
+      auto diffuse = texture_info(gloss->second, "diffuseTexture");
+      alpha_texture = diffuse ? diffuse->index : -1;
+    }
     if (!is_finite(base) || base.x < 0 || base.y < 0 || base.z < 0)
       fail(where + ".baseColorFactor", "must be finite and >= 0");
     c.base_color = base;
@@ -626,59 +816,155 @@ class GltfReader {
     out.ka = base;  // spec: Cook-Torrance's ka defaults to base_color
     out.double_sided = m.doubleSided;
     out.normal_map = texture_map(m.normalTexture, false, where + ".normalTexture", uv_slots);
+    read_alpha(m, where, alpha, alpha_texture, out);
+    read_emission_and_occlusion(m, where, out, uv_slots);
     uv_slots_.push_back(uv_slots);
     return out;
   }
 
-  // KHR_materials_pbrSpecularGlossiness as metallic-roughness, by the
-  // conversion in Khronos's glTF-Sample-Viewer and gltf-pipeline: roughness
-  // = 1 - glossiness; metallic solved from the perceived brightness of the
-  // diffuse and specular colours (with dielectric F0 = 0.04); base colour
-  // blended from both. The diffuse texture is the colour map;
-  // specularGlossinessTexture is not read (documented).
+  // glTF 2.0, 3.9.5: alphaMode, alphaCutoff and the base colour's alpha
+  // (`alpha`, and the alpha channel of texture `alpha_texture` read through
+  // the colour map's coordinates) as the spec's alpha_mode, alpha_cutoff,
+  // opacity and its map. An opaque material's alpha is ignored (3.9.5), so
+  // its map is not decoded.
+  void read_alpha(const tinygltf::Material& m, const std::string& where, double alpha,
+                  int alpha_texture, Material& out) {
+    if (m.alphaMode == "OPAQUE" || m.alphaMode.empty())
+      out.alpha_mode = AlphaMode::opaque;
+    else if (m.alphaMode == "MASK")
+      out.alpha_mode = AlphaMode::mask;
+    else if (m.alphaMode == "BLEND")
+      out.alpha_mode = AlphaMode::blend;
+    else
+      fail(where + ".alphaMode", "must be \"OPAQUE\", \"MASK\" or \"BLEND\"");
+    if (!(m.alphaCutoff >= 0) || !std::isfinite(m.alphaCutoff))
+      fail(where + ".alphaCutoff", "must be finite and >= 0");
+    out.alpha_cutoff = float(m.alphaCutoff);
+    if (!std::isfinite(alpha)) fail(where + ".baseColorFactor", "alpha must be finite");
+    out.opacity = std::clamp(float(alpha), 0.0f, 1.0f);
+    if (out.alpha_mode == AlphaMode::opaque || alpha_texture < 0 || !out.texture) return;
+    const tinygltf::Texture& texture = model_.textures[std::size_t(alpha_texture)];
+    std::shared_ptr<const Texture> a = alpha_image(texture.source, where);
+    if (!a) return;  // an image without alpha is opaque
+    out.opacity_map = out.texture;
+    out.opacity_map.image = a;
+  }
+
+  // emissiveFactor times KHR_materials_emissive_strength's emissiveStrength
+  // (the extension's README: it multiplies the factor) as `emission`;
+  // emissiveTexture (sRGB) and occlusionTexture (data; its strength, glTF
+  // 2.0, 3.9.3) as emission_map and occlusion_map.
+  void read_emission_and_occlusion(const tinygltf::Material& m, const std::string& where,
+                                   Material& out, UvSlots& uv_slots) {
+    Rgb emission{0, 0, 0};
+    if (m.emissiveFactor.size() >= 3)
+      emission = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]),
+                  float(m.emissiveFactor[2])};
+    float strength = 1;
+    auto ext = m.extensions.find("KHR_materials_emissive_strength");
+    if (ext != m.extensions.end() && ext->second.Has("emissiveStrength"))
+      strength = float(ext->second.Get("emissiveStrength").GetNumberAsDouble());
+    if (!std::isfinite(strength) || strength < 0)
+      fail(where + ".extensions.KHR_materials_emissive_strength.emissiveStrength",
+           "must be finite and >= 0");
+    if (!is_finite(emission) || emission.x < 0 || emission.y < 0 || emission.z < 0)
+      fail(where + ".emissiveFactor", "must be finite and >= 0");
+    out.emission = emission * strength;
+    out.emission_map = texture_map(m.emissiveTexture, true, where + ".emissiveTexture", uv_slots);
+    out.occlusion_map =
+        texture_map(m.occlusionTexture, false, where + ".occlusionTexture", uv_slots);
+    if (!std::isfinite(m.occlusionTexture.strength))
+      fail(where + ".occlusionTexture.strength", "must be finite");
+    out.occlusion_strength = std::clamp(float(m.occlusionTexture.strength), 0.0f, 1.0f);
+  }
+
+  // Component `i` of the number array `key` of an extension, or `fallback`.
+  static double number_at(const tinygltf::Value& e, const char* key, int i, double fallback) {
+    if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() <= std::size_t(i))
+      return fallback;
+    const tinygltf::Value& v = e.Get(key).Get(i);
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+  }
+
+  // A texture reference inside an extension's object (which tinygltf leaves
+  // as JSON), or none.
+  static std::optional<tinygltf::TextureInfo> texture_info(const tinygltf::Value& e,
+                                                           const char* key) {
+    if (!e.Has(key) || !e.Get(key).Has("index")) return std::nullopt;
+    tinygltf::TextureInfo info;
+    const tinygltf::Value& t = e.Get(key);
+    info.index = t.Get("index").GetNumberAsInt();
+    if (t.Has("texCoord")) info.texCoord = t.Get("texCoord").GetNumberAsInt();
+    return info;
+  }
+
+  // KHR_materials_pbrSpecularGlossiness as metallic-roughness (see
+  // MetalRough::from_specular_glossiness). The diffuse texture is the colour
+  // map; with a specularGlossinessTexture, both maps are converted texel by
+  // texel (bake_specular_glossiness).
   void specular_glossiness(const tinygltf::Value& e, const std::string& where, Rgb& base,
                            MaterialCoefficients& c, Material& out, UvSlots& uv_slots) {
-    auto colour = [&](const char* key, Rgb fallback) {
-      if (!e.Has(key) || !e.Get(key).IsArray() || e.Get(key).ArrayLen() < 3) return fallback;
-      const tinygltf::Value& v = e.Get(key);
-      return Rgb{float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()),
-                 float(v.Get(2).GetNumberAsDouble())};
+    auto colour = [&](const char* key) {
+      return Rgb{float(number_at(e, key, 0, 1)), float(number_at(e, key, 1, 1)),
+                 float(number_at(e, key, 2, 1))};
     };
-    Rgb diffuse = colour("diffuseFactor", {1, 1, 1});
-    Rgb specular = colour("specularFactor", {1, 1, 1});
+    Rgb diffuse = colour("diffuseFactor");
+    Rgb specular = colour("specularFactor");
     float glossiness =
         e.Has("glossinessFactor") ? float(e.Get("glossinessFactor").GetNumberAsDouble()) : 1.0f;
     if (!is_finite(diffuse) || !is_finite(specular) || !std::isfinite(glossiness))
       fail(where, "factors must be finite");
-    auto brightness = [](Rgb v) {
-      return std::sqrt(0.299f * v.x * v.x + 0.587f * v.y * v.y + 0.114f * v.z * v.z);
-    };
-    constexpr float kDielectric = 0.04f;
-    float max_specular = std::max({specular.x, specular.y, specular.z});
-    float d = brightness(diffuse), s = brightness(specular);
-    float metallic = 0;
-    if (s >= kDielectric) {
-      float a = kDielectric;
-      float b = d * (1 - max_specular) / (1 - kDielectric) + s - 2 * kDielectric;
-      float cc = kDielectric - s;
-      metallic =
-          std::clamp((-b + std::sqrt(std::max(b * b - 4 * a * cc, 0.0f))) / (2 * a), 0.0f, 1.0f);
-    }
-    Rgb from_diffuse =
-        diffuse * ((1 - max_specular) / (1 - kDielectric) / std::max(1 - metallic, 1e-4f));
-    Rgb from_specular = (specular - Rgb{1, 1, 1} * (kDielectric * (1 - metallic))) *
-                        (1 / std::max(metallic, 1e-4f));
-    base = clamp01(lerp(from_diffuse, from_specular, metallic * metallic));
-    c.metallic = metallic;
-    c.roughness = std::clamp(1 - glossiness, 0.0f, 1.0f);
     out.metallic_roughness = {};
-    if (e.Has("diffuseTexture") && e.Get("diffuseTexture").Has("index")) {
-      tinygltf::TextureInfo info;
-      const tinygltf::Value& t = e.Get("diffuseTexture");
-      info.index = t.Get("index").GetNumberAsInt();
-      if (t.Has("texCoord")) info.texCoord = t.Get("texCoord").GetNumberAsInt();
-      out.texture = texture_map(info, true, where + ".diffuseTexture", uv_slots);
+    out.texture = {};
+    if (auto info = texture_info(e, "diffuseTexture"))
+      out.texture = texture_map(*info, true, where + ".diffuseTexture", uv_slots);
+    if (auto info = texture_info(e, "specularGlossinessTexture")) {
+      bake_specular_glossiness(*info, where + ".specularGlossinessTexture",
+                               {diffuse, specular, glossiness}, out, uv_slots);
+      base = {1, 1, 1};  // the maps hold the values
+      c.metallic = c.roughness = 1;
+      return;
     }
+    MetalRough mr = MetalRough::from_specular_glossiness(diffuse, specular, glossiness);
+    base = mr.base;
+    c.metallic = mr.metallic;
+    c.roughness = mr.roughness;
+  }
+
+  // specularGlossinessTexture (RGB the specular colour, sRGB; A the
+  // glossiness, linear: the extension's README) times its factors, and the
+  // diffuse colour map times diffuseFactor sampled at each of its texel
+  // centres, converted per texel into a base-colour map and a
+  // metallic-roughness map (green roughness, blue metallic) on the
+  // specular-glossiness texture's coordinates.
+  void bake_specular_glossiness(const tinygltf::TextureInfo& info, const std::string& where,
+                                const SpecularGlossiness& factors, Material& out,
+                                UvSlots& uv_slots) {
+    TextureMap sg = texture_map(info, true, where, uv_slots);
+    const TextureMap& diffuse = out.texture;
+    if (diffuse && (diffuse.uv_set != sg.uv_set || !(diffuse.transform == sg.transform)))
+      fail(where, "must read the diffuseTexture's texture coordinates");
+    std::shared_ptr<const Texture> gloss =
+        alpha_image(model_.textures[std::size_t(info.index)].source, where);
+    const int w = sg.image->width(), h = sg.image->height();
+    std::vector<Rgb> base(std::size_t(w) * std::size_t(h)), mr(base.size());
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        // Texel (i, j), row j from the top, at illum's uv (v up the image).
+        const Vec2 uv{(float(i) + 0.5f) / float(w), 1 - (float(j) + 0.5f) / float(h)};
+        Rgb d = factors.diffuse;
+        if (diffuse) d = d * diffuse.image->sample(uv, 0, diffuse.sampler);
+        const Rgb s = factors.specular * sg.image->at(0, i, j);
+        const float g = factors.glossiness * (gloss ? gloss->at(0, i, j).x : 1.0f);
+        const MetalRough t = MetalRough::from_specular_glossiness(d, s, g);
+        const std::size_t k = std::size_t(j) * std::size_t(w) + std::size_t(i);
+        base[k] = t.base;
+        mr[k] = {0, t.roughness, t.metallic};
+      }
+    out.texture = sg;
+    out.texture.image = std::make_shared<const Texture>(w, h, std::move(base));
+    out.metallic_roughness = sg;
+    out.metallic_roughness.image = std::make_shared<const Texture>(w, h, std::move(mr));
   }
 
   // glTF 2.0, 3.10: the first perspective camera, looking down the node's -z
@@ -750,11 +1036,13 @@ class GltfReader {
   std::size_t max_triangles_;
   std::string warnings_;
   MemoryLedger* memory_;
+  std::filesystem::path folder_;
   std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
-  std::vector<UvSlots> uv_slots_;  // per material
+  std::map<int, std::shared_ptr<const Texture>> alphas_;  // nullptr: no alpha channel
+  std::vector<UvSlots> uv_slots_;                         // per material
 };
 
 // tinygltf's own file callbacks open with fopen, which waits forever on a
@@ -792,6 +1080,35 @@ std::string_view glb_json_chunk(const std::string& bytes) {
   return std::string_view(bytes).substr(20, length);
 }
 
+// When tinygltf refuses a file, refuses it first with a clearer message if
+// check_version_and_extensions would: a glTF 1.0 file (a binary glTF of
+// version 1, or an asset.version that is a number) or one requiring an
+// extension (Draco's accessors have no buffer view, which tinygltf refuses).
+void explain_refusal(const std::string& bytes, bool binary, const std::string& name) {
+  if (binary && bytes.size() >= 8) {
+    uint32_t version;
+    std::memcpy(&version, bytes.data() + 4, 4);
+    if (version == 1) check_version_and_extensions("1.0", {}, name);
+  }
+  const nlohmann::json doc = nlohmann::json::parse(
+      binary ? glb_json_chunk(bytes) : std::string_view(bytes), nullptr, false);
+  if (!doc.is_object()) return;
+  std::string version = "2.0";  // unknown: tinygltf's message stands
+  auto asset = doc.find("asset");
+  if (asset != doc.end() && asset->is_object() && asset->contains("version")) {
+    const nlohmann::json& v = (*asset)["version"];
+    version = v.is_string() ? v.get<std::string>() : v.dump();
+  } else if (asset == doc.end() && doc.contains("accessors") && doc["accessors"].is_object()) {
+    version = "1.0";  // glTF 1.0 keeps its accessors in an object, 2.0 in an array
+  }
+  std::vector<std::string> required;
+  auto listed = doc.find("extensionsRequired");
+  if (listed != doc.end() && listed->is_array())
+    for (const nlohmann::json& e : *listed)
+      if (e.is_string()) required.push_back(e.get<std::string>());
+  check_version_and_extensions(version, required, name);
+}
+
 LoadedModel load(const std::filesystem::path& path, const std::string& name, bool binary,
                  const ModelLoadContext& context) {
   std::string bytes = context.files.read(path, name, kMaxModelFileBytes);
@@ -817,11 +1134,13 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
     // tinygltf's JSON parse catches every std::exception into `err`: memory
     // running out there is not the file's fault (exit 4, not 1).
     if (err.find("std::bad_alloc") != std::string::npos) throw std::bad_alloc();
+    explain_refusal(bytes, binary, name);
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
-  return GltfReader(model, name, context.max_triangles, warn, context.memory).read();
+  return GltfReader(model, name, context.max_triangles, warn, context.memory, path.parent_path())
+      .read();
 }
 
 }  // namespace

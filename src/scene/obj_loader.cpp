@@ -46,7 +46,8 @@ class MtlReader : public tinyobj::MaterialReader {
     try {
       std::filesystem::path path = files_.check(folder_ / mtl_name, library);
       if (!path_exists(path)) {
-        error_ = library + " not found next to the OBJ";
+        // As Blender and three.js do: the geometry with the default material.
+        missing_.push_back(mtl_name);
         return false;
       }
       text = read_text(files_, path, library);
@@ -61,6 +62,14 @@ class MtlReader : public tinyobj::MaterialReader {
   }
 
   const std::string& error() const { return error_; }
+  // The one warning line for the libraries that were not found, or "".
+  std::string missing_warning() const {
+    if (missing_.empty()) return "";
+    std::string names;
+    for (const std::string& m : missing_) names += (names.empty() ? "'" : ", '") + m + "'";
+    return "material librar" + std::string(missing_.size() == 1 ? "y " : "ies ") + names +
+           " not found next to the OBJ; drawn with the default material";
+  }
   bool states_ambient(const std::string& material) const { return with_ka_.count(material) > 0; }
 
  private:
@@ -86,6 +95,7 @@ class MtlReader : public tinyobj::MaterialReader {
   std::string obj_name_;
   const FileAccess& files_;
   std::string error_;
+  std::vector<std::string> missing_;
   std::set<std::string> with_ka_;
 };
 
@@ -117,6 +127,15 @@ Material convert(const tinyobj::material_t& m, const MtlReader& reader,
   out.bump_scale = float(m.bump_texopt.bump_multiplier);
   out.normal_map.path = map_path(m.normal_texname);
   out.specular_map.path = map_path(m.specular_texname);
+  // Ke and map_Ke: the spec's emission and emission_map.
+  out.emission = check(rgb(m.emission), "Ke");
+  out.emission_map.path = map_path(m.emissive_texname);
+  // d, the dissolve (Tr is 1 - d: tinyobjloader reads either into it), and
+  // map_d: opacity and its map; below 1, or with a map, the material blends,
+  // as three.js's MTLLoader makes it transparent.
+  out.opacity = std::isfinite(m.dissolve) ? std::clamp(float(m.dissolve), 0.0f, 1.0f) : 1.0f;
+  out.opacity_map.path = map_path(m.alpha_texname);
+  if (out.opacity < 1 || !out.opacity_map.path.empty()) out.alpha_mode = AlphaMode::blend;
   return out;
 }
 
@@ -262,6 +281,8 @@ LoadedModel load_obj(const std::filesystem::path& path, const std::string& name,
     context.memory->charge(mesh_bytes_estimate(fan.triangles.size(), fan.triangles.size()),
                            "the model's meshes", name);
   build_parts(attrib, positions, fan, name, model);
+  std::string missing = reader.missing_warning();
+  if (!missing.empty()) model.warnings.push_back(InputError(name, "", missing).what());
   return model;
 }
 

@@ -346,41 +346,45 @@ class SceneParser {
     }
   }
 
-  // Loads the material's maps, each file once for the whole scene. Errors
-  // name `where` (a JSON path prefix, or the MTL material) and the image.
+  // How a map's image is decoded: sRGB colour, linear data, or an MTL
+  // map_d's opacity (its alpha channel, or its grey value).
+  enum class MapKind { colour, data, opacity };
+
+  // Loads the material's maps, each file once per kind for the whole scene.
+  // Errors name `where` (a JSON path prefix, or the MTL material) and the image.
   void load_maps(Material& m, const std::string& file, const std::string& where) {
-    auto load = [&](const std::string& path, bool srgb, const char* key) {
-      std::string cache_key = path + (srgb ? "#srgb" : "#data");
-      auto cached = textures_.find(cache_key);
+    // Maps the file named by path; a glTF loader's maps (no path) are kept.
+    auto load_map = [&](TextureMap& map, MapKind kind, const char* key) {
+      if (map.path.empty()) return;
+      auto cached = textures_.find({map.path, kind});
       if (cached == textures_.end()) {
         try {
-          cached = textures_.emplace(cache_key, read_texture(path, srgb)).first;
+          cached =
+              textures_.emplace(std::make_pair(map.path, kind), read_image(map.path, kind)).first;
         } catch (const InputError& e) {
           throw InputError(file, where + key, e.what());
         }
       }
-      return cached->second;
+      map.image = cached->second;
     };
-    // Maps the file named by path; a glTF loader's maps (no path) are kept.
-    auto load_map = [&](TextureMap& map, bool srgb, const char* key) {
-      if (!map.path.empty()) map.image = load(map.path, srgb, key);
-    };
-    load_map(m.texture, true, "texture");
-    load_map(m.bump, false, "bump");
-    load_map(m.normal_map, false, "normal_map");
-    load_map(m.specular_map, true, "specular_map");
+    load_map(m.texture, MapKind::colour, "texture");
+    load_map(m.bump, MapKind::data, "bump");
+    load_map(m.normal_map, MapKind::data, "normal_map");
+    load_map(m.specular_map, MapKind::colour, "specular_map");
+    load_map(m.emission_map, MapKind::colour, "emission_map");
+    load_map(m.opacity_map, MapKind::opacity, "opacity_map");
   }
 
   // An image file through the load's FileAccess, charged to the memory
   // budget from its header before it is decoded.
-  std::shared_ptr<const Texture> read_texture(const std::string& path, bool srgb) {
+  std::shared_ptr<const Texture> read_image(const std::string& path, MapKind kind) {
     std::string bytes = files_.read(path, path, kMaxImageFileBytes);
-    return load_texture_from_memory(
-        reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path, srgb,
-        [&](int w, int h, std::uint64_t n) {
-          memory_.charge(n, "a " + std::to_string(w) + " x " + std::to_string(h) + " texture",
-                         path);
-        });
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+    const TextureReservation charge = [&](int w, int h, std::uint64_t n) {
+      memory_.charge(n, "a " + std::to_string(w) + " x " + std::to_string(h) + " texture", path);
+    };
+    if (kind == MapKind::opacity) return load_opacity_from_memory(data, bytes.size(), path, charge);
+    return load_texture_from_memory(data, bytes.size(), path, kind == MapKind::colour, charge);
   }
 
   void parse_object(JsonObject o) {
@@ -432,6 +436,7 @@ class SceneParser {
         first_model_camera_ = model.camera;
         first_model_lights_ = model.lights;
       }
+      scene_.warnings.insert(scene_.warnings.end(), model.warnings.begin(), model.warnings.end());
       Cached entry;
       uint32_t first_material = uint32_t(scene_.materials.size());
       for (Material& m : model.materials) {
@@ -521,7 +526,7 @@ class SceneParser {
   Scene scene_;
   std::map<std::string, uint32_t> material_index_;
   std::map<std::string, Cached> models_;
-  std::map<std::string, std::shared_ptr<const Texture>> textures_;
+  std::map<std::pair<std::string, MapKind>, std::shared_ptr<const Texture>> textures_;
   std::map<std::pair<const Mesh*, int>, TangentMesh> tangent_meshes_;
 
  public:

@@ -376,7 +376,49 @@ std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb,
   return std::make_shared<const Texture>(w, h, std::move(texels));
 }
 
+// The image's alpha channel as a data map (alpha in r, g and b), or nullptr
+// when it has none. With `grey_without_alpha`, an image without alpha gives
+// its first channel instead (an MTL map_d may be either kind).
+std::shared_ptr<const Texture> decode_alpha(const ImageSource& src, bool grey_without_alpha,
+                                            const TextureReservation& reserve) {
+  const std::string& name = src.name;
+  int w = 0, h = 0, channels = 0;
+  if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
+  if (!src.info(w, h, channels)) fail_decoding(name, 0, 0, false);
+  const bool has_alpha = channels == 2 || channels == 4;
+  if (!has_alpha && !grey_without_alpha) return nullptr;
+  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
+    throw InputError(name, "",
+                     "image of " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
+  if (reserve) reserve(w, h, decoding_bytes(w, h));
+  // 8 bits per channel: a 16-bit image's alpha is rounded to 1/255.
+  stbi_uc* data = stbi_load_from_memory(src.bytes, int(src.size), &w, &h, &channels, 4);
+  if (!data) fail_decoding(name, w, h, false);
+  const std::size_t count = std::size_t(w) * std::size_t(h);
+  const std::size_t channel = has_alpha ? 3 : 0;
+  std::vector<Rgb> texels(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const float a = float(data[4 * i + channel]) / 255.0f;
+    texels[i] = {a, a, a};
+  }
+  stbi_image_free(data);
+  return std::make_shared<const Texture>(w, h, std::move(texels));
+}
+
 }  // namespace
+
+std::shared_ptr<const Texture> load_alpha_from_memory(const unsigned char* bytes, std::size_t size,
+                                                      const std::string& name,
+                                                      const TextureReservation& reserve) {
+  return decode_alpha(ImageSource{name, bytes, size}, false, reserve);
+}
+
+std::shared_ptr<const Texture> load_opacity_from_memory(const unsigned char* bytes,
+                                                        std::size_t size, const std::string& name,
+                                                        const TextureReservation& reserve) {
+  return decode_alpha(ImageSource{name, bytes, size}, true, reserve);
+}
 
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb,
                                             const TextureReservation& reserve) {
