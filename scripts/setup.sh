@@ -10,7 +10,7 @@ packages=(
   libosmesa6-dev assimp-testmodels
   clang-14 libclang-rt-14-dev fonts-dejavu-core
   libsdl2-dev xvfb xdotool x11-apps
-  universal-ctags
+  universal-ctags strace
 )
 
 missing=()
