@@ -18,7 +18,13 @@ foreach(name ${ILLUM_TESTS})
     ILLUM_ASSIMP_MODELS="${ILLUM_ASSIMP_MODELS}"
     ILLUM_REALWORLD_MODELS="${ILLUM_REALWORLD_MODELS}"
     ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # The robustness suite (`ctest -L robustness`): test_robustness's hostile
+  # inputs, test_paths's file names and budget, test_outputs's file systems.
+  if(name STREQUAL test_robustness)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
 target_compile_definitions(test_robustness PRIVATE
   ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance"
@@ -34,7 +40,7 @@ target_compile_definitions(test_paths PRIVATE
   ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
   ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 add_dependencies(test_paths illum_cli)
-gtest_discover_tests(test_paths DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_paths DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness)
 find_package(PNG REQUIRED)
 target_link_libraries(test_texture PRIVATE PNG::PNG PkgConfig::STB)
 
@@ -55,7 +61,7 @@ target_compile_definitions(test_outputs PRIVATE
   ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
   ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 add_dependencies(test_outputs illum_cli)
-gtest_discover_tests(test_outputs DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_outputs DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness)
 
 # Conformance against Mesa's OpenGL through OSMesa (Debian libosmesa6-dev).
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
