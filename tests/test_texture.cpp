@@ -446,3 +446,59 @@ TEST(NormalMapping, FlatAndTiltedNormalMaps) {
   EXPECT_GT(covered, 20000);
   EXPECT_GT(std::abs(expected - plain.at(100, 100).x), 0.1f);  // the tilt shows
 }
+
+namespace {
+
+// A PNG of `w` x `h` 8-bit grey texels, all zero, through libpng (zlib at
+// its default level): the rows deflate by close to the format's limit of
+// 1032:1.
+std::vector<unsigned char> black_png(int w, int h) {
+  std::vector<unsigned char> rows(std::size_t(w) * std::size_t(h), 0);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = png_uint_32(w);
+  image.height = png_uint_32(h);
+  image.format = PNG_FORMAT_GRAY;
+  png_alloc_size_t size = 0;
+  EXPECT_TRUE(png_image_write_to_memory(&image, nullptr, &size, 0, rows.data(), 0, nullptr));
+  std::vector<unsigned char> png(size);
+  EXPECT_TRUE(png_image_write_to_memory(&image, png.data(), &size, 0, rows.data(), 0, nullptr));
+  png.resize(size);
+  return png;
+}
+
+}  // namespace
+
+// Issue 23: a 69-byte PNG claiming 16384 x 16384 texels was decoded (3.1 GB,
+// 13 s) before stb found its data short; the file cannot hold the rows it
+// claims, whatever the budget.
+TEST(Texture, APngClaimingMoreRowsThanItsBytesCanHoldIsRefusedFromItsHeader) {
+  std::vector<unsigned char> png = black_png(16, 16);
+  // IHDR's width and height (PNG 1.2, 11.2.2), big-endian, then its CRC
+  // left stale: stb's header check does not read it.
+  for (int at : {16, 20}) {
+    png[std::size_t(at)] = 0;
+    png[std::size_t(at) + 1] = 0;
+    png[std::size_t(at) + 2] = 0x40;  // 16384
+    png[std::size_t(at) + 3] = 0;
+  }
+  try {
+    load_texture_from_memory(png.data(), png.size(), "huge.png", true);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("claims 16384 x 16384 texels, which its"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Texture, AHighlyCompressedPngStillLoads) {
+  // 2048 x 2048 zeros: 4.2 MB of rows in a file of a few KB, within 2x of
+  // the limit the check above assumes, and well formed.
+  std::vector<unsigned char> png = black_png(2048, 2048);
+  ASSERT_LT(png.size(), 2 * (2049u * 2048u / 1032u));
+  auto t = load_texture_from_memory(png.data(), png.size(), "black.png", false);
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->width(), 2048);
+  EXPECT_EQ(t->at(0, 1000, 1000).x, 0.0f);
+}

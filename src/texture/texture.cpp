@@ -343,17 +343,43 @@ std::uint64_t decoding_bytes(int w, int h) {
   return texels * (2 * 6 + sizeof(Rgb)) + texels * sizeof(Vec4) * 4 / 3;
 }
 
+// A PNG's pixel data inflates to at most 1032 times its deflate stream
+// (RFC 1951: at best a 258-byte match in two bits), so a header that claims
+// more rows than the file's bytes can hold is a truncated or hostile file,
+// refused from its IHDR (PNG 1.2, 11.2.2) before anything is allocated.
+void check_png_fits_its_file(const ImageSource& src, int w, int h) {
+  static constexpr unsigned char kMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (src.size < 26 || !std::equal(kMagic, kMagic + 8, src.bytes)) return;
+  const unsigned depth = src.bytes[24], colour_type = src.bytes[25];
+  const unsigned samples = colour_type == 2 ? 3 : colour_type == 4 ? 2 : colour_type == 6 ? 4 : 1;
+  // Each row: a filter byte and its packed samples (interlacing adds more).
+  const std::uint64_t row_bytes = 1 + (std::uint64_t(w) * samples * depth + 7) / 8;
+  const std::uint64_t least = row_bytes * std::uint64_t(h) / 1032;
+  if (least > src.size)
+    throw InputError(src.name, "",
+                     "claims " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels, which its " + std::to_string(src.size) +
+                         " bytes cannot hold (at least " + std::to_string(least) +
+                         " compressed): truncated");
+}
+
+// An image's size from its header, checked against the side limit.
+void read_header(const ImageSource& src, int& w, int& h, int& channels) {
+  if (src.size > std::size_t(INT32_MAX)) throw InputError(src.name, "", "image too large");
+  if (!src.info(w, h, channels)) fail_decoding(src.name, 0, 0, false);
+  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
+    throw InputError(src.name, "",
+                     "image of " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
+}
+
 std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb,
                                       const TextureReservation& reserve) {
   const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
-  if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
-  if (!src.info(w, h, channels)) fail_decoding(name, 0, 0, false);
-  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
-    throw InputError(name, "",
-                     "image of " + std::to_string(w) + " x " + std::to_string(h) +
-                         " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
+  read_header(src, w, h, channels);
   if (reserve) reserve(w, h, decoding_bytes(w, h));
+  check_png_fits_its_file(src, w, h);
   const std::size_t count = std::size_t(w) * std::size_t(h);
   std::vector<Rgb> texels(count);
   auto decode_channel = [&](float v) { return srgb ? linear_from_srgb(v) : v; };
@@ -383,15 +409,11 @@ std::shared_ptr<const Texture> decode_alpha(const ImageSource& src, bool grey_wi
                                             const TextureReservation& reserve) {
   const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
-  if (src.size > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
-  if (!src.info(w, h, channels)) fail_decoding(name, 0, 0, false);
+  read_header(src, w, h, channels);
   const bool has_alpha = channels == 2 || channels == 4;
   if (!has_alpha && !grey_without_alpha) return nullptr;
-  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
-    throw InputError(name, "",
-                     "image of " + std::to_string(w) + " x " + std::to_string(h) +
-                         " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
   if (reserve) reserve(w, h, decoding_bytes(w, h));
+  check_png_fits_its_file(src, w, h);
   // 8 bits per channel: a 16-bit image's alpha is rounded to 1/255.
   stbi_uc* data = stbi_load_from_memory(src.bytes, int(src.size), &w, &h, &channels, 4);
   if (!data) fail_decoding(name, w, h, false);
