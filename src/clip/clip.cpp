@@ -4,37 +4,6 @@
 
 namespace illum {
 
-namespace {
-
-constexpr int kPlaneCount = 6;
-
-// Signed distance (up to scale) of a clip-space point to plane i; >= 0 inside.
-float distance(const Vec4& p, int plane, float g) {
-  switch (plane) {
-    case 0:
-      return p.z + p.w;  // near: z >= -w
-    case 1:
-      return p.w - p.z;  // far: z <= w
-    case 2:
-      return p.x + g * p.w;  // left guard band
-    case 3:
-      return g * p.w - p.x;  // right
-    case 4:
-      return p.y + g * p.w;  // bottom
-    default:
-      return g * p.w - p.y;  // top
-  }
-}
-
-}  // namespace
-
-unsigned outcode(const Vec4& clip, const ClipPlanes& planes) {
-  unsigned code = 0;
-  for (int i = 0; i < kPlaneCount; ++i)
-    if (distance(clip, i, planes.guard_band) < 0) code |= 1u << i;
-  return code;
-}
-
 int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                   const ClipPlanes& planes, ClipVertex* out) {
   ClipVertex buffer[2][kMaxClippedVertices];
@@ -46,14 +15,14 @@ int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
   int count = 3;
   unsigned any_outside =
       outcode(a.clip, planes) | outcode(b.clip, planes) | outcode(c.clip, planes);
-  for (int plane = 0; plane < kPlaneCount && count > 0; ++plane) {
+  for (int plane = 0; plane < kClipPlaneCount && count > 0; ++plane) {
     if (!(any_outside & (1u << plane))) continue;
     int n = 0;
     for (int i = 0; i < count; ++i) {
       const ClipVertex& p = in[i];
       const ClipVertex& q = in[(i + 1) % count];
-      float dp = distance(p.clip, plane, planes.guard_band);
-      float dq = distance(q.clip, plane, planes.guard_band);
+      float dp = plane_distance(p.clip, plane, planes.guard_band);
+      float dq = plane_distance(q.clip, plane, planes.guard_band);
       if (dp >= 0) next[n++] = p;
       if ((dp >= 0) != (dq >= 0)) {
         // Interpolate from the inside end: the same edge gives the same point

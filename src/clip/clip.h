@@ -16,8 +16,34 @@ struct ClipPlanes {
   float guard_band;  // |x|, |y| <= guard_band * w
 };
 
-// Outcode bit i set where the vertex is outside plane i.
-unsigned outcode(const Vec4& clip, const ClipPlanes& planes);
+inline constexpr int kClipPlaneCount = 6;
+
+// Signed distance (up to scale) of a clip-space point to plane i; >= 0 inside.
+inline float plane_distance(const Vec4& p, int plane, float g) {
+  switch (plane) {
+    case 0:
+      return p.z + p.w;  // near: z >= -w
+    case 1:
+      return p.w - p.z;  // far: z <= w
+    case 2:
+      return p.x + g * p.w;  // left guard band
+    case 3:
+      return g * p.w - p.x;  // right
+    case 4:
+      return p.y + g * p.w;  // bottom
+    default:
+      return g * p.w - p.y;  // top
+  }
+}
+
+// Outcode bit i set where the vertex is outside plane i. Inline: the
+// viewport pass computes one for every vertex of the frame.
+inline unsigned outcode(const Vec4& clip, const ClipPlanes& planes) {
+  unsigned code = 0;
+  for (int i = 0; i < kClipPlaneCount; ++i)
+    if (plane_distance(clip, i, planes.guard_band) < 0) code |= 1u << i;
+  return code;
+}
 
 // Clips triangle (a, b, c) and writes the resulting polygon to `out`
 // (counter-clockwise order kept). Returns its vertex count: 0 when nothing is

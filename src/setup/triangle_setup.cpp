@@ -18,21 +18,6 @@ int64_t ceil_div(int64_t a) {
 
 }  // namespace
 
-ScreenVertex to_screen(const Vec4& p, Viewport viewport) {
-  ScreenVertex v;
-  double inv_w = 1.0 / double(p.w);
-  // Viewport transform (GL 2.1, 2.11.1) with y flipped: row 0 is the top.
-  double sx = (double(p.x) * inv_w * 0.5 + 0.5) * viewport.width;
-  double sy = (0.5 - double(p.y) * inv_w * 0.5) * viewport.height;
-  // Round to nearest (ties to even): one instruction, where llround is a call.
-  // The guard band keeps both within int32.
-  v.x = int32_t(std::llrint(sx * double(kSubpixelOne)));
-  v.y = int32_t(std::llrint(sy * double(kSubpixelOne)));
-  v.z = std::clamp(float(double(p.z) * inv_w * 0.5 + 0.5), 0.0f, 1.0f);
-  v.inv_w = float(inv_w);
-  return v;
-}
-
 bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool double_sided,
                     Viewport viewport, SetupTriangle& t) {
   const ScreenVertex v[3] = {to_screen(clip[0], viewport), to_screen(clip[1], viewport),

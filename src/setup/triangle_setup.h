@@ -5,6 +5,8 @@
 // one of the two triangles (watertight).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "vertex/vertex_stage.h"
@@ -71,7 +73,21 @@ struct ScreenVertex {
 };
 
 // Only for a vertex inside the guard band with w > 0 (clipping made sure).
-ScreenVertex to_screen(const Vec4& clip, Viewport viewport);
+// Inline: the viewport pass runs it for every vertex of the frame.
+inline ScreenVertex to_screen(const Vec4& p, Viewport viewport) {
+  ScreenVertex v;
+  double inv_w = 1.0 / double(p.w);
+  // Viewport transform (GL 2.1, 2.11.1) with y flipped: row 0 is the top.
+  double sx = (double(p.x) * inv_w * 0.5 + 0.5) * viewport.width;
+  double sy = (0.5 - double(p.y) * inv_w * 0.5) * viewport.height;
+  // Round to nearest (ties to even): one instruction, where llround is a call.
+  // The guard band keeps both within int32.
+  v.x = int32_t(std::llrint(sx * double(kSubpixelOne)));
+  v.y = int32_t(std::llrint(sy * double(kSubpixelOne)));
+  v.z = std::clamp(float(double(p.z) * inv_w * 0.5 + 0.5), 0.0f, 1.0f);
+  v.inv_w = float(inv_w);
+  return v;
+}
 
 // Twice the signed area of the snapped triangle (a, b, c); with y down, a
 // face counter-clockwise in the camera's view is positive.
