@@ -52,15 +52,6 @@ test::CommandResult run_cli(const std::string& args) {
   return test::run_command("timeout 20 " + std::string(ILLUM_BINARY) + " " + args + " 2>&1");
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 std::string textured_scene(const std::string& texture) {
   return R"({"materials": {"m": {"texture": ")" + texture +
          R"("}}, "objects": [{"primitive": "cube", "material": "m"}]})";
@@ -154,18 +145,20 @@ TEST(Paths, EmptyFileNamesAreRefused) {
   for (const char* key : {"texture", "bump", "normal_map", "specular_map"}) {
     std::string scene = std::string(R"({"materials": {"m": {")") + key +
                         R"(": ""}}, "objects": [{"primitive": "cube", "material": "m"}]})";
-    EXPECT_EQ(error_of([&] { test::scene_from(scene); }),
+    EXPECT_EQ(test::input_error_of([&] { test::scene_from(scene); }),
               std::string("test.json: materials.m.") + key + ": must name a file, not be empty");
   }
-  EXPECT_EQ(error_of([] { test::scene_from(R"({"objects": [{"mesh": ""}]})"); }),
+  EXPECT_EQ(test::input_error_of([] { test::scene_from(R"({"objects": [{"mesh": ""}]})"); }),
             "test.json: objects[0].mesh: must name a file, not be empty");
 }
 
 TEST(Paths, NulBytesInFileNamesAreRefused) {
   // JSON's \u0000: the system would open "a.png" and ignore the rest.
-  EXPECT_EQ(error_of([] { test::scene_from(textured_scene(R"(a.png\u0000../../etc/passwd)")); }),
+  EXPECT_EQ(test::input_error_of(
+                [] { test::scene_from(textured_scene(R"(a.png\u0000../../etc/passwd)")); }),
             "test.json: materials.m.texture: holds a NUL byte (\\u0000)");
-  EXPECT_EQ(error_of([] { test::scene_from(R"({"objects": [{"mesh": "a.obj\u0000.png"}]})"); }),
+  EXPECT_EQ(test::input_error_of(
+                [] { test::scene_from(R"({"objects": [{"mesh": "a.obj\u0000.png"}]})"); }),
             "test.json: objects[0].mesh: holds a NUL byte (\\u0000)");
 
   fs::path d = fresh_dir("nul");
@@ -173,29 +166,29 @@ TEST(Paths, NulBytesInFileNamesAreRefused) {
   write(d / "lib.mtl", std::string("newmtl m\nmap_Kd a.png\0../../etc/passwd\n", 39));
   write(d / "mtl.obj", "mtllib lib.mtl\nusemtl m\n" + triangle);
   write(d / "obj.obj", std::string("mtllib a.mtl\0../b.mtl\n", 22) + triangle);
-  EXPECT_EQ(error_of([&] { model_scene(d / "obj.obj"); }),
+  EXPECT_EQ(test::input_error_of([&] { model_scene(d / "obj.obj"); }),
             (d / "obj.obj").string() + ": line 1: holds a NUL byte");
-  EXPECT_EQ(error_of([&] { model_scene(d / "mtl.obj"); }),
+  EXPECT_EQ(test::input_error_of([&] { model_scene(d / "mtl.obj"); }),
             (d / "mtl.obj").string() + ": material library 'lib.mtl': line 2: holds a NUL byte");
 
   write(d / "nul.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "b.bin\u0000x",
         "byteLength": 36}]})");
   write(d / "b.bin", std::string(36, '\0'));
-  std::string message = error_of([&] { model_scene(d / "nul.gltf"); });
+  std::string message = test::input_error_of([&] { model_scene(d / "nul.gltf"); });
   EXPECT_EQ(message.rfind((d / "nul.gltf").string(), 0), 0u) << message;
   EXPECT_NE(message.find("holds a NUL byte"), std::string::npos) << message;
 }
 
 TEST(Paths, MessagesCutLongValuesAndEscapeBinaryBytes) {
   const std::string huge(1 << 20, 'x');
-  std::string message = error_of([&] {
+  std::string message = test::input_error_of([&] {
     test::scene_from(R"({"objects": [{"primitive": "cube", "material": ")" + huge + R"("}]})");
   });
   EXPECT_EQ(message, "test.json: objects[0].material: no material named \"" +
                          std::string(kMaxQuotedValue, 'x') + "...\" (1048576 characters)");
 
   // nlohmann echoes the bytes it read; here not UTF-8.
-  message = error_of([] { test::scene_from("{\"a\": \"\xff\xfe\x01\"}"); });
+  message = test::input_error_of([] { test::scene_from("{\"a\": \"\xff\xfe\x01\"}"); });
   EXPECT_NE(message.find("\\xFF"), std::string::npos) << message;
   for (char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << message;
 
@@ -203,8 +196,8 @@ TEST(Paths, MessagesCutLongValuesAndEscapeBinaryBytes) {
   fs::path d = fresh_dir("binary");
   const std::string name = "\x1b[31mred\x07.png";
   write(d / name, "\x89PNG\r\n\x1a\n\xff\xfe\x00garbage");
-  message =
-      error_of([&] { parse_scene(textured_scene("\\u001b[31mred\\u0007.png"), "scene.json", d); });
+  message = test::input_error_of(
+      [&] { parse_scene(textured_scene("\\u001b[31mred\\u0007.png"), "scene.json", d); });
   EXPECT_NE(message.find("\\x1B[31mred\\x07.png: cannot read image"), std::string::npos) << message;
   for (char c : message) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << message;
 

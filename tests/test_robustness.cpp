@@ -77,15 +77,6 @@ Outcome check_scene_text(const std::string& name, const std::string& text) {
   return check(name, [&] { return parse_scene(text, name, corpus_dir()); });
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(BadFiles, AssimpsBrokenModelsFailWithOneMessage) {
   struct Case {
     const char* file;
@@ -107,9 +98,9 @@ TEST(BadFiles, AssimpsBrokenModelsFailWithOneMessage) {
   for (const Case& c : cases) {
     fs::path path = kModels / c.file;
     ASSERT_TRUE(fs::exists(path)) << path;
-    std::string message = error_of([&] { model_scene(path); });
+    std::string message = test::input_error_of([&] { model_scene(path); });
     if (message.empty() && path.extension() == ".off")
-      message = error_of([&] {
+      message = test::input_error_of([&] {
         parse_scene(R"({"objects": [{"mesh": ")" + path.string() + R"("}]})", "s.json", "/");
       });
     EXPECT_NE(message.find(c.message), std::string::npos) << c.file << ": " << message;
@@ -154,7 +145,7 @@ TEST(BadFiles, TruncatedFilesOfEveryFormat) {
   std::string png = read_file(fs::path(ILLUM_CONFORMANCE_SCENES) / "textures/pattern.png");
   for (std::size_t n : {std::size_t(0), std::size_t(8), std::size_t(33), png.size() / 2}) {
     std::string cut = png.substr(0, n);
-    std::string message = error_of([&] {
+    std::string message = test::input_error_of([&] {
       load_texture_from_memory(reinterpret_cast<const unsigned char*>(cut.data()), cut.size(),
                                "cut.png", true);
     });
@@ -182,7 +173,7 @@ TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
   std::string message;
   for (uint32_t side : {17000u, 100000u}) {
     std::string png = png_header(side, side);
-    message = error_of([&] {
+    message = test::input_error_of([&] {
       load_texture_from_memory(reinterpret_cast<const unsigned char*>(png.data()), png.size(),
                                "huge.png", true);
     });
@@ -217,7 +208,7 @@ TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
   // before the mesh is made (this one would take gigabytes).
   LoadLimits limits;
   limits.max_triangles = 1000000;
-  message = error_of([&] {
+  message = test::input_error_of([&] {
     parse_scene(R"({"objects": [{"primitive": "sphere", "segments": 4096, "rings": 4096}]})",
                 "big.json", ".", limits);
   });
@@ -226,7 +217,7 @@ TEST(BadFiles, HugeDeclaredSizesAreRefusedBeforeAllocating) {
             "(the limit; see --max-triangles)");
   // Instances of one model count each time: 2 x 12 triangles against 20.
   limits.max_triangles = 20;
-  message = error_of([&] {
+  message = test::input_error_of([&] {
     parse_scene(R"({"objects": [{"primitive": "cube"}, {"primitive": "cube"}]})", "two.json", ".",
                 limits);
   });
@@ -347,7 +338,7 @@ TEST(BadFiles, PrimitivesAreCountedBeforeAnyIsGenerated) {
   limits.max_triangles = 2 * 2 * 2048 * 2048;
   std::string sphere = R"({"primitive": "sphere", "segments": 2048, "rings": 2048})";
   std::string text = R"({"objects": [)" + sphere + ", " + sphere + ", " + sphere + "]}";
-  EXPECT_EQ(error_of([&] { parse_scene(text, "s.json", ".", limits); }),
+  EXPECT_EQ(test::input_error_of([&] { parse_scene(text, "s.json", ".", limits); }),
             "s.json: objects[2]: the scene has more than 16777216 triangles "
             "(the limit; see --max-triangles)");
   // Five 4096 x 4096 spheres over the default limit: generated one by one
@@ -442,18 +433,19 @@ TEST(BadFiles, EndlessInputIsCutAtItsLimitWhileReading) {
 
 TEST(BadFiles, DeepNestingIsRefusedWithItsPosition) {
   std::string deep(100000, '[');
-  EXPECT_EQ(error_of([&] { parse_scene(deep, "deep.json", "."); }),
+  EXPECT_EQ(test::input_error_of([&] { parse_scene(deep, "deep.json", "."); }),
             "deep.json: line 1, column 65: nested deeper than 64 levels");
   // Brackets inside strings do not count.
   std::string quoted = R"({"objects": [], "format": "illum/1", "x": ")" + deep + R"("})";
-  EXPECT_EQ(error_of([&] { parse_scene(quoted, "q.json", "."); }), "q.json: x: unknown key");
+  EXPECT_EQ(test::input_error_of([&] { parse_scene(quoted, "q.json", "."); }),
+            "q.json: x: unknown key");
 }
 
 TEST(BadFiles, NonFiniteNumbersAreRefused) {
   EXPECT_EQ(check_scene_text("nan.json", R"({"objects": [{"primitive": "cube",
               "transform": {"scale": NaN}}]})"),
             Outcome::error);
-  EXPECT_NE(error_of([] {
+  EXPECT_NE(test::input_error_of([] {
               parse_scene(R"({"ambient": [1e999, 0, 0], "objects": []})", "inf.json", ".");
             }).find("inf.json: line 1"),
             std::string::npos);
@@ -466,7 +458,7 @@ TEST(BadFiles, NonFiniteNumbersAreRefused) {
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
     "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
   fs::path path = write_file("nan.gltf", gltf);
-  std::string message = error_of([&] { model_scene(path); });
+  std::string message = test::input_error_of([&] { model_scene(path); });
   EXPECT_NE(message.find("POSITION: element 0 is not finite"), std::string::npos) << message;
   // OBJ: non-finite vertices are refused with their number.
   fs::path obj = write_file("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n");
@@ -489,7 +481,7 @@ TEST(BadFiles, BinaryGarbageInEveryLoader) {
     check_model(write_file("garbage.obj", bytes));
     EXPECT_EQ(check_model(write_file("garbage.gltf", bytes)), Outcome::error) << i;
     EXPECT_EQ(check_model(write_file("garbage.glb", "glTF" + bytes)), Outcome::error) << i;
-    std::string message = error_of([&] {
+    std::string message = test::input_error_of([&] {
       load_texture_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(),
                                "garbage.png", true);
     });
@@ -518,7 +510,7 @@ TEST(BadFiles, FuzzerRegressionInputs) {
         bool binary = bytes.rfind("glTF", 0) == 0;
         check_model(write_file(binary ? "regression.glb" : "regression.gltf", bytes));
       } else {
-        error_of([&] {
+        test::input_error_of([&] {
           load_texture_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
                                    bytes.size(), "regression.png", true);
         });

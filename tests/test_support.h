@@ -8,8 +8,10 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 
+#include "illum/error.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
 
@@ -50,6 +52,16 @@ inline CommandResult run_command(const std::string& command) {
   while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
   int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// The message of the InputError that `f` throws; empty when it throws none.
+inline std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace illum::test

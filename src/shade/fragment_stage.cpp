@@ -357,6 +357,27 @@ void combine_phong(const Frame& frame, const Material& material, const BatchSurf
 }
 
 // Gouraud shading: the equation at the vertices, its colours interpolated.
+// A fragment's triangle corners' blocks of Gouraud colours (GouraudLayout),
+// and the side of the triangle that is lit.
+struct GouraudCorners {
+  const Rgb* block[3];
+  int side;
+  // Colour k of the blocks, interpolated with the weights w.
+  Rgb at(int k, const Weights& w) const {
+    return block[0][k] * w.b[0] + block[1][k] * w.b[1] + block[2][k] * w.b[2];
+  }
+};
+
+// Forced inline: called out of line it cost 10M instructions a frame of
+// bench/gouraud.json (its result went through the stack).
+[[gnu::always_inline]] inline GouraudCorners gouraud_corners(const Draw& draw, const Fragment& f) {
+  const SetupTriangle& t = *f.triangle;
+  const TriangleVertices vertices{draw, *f.chunk};
+  return {
+      {vertices.gouraud(t.vertex[0]), vertices.gouraud(t.vertex[1]), vertices.gouraud(t.vertex[2])},
+      t.back_facing ? 1 : 0};
+}
+
 // Spec: per pixel I = clamp(T * primary + secondary); each shadowed light's
 // vertex terms interpolated on their own and scaled by the pixel's lit
 // fraction.
@@ -366,18 +387,12 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
   const std::size_t shadowed = frame.groups.maps.size();
   const bool clamps = shadowed > 0 || draw.material->has_colour_maps();
   for (int i = 0; i < b.count; ++i) {
-    const SetupTriangle& t = *fragments[i].triangle;
-    const TriangleVertices vertices{draw, *fragments[i].chunk};
-    const int side = t.back_facing ? 1 : 0;
-    const Rgb* ga = vertices.gouraud(t.vertex[0]);
-    const Rgb* gb = vertices.gouraud(t.vertex[1]);
-    const Rgb* gc = vertices.gouraud(t.vertex[2]);
+    const GouraudCorners g = gouraud_corners(draw, fragments[i]);
     const Weights& w = b.corners.weights[i].here;
-    auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
     auto term = [&](int k) {
-      Rgb d = interpolate(layout.at(side, k, 0));
+      Rgb d = g.at(layout.at(g.side, k, 0), w);
       return layout.parts == 2
-                 ? b.texel[i] * d + b.specular_texel[i] * interpolate(layout.at(side, k, 1))
+                 ? b.texel[i] * d + b.specular_texel[i] * g.at(layout.at(g.side, k, 1), w)
                  : b.texel[i] * d;
     };
     Rgb color = term(0);
@@ -394,16 +409,10 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
 void shade_plain_gouraud(const Draw& draw, const Fragment* fragments, int count, Rgb* colors) {
   const GouraudLayout& layout = draw.gouraud_layout;
   for (int i = 0; i < count; ++i) {
-    const SetupTriangle& t = *fragments[i].triangle;
-    const TriangleVertices vertices{draw, *fragments[i].chunk};
-    const int side = t.back_facing ? 1 : 0;
-    const Rgb* ga = vertices.gouraud(t.vertex[0]);
-    const Rgb* gb = vertices.gouraud(t.vertex[1]);
-    const Rgb* gc = vertices.gouraud(t.vertex[2]);
-    const Weights w = perspective_weights(t, fragments[i].sx, fragments[i].sy);
-    auto interpolate = [&](int k) { return ga[k] * w.b[0] + gb[k] * w.b[1] + gc[k] * w.b[2]; };
-    Rgb color = interpolate(layout.at(side, 0, 0));
-    if (layout.parts == 2) color = color + interpolate(layout.at(side, 0, 1));
+    const GouraudCorners g = gouraud_corners(draw, fragments[i]);
+    const Weights w = perspective_weights(*fragments[i].triangle, fragments[i].sx, fragments[i].sy);
+    Rgb color = g.at(layout.at(g.side, 0, 0), w);
+    if (layout.parts == 2) color = color + g.at(layout.at(g.side, 0, 1), w);
     colors[fragments[i].index] = color;
   }
 }
