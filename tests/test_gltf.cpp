@@ -494,5 +494,57 @@ TEST(Gltf, EmissionAndAlphaArriveInTheMaterial) {
             "clear.gltf: materials[0].alphaMode: must be \"OPAQUE\", \"MASK\" or \"BLEND\"");
 }
 
+// One triangle (indices 0, 1, 2) of `vertices` zero vertices (an accessor
+// without a buffer), at each leaf of `levels` levels of nodes that name their
+// child twice: 2^levels instances.
+fs::path write_vertex_heavy_gltf(const std::string& name, int vertices, int levels) {
+  std::string nodes;
+  for (int i = 0; i < levels; ++i)
+    nodes += "{\"children\": [" + std::to_string(i + 1) + ", " + std::to_string(i + 1) + "]}, ";
+  fs::path path = test::output_dir() / "gltf" / name;
+  fs::create_directories(path.parent_path());
+  // The indices 0, 1, 2 as unsigned bytes: "AAEC" in base64.
+  std::ofstream(path) << R"({"asset": {"version": "2.0"},
+    "buffers": [{"byteLength": 3, "uri": "data:application/octet-stream;base64,AAEC"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 3}],
+    "accessors": [{"componentType": 5126, "count": )"
+                      << vertices << R"(, "type": "VEC3"},
+                  {"bufferView": 0, "componentType": 5121, "count": 3, "type": "SCALAR"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "nodes": [)" << nodes
+                      << R"({"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+  return path;
+}
+
+// Each instance bakes all of its mesh's vertices, however few triangles use
+// them: the budget is charged for the vertices (fuzz_gltf_instancing found
+// 16 instances of one triangle taking 1.5 GiB under a 64 MiB budget).
+TEST(Gltf, EveryInstancesVerticesAreChargedBeforeTheyAreMade) {
+  fs::path heavy = write_vertex_heavy_gltf("vertex_heavy.gltf", 1 << 22, 4);
+  MemoryLedger budget(std::uint64_t(64) << 20);
+  ModelLoadContext context;
+  context.memory = &budget;
+  try {
+    load_gltf(heavy, "vertex_heavy.gltf", context);
+    ADD_FAILURE() << "16 instances of 4194304 vertices loaded under 64 MiB";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the meshes of the model's 31 instances needs 1.5 GiB"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(budget.used(), 0u);  // refused before anything was made
+
+  // Admitted, the charge covers what the meshes take.
+  fs::path light = write_vertex_heavy_gltf("vertex_light.gltf", 1000, 3);
+  MemoryLedger ledger(kNoMemoryLimit);
+  context.memory = &ledger;
+  LoadedModel model = load_gltf(light, "vertex_light.gltf", context);
+  ASSERT_EQ(model.parts.size(), 8u);
+  std::uint64_t made = 0;
+  for (const LoadedModel::Part& part : model.parts) made += mesh_bytes(part.mesh);
+  EXPECT_GE(ledger.used(), made);
+  EXPECT_GT(made, 8u * 1000u * sizeof(Vec3));  // every vertex of every instance
+}
+
 }  // namespace
 }  // namespace illum

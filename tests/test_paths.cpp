@@ -307,7 +307,7 @@ TEST(Paths, ModelMeshesAreChargedBeforeTheyAreMade) {
   test::CommandResult r = run_cli("render " + (d / "doubling.gltf").string() + kSmall +
                                   "--max-memory 1G -o " + (d / "out.png").string());
   EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.out.find("doubling.gltf: the meshes of the model's 131071 instances needs 2.7 GiB"),
+  EXPECT_NE(r.out.find("doubling.gltf: the meshes of the model's 131071 instances needs 5.1 GiB"),
             std::string::npos)
       << r.out;
 

@@ -36,12 +36,15 @@ std::size_t saturating_add(std::size_t a, std::size_t b) {
   return b > std::size_t(-1) - a ? std::size_t(-1) : a + b;
 }
 
-// What a node's subtree makes: its instances and their triangles.
+// What a node's subtree makes: its instances, their triangles and the bytes
+// of their meshes (each instance bakes a mesh of its own).
 struct Load {
   std::size_t instances = 0, triangles = 0;
+  std::uint64_t bytes = 0;
   void add(const Load& o) {
     instances = saturating_add(instances, o.instances);
     triangles = saturating_add(triangles, o.triangles);
+    bytes = o.bytes > kNoMemoryLimit - bytes ? kNoMemoryLimit : bytes + o.bytes;
   }
 };
 
@@ -178,9 +181,8 @@ class GltfReader {
       total.add(count(n, 0));
       check_load(total, "nodes[" + std::to_string(n) + "]");
     }
-    // Each instance bakes a mesh of its own: about a vertex per triangle.
     if (memory_)
-      memory_->charge(mesh_bytes_estimate(total.triangles, total.triangles),
+      memory_->charge(total.bytes,
                       "the meshes of the model's " + std::to_string(total.instances) + " instances",
                       name_);
     for (int n : roots) visit(n, Mat4::identity(), 0);
@@ -229,30 +231,51 @@ class GltfReader {
                       " triangles over its instances (the limit; see --max-triangles)");
   }
 
-  // The triangles a mesh's primitives declare (an upper bound: read_floats
-  // and read_indices check the accessors later).
-  std::size_t mesh_triangles(int index) const {
-    if (index < 0 || index >= int(model_.meshes.size())) return 0;
-    std::size_t n = 0;
-    for (const tinygltf::Primitive& prim : model_.meshes[std::size_t(index)].primitives) {
-      auto position = prim.attributes.find("POSITION");
-      int accessor = prim.indices >= 0                   ? prim.indices
-                     : position != prim.attributes.end() ? position->second
-                                                         : -1;
-      if (accessor >= 0 && accessor < int(model_.accessors.size()))
-        n = saturating_add(n, model_.accessors[std::size_t(accessor)].count / 3);
-    }
-    return n;
+  // The element count of an accessor, or 0 for none.
+  std::size_t accessor_count(int accessor) const {
+    return accessor >= 0 && accessor < int(model_.accessors.size())
+               ? model_.accessors[std::size_t(accessor)].count
+               : 0;
   }
 
-  // A subtree's instances and triangles, each node's counted once however
+  // The triangles a mesh's primitives declare and the bytes of the mesh that
+  // mesh() bakes from them (upper bounds: read_floats and read_indices check
+  // the accessors later). The bytes follow the vertices, not the triangles:
+  // one triangle may come with millions of vertices (zeros, without a
+  // buffer), and every instance keeps them all.
+  Load mesh_load(int index) const {
+    Load load;
+    if (index < 0 || index >= int(model_.meshes.size())) return load;
+    for (const tinygltf::Primitive& prim : model_.meshes[std::size_t(index)].primitives) {
+      auto position = prim.attributes.find("POSITION");
+      const std::size_t vertices =
+          position != prim.attributes.end() ? accessor_count(position->second) : 0;
+      const std::size_t indices = prim.indices >= 0 ? accessor_count(prim.indices) : vertices;
+      load.triangles = saturating_add(load.triangles, indices / 3);
+      // Positions and normals always; what read_tangents, read_colors and
+      // read_uv_sets keep (at most two texture-coordinate sets) when present.
+      std::uint64_t per_vertex = 2 * sizeof(Vec3);
+      if (prim.attributes.count("TANGENT")) per_vertex += sizeof(Vec4);
+      if (prim.attributes.count("COLOR_0")) per_vertex += sizeof(Rgb);
+      int uv_sets = 0;
+      for (const auto& [name, accessor] : prim.attributes)
+        if (name.starts_with("TEXCOORD_")) ++uv_sets;
+      per_vertex += std::uint64_t(std::min(uv_sets, 2)) * sizeof(Vec2);
+      load.add({0, 0, saturating_product(vertices, per_vertex)});
+      load.add({0, 0, saturating_product(indices, sizeof(uint32_t))});
+    }
+    return load;
+  }
+
+  // A subtree's instances, triangles and bytes, each node's counted once however
   // often it is instanced.
   Load count(int index, int depth) {
     if (index >= 0 && index < int(subtree_.size()) && subtree_[std::size_t(index)])
       return *subtree_[std::size_t(index)];
     std::string where = "nodes[" + std::to_string(index) + "]";
     const tinygltf::Node& node = enter(index, depth, where);
-    Load load{1, mesh_triangles(node.mesh)};
+    Load load = mesh_load(node.mesh);
+    load.instances = 1;
     for (int child : node.children) load.add(count(child, depth + 1));
     check_load(load, where);
     on_path_.erase(index);
