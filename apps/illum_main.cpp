@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -29,8 +30,29 @@ const std::map<std::string, ShadingModel> kShadingNames = {{"flat", ShadingModel
 // `-o -`: the image, as PNG, on standard output.
 const std::string kStandardOutput = "-";
 
+// How a model given alone is seen: `--azimuth`, `--elevation`, `--up`,
+// `--camera` (spec, "Additions: framing a model"), for every command that
+// loads one, so that render, bench and view frame it alike.
+struct ViewArguments {
+  ModelView view;
+  std::string up = "y";
+  std::string camera;
+  std::vector<CLI::Option*> options;  // whether any was given
+  CLI::Option* camera_option = nullptr;
+
+  // The arguments as a ModelView, once parsed.
+  ModelView model_view() const {
+    ModelView v = view;
+    v.z_up = up == "z";
+    if (camera_option->count()) v.camera = camera;
+    return v;
+  }
+};
+
 struct RenderCommand {
   std::string scene;
+  ViewArguments view;
+  bool stats = false;
   std::string output = "illum.png";
   RenderOptions options;
   LoadLimits limits;
@@ -40,9 +62,9 @@ struct RenderCommand {
 };
 
 // A scene file, or a model file placed in a scene of its own.
-Scene load_input(const std::string& path, const LoadLimits& limits) {
+Scene load_input(const std::string& path, const LoadLimits& limits, const ViewArguments& view) {
   if (path.empty()) return demo_scene();
-  Scene scene = load_scene_or_model(path, limits);
+  Scene scene = load_scene_or_model(path, limits, view.model_view());
   for (const std::string& w : scene.warnings)
     std::fprintf(stderr, "illum: warning: %s\n", w.c_str());
   return scene;
@@ -50,6 +72,7 @@ Scene load_input(const std::string& path, const LoadLimits& limits) {
 
 struct BenchCommand {
   std::string scene;
+  ViewArguments view;
   int frames = 10;
   RenderOptions options;
   LoadLimits limits;
@@ -67,7 +90,7 @@ long peak_resident_kib() {
 // Whole frames, file writing excluded: one warm-up frame, then `frames`
 // timed ones. Prints the median and minimum, and the rates they imply.
 int run_bench(const BenchCommand& cmd) {
-  Scene scene = load_input(cmd.scene, cmd.limits);
+  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   RenderStats stats;
@@ -107,11 +130,34 @@ int run_bench(const BenchCommand& cmd) {
   return kExitOk;
 }
 
+// `--stats`: what the scene holds and what it took, on standard output, or
+// on standard error when the image goes to standard output.
+void print_stats(const RenderCommand& cmd, const Scene& scene, double load_ms, double frame_ms) {
+  std::FILE* out = cmd.output == kStandardOutput ? stderr : stdout;
+  SceneSize size = scene_size(scene);
+  std::fprintf(out, "triangles   %zu\n", size.triangles);
+  std::fprintf(out, "textures    %zu, %.1f MiB with their mip levels\n", size.textures,
+               double(size.texture_bytes) / (1 << 20));
+  std::fprintf(out, "load        %.1f ms\n", load_ms);
+  std::fprintf(out, "frame       %.1f ms\n", frame_ms);
+  std::fflush(out);
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
 int run_render(const RenderCommand& cmd) {
-  Scene scene = load_input(cmd.scene, cmd.limits);
+  auto load_start = std::chrono::steady_clock::now();
+  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
+  double load_ms = ms_since(load_start);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
+  auto frame_start = std::chrono::steady_clock::now();
   LinearImage image = renderer.render(scene, options);
+  double frame_ms = ms_since(frame_start);
+  if (cmd.stats) print_stats(cmd, scene, load_ms, frame_ms);
   Image8 encoded = encode(image, scene.image.encoding);
   if (cmd.output == kStandardOutput) {
     write_to_standard_output(png_bytes(encoded));
@@ -135,12 +181,13 @@ int run_render(const RenderCommand& cmd) {
 
 struct ViewCommand {
   std::string scene;
+  ViewArguments view;
   int width = 640, height = 480, threads = 0;
   LoadLimits limits;
 };
 
 int run_view(const ViewCommand& cmd) {
-  Scene scene = load_input(cmd.scene, cmd.limits);
+  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
   viewer::ViewerOptions options;
   options.width = cmd.width;
   options.height = cmd.height;
@@ -217,6 +264,38 @@ void add_load_options(CLI::App* cmd, LoadLimits& limits, RenderOptions* options)
          "Read only files inside DIR (after symlinks): the scene or model and every file it "
          "names")
       ->check(CLI::ExistingDirectory);
+}
+
+void add_view_options(CLI::App* cmd, ViewArguments& v) {
+  v.camera_option =
+      cmd->add_option("--camera", v.camera,
+                      "A glTF model's own camera, by index or name (default: the framed camera)");
+  v.options = {
+      cmd->add_option("--azimuth", v.view.framing.azimuth,
+                      "A model's framed camera: degrees about the up axis, from the front "
+                      "toward the right")
+          ->capture_default_str(),
+      cmd->add_option("--elevation", v.view.framing.elevation,
+                      "A model's framed camera: degrees above the horizon, -90 to 90")
+          ->check(CLI::Range(-90.0f, 90.0f))
+          ->capture_default_str(),
+      cmd->add_option("--up", v.up, "A model's up axis: y (glTF, most OBJ) or z (CAD, scans)")
+          ->check(CLI::IsMember({"y", "z"}))
+          ->capture_default_str(),
+      v.camera_option};
+}
+
+// The view options apply to a model given alone (spec, "Additions: framing
+// a model"): given with a scene file or the demo they would be ignored, so
+// they are refused. Returns the message, or "".
+std::string view_argument_error(const std::string& scene, const ViewArguments& v) {
+  if (!std::isfinite(v.view.framing.azimuth) || !std::isfinite(v.view.framing.elevation))
+    return "--azimuth and --elevation take finite degrees";
+  for (const CLI::Option* o : v.options)
+    if (o->count() && (scene.empty() || !is_model_file(scene)))
+      return o->get_name() + " applies to a model file given alone, not to " +
+             (scene.empty() ? "the demo" : "a scene file");
+  return "";
 }
 
 // What both commands take: the scene, the spec's overrides, the threads.
@@ -307,6 +386,10 @@ int main(int argc, char** argv) {
                    "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
       ->check(CLI::IsMember({"shadowmap"}));
   render_cmd->add_flag("--no-fsync", render.no_fsync, kNoFsyncHelp);
+  render_cmd->add_flag("--stats", render.stats,
+                       "Print the triangles, the textures and their memory, the load time and "
+                       "the frame time");
+  add_view_options(render_cmd, render.view);
 
   BenchCommand bench;
   CLI::App* bench_cmd =
@@ -315,6 +398,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--frames", bench.frames, "Timed frames")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  add_view_options(bench_cmd, bench.view);
 
   ViewCommand view;
   CLI::App* view_cmd = app.add_subcommand("view", "Show a scene or model in a window (SDL2)");
@@ -329,6 +413,7 @@ int main(int argc, char** argv) {
                    "Refuse scenes with more triangles, over all objects")
       ->check(CLI::PositiveNumber);
   add_load_options(view_cmd, view.limits, nullptr);
+  add_view_options(view_cmd, view.view);
 
   GalleryCommand gallery_args;
   CLI::App* gallery_cmd = app.add_subcommand(
@@ -344,12 +429,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return report_parse_error(app, e);
   }
+  std::string error;
   if (render_cmd->parsed()) {
-    std::string error = render_argument_error(*render_cmd, render, output->count() > 0);
-    if (!error.empty()) {
-      std::fprintf(stderr, "illum: %s\n", error.c_str());
-      return kExitUsage;
-    }
+    error = render_argument_error(*render_cmd, render, output->count() > 0);
+    if (error.empty()) error = view_argument_error(render.scene, render.view);
+  }
+  if (bench_cmd->parsed()) error = view_argument_error(bench.scene, bench.view);
+  if (view_cmd->parsed()) error = view_argument_error(view.scene, view.view);
+  if (!error.empty()) {
+    std::fprintf(stderr, "illum: %s\n", error.c_str());
+    return kExitUsage;
   }
 
   try {

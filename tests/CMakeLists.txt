@@ -53,6 +53,17 @@ target_compile_definitions(test_cli PRIVATE
 add_dependencies(test_cli illum_cli)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 
+# How a model given alone is framed (spec, "Additions: framing a model"),
+# and `--stats`: through the command line, on real and written models.
+add_executable(test_framing test_framing.cpp)
+target_link_libraries(test_framing PRIVATE illum illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_framing PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output"
+  ILLUM_REALWORLD_MODELS="${ILLUM_REALWORLD_MODELS}")
+add_dependencies(test_framing illum_cli)
+gtest_discover_tests(test_framing DISCOVERY_TIMEOUT 60)
+
 # The robustness suite's hostile file systems: outputs through links, onto
 # FIFOs and devices, under `ulimit -f`, several at once (OutputSet).
 add_executable(test_outputs test_outputs.cpp)

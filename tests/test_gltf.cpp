@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "illum/error.h"
 #include "illum/scene_loader.h"
@@ -65,6 +66,15 @@ fs::path write_triangle_gltf(const std::string& name, const std::string& nodes,
   fs::create_directories(path.parent_path());
   std::ofstream(path) << json;
   return path;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
 }
 
 TEST(Gltf, TangentsGoToWorldSpaceAndAMirrorFlipsTheirHandedness) {
@@ -143,9 +153,17 @@ TEST(Gltf, TextureTransformFollowsTheExtensionInGltfUvSpace) {
   }
 }
 
-TEST(Gltf, TheFirstPerspectiveCameraFramesAModelOfItsOwn) {
+// Spec, "Additions: framing a model": a glTF camera is used only when asked for.
+TEST(Gltf, AModelsOwnCameraIsUsedOnlyWhenAskedFor) {
+  const fs::path path = kModels / "cameras/Cameras.gltf";
+  Scene framed = model_scene(path);
+  EXPECT_FALSE(framed.camera);
+  EXPECT_FLOAT_EQ(framed.framing.azimuth, 30);
+  EXPECT_FLOAT_EQ(framed.framing.elevation, 20);
   // Cameras.gltf: node 1 holds camera 0 (perspective, yfov 0.7) at (0.5, 0.5, 3).
-  Scene scene = model_scene(kModels / "cameras/Cameras.gltf");
+  ModelView view;
+  view.camera = "0";
+  Scene scene = model_scene(path, {}, view);
   ASSERT_TRUE(scene.camera);
   test::expect_near(scene.camera->position, {0.5f, 0.5f, 3});
   test::expect_near(scene.camera->target, {0.5f, 0.5f, 2});
@@ -153,6 +171,34 @@ TEST(Gltf, TheFirstPerspectiveCameraFramesAModelOfItsOwn) {
   EXPECT_NEAR(scene.camera->fov_y, 0.7 * 180 / kPi, 1e-4);
   EXPECT_NEAR(scene.camera->near, 0.01, 1e-6);
   EXPECT_NEAR(scene.camera->far, 100, 1e-4);
+  // Camera 1 is orthographic, which illum does not render; there is no 2.
+  view.camera = "1";
+  std::string ortho = error_of([&] { model_scene(path, {}, view); });
+  EXPECT_NE(ortho.find("nodes[2].camera"), std::string::npos) << ortho;
+  EXPECT_NE(ortho.find("orthographic"), std::string::npos) << ortho;
+  view.camera = "2";
+  EXPECT_EQ(error_of([&] { model_scene(path, {}, view); }),
+            path.string() + ": no camera 2; its cameras are 0 (perspective), 1 (orthographic)");
+}
+
+// A camera is also found by its name, then by its node's, as three.js names them.
+TEST(Gltf, ACameraIsFoundByItsNameOrItsNodes) {
+  fs::path path = write_triangle_gltf("named_cameras.gltf", "1, 2",
+                                      R"("cameras": [
+      {"type": "perspective", "name": "wide", "perspective": {"yfov": 1.2, "znear": 0.1}},
+      {"type": "perspective", "perspective": {"yfov": 0.4, "znear": 0.1}}],
+    "nodes": [{"mesh": 0}, {"translation": [0, 0, 4], "camera": 0},
+      {"name": "closeup", "translation": [0, 0, 9], "camera": 1}])");
+  ModelView view;
+  view.camera = "wide";
+  EXPECT_NEAR(model_scene(path, {}, view).camera->fov_y, 1.2 * 180 / kPi, 1e-4);
+  view.camera = "closeup";
+  test::expect_near(model_scene(path, {}, view).camera->position, {0, 0, 9});
+  view.camera = "none";
+  EXPECT_EQ(error_of([&] { model_scene(path, {}, view); }),
+            path.string() +
+                ": no camera named \"none\"; its cameras are 0 \"wide\" (perspective), 1 "
+                "(perspective)");
 }
 
 TEST(Gltf, PunctualLightsBecomeTheSpecsLights) {

@@ -35,11 +35,17 @@ std::string load_error(const fs::path& path) {
   return "(no error)";
 }
 
-// The model rendered as `illum render MODEL` would, at a small size, written
-// out as NAME.png to be looked at.
+// Seen head-on, down -z (azimuth and elevation 0): for the checks that
+// measure a model's extent or its left and right halves as its screenshot
+// shows them, not as the framed view's perspective skews them.
+const ModelView kHeadOn{Framing{0, 0}, false, std::nullopt};
+
+// The model rendered as `illum render MODEL` would (framed from 30 degrees
+// azimuth and 20 up, unless `view` says otherwise), at a small size,
+// written out as NAME.png to be looked at.
 LinearImage render_model(const fs::path& path, const std::string& name, int width = 320,
-                         int height = 240) {
-  Scene scene = load_scene_or_model(path);
+                         int height = 240, const ModelView& view = {}) {
+  Scene scene = load_scene_or_model(path, {}, view);
   RenderOptions options;
   options.width = width;
   options.height = height;
@@ -111,7 +117,7 @@ TEST(RealWorld, SparseAccessorsRaiseThePeaks) {
     for (Vec3 p : part.mesh.positions) top = std::max(top, p.y);
   EXPECT_FLOAT_EQ(top, 4);
   // Rendered, the strip is two thirds as tall as it is wide, not one sixth.
-  PixelBox box = lit_box(render_model(path, "SimpleSparseAccessor"));
+  PixelBox box = lit_box(render_model(path, "SimpleSparseAccessor", 320, 240, kHeadOn));
   ASSERT_GT(box.x1, box.x0);
   float aspect = float(box.y1 - box.y0 + 1) / float(box.x1 - box.x0 + 1);
   EXPECT_GT(aspect, 0.5f) << "the peaks are missing";
@@ -125,7 +131,7 @@ TEST(RealWorld, TheSpecularGlossinessBottleIsAsBrightAsItsMetalRoughTwin) {
   // says they must look almost exactly the same.
   LinearImage image =
       render_model(kModels / "SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf",
-                   "SpecGlossVsMetalRough", 480, 360);
+                   "SpecGlossVsMetalRough", 480, 360, kHeadOn);
   float metal_rough = mean_luminance(image, 0, image.width / 2);
   float spec_gloss = mean_luminance(image, image.width / 2, image.width);
   ASSERT_GT(metal_rough, 0.005f);

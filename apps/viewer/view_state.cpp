@@ -50,7 +50,10 @@ OrbitCamera OrbitCamera::from(const Camera& c) {
   Vec3 offset = c.position - c.target;
   o.distance = std::max(length(offset), 1e-3f);
   o.yaw = std::atan2(offset.x, offset.z);
-  o.pitch = std::asin(std::clamp(offset.y / o.distance, -1.0f, 1.0f));
+  // A model framed from straight above (`--elevation 90`) starts just short
+  // of it, as orbiting stops, since the orbit keeps +y up.
+  o.pitch = std::clamp(std::asin(std::clamp(offset.y / o.distance, -1.0f, 1.0f)), -kPitchLimit,
+                       kPitchLimit);
   o.fov_y = c.fov_y;
   o.near = c.near;
   o.far = c.far;

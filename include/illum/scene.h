@@ -122,10 +122,21 @@ struct Instance {
   Transform world_from_object;
 };
 
+// Where a camera framed from the bounding box looks from, in degrees: it
+// sits at the target plus d (sin az cos el, sin el, cos az cos el) (spec,
+// "Additions: framing a model"). A scene file's is (0, 0): the spec's
+// "Default camera", looking down -z; a model given alone is seen from
+// (30, 20).
+struct Framing {
+  float azimuth = 0;
+  float elevation = 0;  // in [-90, 90]
+};
+
 struct Scene {
   std::string source;  // the file it came from, for messages
   ImageSettings image;
   std::optional<Camera> camera;  // none: framed from the bounding box
+  Framing framing;               // how, when there is no camera
   ShadingModel shading = ShadingModel::phong;
   Rgb ambient{0.1f, 0.1f, 0.1f};  // I_a, including every ambient light
   Fog fog;
@@ -148,6 +159,16 @@ struct Scene {
 // The camera a render uses: the scene's, or the spec's framing of the
 // bounding box for the image's aspect ratio when the scene has none.
 Camera resolve_camera(const Scene& scene, int width, int height);
+
+// What `illum render --stats` reports of a scene: triangles over every
+// instance, and the distinct images its materials' maps hold with the
+// bytes their mip pyramids take.
+struct SceneSize {
+  std::size_t triangles = 0;
+  std::size_t textures = 0;
+  std::uint64_t texture_bytes = 0;
+};
+SceneSize scene_size(const Scene& scene);
 
 // The lights a render uses: the scene's, or the spec's default light (white,
 // directional, from the camera's upper left) when the scene lists none.

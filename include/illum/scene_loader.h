@@ -37,17 +37,33 @@ Scene parse_scene(std::string_view json_text, const std::string& file,
 // .gltf, .glb), by its extension.
 bool is_model_file(const std::filesystem::path& path);
 
-// A scene of just that model, with the spec's defaults: auto-framed camera,
-// default light and material; a glTF file's own first perspective camera and
-// KHR_lights_punctual lights replace the defaults when it has them.
-Scene model_scene(const std::filesystem::path& model, const LoadLimits& limits = {});
+// How a model given alone is seen (spec, "Additions: framing a model";
+// `illum render MODEL --azimuth --elevation --up --camera`).
+struct ModelView {
+  Framing framing{30, 20};  // degrees
+  // The model is Z-up (as Blender, CAD and scans): it is turned so that its
+  // +z is the world's +y and its -y faces +z, as Blender's Y-up export does.
+  bool z_up = false;
+  // A camera of the file's own (glTF's `cameras`): its index, or else a
+  // camera's or its node's name. None: the framed camera.
+  std::optional<std::string> camera;
+};
+
+// A scene of just that model, with the spec's defaults: the camera framed
+// as `view` says (or the file's camera it names), the default light of that
+// camera and the default material; a glTF file's KHR_lights_punctual lights
+// replace the default light when it has them.
+Scene model_scene(const std::filesystem::path& model, const LoadLimits& limits = {},
+                  const ModelView& view = {});
 
 // What `illum render FILE` reads: a model file (is_model_file) in a scene of
 // its own, or else a scene file (.json in any case, or a name without an
 // extension, such as /dev/stdin). Any other file is an InputError that says
 // what the file is (an OBJ material library, an image) or which extensions
 // are read, before the file is opened.
-Scene load_scene_or_model(const std::filesystem::path& path, const LoadLimits& limits = {});
+// `view` applies to a model only.
+Scene load_scene_or_model(const std::filesystem::path& path, const LoadLimits& limits = {},
+                          const ModelView& view = {});
 
 // The scene `illum render` draws when it is given none.
 Scene demo_scene();

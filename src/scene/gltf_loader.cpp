@@ -301,7 +301,7 @@ class GltfReader {
       if (node.mesh >= int(model_.meshes.size())) fail(where + ".mesh", "no such mesh");
       mesh(node.mesh, world);
     }
-    if (node.camera >= 0) camera(node.camera, world, where + ".camera");
+    if (node.camera >= 0) camera(node.camera, world, where + ".camera", node.name);
     auto punctual = node.extensions.find("KHR_lights_punctual");
     if (punctual != node.extensions.end() && punctual->second.Has("light"))
       light(punctual->second.Get("light").GetNumberAsInt(), world,
@@ -967,16 +967,19 @@ class GltfReader {
     out.metallic_roughness.image = std::make_shared<const Texture>(w, h, std::move(mr));
   }
 
-  // glTF 2.0, 3.10: the first perspective camera, looking down the node's -z
-  // with +y up. Its aspect ratio gives way to the image's; no zfar (an
-  // infinite projection) leaves the far plane to the scene's framing.
-  void camera(int index, const Mat4& world, const std::string& where) {
+  // glTF 2.0, 3.10: every camera where its first node places it, looking
+  // down the node's -z with +y up, for `--camera` to pick (spec, "Additions:
+  // framing a model"). Its aspect ratio gives way to the image's; no zfar
+  // (an infinite projection) leaves the far plane at 1e5 times the near.
+  // What keeps a camera from use is kept as its `problem`, raised only if
+  // it is picked: a model renders whatever its unused cameras hold.
+  void camera(int index, const Mat4& world, const std::string& where, const std::string& node) {
     if (index >= int(model_.cameras.size())) fail(where, "no such camera");
+    for (const ModelCamera& placed : out_.cameras)
+      if (placed.index == index) return;
     const tinygltf::Camera& cam = model_.cameras[std::size_t(index)];
-    if (out_.camera || cam.type != "perspective") return;
+    ModelCamera out{index, cam.name, node, cam.type, where, std::nullopt, ""};
     const auto& p = cam.perspective;
-    if (!(p.yfov > 0 && p.yfov < kPi) || !(p.znear > 0))
-      fail(where, "a perspective camera needs yfov in (0, pi) and znear > 0");
     Transform t(world);
     Camera c;
     c.position = t.point({0, 0, 0});
@@ -985,9 +988,16 @@ class GltfReader {
     c.fov_y = float(p.yfov * 180 / kPi);
     c.near = float(p.znear);
     c.far = p.zfar > p.znear ? float(p.zfar) : c.near * 1e5f;
-    if (!is_finite(c.target) || !is_finite(c.up) || dot(c.up, c.up) == 0)
-      fail(where, "the camera's node transform is degenerate");
-    out_.camera = c;
+    if (cam.type != "perspective")
+      out.problem = "is " + (cam.type.empty() ? std::string("of no type") : cam.type) +
+                    "; illum renders perspective cameras only";
+    else if (!(p.yfov > 0 && p.yfov < kPi) || !(p.znear > 0))
+      out.problem = "a perspective camera needs yfov in (0, pi) and znear > 0";
+    else if (!is_finite(c.target) || !is_finite(c.up) || dot(c.up, c.up) == 0)
+      out.problem = "the camera's node transform is degenerate";
+    else
+      out.camera = c;
+    out_.cameras.push_back(std::move(out));
   }
 
   // KHR_lights_punctual: a light at the node, shining down its -z. Intensity

@@ -16,6 +16,18 @@
 
 namespace illum {
 
+// A camera a model file holds (glTF 2.0, 3.10), for `illum render MODEL
+// --camera INDEX|NAME` (spec, "Additions: framing a model").
+struct ModelCamera {
+  int index = 0;                 // into the file's cameras
+  std::string name;              // the camera's own name, or ""
+  std::string node_name;         // the name of the node that places it, or ""
+  std::string type;              // "perspective" or "orthographic"
+  std::string where;             // its JSON path, for messages
+  std::optional<Camera> camera;  // when it can be used, else
+  std::string problem;           // why not
+};
+
 struct LoadedModel {
   struct Part {
     Mesh mesh;
@@ -23,9 +35,10 @@ struct LoadedModel {
   };
   std::vector<Part> parts;  // one per material, in order of first use
   std::vector<Material> materials;
-  // What a glTF file can also hold: its first perspective camera and its
+  // What a glTF file can also hold: its cameras (each where its first node
+  // places it, in node order), used only when `--camera` picks one, and its
   // KHR_lights_punctual lights, used when the file is rendered on its own.
-  std::optional<Camera> camera;
+  std::vector<ModelCamera> cameras;
   std::vector<Light> lights;
   // What was read past rather than refused (an OBJ's missing MTL), one line
   // each naming the file.

@@ -433,7 +433,7 @@ class SceneParser {
       LoadedModel model = find_model_format(path)->load(
           path, path.string(), {limits_.max_triangles - triangles_, files_, &memory_});
       if (models_.empty()) {
-        first_model_camera_ = model.camera;
+        first_model_cameras_ = model.cameras;
         first_model_lights_ = model.lights;
       }
       scene_.warnings.insert(scene_.warnings.end(), model.warnings.begin(), model.warnings.end());
@@ -532,9 +532,60 @@ class SceneParser {
  public:
   // The first model file's own camera and lights (glTF), for a model
   // rendered on its own.
-  std::optional<Camera> first_model_camera_;
+  std::vector<ModelCamera> first_model_cameras_;
   std::vector<Light> first_model_lights_;
 };
+
+}  // namespace
+
+namespace {
+
+// `--camera INDEX|NAME`: the file's camera of that index, else the first
+// whose own name, then whose node's name, is NAME (three.js names a glTF
+// camera after its node; docs/spec-notes.md, "Framing a model").
+Camera pick_camera(const std::vector<ModelCamera>& cameras, const std::string& wanted,
+                   const fs::path& model) {
+  const ModelCamera* found = nullptr;
+  bool is_index =
+      !wanted.empty() && wanted.size() < 10 &&
+      std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; });
+  for (const ModelCamera& c : cameras)
+    if (is_index ? c.index == std::stoi(wanted) : c.name == wanted) found = found ? found : &c;
+  for (const ModelCamera& c : cameras)
+    if (!found && !is_index && c.node_name == wanted) found = &c;
+  if (!found) {
+    std::string list;
+    for (const ModelCamera& c : cameras)
+      list += (list.empty() ? "" : ", ") + std::to_string(c.index) +
+              (c.name.empty() ? "" : " \"" + c.name + "\"") + " (" + c.type + ")";
+    throw InputError(
+        model.string(), "",
+        "no camera " + (is_index ? wanted : "named \"" + wanted + "\"") +
+            (cameras.empty() ? "; the model has no cameras" : "; its cameras are " + list));
+  }
+  if (!found->camera) throw InputError(model.string(), found->where, found->problem);
+  return *found->camera;
+}
+
+// `--up z`: the world from a Z-up model's frame, (x, y, z) -> (x, z, -y), a
+// quarter turn about +x with exact zeros and ones; meshes, lights and a
+// picked camera turn together, so the framing sees the model upright.
+void turn_z_up(Scene& scene) {
+  Mat4 r;
+  r(0, 0) = 1, r(1, 2) = 1, r(2, 1) = -1, r(3, 3) = 1;
+  Transform turn(r);
+  for (Instance& inst : scene.instances)
+    inst.world_from_object = Transform(r * inst.world_from_object.matrix());
+  auto point = [&](Vec3 p) { return turn.point(p); };
+  auto direction = [&](Vec3 d) { return turn.vector(d); };
+  if (scene.lights)
+    for (Light& light : *scene.lights) light.move(point, direction);
+  if (scene.camera) {
+    scene.camera->position = turn.point(scene.camera->position);
+    scene.camera->target = turn.point(scene.camera->target);
+    scene.camera->up = turn.vector(scene.camera->up);
+  }
+}
 
 }  // namespace
 
@@ -575,17 +626,20 @@ bool is_model_file(const fs::path& path) {
   return has_model_extension(path);
 }
 
-Scene model_scene(const fs::path& model, const LoadLimits& limits) {
+Scene model_scene(const fs::path& model, const LoadLimits& limits, const ModelView& view) {
   json doc = {{"format", "illum/1"}, {"objects", {{{"mesh", model.filename().string()}}}}};
   SceneParser parser(model.string(), model.parent_path(), limits);
   Scene scene = parser.parse(doc);
-  scene.camera = parser.first_model_camera_;
+  scene.framing = view.framing;
+  // Spec, "Additions: framing a model": the file's camera only when asked for.
+  if (view.camera) scene.camera = pick_camera(parser.first_model_cameras_, *view.camera, model);
   if (!parser.first_model_lights_.empty()) scene.lights = parser.first_model_lights_;
+  if (view.z_up) turn_z_up(scene);
   return scene;
 }
 
-Scene load_scene_or_model(const fs::path& path, const LoadLimits& limits) {
-  if (is_model_file(path)) return model_scene(path, limits);
+Scene load_scene_or_model(const fs::path& path, const LoadLimits& limits, const ModelView& view) {
+  if (is_model_file(path)) return model_scene(path, limits, view);
   std::string ext = lower_case_extension(path);
   if (ext.empty() || ext == ".json") return load_scene_file(path, limits);
   // Files that a scene or a model uses, given in its place by mistake.
