@@ -223,7 +223,7 @@ void add_load_options(CLI::App* cmd, LoadLimits& limits, RenderOptions* options)
 void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, LoadLimits& limits,
                        int& threads) {
   cmd->add_option("scene", scene,
-                  "Scene file (.json), or a model (.obj, .gltf, .glb); none: the demo");
+                  "Scene file (.json), or a model (.obj, .gltf, .glb, .ply, .stl); none: the demo");
   cmd->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 16384));
   cmd->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 16384));
   cmd->add_option("--shading", o.shading, "flat, gouraud or phong")
@@ -319,7 +319,7 @@ int main(int argc, char** argv) {
   ViewCommand view;
   CLI::App* view_cmd = app.add_subcommand("view", "Show a scene or model in a window (SDL2)");
   view_cmd->add_option("scene", view.scene,
-                       "Scene file (.json), or a model (.obj, .gltf, .glb); none: the demo");
+                       "Scene file (.json), or a model (.obj, .gltf, .glb, .ply, .stl); none: the demo");
   view_cmd->add_option("--width", view.width, "Window width")->check(CLI::Range(64, 4096));
   view_cmd->add_option("--height", view.height, "Window height")->check(CLI::Range(64, 4096));
   view_cmd->add_option("--threads", view.threads, "Worker threads (0: one per core)")

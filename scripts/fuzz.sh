@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 models=/usr/share/assimp/models
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target fuzz_scene fuzz_obj fuzz_gltf fuzz_image
+cmake --build --preset fuzz --target fuzz_scene fuzz_obj fuzz_gltf fuzz_image fuzz_ply
 bin=build/fuzz/fuzz
 work=build/fuzz/corpus
 findings=build/fuzz/findings
@@ -33,13 +33,14 @@ seed() {  # target, then files
 seed scene tests/conformance/*.json tests/conformance/*/*.json fuzz/seeds/scene/*
 seed obj "$models"/OBJ/*.obj fuzz/seeds/obj/*
 seed gltf $(find "$models/glTF2" -name '*.gltf' -o -name '*.glb') fuzz/seeds/gltf/*
+seed ply "$models"/PLY/* "$models"/STL/*.stl "$models"/STL/*.STL fuzz/seeds/ply/*
 seed image fuzz/seeds/image/* tests/conformance/textures/*.png $(find "$models" -iname '*.png' -o -iname '*.jpg' | head -40)
 
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Mutations per target: about a minute each on this project's 2-core machines.
-declare -A runs=([scene]=300000 [obj]=60000 [gltf]=12000 [image]=40000)
-for target in scene obj gltf image; do
+declare -A runs=([scene]=300000 [obj]=60000 [gltf]=12000 [image]=40000 [ply]=20000)
+for target in scene obj gltf image ply; do
   regressions=(fuzz/regressions/$target/*)
   if [ -e "${regressions[0]}" ]; then
     echo "== fuzz_$target: ${#regressions[@]} regression inputs"

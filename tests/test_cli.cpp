@@ -174,11 +174,11 @@ TEST(Cli, AFileThatIsNoSceneSaysWhatItIs) {
   r = run("render " + yaml.string() + " -o " + out.string());
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.out, "illum: " + yaml.string() +
-                       ": not a scene or a model file; illum reads scenes (.json) and models "
-                       "(.obj, .gltf, .glb)\n");
+                       ": unsupported format .yaml; illum reads .json, .obj, .gltf, .glb, .ply, "
+                       ".stl\n");
   r = run("view " + yaml.string());
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("not a scene or a model file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unsupported format .yaml"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
   // Any case of .json, and a name without an extension (/dev/stdin), is a scene.
   const std::string cube =

@@ -47,7 +47,7 @@ TEST(ModelLoader, EachExtensionReachesItsLoader) {
   EXPECT_EQ(find_model_format(write_file("box", "glTF")), nullptr);  // no extension, no format
   EXPECT_TRUE(is_model_file("x/Y.GlTf"));
   EXPECT_FALSE(is_model_file("x/y.mtl"));
-  EXPECT_EQ(model_extension_list(), ".obj, .gltf, .glb");
+  EXPECT_EQ(model_extension_list(), ".obj, .gltf, .glb, .ply, .stl");
 }
 
 TEST(ModelLoader, AFileWithoutItsMagicStillReachesItsFormatsLoader) {

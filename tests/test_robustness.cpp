@@ -94,7 +94,7 @@ TEST(BadFiles, AssimpsBrokenModelsFailWithOneMessage) {
   const Case cases[] = {
       {"invalid/empty.obj", "has no faces"},
       {"invalid/malformed.obj", "line 28"},
-      {"invalid/OutOfMemory.off", "unknown mesh format"},
+      {"invalid/OutOfMemory.off", "unsupported format .off"},
       {"glTF2/IndexOutOfRange/IndexOutOfRange.gltf", "out of range"},
       {"glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", "out of range"},
       {"glTF2/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "is not finite"},

@@ -492,7 +492,8 @@ TEST(SceneJson, InvalidValuesAreErrorsWithTheirPath) {
   EXPECT_ERROR(R"({"objects": [{"mesh": "missing.obj"}]})",
                "objects[0].mesh: cannot open \"./missing.obj\"");
   EXPECT_ERROR(R"({"objects": [{"mesh": "model.fbx"}]})",
-               "objects[0].mesh: unknown mesh format \".fbx\" (.obj, .gltf, .glb)");
+               "objects[0].mesh: unsupported format .fbx; illum reads .obj, .gltf, .glb, .ply, "
+               ".stl");
   EXPECT_ERROR(R"({"objects": 3})", "objects: expected an array");
   EXPECT_ERROR(R"([1, 2])", "(top level): expected an object, got array");
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/file_names.h"
+#include "scene/assimp_loader.h"
 #include "scene/gltf_loader.h"
 #include "scene/obj_loader.h"
 
@@ -14,6 +15,10 @@ const std::vector<ModelFormat>& model_formats() {
       {"Wavefront OBJ", {".obj"}, "", load_obj},
       {"glTF 2.0", {".gltf"}, "", load_gltf},
       {"binary glTF 2.0", {".glb"}, "glTF", load_glb},
+      {"PLY", {".ply"}, "ply", load_ply},
+      // ASCII and binary share the extension and one loader: a binary
+      // header may begin "solid" too, so the size decides (load_stl).
+      {"STL", {".stl"}, "", load_stl},
   };
   return formats;
 }

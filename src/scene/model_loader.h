@@ -72,7 +72,7 @@ bool has_model_extension(const std::filesystem::path& path);
 // file); nullptr when no format takes the extension.
 const ModelFormat* find_model_format(const std::filesystem::path& path);
 
-// The extensions of every format, for messages: ".obj, .gltf, .glb".
+// The extensions of every format, for messages: ".obj, .gltf, .glb, .ply, .stl".
 std::string model_extension_list();
 
 }  // namespace illum

@@ -416,8 +416,8 @@ class SceneParser {
                  const Transform& transform) {
     fs::path path = base_dir_ / mesh_path;
     if (!has_model_extension(path))
-      o.fail("mesh", "unknown mesh format \"" + lower_case_extension(path) + "\" (" +
-                         model_extension_list() + ")");
+      o.fail("mesh", "unsupported format " + lower_case_extension(path) + "; illum reads " +
+                         model_extension_list());
     try {
       path = files_.check(path, path.string());
     } catch (const InputError& e) {
@@ -598,11 +598,11 @@ Scene load_scene_or_model(const fs::path& path, const LoadLimits& limits) {
       {".hdr", "an image, not a scene"},
   };
   auto known = kNotAScene.find(ext);
-  throw InputError(path.string(), "",
-                   known != kNotAScene.end()
-                       ? known->second
-                       : "not a scene or a model file; illum reads scenes (.json) and models (" +
-                             model_extension_list() + ")");
+  throw InputError(
+      path.string(), "",
+      known != kNotAScene.end()
+          ? known->second
+          : "unsupported format " + ext + "; illum reads .json, " + model_extension_list());
 }
 
 Scene load_scene_file(const fs::path& path, const LoadLimits& limits) {
