@@ -143,8 +143,28 @@ void gather_vertices(const aiMesh& m, bool byte_colors, const std::string& name,
   }
 }
 
+// The arrays sized once: grown by push_back, a 1M-vertex scan spent a
+// fifth of its load in the copies and page faults of reallocation.
+void reserve(const aiScene& scene, Gathered& g) {
+  std::size_t vertices = 0, corners = 0, faces = 0;
+  for (unsigned mi = 0; mi < scene.mNumMeshes; ++mi) {
+    const aiMesh& m = *scene.mMeshes[mi];
+    vertices += m.mNumVertices;
+    faces += m.mNumFaces;
+    for (unsigned f = 0; f < m.mNumFaces; ++f) corners += m.mFaces[f].mNumIndices;
+  }
+  g.positions.reserve(vertices);
+  // Untouched, the reserve of an absent property costs no pages.
+  g.normals.reserve(vertices);
+  g.uvs.reserve(vertices);
+  g.colors.reserve(vertices);
+  g.corners.reserve(corners);
+  g.start.reserve(faces + 1);
+}
+
 Gathered gather(const aiScene& scene, bool byte_colors, const std::string& name) {
   Gathered g;
+  reserve(scene, g);
   for (unsigned mi = 0; mi < scene.mNumMeshes; ++mi) {
     const aiMesh& m = *scene.mMeshes[mi];
     // Points and lines (a point cloud, pond.0.ply) are not drawn: their
