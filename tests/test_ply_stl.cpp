@@ -22,9 +22,7 @@ namespace fs = std::filesystem;
 
 const fs::path kModels = ILLUM_ASSIMP_MODELS;
 
-#define REQUIRE_MODELS()                                                     \
-  if (!fs::is_directory(kModels)) GTEST_SKIP() << kModels << " is not here"; \
-  static_assert(true)
+#define REQUIRE_MODELS() ILLUM_REQUIRE_FOLDER(kModels)
 
 fs::path write_file(const std::string& name, const std::string& bytes) {
   fs::path p = test::output_dir() / "ply_stl" / name;

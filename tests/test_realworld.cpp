@@ -22,9 +22,7 @@ namespace fs = std::filesystem;
 
 const fs::path kModels = ILLUM_REALWORLD_MODELS;
 
-#define REQUIRE_MODELS()                                                     \
-  if (!fs::is_directory(kModels)) GTEST_SKIP() << kModels << " is not here"; \
-  static_assert(true)
+#define REQUIRE_MODELS() ILLUM_REQUIRE_FOLDER(kModels)
 
 std::string load_error(const fs::path& path) {
   try {

@@ -15,6 +15,12 @@
 #include "illum/render.h"
 #include "illum/scene_loader.h"
 
+// Skips the test where a folder of models it reads is not on this machine
+// (Debian's assimp-testmodels, ../shared/realworld).
+#define ILLUM_REQUIRE_FOLDER(folder)                                                      \
+  if (!std::filesystem::is_directory(folder)) GTEST_SKIP() << (folder) << " is not here"; \
+  static_assert(true)
+
 namespace illum::test {
 
 inline Scene scene_from(const std::string& json) {
