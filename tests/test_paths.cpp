@@ -316,8 +316,10 @@ TEST(Paths, ModelMeshesAreChargedBeforeTheyAreMade) {
 
 // The exit status of `body` run in a child whose address space leaves
 // `headroom` bytes beyond what it has mapped: 4 for std::bad_alloc, 1 for
-// an InputError (its message on stderr), 0 for neither.
-int status_with_headroom(std::uint64_t headroom, const std::function<void()>& body) {
+// an InputError (its message on stderr), 0 for neither. (Unused where the
+// sanitizers' reservations leave no address space to limit.)
+[[maybe_unused]] int status_with_headroom(std::uint64_t headroom,
+                                          const std::function<void()>& body) {
   pid_t child = fork();
   if (child == 0) {
     std::ifstream status("/proc/self/status");
