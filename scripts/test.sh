@@ -3,7 +3,7 @@
 # times: optimized with warnings as errors, as a debug build (ILLUM_ASSERT's
 # checks on), under AddressSanitizer + UndefinedBehaviorSanitizer, and under
 # ThreadSanitizer; then the fuzz
-# targets: their regression inputs, and FUZZ_SECONDS (60) of fuzzing each.
+# targets: their regression inputs, then a fixed number of mutations each.
 # (The tsan test preset sets LP_NUM_THREADS=0: the tests' GL oracle, Mesa's
 # llvmpipe, then rasterizes on the calling thread. Its own worker threads
 # race in Mesa's teardown, a mutex destroyed while a worker holds it, which
