@@ -263,7 +263,10 @@ TEST(Outputs, NamesOf248To255BytesCanBeWritten) {
 // them: "fsync(3</x/.illum-AbC123>) = 0", "rename(...) = 0", ...
 std::vector<std::string> durability_calls(const fs::path& d, const std::string& flags) {
   fs::path log = d / "strace.log";
+  // LeakSanitizer cannot run under ptrace: off for the traced run alone
+  // (ASan's other checks stay on).
   CliResult r = test::run_command(
+      "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" "
       "strace -f -y -qq -e trace=fsync,fdatasync,rename,renameat,"
       "renameat2 -o " +
       log.string() + " " + std::string(ILLUM_BINARY) + " " + kSmall + flags + " -o " +
@@ -272,7 +275,9 @@ std::vector<std::string> durability_calls(const fs::path& d, const std::string& 
   std::vector<std::string> calls;
   std::ifstream in(log);
   for (std::string line; std::getline(in, line);) {
-    std::string call = line.substr(line.find(' ') + 1);  // after strace's pid
+    // After strace's pid, padded to five columns: "7708  fsync(...".
+    std::string call =
+        line.substr(std::min(line.find_first_not_of(' ', line.find(' ')), line.size()));
     if (call.rfind("fsync(", 0) == 0 || call.rfind("rename", 0) == 0)
       calls.push_back(call.substr(0, call.find('(')) +
                       (call.find(".illum-") != std::string::npos ? " temporary" : " folder"));
