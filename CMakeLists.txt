@@ -13,7 +13,6 @@ option(ILLUM_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
-find_package(assimp REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)

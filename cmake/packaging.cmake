@@ -41,7 +41,7 @@ endforeach()
 # A static archive leaves its own dependencies to the program that links it:
 # `pkg-config --static` adds them.
 if(ILLUM_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
-  set(ILLUM_PC_PRIVATE "Requires.private: stb tinyobjloader tinygltf assimp\nLibs.private: -pthread")
+  set(ILLUM_PC_PRIVATE "Requires.private: stb tinyobjloader tinygltf\nLibs.private: -pthread")
 else()
   set(ILLUM_PC_PRIVATE "")
 endif()

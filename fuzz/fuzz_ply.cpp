@@ -1,11 +1,11 @@
-// The PLY and STL loaders (assimp underneath): the same bytes are given to
+// The PLY and STL loaders: the same bytes are given to
 // each, as a .ply and as a .stl, so that one corpus reaches both.
 #include <cstdint>
 #include <string>
 
 #include "fuzz_support.h"
 #include "illum/error.h"
-#include "scene/assimp_loader.h"
+#include "scene/ply_stl_loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   using namespace illum;

@@ -7,7 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libstb-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libosmesa6-dev assimp-testmodels libassimp-dev
+  libosmesa6-dev assimp-testmodels
   clang-14 libclang-rt-14-dev fonts-dejavu-core
   libsdl2-dev xvfb xdotool x11-apps
   universal-ctags strace

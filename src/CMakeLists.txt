@@ -16,7 +16,9 @@ add_library(illum
   scene/scene.cpp
   scene/model_loader.cpp
   scene/obj_loader.cpp
-  scene/assimp_loader.cpp
+  scene/ply_reader.cpp
+  scene/ply_stl_loader.cpp
+  scene/stl_reader.cpp
   scene/gltf_loader.cpp
   scene/primitives.cpp
   scene/normals.cpp
@@ -54,7 +56,7 @@ target_compile_features(illum PUBLIC cxx_std_20)
 target_link_libraries(illum
   PUBLIC Threads::Threads
   PRIVATE $<BUILD_INTERFACE:illum_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-          tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB assimp::assimp)
+          tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB)
 target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
 # Nothing reads errno after a math call or the floating-point exception
 # flags: without them, sqrt in the shading loops is one instruction, both

@@ -1,6 +1,7 @@
-// PLY and STL through assimp: every PLY and STL of Debian's assimp-testmodels
-// loads or is refused with one message, the vertex properties arrive, and
-// the limits are charged from the header before the body is parsed.
+// PLY and STL (scene/ply_reader.h, scene/stl_reader.h): every PLY and STL of
+// Debian's assimp-testmodels loads or is refused with one message, the
+// vertex properties arrive in either byte order, and the limits are charged
+// from the header before the body is parsed.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -11,8 +12,8 @@
 #include "illum/error.h"
 #include "illum/image.h"
 #include "illum/scene_loader.h"
-#include "scene/assimp_loader.h"
 #include "scene/model_loader.h"
+#include "scene/ply_stl_loader.h"
 #include "test_support.h"
 
 namespace illum {
@@ -162,6 +163,111 @@ TEST(PlyStl, ATruncatedBinaryPlyIsRefusedNamingTheFile) {
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
+// The quad of binary_quad_ply, big-endian, with an element before the
+// vertices and properties the reader passes over: a list in the vertex
+// element, a per-face double.
+TEST(PlyStl, BigEndianPlyWithElementsAndPropertiesToSkip) {
+  auto big = [](std::string& out, auto value) {
+    char bytes[sizeof value];
+    std::memcpy(bytes, &value, sizeof value);
+    for (std::size_t i = sizeof value; i-- > 0;) out.push_back(bytes[i]);
+  };
+  std::string ply =
+      "ply\nformat binary_big_endian 1.0\nelement camera 1\nproperty short lens\n"
+      "element vertex 4\nproperty double x\nproperty float y\nproperty list uchar short "
+      "extra\nproperty float z\nelement face 1\nproperty list uchar uint vertex_indices\n"
+      "property double quality\nend_header\n";
+  big(ply, std::int16_t(35));
+  const float corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  for (const auto& c : corners) {
+    big(ply, double(c[0]));
+    big(ply, c[1]);
+    big(ply, std::uint8_t(2));
+    big(ply, std::int16_t(7));
+    big(ply, std::int16_t(-7));
+    big(ply, c[2]);
+  }
+  big(ply, std::uint8_t(4));
+  for (std::uint32_t i : {0u, 1u, 2u, 3u}) big(ply, i);
+  big(ply, 0.5);
+  LoadedModel model = load_ply(write_file("big.ply", ply), "big.ply");
+  ASSERT_EQ(model.parts.size(), 1u);
+  const Mesh& mesh = model.parts[0].mesh;
+  ASSERT_EQ(mesh.positions.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(mesh.positions[std::size_t(i)].x, corners[i][0]);
+    EXPECT_EQ(mesh.positions[std::size_t(i)].y, corners[i][1]);
+  }
+  EXPECT_EQ(mesh.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3}));
+}
+
+// What the header or body gets wrong is said with its line (ASCII) or its
+// element (binary), in one line naming the file.
+TEST(PlyStl, MalformedPlyIsRefusedWithWhereAndWhy) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  struct Case {
+    const char* file;
+    std::string bytes;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n",
+       "line 4: unknown property type \"flaot\""},
+      {"format.ply", "ply\nformat binary 1.0\nend_header\n", "line 2: unknown format"},
+      {"noformat.ply", "ply\nelement face 1\nend_header\n", "has no format line"},
+      {"orphan.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+       "a property comes before any element"},
+      {"word.ply", header + "0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n", "line 11: \"x\" is not a number"},
+      {"short.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "the file ends inside face 0"},
+      {"index.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+       "line 13: vertex index 3 out of range"},
+      {"nan.ply", header + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
+       "vertex 1: coordinates must be finite"},
+      // The first vertex element is the one read, however many follow.
+      {"second.ply",
+       "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nelement vertex 3\n"
+       "property float x\nproperty float y\nproperty float z\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "line 15: vertex index 0 out of range"},
+      {"count.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n",
+       "declares 4000000000 vertex elements, more than the file's remaining 0 bytes"},
+  };
+  for (const Case& c : cases) {
+    fs::path path = write_file(c.file, c.bytes);
+    std::string message = error_of([&] { load_scene_or_model(path); });
+    EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(c.says), std::string::npos) << c.file << ": " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+// Found by fuzz/fuzz_ply.cpp in assimp 5.2, which looped on the first and
+// leaked the mesh of the second: both are refused at once here. An element
+// of no properties and 2^64 - 1 instances is not counted through either.
+TEST(PlyStl, InputsThatHungOrLeakedInAssimpAreRefusedAtOnce) {
+  const std::string cube =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float32 x\nproperty floa\xcc\xcd y\n"
+      "property float32 z\nelement face 6\nproperty list uint8 int32 vertex_index\nend_header\n"
+      "0 0 0\n0 0 1\n0 1 1\n0 1 0\n1 0 0\n1 0 1\n1 1 1\n1 1 0\n4 0 1 2 3\n";
+  std::string message = error_of([&] { load_scene_or_model(write_file("hang.ply", cube)); });
+  EXPECT_NE(message.find("line 5: unknown property type \"floa\\xCC\\xCD\""), std::string::npos)
+      << message;
+  const std::string empty_element =
+      "ply\nformat binary_little_endian 1.0\nelement nothing 18446744073709551615\n"
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string body;
+  for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) put(body, v);
+  put(body, std::uint8_t(3));
+  for (int i : {0, 1, 2}) put(body, std::int32_t(i));
+  LoadedModel model = load_ply(write_file("empty.ply", empty_element + body), "empty.ply");
+  EXPECT_EQ(triangles_of(model), 1u);
+}
+
 TEST(PlyStl, TooManyTrianglesAreRefusedBeforeTheBodyIsRead) {
   // The header claims a million faces and the body holds none: a refusal
   // about the count shows the body was not parsed first.
@@ -222,7 +328,7 @@ TEST(PlyStl, EveryAssimpTestModelLoadsOrSaysWhy) {
       {"PLY/cube_uv.ply", 12, ""},
       {"PLY/float-color.ply", 1, ""},
       // Its header declares the face list under the vertex element, with no
-      // face element: assimp finds no faces.
+      // face element: there are no faces (assimp's issue 623).
       {"PLY/issue623.ply", 0, "the file has no faces"},
       {"PLY/points.ply", 0, "the file has no faces"},  // a point cloud
       {"PLY/pond.0.ply", 0, "the file has no faces"},  // a point cloud, with NaNs

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "core/file_names.h"
-#include "scene/assimp_loader.h"
+#include "scene/ply_stl_loader.h"
 #include "scene/gltf_loader.h"
 #include "scene/obj_loader.h"
 

@@ -1,6 +1,6 @@
-// PLY and STL through the Open Asset Import Library (Debian libassimp-dev):
-// scans (the Stanford bunny, dragon, Lucy) come as PLY, printed and CAD parts
-// as STL, and a well-kept reader of both beats one written here.
+// PLY and STL: scans (the Stanford bunny, dragon, Lucy) come as PLY,
+// printed and CAD parts as STL. The files are read by ply_reader.h and
+// stl_reader.h; here they are counted, charged and made meshes.
 #pragma once
 
 #include <filesystem>
