@@ -41,7 +41,7 @@ seed image fuzz/seeds/image/* tests/conformance/textures/*.png $(find "$models" 
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Mutations per target: about a minute each on this project's 2-core machines.
-declare -A runs=([scene]=300000 [obj]=60000 [gltf]=12000 [gltf_instancing]=4000 [image]=40000 [ply]=20000)
+declare -A runs=([scene]=300000 [obj]=60000 [gltf]=12000 [gltf_instancing]=4000 [image]=40000 [ply]=50000)
 for target in scene obj gltf gltf_instancing image ply; do
   regressions=(fuzz/regressions/$target/*)
   if [ -e "${regressions[0]}" ]; then
