@@ -12,6 +12,7 @@
 #include "scene/gltf_loader.h"
 #include "scene/model_loader.h"
 #include "scene/obj_loader.h"
+#include "scene/ply_stl_loader.h"
 #include "test_support.h"
 
 namespace illum {
@@ -44,10 +45,40 @@ TEST(ModelLoader, EachExtensionReachesItsLoader) {
   EXPECT_EQ(find_model_format(gltf)->load, &load_gltf);
   EXPECT_EQ(find_model_format(glb)->load, &load_glb);
   EXPECT_EQ(find_model_format(write_file("box.fbx", "")), nullptr);
-  EXPECT_EQ(find_model_format(write_file("box", "glTF")), nullptr);  // no extension, no format
   EXPECT_TRUE(is_model_file("x/Y.GlTf"));
   EXPECT_FALSE(is_model_file("x/y.mtl"));
   EXPECT_EQ(model_extension_list(), ".obj, .gltf, .glb, .ply, .stl");
+}
+
+// Without an extension, a regular file's first bytes decide; what no
+// format takes is a scene, as a pipe always is (model_loader.h).
+TEST(ModelLoader, AFileWithoutAnExtensionIsToldByItsFirstBytes) {
+  std::string binary_stl(80, 's');
+  binary_stl += std::string("\x01\0\0\0", 4) + std::string(50, '\0');
+  struct Case {
+    const char* file;
+    std::string bytes;
+    LoadedModel (*load)(const fs::path&, const std::string&, const ModelLoadContext&);
+  };
+  const Case cases[] = {
+      {"sniff-glb", "glTF\x02\0\0\0", &load_glb},
+      {"sniff-ply", "ply\r\nformat ascii 1.0\n", &load_ply},
+      {"sniff-obj", "# exported\n\nmtllib a.mtl\nv 0 0 0\n", &load_obj},
+      {"sniff-ascii-stl", "  solid part\n facet normal 0 0 1\n", &load_stl},
+      {"sniff-binary-stl", binary_stl, &load_stl},
+  };
+  for (const Case& c : cases) {
+    fs::path path = write_file(c.file, c.bytes);
+    const ModelFormat* format = find_model_format(path);
+    ASSERT_NE(format, nullptr) << c.file;
+    EXPECT_EQ(format->load, c.load) << c.file;
+    EXPECT_TRUE(is_model_file(path)) << c.file;
+  }
+  for (const char* scene : {R"({"format": "illum/1"})", "plywood", "solidity"}) {
+    fs::path path = write_file("sniff-scene", scene);
+    EXPECT_EQ(find_model_format(path), nullptr) << scene;
+    EXPECT_FALSE(is_model_file(path)) << scene;
+  }
 }
 
 TEST(ModelLoader, AFileWithoutItsMagicStillReachesItsFormatsLoader) {

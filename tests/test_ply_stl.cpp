@@ -336,8 +336,8 @@ TEST(PlyStl, EveryAssimpTestModelLoadsOrSaysWhy) {
       {"STL/Spider_ascii.stl", 1368, ""},
       {"STL/Spider_binary.stl", 1368, ""},
       {"STL/Wuson.stl", 3732, ""},
-      // An ASCII STL without an extension: no extension is a scene (JSON).
-      {"STL/formatDetection", 0, "invalid JSON"},
+      // An ASCII STL without an extension: told by its "solid".
+      {"STL/formatDetection", 1, ""},
       {"STL/sphereWithHole.stl", 285, ""},
       {"STL/triangle.stl", 1, ""},
       {"STL/triangle_with_empty_solid.stl", 1, ""},

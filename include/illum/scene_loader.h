@@ -34,7 +34,9 @@ Scene parse_scene(std::string_view json_text, const std::string& file,
                   const std::filesystem::path& base_dir, const LoadLimits& limits = {});
 
 // Whether `path` names a model format that a scene's `mesh` can hold (.obj,
-// .gltf, .glb), by its extension.
+// .gltf, .glb, .ply, .stl), by its extension; a regular file without one by
+// its first bytes (a PLY, binary glTF, STL or OBJ; anything else is a
+// scene). A pipe is not read for this: it is a scene.
 bool is_model_file(const std::filesystem::path& path);
 
 // How a model given alone is seen (spec, "Additions: framing a model";

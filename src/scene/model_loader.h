@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/file_access.h"
@@ -71,7 +72,12 @@ struct ModelFormat {
   // (ASCII and binary STL), the first whose magic the file begins with wins.
   std::string magic;
   ModelLoader load;
+  // Whether a file without an extension is one, from its first bytes (at
+  // most kSniffBytes) and its size; null: such a file is never taken as one.
+  bool (*sniff)(std::string_view head, std::uintmax_t size) = nullptr;
 };
+
+constexpr std::size_t kSniffBytes = 512;
 
 // Every format, in the order messages list them.
 const std::vector<ModelFormat>& model_formats();
@@ -82,7 +88,9 @@ bool has_model_extension(const std::filesystem::path& path);
 // The format that loads `path`: of those taking its extension, in table
 // order, the first without a magic or whose magic the file begins with; if
 // none, the first of them (its loader then says what is wrong with the
-// file); nullptr when no format takes the extension.
+// file); nullptr when no format takes the extension. A regular file without
+// an extension (a download, a pipeline's temporary) goes to the first
+// format whose sniff takes it; a pipe is never read for this.
 const ModelFormat* find_model_format(const std::filesystem::path& path);
 
 // The extensions of every format, for messages: ".obj, .gltf, .glb, .ply, .stl".

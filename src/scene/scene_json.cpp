@@ -415,7 +415,8 @@ class SceneParser {
   void add_model(JsonObject& o, const std::string& mesh_path, std::optional<uint32_t> material,
                  const Transform& transform) {
     fs::path path = base_dir_ / mesh_path;
-    if (!has_model_extension(path))
+    const bool has_extension = !lower_case_extension(path).empty();
+    if (has_extension && !has_model_extension(path))
       o.fail("mesh", "unsupported format " + lower_case_extension(path) + "; illum reads " +
                          model_extension_list());
     try {
@@ -423,6 +424,12 @@ class SceneParser {
     } catch (const InputError& e) {
       o.fail("mesh", e.what());
     }
+    // Without an extension, the file's first bytes tell, once it may be read.
+    const ModelFormat* format = find_model_format(path);
+    if (!format && !has_extension)
+      o.fail("mesh", "\"" + path.string() +
+                         "\" has no extension and does not begin as a model does; illum reads " +
+                         model_extension_list());
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) o.fail("mesh", "cannot open \"" + path.string() + "\"");
     if (fs::file_size(path, ec) > kMaxModelFileBytes)
@@ -430,8 +437,8 @@ class SceneParser {
     std::string key = fs::weakly_canonical(path).string();
     auto cached = models_.find(key);
     if (cached == models_.end()) {
-      LoadedModel model = find_model_format(path)->load(
-          path, path.string(), {limits_.max_triangles - triangles_, files_, &memory_});
+      LoadedModel model =
+          format->load(path, path.string(), {limits_.max_triangles - triangles_, files_, &memory_});
       if (models_.empty()) {
         first_model_cameras_ = model.cameras;
         first_model_lights_ = model.lights;
@@ -623,7 +630,8 @@ Scene parse_scene(std::string_view json_text, const std::string& file, const fs:
 }
 
 bool is_model_file(const fs::path& path) {
-  return has_model_extension(path);
+  return lower_case_extension(path).empty() ? find_model_format(path) != nullptr
+                                            : has_model_extension(path);
 }
 
 Scene model_scene(const fs::path& model, const LoadLimits& limits, const ModelView& view) {
