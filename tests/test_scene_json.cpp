@@ -212,6 +212,70 @@ TEST(SceneJson, MaterialsPresetsAndOverrides) {
   EXPECT_FLOAT_EQ(mat(5).normal_map.image->at(0, 0, 0).z, 1);
 }
 
+TEST(SceneJson, EmissionKeys) {
+  // Spec, "Additions: transparency, emission": emission is linear RGB
+  // (above 1 too: a bright lamp), its map sRGB-decoded like a colour map.
+  std::filesystem::path dir = test::output_dir() / "scene_json";
+  std::filesystem::create_directories(dir);
+  write_png(dir / "glow.png", Image8{1, 1, {255, 0, 0}});
+  Scene s = parse_scene(R"({"materials": {
+      "plain": {},
+      "lamp": {"emission": [2, 0.5, 0], "emission_map": "glow.png", "texture_filter": "nearest"}},
+    "objects": [{"primitive": "sphere", "material": "plain"}, {"primitive": "sphere", "material": "lamp"}]})",
+                        "test.json", dir);
+  const Material& plain = s.materials[s.instances[0].material];
+  const Material& lamp = s.materials[s.instances[1].material];
+  expect_vec(plain.emission, {0, 0, 0});
+  EXPECT_FALSE(plain.emission_map);
+  EXPECT_FALSE(plain.emits());
+  expect_vec(lamp.emission, {2, 0.5f, 0});
+  EXPECT_TRUE(lamp.emits());
+  ASSERT_TRUE(lamp.emission_map);
+  EXPECT_EQ(lamp.emission_map.path, (dir / "glow.png").string());
+  EXPECT_FLOAT_EQ(lamp.emission_map.image->at(0, 0, 0).x, 1);
+  EXPECT_EQ(lamp.emission_map.sampler.filter, TextureFilter::nearest);
+  EXPECT_ERROR(with(R"("materials": {"m": {"emission": [0, -1, 0]}})"),
+               "materials.m.emission: colour components must be >= 0");
+  EXPECT_ERROR(with(R"("materials": {"m": {"emission": 1}})"),
+               "materials.m.emission: expected an array of 3 numbers");
+  EXPECT_ERROR(with(R"("materials": {"m": {"emission_map": ""}})"),
+               "materials.m.emission_map: must name a file, not be empty");
+}
+
+TEST(SceneJson, AlphaKeys) {
+  // Spec, "Additions: transparency": opacity times the texture's alpha
+  // where it has one, read for mask and blend materials only.
+  std::filesystem::path dir = test::output_dir() / "scene_json";
+  std::filesystem::create_directories(dir);
+  write_png(dir / "rgb.png", Image8{1, 1, {255, 255, 255}});
+  Scene s = parse_scene(R"({"materials": {
+      "plain": {"texture": "rgb.png"},
+      "cut": {"alpha_mode": "mask", "alpha_cutoff": 0.3, "opacity": 0.8, "texture": "rgb.png"},
+      "glass": {"alpha_mode": "blend", "opacity": 0.25}},
+    "objects": [{"primitive": "sphere", "material": "plain"}, {"primitive": "sphere", "material": "cut"},
+                {"primitive": "sphere", "material": "glass"}]})",
+                        "test.json", dir);
+  auto mat = [&](int i) -> const Material& {
+    return s.materials[s.instances[std::size_t(i)].material];
+  };
+  EXPECT_EQ(mat(0).alpha_mode, AlphaMode::opaque);
+  EXPECT_FLOAT_EQ(mat(0).opacity, 1);
+  EXPECT_FLOAT_EQ(mat(0).alpha_cutoff, 0.5f);
+  EXPECT_EQ(mat(1).alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(mat(1).alpha_cutoff, 0.3f);
+  EXPECT_FLOAT_EQ(mat(1).opacity, 0.8f);
+  // An RGB texture has no alpha: the opacity alone.
+  EXPECT_FALSE(mat(1).opacity_map);
+  EXPECT_EQ(mat(2).alpha_mode, AlphaMode::blend);
+  EXPECT_FLOAT_EQ(mat(2).opacity, 0.25f);
+  EXPECT_ERROR(with(R"("materials": {"m": {"alpha_mode": "cutout"}})"),
+               "materials.m.alpha_mode: must be \"opaque\", \"mask\" or \"blend\"");
+  EXPECT_ERROR(with(R"("materials": {"m": {"opacity": 1.5}})"),
+               "materials.m.opacity: must be in [0, 1], got 1.5");
+  EXPECT_ERROR(with(R"("materials": {"m": {"alpha_cutoff": -0.5}})"),
+               "materials.m.alpha_cutoff: must be >= 0, got -0.5");
+}
+
 // Tangents are generated once per mesh for normal-mapped materials. A
 // primitive's mesh is freed once its tangent copy is made, so the next
 // primitive may be allocated at the same address: it must still get its own

@@ -85,8 +85,12 @@ struct Material {
   float alpha_cutoff = 0.5f;
 
   bool has_colour_maps() const { return texture || specular_map; }
+  // Whether shading adds an emission term: a zero `emission` adds nothing,
+  // whatever its map.
+  bool emits() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
   bool reads_second_uv_set() const {
-    for (const TextureMap* m : {&texture, &bump, &normal_map, &specular_map, &metallic_roughness})
+    for (const TextureMap* m :
+         {&texture, &bump, &normal_map, &specular_map, &metallic_roughness, &emission_map})
       if (*m && m->uv_set == 1) return true;
     return false;
   }

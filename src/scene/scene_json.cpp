@@ -147,6 +147,19 @@ const std::string& file_path_value(JsonObject& o, const std::string& key,
   return value;
 }
 
+// The spec's "Additions: transparency, emission" keys. alpha_cutoff is
+// bounded below only, as glTF's alphaCutoff (2.0, 3.9.5): above 1 it
+// discards every sample.
+void parse_emission_and_alpha(JsonObject& o, Material& m, TextureMap emission_map) {
+  m.emission = o.color("emission", m.emission);
+  m.emission_map = std::move(emission_map);
+  m.opacity = o.number("opacity", m.opacity, 0, 1);
+  m.alpha_mode = choice(
+      o, "alpha_mode", m.alpha_mode,
+      {{"opaque", AlphaMode::opaque}, {"mask", AlphaMode::mask}, {"blend", AlphaMode::blend}});
+  m.alpha_cutoff = o.number("alpha_cutoff", m.alpha_cutoff, 0);
+}
+
 Material parse_material(JsonObject o, const std::string& name, const fs::path& base_dir) {
   MaterialCoefficients c;
   std::string model = o.string("model", "blinn-phong");
@@ -207,6 +220,7 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   m.bump_scale = o.number("bump_scale", 1);
   m.normal_map = map_key("normal_map");
   m.specular_map = map_key("specular_map");
+  parse_emission_and_alpha(o, m, map_key("emission_map"));
   o.finish();
   return m;
 }
@@ -346,9 +360,10 @@ class SceneParser {
     }
   }
 
-  // How a map's image is decoded: sRGB colour, linear data, or an MTL
-  // map_d's opacity (its alpha channel, or its grey value).
-  enum class MapKind { colour, data, opacity };
+  // How a map's image is decoded: sRGB colour, linear data, an MTL map_d's
+  // opacity (its alpha channel, or its grey value), or a colour map's alpha
+  // channel (none where it has no alpha).
+  enum class MapKind { colour, data, opacity, alpha };
 
   // Loads the material's maps, each file once per kind for the whole scene.
   // Errors name `where` (a JSON path prefix, or the MTL material) and the image.
@@ -373,6 +388,14 @@ class SceneParser {
     load_map(m.specular_map, MapKind::colour, "specular_map");
     load_map(m.emission_map, MapKind::colour, "emission_map");
     load_map(m.opacity_map, MapKind::opacity, "opacity_map");
+    // Spec: "opacity ... times the texture's alpha where the texture has
+    // one", read only where alpha is used, through the colour map's uv.
+    if (m.alpha_mode != AlphaMode::opaque && !m.opacity_map && m.opacity_map.path.empty() &&
+        !m.texture.path.empty()) {
+      TextureMap alpha = m.texture;
+      load_map(alpha, MapKind::alpha, "texture");
+      if (alpha) m.opacity_map = alpha;
+    }
   }
 
   // An image file through the load's FileAccess, charged to the memory
@@ -384,6 +407,7 @@ class SceneParser {
       memory_.charge(n, "a " + std::to_string(w) + " x " + std::to_string(h) + " texture", path);
     };
     if (kind == MapKind::opacity) return load_opacity_from_memory(data, bytes.size(), path, charge);
+    if (kind == MapKind::alpha) return load_alpha_from_memory(data, bytes.size(), path, charge);
     return load_texture_from_memory(data, bytes.size(), path, kind == MapKind::colour, charge);
   }
 
