@@ -157,6 +157,9 @@ struct BatchPlan {
   // base colour tints metals' F0 too) is evaluated per pixel with them;
   // elsewhere texels scale the equation's parts.
   bool per_pixel_brdf = false;
+  // Emission (spec, "Additions: transparency, emission") is added at the
+  // pixel in every shading model: it depends on neither normal nor light.
+  bool emits = false;
   bool samples_maps = false;
   bool second_set = false;  // a map reads the second uv set
   // The extra varyings exist for meshes with a second uv set, tangents or
@@ -180,7 +183,9 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
   plan.vertex_colors = frame.shading != ShadingModel::gouraud && !mesh.colors.empty();
   plan.per_pixel_brdf = phong && takes_texels(material.brdf) &&
                         (material.texture || material.metallic_roughness || plan.vertex_colors);
-  plan.samples_maps = material.has_colour_maps() || plan.perturbs || plan.per_pixel_brdf;
+  plan.emits = material.emits();
+  plan.samples_maps = material.has_colour_maps() || plan.perturbs || plan.per_pixel_brdf ||
+                      (plan.emits && material.emission_map);
   plan.second_set = material.reads_second_uv_set();
   plan.reads_extra =
       !draw.extra.empty() && (plan.vertex_colors || (plan.samples_maps && plan.second_set) ||
@@ -188,8 +193,8 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
   plan.fogged = frame.fog.mode != FogMode::none;
   plan.needs_position = phong || shadowed || plan.fogged;
   plan.needs_normal = phong || shadowed;
-  plan.plain_gouraud =
-      frame.shading == ShadingModel::gouraud && !plan.samples_maps && !shadowed && !plan.fogged;
+  plan.plain_gouraud = frame.shading == ShadingModel::gouraud && !plan.samples_maps && !shadowed &&
+                       !plan.fogged && !plan.emits;
   return plan;
 }
 
@@ -202,6 +207,7 @@ struct BatchSurface {
   BatchArray<Vec3> normal;         // facing the side being lit
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
+  BatchArray<Rgb> emission_texel;  // multiplies the emission, where it has a map
   UvLanes uv_sets[2];
 };
 
@@ -289,6 +295,7 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
     }
   }
   if (plan.perturbs && material.normal_map) sample(material.normal_map, normal_texels);
+  if (plan.emits && material.emission_map) sample(material.emission_map, b.emission_texel);
 }
 
 // Bump and normal maps turn the interpolated normal (Phong shading).
@@ -432,6 +439,16 @@ void combine_flat(const Frame& frame, const BatchSurface& b, const ShadingScratc
   }
 }
 
+// Spec, "Additions: transparency, emission": I += emission * emission_map,
+// after the lights (and after Gouraud's clamp, which bounds the lit part
+// only: an emission above 1 stays so until the final clamp), before fog.
+void add_emission(const Material& material, const BatchSurface& b, BatchArray<Rgb>& lit) {
+  if (material.emission_map)
+    for (int i = 0; i < b.count; ++i) lit[i] += material.emission * b.emission_texel[i];
+  else
+    for (int i = 0; i < b.count; ++i) lit[i] += material.emission;
+}
+
 // Shades `count` fragments of `draw`. Under flat shading they share one
 // triangle, whose normal and lighting light_flat_triangle prepared. Each
 // step runs over the whole batch, so that the loads of one fragment overlap
@@ -473,6 +490,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
       combine_flat(frame, b, scratch, lit);
       break;
   }
+  if (plan.emits) add_emission(*draw.material, b, lit);
   // Fog is per pixel in every shading model, from the eye-to-surface distance.
   for (int i = 0; i < count; ++i)
     colors[fragments[i].index] =
