@@ -9,7 +9,7 @@ set(ILLUM_REALWORLD_MODELS "${PROJECT_SOURCE_DIR}/../shared/realworld/gltf-sampl
 set(ILLUM_TESTS
   test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
-  test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl test_emission)
+  test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl test_emission test_alpha_mask)
 foreach(name ${ILLUM_TESTS})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -45,6 +45,7 @@ find_package(PNG REQUIRED)
 target_link_libraries(test_texture PRIVATE PNG::PNG PkgConfig::STB)
 # Tests that write their own image maps.
 target_link_libraries(test_emission PRIVATE PkgConfig::STB)
+target_link_libraries(test_alpha_mask PRIVATE PkgConfig::STB)
 
 # The command line, run as a user would: exit codes, messages, output files.
 add_executable(test_cli test_cli.cpp)

@@ -18,8 +18,17 @@ void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
   // no compare against it can fail whatever slope it is given.
 }
 
-void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
-               float depth_slope_bias, bool record_slope) {
+namespace {
+
+// Scan-converts t into the tile; `keep(sx, sy)` decides, for a sample that
+// passes the depth test, whether it is drawn (the alpha test) before any
+// write. Inlined with a constant `true` for opaque triangles: the same code
+// as without the test.
+template <class Keep>
+[[gnu::always_inline]] inline void rasterize_samples(const SetupTriangle& t, uint32_t id,
+                                                     TileBuffer& tile, float depth_bias,
+                                                     float depth_slope_bias, bool record_slope,
+                                                     Keep&& keep) {
   const int x_begin = std::max(t.min_x, tile.x0),
             x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
   const int y_begin = std::max(t.min_y, tile.y0),
@@ -58,7 +67,7 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
       if ((e0 | e1 | e2) >= 0) {
         float z = std::clamp(float(z_row + dzdx * (x - x_begin)), 0.0f, 1.0f);
         int i = x - tile.x0;
-        if (z < depth[i]) {
+        if (z < depth[i] && keep(x, y)) {
           depth[i] = z;
           visible[i] = id;
           if (record_slope) tile.slope[(y - tile.y0) * kTileSize + i] = float(slope);
@@ -70,6 +79,46 @@ void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float dept
     }
     for (int i = 0; i < 3; ++i) row[i] += step_y[i];
   }
+}
+
+// The opacity map's alpha at the mesh's uv, through the map's uv transform.
+float sample_alpha(const AlphaTest& test, Vec2 uv) {
+  const TextureMap& map = *test.map;
+  const Vec2 at = map.transform.identity() ? uv : map.transform.apply(uv);
+  return map.image->sample(at, 0, test.base_level).x;
+}
+
+// The alpha of a masked triangle at sample (sx, sy): opacity times the
+// opacity map at the perspective-correct uv, interpolated as the fragment
+// stage interpolates it (a mesh without the map's uv set reads (0, 0)).
+float alpha_at(const AlphaTest& test, const SetupTriangle& t, const SetupChunk& chunk, int sx,
+               int sy) {
+  if (!test.map) return test.opacity;
+  const Weights w = perspective_weights(t, sx, sy);
+  const TriangleVertices vertices{*test.draw, chunk};
+  const bool second_set = test.map->uv_set == 1;
+  if (second_set && test.draw->extra.empty()) return test.opacity * sample_alpha(test, {});
+  Vec2 uv{};
+  for (int k = 0; k < 3; ++k)
+    uv = uv +
+         (second_set ? vertices.extra(t.vertex[k]).uv1 : vertices.surface(t.vertex[k]).uv) * w.b[k];
+  return test.opacity * sample_alpha(test, uv);
+}
+
+}  // namespace
+
+void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
+               float depth_slope_bias, bool record_slope) {
+  rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope,
+                    [](int, int) { return true; });
+}
+
+void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test,
+                      const SetupChunk& chunk, TileBuffer& tile, float depth_bias,
+                      float depth_slope_bias, bool record_slope) {
+  rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope, [&](int sx, int sy) {
+    return !(alpha_at(test, t, chunk, sx, sy) < test.cutoff);
+  });
 }
 
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
@@ -97,6 +146,10 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
       if (first < next.tile_start[t + 1]) __builtin_prefetch(&next.tile_triangles[first]);
     }
     const SetupChunk& chunk = chunks[c];
+    // A chunk holds one draw's triangles: its alpha test, if any, is found once.
+    const AlphaTest* test = setup.alpha_tests.empty() || !setup.alpha_tests[chunk.draw].draw
+                                ? nullptr
+                                : &setup.alpha_tests[chunk.draw];
     const uint32_t begin = chunk.tile_start[t], end = chunk.tile_start[t + 1];
     for (uint32_t k = begin; k < std::min(end, begin + kTrianglesAhead); ++k)
       prefetch_triangle(chunk.triangles[chunk.tile_triangles[k]]);
@@ -104,8 +157,12 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
       if (k + kTrianglesAhead < end)
         prefetch_triangle(chunk.triangles[chunk.tile_triangles[k + kTrianglesAhead]]);
       const SetupTriangle& triangle = chunk.triangles[chunk.tile_triangles[k]];
-      rasterize(triangle, uint32_t(tile.triangles.size()), tile, setup.depth_bias,
-                setup.depth_slope_bias, setup.record_slopes);
+      if (test)
+        rasterize_masked(triangle, uint32_t(tile.triangles.size()), *test, chunk, tile,
+                         setup.depth_bias, setup.depth_slope_bias, setup.record_slopes);
+      else
+        rasterize(triangle, uint32_t(tile.triangles.size()), tile, setup.depth_bias,
+                  setup.depth_slope_bias, setup.record_slopes);
       tile.triangles.push_back({&triangle, &chunk});
     }
   }

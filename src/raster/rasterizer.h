@@ -41,7 +41,14 @@ struct TileBuffer {
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias = 0,
                float depth_slope_bias = 0, bool record_slope = false);
 
-// Rasterizes every triangle binned to tile (tile_x, tile_y).
+// rasterize() with the alpha test of t's masked draw: a covered sample
+// whose alpha is below the cutoff is discarded, its depth left as it was.
+void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test,
+                      const SetupChunk& chunk, TileBuffer& tile, float depth_bias = 0,
+                      float depth_slope_bias = 0, bool record_slope = false);
+
+// Rasterizes every triangle binned to tile (tile_x, tile_y), each masked
+// draw's with its alpha test.
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);
 
 // Perspective-correct barycentric weights at sample (sx, sy) (GL 4.6 spec,

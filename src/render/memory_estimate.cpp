@@ -22,10 +22,13 @@ constexpr std::uint64_t kTrianglesPerChunk = 16384;
 
 // What one vertex of an instance takes while the frame is drawn: its clip
 // position (in the main pass and the shadow pass), its varyings, its
-// Gouraud colours, its screen position and outcode.
-std::uint64_t frame_vertex_bytes(const Mesh& m, ShadingModel shading) {
-  std::uint64_t bytes = 2 * sizeof(Vec4) + sizeof(SurfaceVaryings) + sizeof(ScreenVertex) + 1;
-  if (!m.uvs1.empty() || !m.tangents.empty()) bytes += sizeof(ExtraVaryings);
+// Gouraud colours, its screen position and outcode. A masked material's
+// vertices keep their varyings in the shadow pass too, for the alpha test.
+std::uint64_t frame_vertex_bytes(const Mesh& m, const Material& material, ShadingModel shading) {
+  const std::uint64_t passes = material.alpha_mode == AlphaMode::mask ? 2 : 1;
+  std::uint64_t bytes =
+      2 * sizeof(Vec4) + passes * sizeof(SurfaceVaryings) + sizeof(ScreenVertex) + 1;
+  if (!m.uvs1.empty() || !m.tangents.empty()) bytes += passes * sizeof(ExtraVaryings);
   if (shading == ShadingModel::gouraud) bytes += kMaxGouraudColors * sizeof(Rgb);
   return bytes;
 }
@@ -42,8 +45,9 @@ void add_scene(const Scene& scene, ShadingModel shading, FrameMemoryEstimate& e,
   for (const Instance& instance : scene.instances) {
     const Mesh& m = *instance.mesh;
     if (meshes.insert(&m).second) e.meshes += mesh_bytes(m);
-    e.geometry += m.positions.size() * frame_vertex_bytes(m, shading) +
-                  m.triangle_count() * kFrameTriangleBytes;
+    e.geometry +=
+        m.positions.size() * frame_vertex_bytes(m, scene.materials[instance.material], shading) +
+        m.triangle_count() * kFrameTriangleBytes;
     chunks += (m.triangle_count() + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   }
   std::set<const Texture*> textures;

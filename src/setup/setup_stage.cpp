@@ -22,6 +22,7 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   const Draw& draw = draws[range.draw];
   const bool double_sided = draw.material->double_sided || !cull_back_faces;
   chunk.clear();
+  chunk.draw = draw_index;
   auto& binned = chunk.binned;
   auto emit = [&](const auto& vertices, const uint32_t(&refs)[3], uint32_t face) {
     SetupTriangle t;
@@ -82,6 +83,28 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   chunk.tile_start[0] = 0;
 }
 
+// The alpha test of each masked draw. A mask whose alpha cannot fall below
+// the cutoff (no map, opacity at or above it) tests nothing.
+void find_alpha_tests(const std::vector<Draw>& draws, std::vector<AlphaTest>& out) {
+  out.clear();
+  for (std::size_t d = 0; d < draws.size(); ++d) {
+    const Material& m = *draws[d].material;
+    if (m.alpha_mode != AlphaMode::mask || (!m.opacity_map && m.opacity >= m.alpha_cutoff))
+      continue;
+    out.resize(draws.size());
+    AlphaTest& test = out[d];
+    test.draw = &draws[d];
+    test.map = m.opacity_map ? &m.opacity_map : nullptr;
+    test.opacity = m.opacity;
+    test.cutoff = m.alpha_cutoff;
+    if (test.map) {
+      test.base_level = m.opacity_map.sampler;
+      if (test.base_level.filter == TextureFilter::trilinear)
+        test.base_level.filter = TextureFilter::bilinear;
+    }
+  }
+}
+
 }  // namespace
 
 void SetupChunk::clear() {
@@ -97,6 +120,7 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
   out.depth_bias = pass.depth_bias;
   out.depth_slope_bias = pass.depth_slope_bias;
   out.record_slopes = pass.depth_only;
+  find_alpha_tests(draws, out.alpha_tests);
   // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
   int side = std::max(out.viewport.width, out.viewport.height);
   ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};

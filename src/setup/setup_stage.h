@@ -26,6 +26,7 @@ struct TileGrid {
 // A cache line of its own: chunks are built side by side by different threads,
 // whose push_backs would otherwise share the lines of the vectors' ends.
 struct alignas(64) SetupChunk {
+  uint32_t draw = 0;  // the one draw whose triangles it holds
   std::vector<SetupTriangle> triangles;
   std::vector<ClipVertex> clipped_vertices;  // new vertices made by clipping
   // Triangles overlapping tile t: tile_triangles[tile_start[t] .. tile_start[t+1]).
@@ -43,12 +44,26 @@ struct ScreenVertices {
   std::vector<uint8_t> outcodes;
 };
 
+// A masked material's alpha test (spec, "Additions: transparency"): a
+// sample whose alpha, opacity times the opacity map at its uv, is below
+// alpha_cutoff is discarded before it writes depth, in every pass.
+struct AlphaTest {
+  const Draw* draw = nullptr;       // null: the draw is not tested
+  const TextureMap* map = nullptr;  // null: alpha is the opacity alone
+  Sampler base_level;               // the map's wrap, read at level 0 (docs/spec-notes.md)
+  float opacity = 1;
+  float cutoff = 0.5f;
+};
+
 struct SetupFrame {
   Viewport viewport;
   std::vector<ScreenVertices> screen;  // per draw
   TileGrid grid;
   float depth_bias = 0, depth_slope_bias = 0;  // the pass's polygon offset, for the rasterizer
   bool record_slopes = false;                  // a depth-only pass keeps each sample's slope
+  // Per draw, for a frame with masked materials; empty in any other, so
+  // that an opaque frame's only cost is one test per chunk.
+  std::vector<AlphaTest> alpha_tests;
   std::vector<SetupChunk> chunks;
 };
 

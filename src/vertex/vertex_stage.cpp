@@ -70,10 +70,12 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     draws[d].material = &scene.materials[inst.material];
     std::size_t n = inst.mesh->positions.size();
     draws[d].clip.resize(n);
-    draws[d].surface.resize(depth_only ? 0 : n);
+    // A masked material's alpha test reads its uv in the depth-only pass too.
+    const bool positions_only = depth_only && draws[d].material->alpha_mode != AlphaMode::mask;
+    draws[d].surface.resize(positions_only ? 0 : n);
     const Mesh& mesh = *inst.mesh;
     const bool extras = !mesh.uvs1.empty() || !mesh.tangents.empty() || !mesh.colors.empty();
-    draws[d].extra.resize(depth_only || !extras ? 0 : n);
+    draws[d].extra.resize(positions_only || !extras ? 0 : n);
     GouraudLayout& layout = draws[d].gouraud_layout;
     layout.sides = draws[d].material->double_sided ? 2 : 1;
     layout.groups = 1 + int(shadowed_lights);
@@ -87,10 +89,11 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     Draw& draw = draws[w.draw];
     const Mesh& mesh = *draw.instance->mesh;
     const Transform& world_from_object = draw.instance->world_from_object;
+    const bool positions_only = draw.surface.empty();
     for (std::size_t i = w.begin; i < w.end; ++i) {
       Vec3 p = world_from_object.point(mesh.positions[i]);
       draw.clip[i] = clip_from_world * Vec4{p.x, p.y, p.z, 1};
-      if (depth_only) continue;
+      if (positions_only) continue;
       SurfaceVaryings& out = draw.surface[i];
       out.world_position = p;
       out.world_normal = world_from_object.normal(mesh.normals[i]);
