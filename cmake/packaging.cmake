@@ -41,7 +41,8 @@ endforeach()
 # A static archive leaves its own dependencies to the program that links it:
 # `pkg-config --static` adds them.
 if(ILLUM_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
-  set(ILLUM_PC_PRIVATE "Requires.private: stb tinyobjloader tinygltf\nLibs.private: -pthread")
+  # meshoptimizer installs no .pc file: its library is named directly.
+  set(ILLUM_PC_PRIVATE "Requires.private: stb tinyobjloader tinygltf draco\nLibs.private: -lmeshoptimizer -pthread")
 else()
   set(ILLUM_PC_PRIVATE "")
 endif()

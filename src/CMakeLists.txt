@@ -56,7 +56,8 @@ target_compile_features(illum PUBLIC cxx_std_20)
 target_link_libraries(illum
   PUBLIC Threads::Threads
   PRIVATE $<BUILD_INTERFACE:illum_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-          tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB)
+          tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB draco::draco
+          meshoptimizer::meshoptimizer)
 target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
 # Nothing reads errno after a math call or the floating-point exception
 # flags: without them, sqrt in the shading loops is one instruction, both
