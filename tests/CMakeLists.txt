@@ -9,7 +9,8 @@ set(ILLUM_REALWORLD_MODELS "${PROJECT_SOURCE_DIR}/../shared/realworld/gltf-sampl
 set(ILLUM_TESTS
   test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
-  test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl)
+  test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl
+  test_gltf_compression)
 foreach(name ${ILLUM_TESTS})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -30,6 +31,9 @@ target_compile_definitions(test_robustness PRIVATE
   ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance"
   ILLUM_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/regressions"
   ILLUM_BINARY="$<TARGET_FILE:illum_cli>")
+# The compressed seed models of the glTF fuzzer, corrupted by the tests.
+target_compile_definitions(test_gltf_compression PRIVATE
+  ILLUM_GLTF_SEEDS="${PROJECT_SOURCE_DIR}/fuzz/seeds/gltf")
 # Hostile inputs that could hang or crash run through the command line under `timeout`.
 add_dependencies(test_robustness illum_cli)
 # --confine, file names, messages and the memory budget: the command line too.

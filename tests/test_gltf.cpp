@@ -452,15 +452,17 @@ TEST(Gltf, ARequiredExtensionIllumDoesNotReadIsRefusedByName) {
   EXPECT_EQ(gltf_error(requiring("webp.gltf", "EXT_texture_webp")),
             "webp.gltf: extensionsRequired[1]: the file requires the extension EXT_texture_webp, "
             "which illum does not read (WebP textures are not decoded)");
-  EXPECT_EQ(gltf_error(requiring("meshopt.gltf", "EXT_meshopt_compression")),
-            "meshopt.gltf: extensionsRequired[1]: the file requires the extension "
-            "EXT_meshopt_compression, which illum does not read (meshoptimizer-compressed buffers "
-            "are not decoded yet)");
   EXPECT_EQ(gltf_error(requiring("unknown.gltf", "VENDOR_made_up")),
             "unknown.gltf: extensionsRequired[1]: the file requires the extension "
             "VENDOR_made_up, which illum does not read (illum does not implement it)");
   // Extensions illum reads may be required.
   EXPECT_EQ(gltf_error(requiring("requires_lights.gltf", "KHR_lights_punctual")), "(no error)");
+  // The two compressions are decoded (test_gltf_compression.cpp): a file
+  // may require them and compress nothing.
+  EXPECT_EQ(gltf_error(requiring("requires_meshopt.gltf", "EXT_meshopt_compression")),
+            "(no error)");
+  EXPECT_EQ(gltf_error(requiring("requires_draco.gltf", "KHR_draco_mesh_compression")),
+            "(no error)");
 }
 
 TEST(Gltf, Version1IsRefusedSayingWhichVersionIsRead) {

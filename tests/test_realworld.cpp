@@ -81,14 +81,20 @@ float mean_luminance(const LinearImage& image, int x0, int x1) {
   return float(sum / (double(x1 - x0) * image.height));
 }
 
-TEST(RealWorld, ADracoModelIsRefusedNamingTheExtension) {
+// Draco-compressed (KHR_draco_mesh_compression), framed as `illum render
+// MODEL` frames it (30 degrees azimuth, 20 elevation): its triangles against its binary twin's are
+// test_gltf_compression's; here it renders, filling the frame as the twin.
+TEST(RealWorld, TheDracoEngineRendersAsItsBinaryTwin) {
   REQUIRE_MODELS();
-  fs::path draco = kModels / "2CylinderEngine/glTF-Draco/2CylinderEngine.gltf";
-  EXPECT_EQ(load_error(draco),
-            draco.string() +
-                ": extensionsRequired[0]: the file requires the extension "
-                "KHR_draco_mesh_compression, which illum does not read (Draco-compressed meshes "
-                "are not decoded yet)");
+  const PixelBox draco = lit_box(render_model(
+      kModels / "2CylinderEngine/glTF-Draco/2CylinderEngine.gltf", "2CylinderEngine-Draco"));
+  const PixelBox plain = lit_box(
+      render_model(kModels / "2CylinderEngine/glTF-Binary/2CylinderEngine.glb", "2CylinderEngine"));
+  EXPECT_GT(draco.x1 - draco.x0, 100);
+  EXPECT_NEAR(draco.x0, plain.x0, 2);
+  EXPECT_NEAR(draco.x1, plain.x1, 2);
+  EXPECT_NEAR(draco.y0, plain.y0, 2);
+  EXPECT_NEAR(draco.y1, plain.y1, 2);
 }
 
 TEST(RealWorld, IncompleteModelsNameTheFileTheyLack) {

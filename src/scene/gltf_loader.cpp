@@ -17,6 +17,7 @@
 
 #include "core/read_file.h"
 #include "illum/error.h"
+#include "scene/gltf_compression.h"
 #include "scene/json_object.h"
 #include "scene/normals.h"
 
@@ -81,16 +82,18 @@ struct UvSlots {
 // The extensions illum reads, so that a file may require them
 // (extensionsRequired, glTF 2.0, 3.12). KHR_mesh_quantization only widens
 // the component types an attribute may have, which read_floats takes all.
-constexpr std::string_view kImplementedExtensions[] = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_pbrSpecularGlossiness",
-    "KHR_mesh_quantization", "KHR_texture_transform"};
+// The two compressions are decoded before the model is read
+// (gltf_compression.h).
+constexpr std::string_view kImplementedExtensions[] = {"EXT_meshopt_compression",
+                                                       "KHR_draco_mesh_compression",
+                                                       "KHR_lights_punctual",
+                                                       "KHR_materials_emissive_strength",
+                                                       "KHR_materials_pbrSpecularGlossiness",
+                                                       "KHR_mesh_quantization",
+                                                       "KHR_texture_transform"};
 
 // Why a required extension cannot be read, for the ones users meet.
 std::string why_not_read(const std::string& extension) {
-  if (extension == "KHR_draco_mesh_compression")
-    return "Draco-compressed meshes are not decoded yet";
-  if (extension == "EXT_meshopt_compression")
-    return "meshoptimizer-compressed buffers are not decoded yet";
   if (extension == "KHR_texture_basisu") return "Basis Universal (KTX2) textures are not decoded";
   if (extension == "EXT_texture_webp") return "WebP textures are not decoded";
   return "illum does not implement it";
@@ -375,7 +378,10 @@ class GltfReader {
             v = float(*p) / (a.normalized ? 255.0f : 1.0f);
             break;
           case TINYGLTF_COMPONENT_TYPE_BYTE:
-            v = std::max(float(int8_t(*p)) / (a.normalized ? 127.0f : 1.0f), -1.0f);
+            // Only a normalized value is clamped: KHR_mesh_quantization's
+            // plain integers (positions) may be below -1.
+            v = float(int8_t(*p));
+            if (a.normalized) v = std::max(v / 127.0f, -1.0f);
             break;
           case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             uint16_t u;
@@ -386,7 +392,8 @@ class GltfReader {
           case TINYGLTF_COMPONENT_TYPE_SHORT: {
             int16_t i;
             std::memcpy(&i, p, 2);
-            v = std::max(float(i) / (a.normalized ? 32767.0f : 1.0f), -1.0f);
+            v = float(i);
+            if (a.normalized) v = std::max(v / 32767.0f, -1.0f);
             break;
           }
           default:
@@ -1116,7 +1123,7 @@ std::string_view glb_json_chunk(const std::string& bytes) {
 // When tinygltf refuses a file, refuses it first with a clearer message if
 // check_version_and_extensions would: a glTF 1.0 file (a binary glTF of
 // version 1, or an asset.version that is a number) or one requiring an
-// extension (Draco's accessors have no buffer view, which tinygltf refuses).
+// extension illum does not read.
 void explain_refusal(const std::string& bytes, bool binary, const std::string& name) {
   if (binary && bytes.size() >= 8) {
     uint32_t version;
@@ -1157,6 +1164,9 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = path.parent_path().string();
+  bytes = prepared_for_tinygltf(std::move(bytes), binary);
+  if (bytes.size() > std::numeric_limits<unsigned int>::max())
+    throw InputError(name, "", "larger than 4 GiB");
   const auto length = static_cast<unsigned int>(bytes.size());
   bool ok = binary
                 ? loader.LoadBinaryFromMemory(&model, &err, &warn,
@@ -1172,6 +1182,9 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
     throw InputError(name, "", first.empty() ? "not a readable glTF file" : first);
   }
+  // Nothing is decoded for a file that is refused anyway.
+  check_version_and_extensions(model.asset.version, model.extensionsRequired, name);
+  decode_compressed(model, name, context.memory);
   return GltfReader(model, name, context.max_triangles, warn, context.memory, path.parent_path())
       .read();
 }
