@@ -253,21 +253,24 @@ TEST(GltfCompression, CorruptMeshoptDataIsOneLineNamingTheView) {
             "applies to ATTRIBUTES only");
 }
 
-// A declared count of a billion vertices is charged to the budget before
-// anything is allocated for it: refused, naming the view.
+// A declared count of a billion vertices from 113 compressed bytes cannot
+// be, and is refused before anything is allocated for it; a plausible one
+// is charged to the budget before it is allocated.
 TEST(GltfCompression, DecodedSizesAreChargedBeforeTheyAreAllocated) {
   const fs::path huge = test::output_dir() / "meshopt-huge.glb";
   edit_glb(kSeeds / "cube-meshopt.glb", huge, "\"mode\":\"ATTRIBUTES\",\"count\":24",
            "\"mode\":\"ATTRIBUTES\",\"count\":1000000000");
-  MemoryLedger budget(std::uint64_t(256) << 20);
+  EXPECT_EQ(load_error(huge),
+            "meshopt-huge.glb: bufferViews[0].extensions.EXT_meshopt_compression.count: "
+            "1000000000 elements cannot come from 113 compressed bytes");
+  MemoryLedger budget(100);
   ModelLoadContext context;
   context.memory = &budget;
-  const std::string message = load_error(huge, context);
-  EXPECT_EQ(message.rfind("meshopt-huge.glb: bufferViews[0].extensions.EXT_meshopt_compression: "
-                          "the decoded buffer view needs 7.5 GiB, over the memory budget",
-                          0),
-            0u)
-      << message;
+  EXPECT_EQ(load_error(kSeeds / "cube-meshopt.glb", context),
+            "cube-meshopt.glb: bufferViews[0].extensions.EXT_meshopt_compression: the decoded "
+            "buffer view needs 192 bytes, over the memory budget of 100 bytes (see --max-memory)");
+  MemoryLedger big(std::uint64_t(256) << 20);
+  context.memory = &big;
   const fs::path draco = test::output_dir() / "draco-huge.glb";
   edit_glb(kSeeds / "cube-draco.glb", draco, "\"count\":24,\"max\"", "\"count\":999999999,\"max\"");
   const std::string draco_message = load_error(draco, context);

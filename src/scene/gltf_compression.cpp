@@ -113,6 +113,17 @@ MeshoptView meshopt_view(const tinygltf::Value& e, const std::string& name,
     fail(name, where + ".byteStride", "does not suit the " + v.filter + " filter");
   if (v.count > std::numeric_limits<std::size_t>::max() / v.stride)
     fail(name, where + ".count", "times byteStride is too large");
+  // No more than the compressed bytes can hold, before anything is
+  // allocated: meshoptimizer's index codecs spend a byte per triangle (or
+  // index) at least, its vertex codec two header bits per 16 bytes, 1:64
+  // (taken as 1:128 to spare any file the format allows).
+  const std::size_t most = v.mode == "ATTRIBUTES"  ? v.length / v.stride * 128 + 128
+                           : v.mode == "TRIANGLES" ? v.length * 3
+                                                   : v.length;
+  if (v.count > most)
+    fail(name, where + ".count",
+         std::to_string(v.count) + " elements cannot come from " + std::to_string(v.length) +
+             " compressed bytes");
   return v;
 }
 
