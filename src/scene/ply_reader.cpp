@@ -193,19 +193,39 @@ PlyHeader read_ply_header(const std::string& bytes, const std::string& name) {
 
 namespace {
 
-// The body's values, from bytes of either byte order. Reads past the end
-// throw, naming the element instance being read.
-class BinarySource {
+// What both encodings' readers keep: the bytes left, and the element
+// instance being read, for messages.
+class BodyCursor {
  public:
-  BinarySource(const std::string& bytes, std::size_t at, bool swap, const std::string& name)
-      : at_(bytes.data() + at), end_(bytes.data() + bytes.size()), swap_(swap), name_(name) {}
+  BodyCursor(const std::string& bytes, std::size_t at, const std::string& name)
+      : at_(bytes.data() + at), end_(bytes.data() + bytes.size()), name_(name) {}
 
   void begin(const std::string& element, std::uint64_t index) {
     element_ = &element;
     index_ = index;
   }
   std::size_t remaining() const { return std::size_t(end_ - at_); }
-  std::string where() const { return *element_ + " " + std::to_string(index_); }
+
+ protected:
+  std::string instance() const { return *element_ + " " + std::to_string(index_); }
+
+  const char* at_;
+  const char* end_;
+  const std::string& name_;
+
+ private:
+  const std::string* element_ = nullptr;
+  std::uint64_t index_ = 0;
+};
+
+// The body's values, from bytes of either byte order. Reads past the end
+// throw, naming the element instance being read.
+class BinarySource : public BodyCursor {
+ public:
+  BinarySource(const std::string& bytes, std::size_t at, bool swap, const std::string& name)
+      : BodyCursor(bytes, at, name), swap_(swap) {}
+
+  std::string where() const { return instance(); }
 
   double read(PlyType type) {
     std::size_t n = size_of(type);
@@ -257,33 +277,21 @@ class BinarySource {
     return 0;
   }
 
-  const char* at_;
-  const char* end_;
   bool swap_;
-  const std::string& name_;
-  const std::string* element_ = nullptr;
-  std::uint64_t index_ = 0;
 };
 
 // The body as whitespace-separated numbers, whatever the line breaks.
-class AsciiSource {
+class AsciiSource : public BodyCursor {
  public:
   AsciiSource(const std::string& bytes, std::size_t at, int line, const std::string& name)
-      : at_(bytes.data() + at), end_(bytes.data() + bytes.size()), line_(line), name_(name) {}
+      : BodyCursor(bytes, at, name), line_(line) {}
 
-  void begin(const std::string& element, std::uint64_t index) {
-    element_ = &element;
-    index_ = index;
-  }
-  std::size_t remaining() const { return std::size_t(end_ - at_); }
   std::string where() const { return "line " + std::to_string(line_); }
 
   double read(PlyType) {
     while (at_ != end_ && (*at_ == ' ' || *at_ == '\t' || *at_ == '\r' || *at_ == '\n'))
       if (*at_++ == '\n') ++line_;
-    if (at_ == end_)
-      throw InputError(name_, where(),
-                       "the file ends inside " + *element_ + " " + std::to_string(index_));
+    if (at_ == end_) throw InputError(name_, where(), "the file ends inside " + instance());
     const char* start = at_ + (*at_ == '+');
     double value = 0;
     auto [end, ec] = std::from_chars(start, end_, value);
@@ -303,12 +311,7 @@ class AsciiSource {
   }
 
  private:
-  const char* at_;
-  const char* end_;
   int line_;
-  const std::string& name_;
-  const std::string* element_ = nullptr;
-  std::uint64_t index_ = 0;
 };
 
 // The fewest bytes an instance of `e` takes: a check of the header's count
