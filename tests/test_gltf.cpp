@@ -465,6 +465,19 @@ TEST(Gltf, ARequiredExtensionIllumDoesNotReadIsRefusedByName) {
             "(no error)");
 }
 
+// Found by fuzz_gltf: tinygltf's message quoted the file, whose text said
+// "std::bad_alloc", and that was taken for memory running out (exit 4).
+TEST(Gltf, AFileThatSaysBadAllocIsStillTheFilesFault) {
+  fs::path path = test::output_dir() / "gltf" / "says-bad-alloc.gltf";
+  fs::create_directories(path.parent_path());
+  // The NUL makes nlohmann's error quote the string it was reading.
+  std::ofstream(path, std::ios::binary)
+      << std::string(R"({"asset": {"version": "2.0std::bad_alloc)") + '\0' + R"("}, "scene": 0})";
+  std::string message;
+  EXPECT_NO_THROW(message = error_of([&] { load_gltf(path, "says-bad-alloc.gltf"); }));
+  EXPECT_EQ(message.rfind("says-bad-alloc.gltf: ", 0), 0u) << message;
+}
+
 TEST(Gltf, Version1IsRefusedSayingWhichVersionIsRead) {
   const fs::path v1 = fs::path(ILLUM_ASSIMP_MODELS) / "glTF";
   const std::string message = "asset.version: glTF 1.0 is not supported; illum reads glTF 2.0";

@@ -1174,9 +1174,11 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
                                               length, base_dir)
                 : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), length, base_dir);
   if (!ok) {
-    // tinygltf's JSON parse catches every std::exception into `err`: memory
-    // running out there is not the file's fault (exit 4, not 1).
-    if (err.find("std::bad_alloc") != std::string::npos) throw std::bad_alloc();
+    // tinygltf's JSON parse catches every std::exception into `err` (which
+    // is then exactly its what()): memory running out there is not the
+    // file's fault (exit 4, not 1). A message that merely contains the words
+    // quotes the file (fuzz_gltf: a version "2.0std::bad_alloc").
+    if (err == std::bad_alloc().what()) throw std::bad_alloc();
     explain_refusal(bytes, binary, name);
     std::string first = err.substr(0, err.find('\n'));
     while (!first.empty() && (first.back() == ' ' || first.back() == '\r')) first.pop_back();
