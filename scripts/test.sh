@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Quick start 2: install what is needed, then build and run every test four
-# times: optimized with warnings as errors, as a debug build (ILLUM_ASSERT's
-# checks on), under AddressSanitizer + UndefinedBehaviorSanitizer, and under
-# ThreadSanitizer; then the fuzz
+# Quick start 2: install what is needed, then build and run every test three
+# times: optimized with warnings as errors, under AddressSanitizer +
+# UndefinedBehaviorSanitizer with ILLUM_ASSERT's checks on (the asan preset
+# compiles without NDEBUG, so it also does what a debug build's run did, in
+# one build less), and under ThreadSanitizer; then the fuzz
 # targets: their regression inputs, then a fixed number of mutations each.
 # (The tsan test preset sets LP_NUM_THREADS=0: the tests' GL oracle, Mesa's
 # llvmpipe, then rasterizes on the calling thread. Its own worker threads
@@ -12,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 jobs=$(nproc)
-for preset in release debug asan tsan; do
+for preset in release asan tsan; do
   echo "== $preset build and tests"
   cmake --preset "$preset" -DILLUM_BUILD_TESTS=ON >/dev/null
   cmake --build --preset "$preset"
