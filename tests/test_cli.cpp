@@ -391,7 +391,9 @@ TEST(Cli, ViewWithoutADisplayRefusesInsteadOfDrawingNowhere) {
 TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
   fs::path folder = dir() / "gallery";
   fs::remove_all(folder);
-  Result r = run("gallery -o " + folder.string());
+  // Fourteen plates take over 20 s under ThreadSanitizer on two cores: the
+  // watchdog guards against a hang, so it gets room.
+  Result r = run("gallery -o " + folder.string(), "", 90);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out, "");  // no progress bar when stderr is not a terminal
   std::ifstream in(folder / "index.html");
