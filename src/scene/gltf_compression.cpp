@@ -179,20 +179,25 @@ float integer_max(draco::DataType type) {
   }
 }
 
+// A new buffer holding `size` bytes from `bytes`, and a view of all of it.
+int add_buffer_view(tinygltf::Model& model, const void* bytes, std::size_t size) {
+  tinygltf::Buffer buffer;
+  buffer.data.resize(size);
+  if (size > 0) std::memcpy(buffer.data.data(), bytes, size);
+  tinygltf::BufferView view;
+  view.buffer = int(model.buffers.size());
+  view.byteLength = size;
+  model.buffers.push_back(std::move(buffer));
+  model.bufferViews.push_back(view);
+  return int(model.bufferViews.size() - 1);
+}
+
 // A new float accessor (and its view and buffer) with `original`'s type
 // and bounds, holding `values`.
 int add_float_accessor(tinygltf::Model& model, const tinygltf::Accessor& original,
                        const std::vector<float>& values, std::size_t count) {
-  tinygltf::Buffer buffer;
-  buffer.data.resize(values.size() * sizeof(float));
-  if (!values.empty()) std::memcpy(buffer.data.data(), values.data(), buffer.data.size());
-  tinygltf::BufferView view;
-  view.buffer = int(model.buffers.size());
-  view.byteLength = buffer.data.size();
-  model.buffers.push_back(std::move(buffer));
-  model.bufferViews.push_back(view);
   tinygltf::Accessor a = original;
-  a.bufferView = int(model.bufferViews.size() - 1);
+  a.bufferView = add_buffer_view(model, values.data(), values.size() * sizeof(float));
   a.byteOffset = 0;
   a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
   a.normalized = false;
@@ -203,16 +208,8 @@ int add_float_accessor(tinygltf::Model& model, const tinygltf::Accessor& origina
 }
 
 int add_index_accessor(tinygltf::Model& model, const std::vector<uint32_t>& indices) {
-  tinygltf::Buffer buffer;
-  buffer.data.resize(indices.size() * sizeof(uint32_t));
-  if (!indices.empty()) std::memcpy(buffer.data.data(), indices.data(), buffer.data.size());
-  tinygltf::BufferView view;
-  view.buffer = int(model.buffers.size());
-  view.byteLength = buffer.data.size();
-  model.buffers.push_back(std::move(buffer));
-  model.bufferViews.push_back(view);
   tinygltf::Accessor a;
-  a.bufferView = int(model.bufferViews.size() - 1);
+  a.bufferView = add_buffer_view(model, indices.data(), indices.size() * sizeof(uint32_t));
   a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
   a.type = TINYGLTF_TYPE_SCALAR;
   a.count = indices.size();
