@@ -42,12 +42,17 @@ export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Mutations per target: about a minute each on this project's 2-core machines.
 declare -A runs=([scene]=300000 [obj]=60000 [gltf]=12000 [gltf_instancing]=4000 [image]=40000 [ply]=50000)
-for target in scene obj gltf gltf_instancing image ply; do
-  regressions=(fuzz/regressions/$target/*)
+
+fuzz_target() {  # target: its regression inputs, then its mutations
+  local target=$1
+  local regressions=(fuzz/regressions/$target/*)
   if [ -e "${regressions[0]}" ]; then
     echo "== fuzz_$target: ${#regressions[@]} regression inputs"
-    "$bin/fuzz_$target" -rss_limit_mb=2048 -timeout=60 "${regressions[@]}" 2>&1 | tail -n 3
+    "$bin/fuzz_$target" -rss_limit_mb=2048 -timeout=60 "${regressions[@]}" >"$logs/$target.replay" 2>&1 ||
+      { tail -n 20 "$logs/$target.replay"; echo "fuzz_$target failed on a regression input" >&2; return 1; }
+    tail -n 3 "$logs/$target.replay"
   fi
+  local budget
   if [ -n "${FUZZ_SECONDS:-}" ]; then
     budget=(-max_total_time="$FUZZ_SECONDS")
   else
@@ -61,6 +66,28 @@ for target in scene obj gltf gltf_instancing image ply; do
   # libFuzzer's exit status is lost in the pipe: a finding leaves a file.
   if ls "$findings/$target-"* >/dev/null 2>&1; then
     echo "fuzz_$target found a failing input: $(ls "$findings/$target-"*)" >&2
-    exit 1
+    return 1
   fi
+}
+
+# Each fuzzer runs on one thread: as many side by side as there are cores,
+# the longest first, each into its own log, printed in order at the end.
+logs=build/fuzz/logs
+rm -rf "$logs"
+mkdir -p "$logs"
+targets=(obj scene gltf ply image gltf_instancing)
+for target in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; do wait -n || true; done
+  (
+    status=0
+    fuzz_target "$target" >"$logs/$target.log" 2>&1 || status=$?
+    echo "$status" >"$logs/$target.status"
+  ) &
 done
+wait
+failed=0
+for target in "${targets[@]}"; do
+  cat "$logs/$target.log"
+  [ "$(cat "$logs/$target.status" 2>/dev/null)" = 0 ] || failed=1
+done
+exit "$failed"

@@ -5,6 +5,11 @@
 # compiles without NDEBUG, so it also does what a debug build's run did, in
 # one build less), and under ThreadSanitizer; then the fuzz
 # targets: their regression inputs, then a fixed number of mutations each.
+# The sanitizer presets keep line tables only (-g1: file and line in every
+# report, a third less compile time than -g) and leave out what adds no
+# checked code: the benchmarks, which no test runs, and the library's second
+# build with tests/added_light's light type, which proves a build-time
+# property the release run already proves.
 # (The tsan test preset sets LP_NUM_THREADS=0: the tests' GL oracle, Mesa's
 # llvmpipe, then rasterizes on the calling thread. Its own worker threads
 # race in Mesa's teardown, a mutex destroyed while a worker holds it, which
