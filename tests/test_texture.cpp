@@ -354,7 +354,8 @@ float floor_x(float px) {
 // `mirrored` the floor is scaled by -1 along x, so that its u runs along -x
 // (the texture mirrored on the surface): the bumps must stay bumps.
 void check_sinusoidal_bumps(bool mirrored) {
-  fs::path dir = test::output_dir() / "bump";
+  // A folder per variant: ctest runs the two at once, and each writes its map.
+  fs::path dir = test::output_dir() / (mirrored ? "bump_mirrored" : "bump");
   fs::create_directories(dir);
   const int n = 2048;
   std::vector<png_uint_16> heights(std::size_t(n) * 4);
