@@ -88,7 +88,9 @@ long peak_resident_kib() {
 }
 
 // Whole frames, file writing excluded: one warm-up frame, then `frames`
-// timed ones. Prints the median and minimum, and the rates they imply.
+// timed ones. Prints the median and minimum, and the rates they imply; the
+// counts are the last frame's (the first timed frame builds the meshes'
+// clusters, which the warm-up frame does not cull with).
 int run_bench(const BenchCommand& cmd) {
   Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
   const RenderOptions& options = cmd.options;
@@ -103,6 +105,7 @@ int run_bench(const BenchCommand& cmd) {
     renderer.render(scene, options, image, &frame);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count());
+    stats = frame;
     shadow_ms.push_back(frame.shadow_pass_ms);
     vertex_ms.push_back(frame.vertex_ms);
     setup_ms.push_back(frame.setup_ms);
@@ -118,7 +121,8 @@ int run_bench(const BenchCommand& cmd) {
   std::printf("frames      %d (after 1 warm-up)\n", cmd.frames);
   std::printf("median      %.2f ms\n", median);
   std::printf("minimum     %.2f ms\n", fastest);
-  std::printf("triangles   %zu submitted, %zu rasterized, %.1f M/s\n", stats.triangles_submitted,
+  std::printf("triangles   %zu submitted, %zu culled in clusters, %zu rasterized, %.1f M/s\n",
+              stats.triangles_submitted, stats.triangles_culled_in_clusters,
               stats.triangles_rasterized, double(stats.triangles_submitted) / median / 1e3);
   std::printf("samples     %zu shaded, %.1f M/s\n", stats.samples_shaded,
               double(stats.samples_shaded) / median / 1e3);
@@ -402,8 +406,9 @@ int main(int argc, char** argv) {
 
   ViewCommand view;
   CLI::App* view_cmd = app.add_subcommand("view", "Show a scene or model in a window (SDL2)");
-  view_cmd->add_option("scene", view.scene,
-                       "Scene file (.json), or a model (.obj, .gltf, .glb, .ply, .stl); none: the demo");
+  view_cmd->add_option(
+      "scene", view.scene,
+      "Scene file (.json), or a model (.obj, .gltf, .glb, .ply, .stl); none: the demo");
   view_cmd->add_option("--width", view.width, "Window width")->check(CLI::Range(64, 4096));
   view_cmd->add_option("--height", view.height, "Window height")->check(CLI::Range(64, 4096));
   view_cmd->add_option("--threads", view.threads, "Worker threads (0: one per core)")

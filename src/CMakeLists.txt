@@ -28,6 +28,7 @@ add_library(illum
   ${ILLUM_LIGHT_SOURCES}
   brdf/brdf_registry.cpp
   # the pipeline
+  cull/cluster_cull.cpp
   vertex/vertex_stage.cpp
   clip/clip.cpp
   setup/triangle_setup.cpp

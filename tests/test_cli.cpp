@@ -207,7 +207,8 @@ TEST(Cli, BenchTimesFramesAndCountsTheScene) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("frames      3 (after 1 warm-up)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("threads     2"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("triangles   12 submitted, 6 rasterized"), std::string::npos)
+  EXPECT_NE(r.out.find("triangles   12 submitted, 0 culled in clusters, 6 rasterized"),
+            std::string::npos)
       << r.out;  // 3 faces culled
   EXPECT_NE(r.out.find("median      "), std::string::npos);
   EXPECT_NE(r.out.find("stages      shadows "), std::string::npos) << r.out;

@@ -19,7 +19,7 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
   Frame frame = make_frame(scene, 160, 120, 1, ShadingModel::phong);
   ThreadPool pool(2);
   std::vector<Draw> draws;
-  process_vertices(scene, frame.raster.clip_from_world, &frame, pool, draws);
+  process_vertices(scene, frame.raster.clip_from_world, &frame, nullptr, pool, draws);
   SetupFrame setup;
   setup_frame(draws, frame.raster, pool, setup);
 

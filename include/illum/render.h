@@ -48,6 +48,9 @@ struct RenderStats {
   double vertex_ms = 0, setup_ms = 0, tiles_ms = 0;
   double frame_ms = 0;
   std::size_t triangles_submitted = 0;
+  // Back faces culled in clusters before vertex processing, from a mesh's
+  // second frame on (of the submitted; setup culls the other back faces).
+  std::size_t triangles_culled_in_clusters = 0;
   std::size_t triangles_rasterized = 0;  // after culling and clipping
   std::size_t samples_shaded = 0;
 };

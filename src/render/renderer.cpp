@@ -48,6 +48,8 @@ struct FrameMemory {
   ShadowRenderer shadow_renderer;
   std::vector<ShadowMap> shadow_maps;
   std::vector<Draw> draws;
+  ClusterCache clusters;
+  std::vector<DrawCulling> culling;
   SetupFrame setup;
   std::vector<std::unique_ptr<TileScratch>> tiles;  // one per worker
   std::vector<std::size_t> visible;                 // per tile, for the stats
@@ -104,7 +106,9 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
                          " lights with shadows");
 
   std::vector<Draw>& draws = memory_->draws;
-  process_vertices(scene, frame.raster.clip_from_world, &frame, *pool_, draws);
+  cull_clusters(scene, frame.eye, frame.raster.cull_back_faces, memory_->clusters, *pool_,
+                memory_->culling);
+  process_vertices(scene, frame.raster.clip_from_world, &frame, &memory_->culling, *pool_, draws);
   const auto vertex_end = std::chrono::steady_clock::now();
   SetupFrame& setup = memory_->setup;
   setup_frame(draws, frame.raster, *pool_, setup);
@@ -142,6 +146,8 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     stats->frame_ms = ms(frame_end - frame_start).count();
     for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
     for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
+    for (std::size_t d = 0; d < draws.size(); ++d)
+      stats->triangles_culled_in_clusters += memory_->culling[d].culled_triangles;
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();
     for (std::size_t v : visible) stats->samples_shaded += v;
   }

@@ -15,6 +15,8 @@ struct ChunkRange {
 };
 
 constexpr std::size_t kVerticesPerItem = 16384;
+static_assert(kTrianglesPerChunk % kClusterTriangles == 0 && kVerticesPerItem % kVertexBlock == 0,
+              "chunks hold whole clusters, items whole vertex blocks");
 
 void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32_t draw_index,
                  const ScreenVertices& screen, const ClipPlanes& planes, Viewport viewport,
@@ -43,6 +45,12 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
         binned.push_back({ty * unsigned(grid.tiles_x) + tx, id});
   };
   for (std::size_t f = range.begin; f < range.end; ++f) {
+    // Clusters culled before vertex processing, whole (cull/cluster_cull.h).
+    if (f % kClusterTriangles == 0 && draw.culling &&
+        !draw.culling->cluster_drawn(f / kClusterTriangles)) {
+      f += kClusterTriangles - 1;
+      continue;
+    }
     const uint32_t* idx = draw.triangle(f);
     const unsigned ca = screen.outcodes[idx[0]], cb = screen.outcodes[idx[1]],
                    cc = screen.outcodes[idx[2]];
@@ -138,10 +146,14 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
   pool.parallel_for(vertex_ranges.size(), [&](std::size_t i, int) {
     const ChunkRange& r = vertex_ranges[i];
     const std::vector<Vec4>& clip = draws[r.draw].clip;
+    const DrawCulling* culling = draws[r.draw].culling;
     ScreenVertices& screen = out.screen[r.draw];
-    for (std::size_t v = r.begin; v < r.end; ++v) {
-      screen.outcodes[v] = uint8_t(outcode(clip[v], planes));
-      if (screen.outcodes[v] == 0) screen.vertices[v] = to_screen(clip[v], out.viewport);
+    for (std::size_t b = r.begin; b < r.end; b += kVertexBlock) {
+      if (culling && !culling->block_used(b / kVertexBlock)) continue;
+      for (std::size_t v = b; v < std::min(r.end, b + kVertexBlock); ++v) {
+        screen.outcodes[v] = uint8_t(outcode(clip[v], planes));
+        if (screen.outcodes[v] == 0) screen.vertices[v] = to_screen(clip[v], out.viewport);
+      }
     }
   });
 

@@ -327,7 +327,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       view.texel_world_size = texel_sizes[v];
       view.perspective = !std::holds_alternative<ParallelRays>(coverage);
       pass.clip_from_world = projections[v];
-      process_vertices(scene, pass.clip_from_world, nullptr, pool, memory_->draws);
+      process_vertices(scene, pass.clip_from_world, nullptr, nullptr, pool, memory_->draws);
       setup_frame(memory_->draws, pass, pool, setup);
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));

@@ -10,6 +10,8 @@ namespace {
 // Vertices per work item: large enough to amortize dispatch, a multiple of
 // the lighting batch.
 constexpr std::size_t kVerticesPerItem = 16 * kBatchSize;
+static_assert(kVerticesPerItem % kVertexBlock == 0 && kVertexBlock % kBatchSize == 0,
+              "work items hold whole vertex blocks, blocks whole lighting batches");
 
 struct WorkItem {
   std::size_t draw, begin, end;
@@ -55,10 +57,48 @@ void light_vertices(const Frame& frame, const Material& material, const GouraudL
   }
 }
 
+// Vertices [begin, end) of `draw`: to clip space, and unless the pass is
+// depth-only their varyings; lit with `gouraud`'s frame under Gouraud shading.
+void process_block(const Mesh& mesh, const Mat4& clip_from_world, const Frame* gouraud, Draw& draw,
+                   std::size_t begin, std::size_t end) {
+  const Transform& world_from_object = draw.instance->world_from_object;
+  const bool positions_only = draw.surface.empty();
+  for (std::size_t i = begin; i < end; ++i) {
+    Vec3 p = world_from_object.point(mesh.positions[i]);
+    draw.clip[i] = clip_from_world * Vec4{p.x, p.y, p.z, 1};
+    if (positions_only) continue;
+    SurfaceVaryings& out = draw.surface[i];
+    out.world_position = p;
+    out.world_normal = world_from_object.normal(mesh.normals[i]);
+    out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
+    if (draw.extra.empty()) continue;
+    // Every member, the defaults where the mesh lacks one: the stream is
+    // kept from frame to frame, and from scene to scene.
+    ExtraVaryings& extra = draw.extra[i];
+    extra = {};
+    if (!mesh.uvs1.empty()) extra.uv1 = mesh.uvs1[i];
+    if (!mesh.colors.empty()) extra.color = mesh.colors[i];
+    if (!mesh.tangents.empty()) {
+      // Tangents go by the matrix (they lie in the surface); a mirror
+      // reverses the frame's handedness.
+      const Vec4& t = mesh.tangents[i];
+      Vec3 world = normalize(world_from_object.vector(t.xyz()));
+      extra.world_tangent = {world.x, world.y, world.z, world_from_object.mirrors() ? -t.w : t.w};
+    }
+  }
+  if (gouraud)
+    for (std::size_t b = begin; b < end; b += kBatchSize)
+      light_vertices(*gouraud, *draw.material, draw.gouraud_layout, &draw.surface[b],
+                     mesh.colors.empty() ? nullptr : &draw.extra[b],
+                     &draw.gouraud[b * std::size_t(draw.gouraud_layout.stride())],
+                     int(std::min<std::size_t>(kBatchSize, end - b)));
+}
+
 }  // namespace
 
 void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Frame* shading,
-                      ThreadPool& pool, std::vector<Draw>& draws) {
+                      const std::vector<DrawCulling>* culling, ThreadPool& pool,
+                      std::vector<Draw>& draws) {
   draws.resize(scene.instances.size());
   const bool depth_only = shading == nullptr;
   const bool gouraud = shading && shading->shading == ShadingModel::gouraud;
@@ -68,6 +108,7 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     const Instance& inst = scene.instances[d];
     draws[d].instance = &inst;
     draws[d].material = &scene.materials[inst.material];
+    draws[d].culling = culling ? &(*culling)[d] : nullptr;
     std::size_t n = inst.mesh->positions.size();
     draws[d].clip.resize(n);
     // A masked material's alpha test reads its uv in the depth-only pass too.
@@ -87,38 +128,10 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
   pool.parallel_for(items.size(), [&](std::size_t item, int) {
     const WorkItem& w = items[item];
     Draw& draw = draws[w.draw];
-    const Mesh& mesh = *draw.instance->mesh;
-    const Transform& world_from_object = draw.instance->world_from_object;
-    const bool positions_only = draw.surface.empty();
-    for (std::size_t i = w.begin; i < w.end; ++i) {
-      Vec3 p = world_from_object.point(mesh.positions[i]);
-      draw.clip[i] = clip_from_world * Vec4{p.x, p.y, p.z, 1};
-      if (positions_only) continue;
-      SurfaceVaryings& out = draw.surface[i];
-      out.world_position = p;
-      out.world_normal = world_from_object.normal(mesh.normals[i]);
-      out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
-      if (draw.extra.empty()) continue;
-      // Every member, the defaults where the mesh lacks one: the stream is
-      // kept from frame to frame, and from scene to scene.
-      ExtraVaryings& extra = draw.extra[i];
-      extra = {};
-      if (!mesh.uvs1.empty()) extra.uv1 = mesh.uvs1[i];
-      if (!mesh.colors.empty()) extra.color = mesh.colors[i];
-      if (!mesh.tangents.empty()) {
-        // Tangents go by the matrix (they lie in the surface); a mirror
-        // reverses the frame's handedness.
-        const Vec4& t = mesh.tangents[i];
-        Vec3 world = normalize(world_from_object.vector(t.xyz()));
-        extra.world_tangent = {world.x, world.y, world.z, world_from_object.mirrors() ? -t.w : t.w};
-      }
-    }
-    if (gouraud)
-      for (std::size_t b = w.begin; b < w.end; b += kBatchSize)
-        light_vertices(*shading, *draw.material, draw.gouraud_layout, &draw.surface[b],
-                       mesh.colors.empty() ? nullptr : &draw.extra[b],
-                       &draw.gouraud[b * std::size_t(draw.gouraud_layout.stride())],
-                       int(std::min<std::size_t>(kBatchSize, w.end - b)));
+    for (std::size_t b = w.begin; b < w.end; b += kVertexBlock)
+      if (!draw.culling || draw.culling->block_used(b / kVertexBlock))
+        process_block(*draw.instance->mesh, clip_from_world, gouraud ? shading : nullptr, draw, b,
+                      std::min(w.end, b + kVertexBlock));
   });
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/thread_pool.h"
+#include "cull/cluster_cull.h"
 #include "render/frame.h"
 
 namespace illum {
@@ -85,6 +86,10 @@ struct Draw {
   std::vector<ExtraVaryings> extra;
   GouraudLayout gouraud_layout;
   std::vector<Rgb> gouraud;  // gouraud_layout.stride() per vertex, under Gouraud shading only
+  // The clusters of triangles to set up and the vertex blocks to process;
+  // null: all. The streams above hold stale values in the blocks skipped,
+  // which only the triangles of culled clusters use.
+  const DrawCulling* culling = nullptr;
 
   std::size_t triangle_count() const { return instance->mesh->triangle_count(); }
   const uint32_t* triangle(std::size_t t) const { return &instance->mesh->indices[3 * t]; }
@@ -103,8 +108,10 @@ struct Draw {
 // Fills `draws` (one per instance), reusing the memory it already holds.
 // Vertices to clip space by `clip_from_world`; with `shading`, the main
 // pass's, also their varyings and (Gouraud) their lit colours; without, a
-// depth-only pass, positions alone.
+// depth-only pass, positions alone. With `culling` (one per instance), only
+// the vertex blocks it marks used.
 void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Frame* shading,
-                      ThreadPool& pool, std::vector<Draw>& draws);
+                      const std::vector<DrawCulling>* culling, ThreadPool& pool,
+                      std::vector<Draw>& draws);
 
 }  // namespace illum

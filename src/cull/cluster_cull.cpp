@@ -1,0 +1,179 @@
+#include "cull/cluster_cull.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/assert.h"
+
+namespace illum {
+
+namespace {
+
+// Below this cosine between a face normal and the axis (84 degrees, as
+// meshoptimizer's clusterizer), the cone is too wide to cull anything.
+constexpr float kWidestCone = 0.1f;
+
+// The bounds of triangles [first, first + count) of `mesh`.
+ClusterBounds cluster_bounds(const Mesh& mesh, std::size_t first, std::size_t count) {
+  ClusterBounds b;
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  Vec3 normals[kClusterTriangles];
+  Vec3 sum{};
+  for (std::size_t t = 0; t < count; ++t) {
+    const uint32_t* idx = &mesh.indices[3 * (first + t)];
+    const Vec3 a = mesh.positions[idx[0]], p1 = mesh.positions[idx[1]], p2 = mesh.positions[idx[2]];
+    for (const Vec3& p : {a, p1, p2}) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    // The right-handed normal of the winding: toward the eye on a front face.
+    const Vec3 n = cross(p1 - a, p2 - a);
+    const float length_squared = dot(n, n);
+    // Degenerate (or not finite): never culled.
+    if (!(length_squared > 0) || !std::isfinite(length_squared)) return b;
+    normals[t] = n * (1 / std::sqrt(length_squared));
+    sum += normals[t];
+  }
+  const float sum_length = length(sum);
+  if (!(sum_length > 0) || !std::isfinite(sum_length)) return b;
+  const Vec3 axis = sum * (1 / sum_length);
+  float min_cos = 1;
+  for (std::size_t t = 0; t < count; ++t) min_cos = std::min(min_cos, dot(normals[t], axis));
+  if (!(min_cos > kWidestCone)) return b;
+  b.centre = (lo + hi) * 0.5f;
+  float radius_squared = 0;
+  for (std::size_t i = 3 * first; i < 3 * (first + count); ++i) {
+    const Vec3 d = mesh.positions[mesh.indices[i]] - b.centre;
+    radius_squared = std::max(radius_squared, dot(d, d));
+  }
+  b.radius = std::sqrt(radius_squared);
+  b.axis = axis;
+  b.cone_sine = std::sqrt(std::max(0.0f, 1 - min_cos * min_cos));
+  return b;
+}
+
+// The distinct vertex blocks that triangles [first, first + count) use,
+// appended to `out`. Neighbouring triangles share blocks: the list is short.
+void cluster_blocks(const Mesh& mesh, std::size_t first, std::size_t count,
+                    std::vector<uint32_t>& out) {
+  const std::size_t begin = out.size();
+  uint32_t last = UINT32_MAX;
+  for (std::size_t i = 3 * first; i < 3 * (first + count); ++i) {
+    const uint32_t block = uint32_t(mesh.indices[i] / kVertexBlock);
+    if (block == last) continue;  // the common case: the previous index's block
+    last = block;
+    if (std::find(out.begin() + std::ptrdiff_t(begin), out.end(), block) == out.end())
+      out.push_back(block);
+  }
+}
+
+// Clusters per work item of build_clusters.
+constexpr std::size_t kClustersPerItem = 256;
+
+}  // namespace
+
+MeshClusters build_clusters(const Mesh& mesh, ThreadPool& pool) {
+  const std::size_t triangles = mesh.triangle_count();
+  const std::size_t clusters = (triangles + kClusterTriangles - 1) / kClusterTriangles;
+  MeshClusters out;
+  out.bounds.resize(clusters);
+  const std::size_t items = (clusters + kClustersPerItem - 1) / kClustersPerItem;
+  // Each item's blocks and per-cluster counts, joined in order afterwards.
+  std::vector<std::vector<uint32_t>> item_blocks(items);
+  std::vector<uint32_t> counts(clusters);
+  pool.parallel_for(items, [&](std::size_t item, int) {
+    const std::size_t end = std::min(clusters, (item + 1) * kClustersPerItem);
+    for (std::size_t c = item * kClustersPerItem; c < end; ++c) {
+      const std::size_t first = c * kClusterTriangles;
+      const std::size_t count = std::min(kClusterTriangles, triangles - first);
+      out.bounds[c] = cluster_bounds(mesh, first, count);
+      const std::size_t before = item_blocks[item].size();
+      cluster_blocks(mesh, first, count, item_blocks[item]);
+      counts[c] = uint32_t(item_blocks[item].size() - before);
+    }
+  });
+  out.first_block.resize(clusters + 1);
+  out.first_block[0] = 0;
+  for (std::size_t c = 0; c < clusters; ++c)
+    out.first_block[c + 1] = out.first_block[c] + counts[c];
+  out.blocks.reserve(out.first_block[clusters]);
+  for (const std::vector<uint32_t>& b : item_blocks)
+    out.blocks.insert(out.blocks.end(), b.begin(), b.end());
+  return out;
+}
+
+bool faces_away(const ClusterBounds& cluster, Vec3 eye) {
+  if (!(cluster.cone_sine <= 1)) return false;
+  // Every point p of the sphere, seen from the eye along v = p - eye, is at
+  // less than 90 degrees minus the cone's half-angle from the axis when
+  // dot(c - eye, axis) - r > sin(half-angle) (|c - eye| + r): then every
+  // normal of the cone is at less than 90 degrees from v, and every
+  // triangle is seen from behind. In double, with a margin for the float
+  // bounds and for the float transforms that setup's test sees.
+  const double dx = double(cluster.centre.x) - eye.x, dy = double(cluster.centre.y) - eye.y,
+               dz = double(cluster.centre.z) - eye.z;
+  const double along = dx * cluster.axis.x + dy * cluster.axis.y + dz * cluster.axis.z;
+  const double distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double reach = distance + double(cluster.radius);
+  constexpr double kMargin = 1e-3;
+  return along - double(cluster.radius) > (double(cluster.cone_sine) + kMargin) * reach;
+}
+
+void ClusterCache::begin_frame() {
+  ++frame_;
+  std::erase_if(entries_, [](const auto& entry) { return entry.second.mesh.expired(); });
+}
+
+const MeshClusters* ClusterCache::of(const std::shared_ptr<const Mesh>& mesh, ThreadPool& pool) {
+  auto [at, added] = entries_.try_emplace(mesh.get());
+  Entry& entry = at->second;
+  // A mesh at the address of one that died is another mesh.
+  if (added || entry.mesh.owner_before(mesh) || mesh.owner_before(entry.mesh)) {
+    entry = {mesh, frame_, false, {}};
+    return nullptr;
+  }
+  if (!entry.built && entry.first_frame == frame_) return nullptr;
+  if (!entry.built) {
+    entry.clusters = build_clusters(*mesh, pool);
+    entry.built = true;
+  }
+  return &entry.clusters;
+}
+
+void cull_clusters(const Scene& scene, Vec3 eye, bool cull_back_faces, ClusterCache& cache,
+                   ThreadPool& pool, std::vector<DrawCulling>& out) {
+  cache.begin_frame();
+  out.resize(scene.instances.size());
+  for (std::size_t d = 0; d < scene.instances.size(); ++d) {
+    const Instance& instance = scene.instances[d];
+    DrawCulling& culling = out[d];
+    const Transform& world_from_object = instance.world_from_object;
+    culling.active = cull_back_faces && !scene.materials[instance.material].double_sided &&
+                     world_from_object.invertible() && !world_from_object.mirrors() &&
+                     instance.mesh->triangle_count() > 0;
+    culling.culled_triangles = 0;
+    const MeshClusters* built = culling.active ? cache.of(instance.mesh, pool) : nullptr;
+    culling.active = built != nullptr;
+    if (!culling.active) continue;
+    const MeshClusters& clusters = *built;
+    // The eye in object space: the inverse of an affine matrix is the
+    // transpose of its normal matrix (the inverse transpose).
+    const Mat4 object_from_world = transpose(world_from_object.normal_matrix());
+    const Vec3 object_eye = (object_from_world * Vec4{eye.x, eye.y, eye.z, 1}).xyz();
+    const std::size_t count = clusters.bounds.size();
+    culling.drawn.resize(count);
+    culling.used.assign((instance.mesh->positions.size() + kVertexBlock - 1) / kVertexBlock, 0);
+    for (std::size_t c = 0; c < count; ++c) {
+      const bool drawn = !faces_away(clusters.bounds[c], object_eye);
+      culling.drawn[c] = drawn;
+      if (!drawn)
+        culling.culled_triangles +=
+            std::min(kClusterTriangles, instance.mesh->triangle_count() - c * kClusterTriangles);
+      if (drawn)
+        for (uint32_t k = clusters.first_block[c]; k < clusters.first_block[c + 1]; ++k)
+          culling.used[clusters.blocks[k]] = 1;
+    }
+  }
+}
+
+}  // namespace illum
