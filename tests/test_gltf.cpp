@@ -11,6 +11,7 @@
 #include <functional>
 
 #include "illum/error.h"
+#include "illum/image.h"
 #include "illum/scene_loader.h"
 #include "scene/gltf_loader.h"
 #include "test_support.h"
@@ -495,6 +496,50 @@ TEST(Gltf, AMissingImageFileIsNamedAsLookedFor) {
       R"(, "images": [{"uri": "no%20such.png"}], "textures": [{"source": 0}])");
   EXPECT_EQ(gltf_error(path), "missing-image.gltf: materials[0].baseColorTexture: image 0's file " +
                                   (path.parent_path() / "no such.png").string() + " is missing");
+}
+
+// Three texture-coordinate sets in one material: the base colour reads
+// TEXCOORD_0, the emission TEXCOORD_1 and `third` names what reads
+// TEXCOORD_2. The triangle has no TEXCOORD attributes; only the slots matter.
+fs::path write_three_set_gltf(const std::string& name, const std::string& third) {
+  fs::path dir = test::output_dir() / "gltf";
+  fs::create_directories(dir);
+  write_png(dir / "grey.png", Image8{1, 1, {128, 128, 128}});
+  return write_material_gltf(name,
+                             R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
+      "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0, "texCoord": 1}, )" +
+                                 third + "}",
+                             R"(, "images": [{"uri": "grey.png"}, {"uri": "absent.png"}],
+      "textures": [{"source": 0}, {"source": 1}])");
+}
+
+TEST(Gltf, AnOcclusionMapOnAThirdSetIsDroppedAndTheModelLoads) {
+  // Occlusion is carried, not drawn: on a set beyond the two a mesh keeps,
+  // it is dropped before its image (here a missing file) is read.
+  fs::path path = write_three_set_gltf("three-sets-occlusion.gltf",
+                                       R"("occlusionTexture": {"index": 1, "texCoord": 2})");
+  LoadedModel model = load_gltf(path, "three");
+  const Material& m = model.materials.at(0);
+  EXPECT_EQ(m.texture.uv_set, 0);
+  ASSERT_TRUE(m.emission_map);
+  EXPECT_EQ(m.emission_map.uv_set, 1);
+  EXPECT_FALSE(m.occlusion_map);
+  // On a set the drawn maps already hold, it is kept.
+  path = write_three_set_gltf("two-sets-occlusion.gltf",
+                              R"("occlusionTexture": {"index": 0, "texCoord": 1})");
+  const Material kept = load_gltf(path, "two").materials.at(0);
+  ASSERT_TRUE(kept.occlusion_map);
+  EXPECT_EQ(kept.occlusion_map.uv_set, 1);
+}
+
+TEST(Gltf, ADrawnMapOnAThirdSetIsStillRefused) {
+  // The normal map (read before the emission) takes the second slot with
+  // TEXCOORD_2, so the emission's TEXCOORD_1 finds none: both are drawn.
+  fs::path path = write_three_set_gltf("three-sets-normal.gltf",
+                                       R"("normalTexture": {"index": 0, "texCoord": 2})");
+  EXPECT_EQ(gltf_error(path),
+            "three-sets-normal.gltf: materials[0].emissiveTexture.texCoord: a material's maps may "
+            "read at most two texture-coordinate sets");
 }
 
 TEST(Gltf, SparseValuesReplaceElementsOfAnAccessorWithoutABufferView) {

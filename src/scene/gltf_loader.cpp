@@ -791,21 +791,26 @@ class GltfReader {
   }
 
   // A texture reference (TextureInfo, NormalTextureInfo) as a map, noting the
-  // texture-coordinate set it reads.
+  // texture-coordinate set it reads. A map shading draws (`drawn`) on a
+  // third set is refused; one it only carries (occlusion) is dropped there,
+  // before its image is read: the mesh keeps two sets, and a map it does
+  // not draw should not make a model that renders fail to load.
   template <class Info>
-  TextureMap texture_map(const Info& info, bool srgb, const std::string& where, UvSlots& slots) {
+  TextureMap texture_map(const Info& info, bool srgb, const std::string& where, UvSlots& slots,
+                         bool drawn = true) {
     TextureMap out;
     if (info.index < 0) return out;
     if (info.index >= int(model_.textures.size())) fail(where, "no such texture");
-    const tinygltf::Texture& texture = model_.textures[std::size_t(info.index)];
-    out.image = image(texture.source, srgb, where);
-    out.sampler = sampler(texture.sampler, where + ".sampler");
     int tex_coord = info.texCoord;
     out.transform = uv_transform(info.extensions, tex_coord);
     if (tex_coord < 0 || tex_coord > 31) fail(where + ".texCoord", "must be in [0, 31]");
     out.uv_set = slots.slot_for(tex_coord);
+    if (out.uv_set < 0 && !drawn) return {};
     if (out.uv_set < 0)
       fail(where + ".texCoord", "a material's maps may read at most two texture-coordinate sets");
+    const tinygltf::Texture& texture = model_.textures[std::size_t(info.index)];
+    out.image = image(texture.source, srgb, where);
+    out.sampler = sampler(texture.sampler, where + ".sampler");
     return out;
   }
 
@@ -901,8 +906,9 @@ class GltfReader {
       fail(where + ".emissiveFactor", "must be finite and >= 0");
     out.emission = emission * strength;
     out.emission_map = texture_map(m.emissiveTexture, true, where + ".emissiveTexture", uv_slots);
+    // Read last, so that every map shading draws has its set first.
     out.occlusion_map =
-        texture_map(m.occlusionTexture, false, where + ".occlusionTexture", uv_slots);
+        texture_map(m.occlusionTexture, false, where + ".occlusionTexture", uv_slots, false);
     if (!std::isfinite(m.occlusionTexture.strength))
       fail(where + ".occlusionTexture.strength", "must be finite");
     out.occlusion_strength = std::clamp(float(m.occlusionTexture.strength), 0.0f, 1.0f);
