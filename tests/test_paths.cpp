@@ -17,7 +17,9 @@
 #include "illum/image.h"
 #include "illum/scene_loader.h"
 #include "illum/texture.h"
+#include "render/memory_estimate.h"
 #include "test_support.h"
+#include "vertex/vertex_stage.h"
 
 namespace illum {
 namespace {
@@ -257,6 +259,40 @@ TEST(Paths, ShadowMapsOfManyLightsAreRefusedByTheFrameEstimate) {
   EXPECT_NE(r.out.find("the frame (meshes "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("shadow maps 312.5 GiB for 10000 lights"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("over the memory budget of 16.0 GiB"), std::string::npos) << r.out;
+}
+
+// Each map a material may hold adds its image's pyramid to the frame's
+// estimate once, however many maps share it; vertex colours, like a second
+// uv set, keep an extra stream of varyings per vertex.
+TEST(Paths, TheFrameEstimateCountsEveryMapAndVertexStream) {
+  Scene scene = test::scene_from(R"({"materials": {"m": {}},
+    "objects": [{"primitive": "plane", "material": "m"}]})");
+  Material& m = scene.materials.back();
+  auto estimate = [&] { return estimate_frame_memory(scene, 64, 48, 1, ShadingModel::phong); };
+  auto texture = [](int side) {
+    return std::make_shared<Texture>(side, side, std::vector<Rgb>(std::size_t(side * side)));
+  };
+  std::uint64_t before = estimate().textures;
+  int side = 4;
+  for (TextureMap* map :
+       {&m.texture, &m.bump, &m.normal_map, &m.specular_map, &m.metallic_roughness, &m.emission_map,
+        &m.occlusion_map, &m.opacity_map}) {
+    map->image = texture(side);
+    const std::uint64_t bytes = map->image->texels().size() * sizeof(map->image->texels()[0]);
+    EXPECT_EQ(estimate().textures, before + bytes) << "map of side " << side;
+    before += bytes;
+    side *= 2;
+  }
+  m.occlusion_map.image = m.emission_map.image;  // shared: once
+  EXPECT_LT(estimate().textures, before);
+
+  const FrameMemoryEstimate plain = estimate();
+  auto mesh = std::make_shared<Mesh>(*scene.instances[0].mesh);
+  mesh->colors.assign(mesh->positions.size(), Rgb{1, 0, 0});
+  scene.instances[0].mesh = mesh;
+  const FrameMemoryEstimate coloured = estimate();
+  EXPECT_EQ(coloured.meshes - plain.meshes, mesh->positions.size() * sizeof(Rgb));
+  EXPECT_EQ(coloured.geometry - plain.geometry, mesh->positions.size() * sizeof(ExtraVaryings));
 }
 
 TEST(Paths, MaxMemoryTakesBytesWithSuffixes) {

@@ -28,7 +28,9 @@ std::uint64_t frame_vertex_bytes(const Mesh& m, const Material& material, Shadin
   const std::uint64_t passes = material.alpha_mode == AlphaMode::mask ? 2 : 1;
   std::uint64_t bytes =
       2 * sizeof(Vec4) + passes * sizeof(SurfaceVaryings) + sizeof(ScreenVertex) + 1;
-  if (!m.uvs1.empty() || !m.tangents.empty()) bytes += passes * sizeof(ExtraVaryings);
+  // process_vertices keeps the extra stream for any of the three.
+  if (!m.uvs1.empty() || !m.tangents.empty() || !m.colors.empty())
+    bytes += passes * sizeof(ExtraVaryings);
   if (shading == ShadingModel::gouraud) bytes += kMaxGouraudColors * sizeof(Rgb);
   return bytes;
 }
@@ -50,12 +52,9 @@ void add_scene(const Scene& scene, ShadingModel shading, FrameMemoryEstimate& e,
         m.triangle_count() * kFrameTriangleBytes;
     chunks += (m.triangle_count() + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
   }
-  std::set<const Texture*> textures;
-  for (const Material& material : scene.materials)
-    for (const TextureMap* map : {&material.texture, &material.bump, &material.normal_map,
-                                  &material.specular_map, &material.metallic_roughness})
-      if (map->image && textures.insert(map->image.get()).second)
-        e.textures += map->image->texels().size() * sizeof(Vec4);
+  // Every map a material holds (emission, occlusion and opacity included),
+  // each distinct image once, as `--stats` counts them.
+  e.textures = scene_size(scene).texture_bytes;
 }
 
 }  // namespace
