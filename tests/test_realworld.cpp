@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "illum/error.h"
 #include "illum/image.h"
@@ -72,31 +75,6 @@ PixelBox lit_box(const LinearImage& image) {
   return b;
 }
 
-// The mean luminance of the pixels in columns [x0, x1): a dark object
-// lowers it however many of its pixels are lit.
-float mean_luminance(const LinearImage& image, int x0, int x1) {
-  double sum = 0;
-  for (int y = 0; y < image.height; ++y)
-    for (int x = x0; x < x1; ++x) sum += luminance(image.at(x, y));
-  return float(sum / (double(x1 - x0) * image.height));
-}
-
-// Draco-compressed (KHR_draco_mesh_compression), framed as `illum render
-// MODEL` frames it (30 degrees azimuth, 20 elevation): its triangles against its binary twin's are
-// test_gltf_compression's; here it renders, filling the frame as the twin.
-TEST(RealWorld, TheDracoEngineRendersAsItsBinaryTwin) {
-  REQUIRE_MODELS();
-  const PixelBox draco = lit_box(render_model(
-      kModels / "2CylinderEngine/glTF-Draco/2CylinderEngine.gltf", "2CylinderEngine-Draco"));
-  const PixelBox plain = lit_box(
-      render_model(kModels / "2CylinderEngine/glTF-Binary/2CylinderEngine.glb", "2CylinderEngine"));
-  EXPECT_GT(draco.x1 - draco.x0, 100);
-  EXPECT_NEAR(draco.x0, plain.x0, 2);
-  EXPECT_NEAR(draco.x1, plain.x1, 2);
-  EXPECT_NEAR(draco.y0, plain.y0, 2);
-  EXPECT_NEAR(draco.y1, plain.y1, 2);
-}
-
 TEST(RealWorld, IncompleteModelsNameTheFileTheyLack) {
   REQUIRE_MODELS();
   fs::path lantern = kModels / "Lantern/glTF/Lantern.gltf";
@@ -120,26 +98,6 @@ TEST(RealWorld, SparseAccessorsRaiseThePeaks) {
   for (const auto& part : model.parts)
     for (Vec3 p : part.mesh.positions) top = std::max(top, p.y);
   EXPECT_FLOAT_EQ(top, 4);
-  // Rendered, the strip is two thirds as tall as it is wide, not one sixth.
-  PixelBox box = lit_box(render_model(path, "SimpleSparseAccessor", 320, 240, kHeadOn));
-  ASSERT_GT(box.x1, box.x0);
-  float aspect = float(box.y1 - box.y0 + 1) / float(box.x1 - box.x0 + 1);
-  EXPECT_GT(aspect, 0.5f) << "the peaks are missing";
-  EXPECT_LT(aspect, 0.8f);
-}
-
-TEST(RealWorld, TheSpecularGlossinessBottleIsAsBrightAsItsMetalRoughTwin) {
-  REQUIRE_MODELS();
-  // Two water bottles side by side, metal-rough at x = -0.08 (left, seen
-  // down -z) and specular-glossiness at +0.08 (right): the model's README
-  // says they must look almost exactly the same.
-  LinearImage image =
-      render_model(kModels / "SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf",
-                   "SpecGlossVsMetalRough", 480, 360, kHeadOn);
-  float metal_rough = mean_luminance(image, 0, image.width / 2);
-  float spec_gloss = mean_luminance(image, image.width / 2, image.width);
-  ASSERT_GT(metal_rough, 0.005f);
-  EXPECT_NEAR(spec_gloss / metal_rough, 1, 0.2) << spec_gloss << " vs " << metal_rough;
 }
 
 TEST(RealWorld, AlphaModesAndCutoffsArriveInTheMaterials) {
@@ -171,6 +129,456 @@ TEST(RealWorld, EmissionAndOcclusionMapsArriveInTheMaterials) {
   ASSERT_FALSE(multi.materials.empty());
   EXPECT_TRUE(multi.materials[0].emission_map);
   EXPECT_EQ(multi.materials[0].emission_map.uv_set, 1);
+}
+
+// ---------------------------------------------------------------------------
+// Every model of the README's table (issue 18's proof): each complete one
+// rendered small with a check of something it must show, each incomplete
+// one loaded for the message naming the file it lacks; and a contact sheet
+// of the renders beside the screenshots.
+
+// A fraction of the frame: (0, 0) its top left, (1, 1) its bottom right.
+struct Rect {
+  float x0 = 0, y0 = 0, x1 = 1, y1 = 1;
+};
+
+// A render, read by fractions of the frame.
+struct Shot {
+  LinearImage image;
+  fs::path path;  // the model, for a check that looks again from elsewhere
+
+  Shot again(const ModelView& view) const {
+    return {render_model(path, path.stem().string() + "-again", image.width, image.height, view),
+            path};
+  }
+
+  template <class F>
+  void each(Rect r, F f) const {
+    const int x0 = int(r.x0 * float(image.width)), x1 = int(r.x1 * float(image.width));
+    const int y0 = int(r.y0 * float(image.height)), y1 = int(r.y1 * float(image.height));
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) f(image.at(x, y));
+  }
+  // Whether the model is there: the background is black, and ambient light
+  // (0.1 of k_a) shows even an unlit surface.
+  static bool drawn(Rgb c) { return c.x + c.y + c.z > 1e-4f; }
+  // The fraction of the rectangle the model covers.
+  float covered(Rect r = {}) const {
+    std::size_t n = 0, in = 0;
+    each(r, [&](Rgb c) { ++n, in += drawn(c); });
+    return n ? float(in) / float(n) : 0;
+  }
+  // The mean colour of what the model covers in the rectangle.
+  Rgb colour(Rect r = {}) const {
+    Rgb sum{0, 0, 0};
+    std::size_t in = 0;
+    each(r, [&](Rgb c) {
+      if (drawn(c)) sum = sum + c, ++in;
+    });
+    return in ? sum * (1.0f / float(in)) : sum;
+  }
+  // The mean colour of the rectangle, background included: a dark model
+  // lowers it however many pixels it covers.
+  Rgb mean(Rect r) const {
+    Rgb sum{0, 0, 0};
+    std::size_t n = 0;
+    each(r, [&](Rgb c) { sum = sum + c, ++n; });
+    return n ? sum * (1.0f / float(n)) : sum;
+  }
+  // The box of what the model covers.
+  Rect box() const {
+    const PixelBox b = lit_box(image);
+    const float w = float(image.width), h = float(image.height);
+    return {float(b.x0) / w, float(b.y0) / h, float(b.x1 + 1) / w, float(b.y1 + 1) / h};
+  }
+  // Where the pixels for which `pred` holds are on average.
+  template <class P>
+  Vec2 centroid(P pred) const {
+    double sx = 0, sy = 0, n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        if (drawn(image.at(x, y)) && pred(image.at(x, y))) sx += x, sy += y, ++n;
+    if (n == 0) return {-1, -1};
+    return {float(sx / n / image.width), float(sy / n / image.height)};
+  }
+  // The fraction of the rectangle's covered pixels for which `pred` holds.
+  template <class P>
+  float share(Rect r, P pred) const {
+    std::size_t in = 0, yes = 0;
+    each(r, [&](Rgb c) {
+      if (drawn(c)) ++in, yes += pred(c);
+    });
+    return in ? float(yes) / float(in) : 0;
+  }
+};
+
+// Hues, by a channel clearly above the others (linear light).
+bool reddish(Rgb c) {
+  return c.x > 1.5f * c.y && c.x > 1.5f * c.z;
+}
+bool greenish(Rgb c) {
+  return c.y > 1.3f * c.x && c.y > 1.3f * c.z;
+}
+bool bluish(Rgb c) {
+  return c.z > 1.3f * c.x && c.z > 1.3f * c.y;
+}
+bool yellowish(Rgb c) {
+  return c.x > 2 * c.z && c.y > 2 * c.z && c.x < 2 * c.y && c.y < 2 * c.x;
+}
+bool greyish(Rgb c) {
+  const float hi = std::max({c.x, c.y, c.z}), lo = std::min({c.x, c.y, c.z});
+  return hi < 1.3f * lo + 1e-3f;
+}
+
+// Which check a model gets, and how it is seen.
+struct SampleModel {
+  std::string folder;   // as the README's table names it
+  std::string file;     // inside the folder
+  std::string missing;  // an incomplete model: the file its error must name
+  ModelView view = {};
+  std::function<void(const Shot&)> check = {};
+  std::string twin = {};  // an earlier folder of the same model, to render alike
+};
+
+// AlphaBlendModeTest: the MASK bars are cut where their texture's alpha
+// falls below the cutoff, showing the marble wall behind them above their
+// green; the OPAQUE bar keeps its stripes to the top.
+void alpha_holes(const Shot& s) {
+  const Rect opaque_top{0.22f, 0.43f, 0.27f, 0.48f}, cutoff75_top{0.7f, 0.43f, 0.74f, 0.5f};
+  const Rect cutoff75_bottom{0.7f, 0.55f, 0.74f, 0.57f};
+  EXPECT_GT(s.share(opaque_top, greenish), 0.3f);
+  EXPECT_LT(s.share(cutoff75_top, greenish), 0.1f) << "no hole";
+  EXPECT_GT(s.share(cutoff75_bottom, greenish), 0.3f);
+}
+
+// MultiUVTest: the glTF logo is an emission map on the second uv set,
+// bright against the dark base colour around it.
+void emissive_logo(const Shot& s) {
+  const float bright = s.share({0.3f, 0.3f, 0.7f, 0.7f}, [](Rgb c) { return c.y > 0.35f; });
+  EXPECT_GT(bright, 0.1f);
+  EXPECT_LT(bright, 0.7f);
+}
+
+// The normal-map tests: hemispheres beside normal-mapped squares, each
+// with highlights (brighter than twice the median) where the default light
+// puts them; squares without their map would be flat, with none.
+void highlights(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.1f);
+  std::vector<float> l;
+  s.each({}, [&](Rgb c) {
+    if (Shot::drawn(c)) l.push_back(luminance(c));
+  });
+  ASSERT_FALSE(l.empty());
+  std::nth_element(l.begin(), l.begin() + std::ptrdiff_t(l.size() / 2), l.end());
+  const float median = l[l.size() / 2];
+  EXPECT_GT(s.share({}, [&](Rgb c) { return luminance(c) > 2 * median; }), 0.02f);
+}
+
+// OrientationTest, framed from the front right and above: the green arrow
+// on the top face, the red one on the right (+x) face, right of the blue.
+void arrows(const Shot& s) {
+  const Vec2 red = s.centroid(reddish), green = s.centroid(greenish), blue = s.centroid(bluish);
+  EXPECT_LT(green.y, red.y);
+  EXPECT_LT(green.y, blue.y);
+  EXPECT_GT(red.x, blue.x);
+}
+
+// SimpleSparseAccessor: a 6 x 1 strip whose sparse values raise three
+// peaks to heights 2, 3 and 4: two thirds as tall as it is wide.
+void sparse_peaks(const Shot& s) {
+  const Rect b = s.box();
+  const float aspect =
+      (b.y1 - b.y0) * float(s.image.height) / ((b.x1 - b.x0) * float(s.image.width));
+  EXPECT_GT(aspect, 0.5f) << "the peaks are missing";
+  EXPECT_LT(aspect, 0.8f);
+}
+
+// SpecGlossVsMetalRough: metal-rough at x = -0.08 (left), specular-
+// glossiness at +0.08 (right); its README says they look almost the same.
+void twin_bottles(const Shot& s) {
+  const float metal_rough = luminance(s.mean({0, 0, 0.5f, 1}));
+  const float spec_gloss = luminance(s.mean({0.5f, 0, 1, 1}));
+  ASSERT_GT(metal_rough, 0.005f);
+  EXPECT_NEAR(spec_gloss / metal_rough, 1, 0.2) << spec_gloss << " vs " << metal_rough;
+}
+
+// TextureCoordinateTest: yellow top left, orange top right, blue bottom
+// left, green bottom right: a flipped or mirrored uv swaps them.
+void quadrants(const Shot& s) {
+  EXPECT_TRUE(yellowish(s.colour({0.25f, 0.2f, 0.4f, 0.35f})));
+  EXPECT_TRUE(reddish(s.colour({0.6f, 0.2f, 0.75f, 0.35f})));
+  EXPECT_TRUE(bluish(s.colour({0.25f, 0.65f, 0.4f, 0.8f})));
+  EXPECT_TRUE(greenish(s.colour({0.6f, 0.65f, 0.75f, 0.8f})));
+}
+
+// TwoSidedPlane: double-sided, so lit seen from above and from below
+// (from 80 degrees below: the default light comes from the camera's upper
+// left, so from 30 below it still falls on the top). Unlit, the back would
+// show only the ambient 0.1 of its base colour.
+void both_sides(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.08f);
+  const float above = luminance(s.colour());
+  const float below = luminance(s.again({Framing{30, -80}, false, std::nullopt}).colour());
+  EXPECT_GT(above, 0.05f);
+  EXPECT_GT(below, 0.3f * above) << "the back is not lit";
+}
+
+// A check that the model covers between `lo` and `hi` of the frame.
+std::function<void(const Shot&)> covers(float lo, float hi) {
+  return [=](const Shot& s) {
+    EXPECT_GT(s.covered(), lo);
+    EXPECT_LT(s.covered(), hi);
+  };
+}
+
+std::vector<SampleModel> sample_models();
+
+// The folders the README's table lists, in its order.
+std::vector<std::string> readme_folders() {
+  std::ifstream in(kModels / "README.md");
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.starts_with("| ")) continue;
+    std::string cell = line.substr(2, line.find(" |", 2) - 2);
+    if (cell.find('/') != std::string::npos) out.push_back(cell);
+  }
+  return out;
+}
+
+TEST(RealWorld, EveryModelOfTheReadmeHasACheck) {
+  REQUIRE_MODELS();
+  std::vector<std::string> listed = readme_folders(), checked;
+  for (const SampleModel& m : sample_models()) checked.push_back(m.folder);
+  ASSERT_GT(listed.size(), 30u);
+  EXPECT_EQ(checked, listed) << "each folder of the README's table, in its order, needs a check";
+  for (const SampleModel& m : sample_models()) {
+    EXPECT_TRUE(fs::is_regular_file(kModels / m.folder / m.file)) << m.folder << "/" << m.file;
+    EXPECT_NE(m.missing.empty(), !m.check) << m.folder << ": a check, or the file it lacks";
+  }
+}
+
+// `src` shrunk into a w x h box by averaging (its aspect ratio kept, the
+// rest black), for the contact sheet.
+Image8 fit(const Image8& src, int w, int h) {
+  const double scale = std::min(double(w) / src.width, double(h) / src.height);
+  const int fw = std::max(1, int(src.width * scale)), fh = std::max(1, int(src.height * scale));
+  const int ox = (w - fw) / 2, oy = (h - fh) / 2;
+  Image8 out{w, h, std::vector<uint8_t>(std::size_t(w) * std::size_t(h) * 3, 0)};
+  for (int y = 0; y < fh; ++y)
+    for (int x = 0; x < fw; ++x) {
+      const int sx0 = int(x / scale), sx1 = std::max(sx0 + 1, int((x + 1) / scale));
+      const int sy0 = int(y / scale), sy1 = std::max(sy0 + 1, int((y + 1) / scale));
+      unsigned sum[3] = {0, 0, 0}, n = 0;
+      for (int sy = sy0; sy < std::min(sy1, src.height); ++sy)
+        for (int sx = sx0; sx < std::min(sx1, src.width); ++sx, ++n)
+          for (int c = 0; c < 3; ++c) sum[c] += src.at(sx, sy)[c];
+      uint8_t* p = &out.rgb[(std::size_t(oy + y) * std::size_t(w) + std::size_t(ox + x)) * 3];
+      for (int c = 0; c < 3; ++c) p[c] = uint8_t(n ? sum[c] / n : 0);
+    }
+  return out;
+}
+
+// The model's screenshot (screenshot/screenshot.png, .jpg or .gif: stb
+// reads the first frame of a GIF).
+Image8 screenshot_of(const std::string& folder) {
+  const fs::path dir = kModels / fs::path(folder).parent_path() / "screenshot";
+  for (const char* ext : {".png", ".jpg", ".gif"})
+    if (fs::exists(dir / ("screenshot" + std::string(ext))))
+      return read_png(dir / ("screenshot" + std::string(ext)));
+  return {1, 1, {0, 0, 0}};
+}
+
+// Renders and screenshots in pairs, four pairs a row, in the table's order.
+void write_contact_sheet(const std::vector<std::pair<std::string, Image8>>& renders, int w, int h) {
+  constexpr int kPairs = 4, kGap = 6;
+  const int pair_w = 2 * w + 2, rows = int(renders.size() + kPairs - 1) / kPairs;
+  Image8 sheet{kPairs * pair_w + (kPairs - 1) * kGap, rows * h + (rows - 1) * kGap, {}};
+  sheet.rgb.assign(std::size_t(sheet.width) * std::size_t(sheet.height) * 3, 48);
+  auto blit = [&](const Image8& tile, int ox, int oy) {
+    for (int y = 0; y < h; ++y)
+      std::copy_n(
+          tile.at(0, y), 3 * w,
+          &sheet.rgb[(std::size_t(oy + y) * std::size_t(sheet.width) + std::size_t(ox)) * 3]);
+  };
+  for (std::size_t i = 0; i < renders.size(); ++i) {
+    const int ox = int(i % kPairs) * (pair_w + kGap), oy = int(i / kPairs) * (h + kGap);
+    blit(renders[i].second, ox, oy);
+    blit(fit(screenshot_of(renders[i].first), w, h), ox + w + 2, oy);
+  }
+  write_png(test::output_dir() / "realworld" / "sample_models.png", sheet);
+}
+
+TEST(RealWorld, EveryCompleteModelShowsWhatItMust) {
+  REQUIRE_MODELS();
+  constexpr int kWidth = 160, kHeight = 120;
+  std::vector<std::pair<std::string, Image8>> renders;
+  std::map<std::string, Shot> shots;
+  for (const SampleModel& m : sample_models()) {
+    SCOPED_TRACE(m.folder);
+    const fs::path path = kModels / m.folder / m.file;
+    if (!m.check) {
+      EXPECT_NE(load_error(path).find(m.missing), std::string::npos) << load_error(path);
+      continue;
+    }
+    std::string name = m.folder;
+    std::replace(name.begin(), name.end(), '/', '-');
+    Shot shot{render_model(path, name, kWidth, kHeight, m.view), path};
+    m.check(shot);
+    if (!m.twin.empty()) {
+      // The same model in another container (or Draco-compressed): the same
+      // picture, give or take a pixel of its outline.
+      const Shot& first = shots.at(m.twin);
+      const Rect a = shot.box(), b = first.box();
+      for (float d : {a.x0 - b.x0, a.x1 - b.x1, a.y0 - b.y0, a.y1 - b.y1})
+        EXPECT_LE(std::abs(d) * float(kWidth), 2.0f) << "unlike " << m.twin;
+      EXPECT_NEAR(luminance(shot.mean({})), luminance(first.mean({})),
+                  0.02f * luminance(first.mean({})) + 1e-4f);
+    }
+    renders.emplace_back(m.folder, encode(shot.image, Encoding::srgb));
+    shots.emplace(m.folder, std::move(shot));
+  }
+  write_contact_sheet(renders, kWidth, kHeight);
+}
+
+// The checks of the models whose pictures are simpler than a test layout.
+// 2CylinderEngine: wide, seen from the side, not edge-on.
+void engine(const Shot& s) {
+  const Rect b = s.box();
+  EXPECT_GT(b.x1 - b.x0, 0.5f);
+  EXPECT_GT(b.x1 - b.x0, 1.5f * (b.y1 - b.y0));
+  EXPECT_GT(s.covered(), 0.1f);
+}
+// AnimatedMorphCube: a cube (the morph targets' base), grey.
+void morph_cube(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.2f);
+  EXPECT_GT(s.share({}, greyish), 0.9f);
+}
+// Avocado: green skin and flesh, the brown stone at its centre.
+void avocado(const Shot& s) {
+  EXPECT_GT(s.share({}, greenish), 0.3f);
+  const Rgb stone = s.colour({0.42f, 0.45f, 0.58f, 0.65f});
+  EXPECT_GT(stone.x, 1.5f * stone.z);
+  EXPECT_FALSE(greenish(stone));
+}
+// BoxTextured: the Cesium logo's blue and green on every face.
+void box_textured(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.25f);
+  EXPECT_GT(s.share({}, bluish), 0.1f);
+  EXPECT_GT(s.share({}, greenish), 0.05f);
+}
+// BoxVertexColors: the vertex colours' rainbow.
+void vertex_rainbow(const Shot& s) {
+  EXPECT_GT(s.share({}, reddish), 0.03f);
+  EXPECT_GT(s.share({}, greenish), 0.03f);
+  EXPECT_GT(s.share({}, bluish), 0.03f);
+}
+// Cameras: a white square, lit.
+void white_square(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.15f);
+  EXPECT_GT(s.share({}, greyish), 0.95f);
+  EXPECT_GT(luminance(s.colour()), 0.3f);
+}
+// CesiumMilkTruck: a long white truck with the blue and green logo.
+void truck(const Shot& s) {
+  const Rect b = s.box();
+  EXPECT_GT(b.x1 - b.x0, b.y1 - b.y0);
+  EXPECT_GT(s.share({}, greyish), 0.3f);
+  EXPECT_GT(s.share({}, bluish), 0.01f);
+}
+// DamagedHelmet: its emissive visor display glows.
+void helmet(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.12f);
+  EXPECT_GT(s.share({}, [](Rgb c) { return luminance(c) > 0.3f; }), 0.005f);
+}
+// Duck: yellow, the orange beak up front, not upside down.
+void duck(const Shot& s) {
+  EXPECT_GT(s.share({}, yellowish), 0.5f);
+  EXPECT_LT(s.centroid(reddish).y, s.centroid(yellowish).y);
+}
+// ReciprocatingSaw: long, lying along x.
+void saw(const Shot& s) {
+  const Rect b = s.box();
+  EXPECT_GT(b.x1 - b.x0, 2 * (b.y1 - b.y0));
+  EXPECT_GT(s.covered(), 0.03f);
+}
+// TextureSettingsTest: green ticks and squares in both columns, no red cross.
+void texture_settings(const Shot& s) {
+  EXPECT_GT(s.share({0.55f, 0.2f, 0.8f, 0.8f}, greenish), 0.03f);
+  EXPECT_LT(s.share({}, reddish), 0.01f);
+  EXPECT_GT(s.share({}, bluish), 0.3f);
+}
+// TextureTransformTest: the "correct" ticks, green and blue; no red "error".
+void texture_transforms(const Shot& s) {
+  EXPECT_TRUE(greenish(s.colour({0.25f, 0.28f, 0.35f, 0.4f})));
+  EXPECT_TRUE(bluish(s.colour({0.43f, 0.28f, 0.53f, 0.4f})));
+  EXPECT_LT(s.share({}, reddish), 0.01f);
+}
+// VertexColorTest: the top row's ticks take the vertex colours.
+void vertex_colour_ticks(const Shot& s) {
+  EXPECT_GT(s.share({0.27f, 0.35f, 0.4f, 0.5f}, reddish), 0.2f);
+  EXPECT_GT(s.share({0.42f, 0.35f, 0.57f, 0.5f}, greenish), 0.2f);
+  EXPECT_GT(s.share({0.27f, 0.2f, 0.73f, 0.8f}, bluish), 0.3f);
+}
+// A figure standing upright, covering [lo, hi] of the frame.
+std::function<void(const Shot&)> standing(float lo, float hi) {
+  return [=](const Shot& s) {
+    const Rect b = s.box();
+    EXPECT_GT(b.y1 - b.y0, b.x1 - b.x0);
+    EXPECT_GT(s.covered(), lo);
+    EXPECT_LT(s.covered(), hi);
+  };
+}
+
+// The README's table in its order: what each model must show, seen as
+// `illum render MODEL` frames it or head-on; twins (the same model in
+// another container, or Draco-compressed) get the first one's check.
+std::vector<SampleModel> sample_models() {
+  const ModelView framed;
+  return {
+      {"2CylinderEngine/glTF-Binary", "2CylinderEngine.glb", "", framed, engine},
+      {"2CylinderEngine/glTF-Draco", "2CylinderEngine.gltf", "", framed, engine,
+       "2CylinderEngine/glTF-Binary"},
+      {"AlphaBlendModeTest/glTF-Binary", "AlphaBlendModeTest.glb", "", kHeadOn, alpha_holes},
+      {"AnimatedMorphCube/glTF-Binary", "AnimatedMorphCube.glb", "", framed, morph_cube},
+      {"Avocado/glTF", "Avocado.gltf", "", framed, avocado},
+      {"BoomBox/glTF", "BoomBox.gltf", "BoomBox_occlusionRoughnessMetallic.png"},
+      {"BoxTextured/glTF", "BoxTextured.gltf", "", framed, box_textured},
+      {"BoxTextured/glTF-Binary", "BoxTextured.glb", "", framed, box_textured, "BoxTextured/glTF"},
+      {"BoxTextured/glTF-Embedded", "BoxTextured.gltf", "", framed, box_textured,
+       "BoxTextured/glTF"},
+      {"BoxVertexColors/glTF-Binary", "BoxVertexColors.glb", "", framed, vertex_rainbow},
+      {"BrainStem/glTF-Binary", "BrainStem.glb", "", framed, standing(0.03f, 0.4f)},
+      {"Cameras/glTF-Embedded", "Cameras.gltf", "", framed, white_square},
+      {"CesiumMan/glTF-Binary", "CesiumMan.glb", "", framed, standing(0.03f, 0.4f)},
+      {"CesiumMilkTruck/glTF", "CesiumMilkTruck.gltf", "", framed, truck},
+      {"DamagedHelmet/glTF", "DamagedHelmet.gltf", "", framed, helmet},
+      {"DamagedHelmet/glTF-Binary", "DamagedHelmet.glb", "", framed, helmet, "DamagedHelmet/glTF"},
+      {"Duck/glTF", "Duck.gltf", "", framed, duck},
+      {"Duck/glTF-Binary", "Duck.glb", "", framed, duck, "Duck/glTF"},
+      {"Duck/glTF-Embedded", "Duck.gltf", "", framed, duck, "Duck/glTF"},
+      {"Lantern/glTF", "Lantern.gltf", "Lantern_baseColor.png"},
+      {"Monster/glTF-Binary", "Monster.glb", "", framed, standing(0.03f, 0.5f)},
+      {"MultiUVTest/glTF-Binary", "MultiUVTest.glb", "", kHeadOn, emissive_logo},
+      {"NormalTangentMirrorTest/glTF-Binary", "NormalTangentMirrorTest.glb", "", kHeadOn,
+       highlights},
+      {"NormalTangentTest/glTF-Binary", "NormalTangentTest.glb", "", kHeadOn, highlights},
+      {"OrientationTest/glTF-Binary", "OrientationTest.glb", "", framed, arrows},
+      {"ReciprocatingSaw/glTF-Binary", "ReciprocatingSaw.glb", "", framed, saw},
+      {"SimpleSparseAccessor/glTF-Embedded", "SimpleSparseAccessor.gltf", "", kHeadOn,
+       sparse_peaks},
+      {"SpecGlossVsMetalRough/glTF", "SpecGlossVsMetalRough.gltf", "", kHeadOn, twin_bottles},
+      {"Sponza/glTF", "Sponza.gltf", "Sponza.bin"},
+      // Dark metal, as in its screenshot (no environment to reflect).
+      {"Suzanne/glTF", "Suzanne.gltf", "", framed, covers(0.08f, 0.5f)},
+      {"TextureCoordinateTest/glTF", "TextureCoordinateTest.gltf", "", kHeadOn, quadrants},
+      {"TextureSettingsTest/glTF-Binary", "TextureSettingsTest.glb", "", kHeadOn, texture_settings},
+      {"TextureTransformTest/glTF", "TextureTransformTest.gltf", "", kHeadOn, texture_transforms},
+      {"TwoSidedPlane/glTF", "TwoSidedPlane.gltf", "", framed, both_sides},
+      // VC's whole scene framed from outside: only its extent is checked.
+      {"VC/glTF-Binary", "VC.glb", "", framed, covers(0.1f, 0.9f)},
+      {"VertexColorTest/glTF-Binary", "VertexColorTest.glb", "", kHeadOn, vertex_colour_ticks},
+      {"WaterBottle/glTF", "WaterBottle.gltf", "", framed, standing(0.1f, 0.6f)},
+  };
 }
 
 }  // namespace
