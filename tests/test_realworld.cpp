@@ -519,6 +519,12 @@ void vertex_colour_ticks(const Shot& s) {
   EXPECT_GT(s.share({0.42f, 0.35f, 0.57f, 0.5f}, greenish), 0.2f);
   EXPECT_GT(s.share({0.27f, 0.2f, 0.73f, 0.8f}, bluish), 0.3f);
 }
+// VC, through its own camera 0 (framed, the scene is seen from outside
+// its backdrop): inside the city, the frame full, its sunset orange.
+void city(const Shot& s) {
+  EXPECT_GT(s.covered(), 0.95f);
+  EXPECT_GT(s.share({}, [](Rgb c) { return c.x > c.y && c.y > c.z && c.x > 1.5f * c.z; }), 0.3f);
+}
 // A figure standing upright, covering [lo, hi] of the frame.
 std::function<void(const Shot&)> standing(float lo, float hi) {
   return [=](const Shot& s) {
@@ -574,8 +580,7 @@ std::vector<SampleModel> sample_models() {
       {"TextureSettingsTest/glTF-Binary", "TextureSettingsTest.glb", "", kHeadOn, texture_settings},
       {"TextureTransformTest/glTF", "TextureTransformTest.gltf", "", kHeadOn, texture_transforms},
       {"TwoSidedPlane/glTF", "TwoSidedPlane.gltf", "", framed, both_sides},
-      // VC's whole scene framed from outside: only its extent is checked.
-      {"VC/glTF-Binary", "VC.glb", "", framed, covers(0.1f, 0.9f)},
+      {"VC/glTF-Binary", "VC.glb", "", {Framing{}, false, "0"}, city},
       {"VertexColorTest/glTF-Binary", "VertexColorTest.glb", "", kHeadOn, vertex_colour_ticks},
       {"WaterBottle/glTF", "WaterBottle.gltf", "", framed, standing(0.1f, 0.6f)},
   };
