@@ -2,6 +2,7 @@
 // beside the repository), loaded and rendered as `illum render MODEL` does:
 // each test checks something the model's screenshot shows. The renders are
 // written to the test output folder, to be looked at beside the screenshots.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "illum/error.h"
@@ -145,12 +147,10 @@ struct Rect {
 // A render, read by fractions of the frame.
 struct Shot {
   LinearImage image;
-  fs::path path;  // the model, for a check that looks again from elsewhere
+  // The same scene rendered from another view, for a check that looks again.
+  std::function<LinearImage(const ModelView&)> from;
 
-  Shot again(const ModelView& view) const {
-    return {render_model(path, path.stem().string() + "-again", image.width, image.height, view),
-            path};
-  }
+  Shot again(const ModelView& view) const { return {from(view), from}; }
 
   template <class F>
   void each(Rect r, F f) const {
@@ -422,7 +422,9 @@ TEST(RealWorld, EveryCompleteModelShowsWhatItMust) {
     }
     std::string name = m.folder;
     std::replace(name.begin(), name.end(), '/', '-');
-    Shot shot{render_model(path, name, kWidth, kHeight, m.view), path};
+    Shot shot{render_model(path, name, kWidth, kHeight, m.view), [=](const ModelView& v) {
+                return render_model(path, name + "-again", kWidth, kHeight, v);
+              }};
     m.check(shot);
     if (!m.twin.empty()) {
       // The same model in another container (or Draco-compressed): the same
@@ -485,10 +487,11 @@ void truck(const Shot& s) {
   EXPECT_GT(s.share({}, greyish), 0.3f);
   EXPECT_GT(s.share({}, bluish), 0.01f);
 }
-// DamagedHelmet: its emissive visor display glows.
+// DamagedHelmet: its emissive visor display glows cyan (3.8% of the
+// helmet's pixels here; 0.06% with its emission taken away).
 void helmet(const Shot& s) {
   EXPECT_GT(s.covered(), 0.12f);
-  EXPECT_GT(s.share({}, [](Rgb c) { return luminance(c) > 0.3f; }), 0.005f);
+  EXPECT_GT(s.share({}, [](Rgb c) { return luminance(c) > 0.1f && c.z > 1.3f * c.x; }), 0.015f);
 }
 // Duck: yellow, the orange beak up front, not upside down.
 void duck(const Shot& s) {
@@ -584,6 +587,85 @@ std::vector<SampleModel> sample_models() {
       {"VertexColorTest/glTF-Binary", "VertexColorTest.glb", "", kHeadOn, vertex_colour_ticks},
       {"WaterBottle/glTF", "WaterBottle.gltf", "", framed, standing(0.1f, 0.6f)},
   };
+}
+
+// How many of `check`'s expectations fail on `shot`, without failing the
+// test that asks.
+int failures(const std::function<void(const Shot&)>& check, const Shot& shot) {
+  ::testing::TestPartResultArray results;
+  {
+    ::testing::ScopedFakeTestPartResultReporter reporter(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &results);
+    check(shot);
+  }
+  return results.size();
+}
+
+// The model of `folder` rendered as its check sees it, after `spoil` has
+// changed its scene, and its image mirrored if `flip_x` or `flip_y`.
+Shot spoiled(const SampleModel& m, const std::function<void(Scene&)>& spoil, bool flip_x = false,
+             bool flip_y = false) {
+  auto render = [=](const ModelView& view) {
+    Scene scene = load_scene_or_model(kModels / m.folder / m.file, {}, view);
+    spoil(scene);
+    RenderOptions options;
+    options.width = 160;
+    options.height = 120;
+    return test::render(scene, 2, options);
+  };
+  Shot shot{render(m.view), render};
+  const LinearImage image = shot.image;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      shot.image.pixels[std::size_t(y * image.width + x)] =
+          image.at(flip_x ? image.width - 1 - x : x, flip_y ? image.height - 1 - y : y);
+  return shot;
+}
+
+// Each check fails on the picture its model gives when rendered wrong in a
+// way it plausibly could: the checks above are not true of any picture.
+TEST(RealWorld, TheChecksFailOnWrongPictures) {
+  REQUIRE_MODELS();
+  std::map<std::string, SampleModel> by_folder;
+  for (const SampleModel& m : sample_models()) by_folder[m.folder] = m;
+  auto each_material = [](auto f) {
+    return [=](Scene& s) {
+      for (Material& m : s.materials) f(m);
+    };
+  };
+  auto no_colours = [](Scene& s) {
+    for (Instance& i : s.instances) {
+      auto mesh = std::make_shared<Mesh>(*i.mesh);
+      mesh->colors.clear();
+      i.mesh = mesh;
+    }
+  };
+  auto none = [](Scene&) {};
+  const std::vector<std::tuple<std::string, std::string, Shot>> wrong = {
+      {"BoxTextured/glTF", "untextured",
+       spoiled(by_folder["BoxTextured/glTF"], each_material([](Material& m) { m.texture = {}; }))},
+      {"BoxVertexColors/glTF-Binary", "no vertex colours",
+       spoiled(by_folder["BoxVertexColors/glTF-Binary"], no_colours)},
+      {"VertexColorTest/glTF-Binary", "no vertex colours",
+       spoiled(by_folder["VertexColorTest/glTF-Binary"], no_colours)},
+      {"MultiUVTest/glTF-Binary", "no emission",
+       spoiled(by_folder["MultiUVTest/glTF-Binary"], each_material([](Material& m) {
+                 m.emission = {0, 0, 0};
+               }))},
+      {"TextureTransformTest/glTF", "transforms ignored",
+       spoiled(by_folder["TextureTransformTest/glTF"],
+               each_material([](Material& m) { m.texture.transform = {}; }))},
+      {"TwoSidedPlane/glTF", "single-sided",
+       spoiled(by_folder["TwoSidedPlane/glTF"],
+               each_material([](Material& m) { m.double_sided = false; }))},
+      {"Duck/glTF", "upside down", spoiled(by_folder["Duck/glTF"], none, false, true)},
+      {"TextureCoordinateTest/glTF", "v flipped",
+       spoiled(by_folder["TextureCoordinateTest/glTF"], none, false, true)},
+      {"OrientationTest/glTF-Binary", "mirrored",
+       spoiled(by_folder["OrientationTest/glTF-Binary"], none, true)},
+  };
+  for (const auto& [folder, how, shot] : wrong)
+    EXPECT_GT(failures(by_folder[folder].check, shot), 0) << folder << " " << how;
 }
 
 }  // namespace
