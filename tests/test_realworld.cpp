@@ -46,9 +46,12 @@ const ModelView kHeadOn{Framing{0, 0}, false, std::nullopt};
 // The model rendered as `illum render MODEL` would (framed from 30 degrees
 // azimuth and 20 up, unless `view` says otherwise), at a small size,
 // written out as NAME.png to be looked at.
+// Its materials go to `materials` when given.
 LinearImage render_model(const fs::path& path, const std::string& name, int width = 320,
-                         int height = 240, const ModelView& view = {}) {
+                         int height = 240, const ModelView& view = {},
+                         std::vector<Material>* materials = nullptr) {
   Scene scene = load_scene_or_model(path, {}, view);
+  if (materials) *materials = scene.materials;
   RenderOptions options;
   options.width = width;
   options.height = height;
@@ -102,37 +105,6 @@ TEST(RealWorld, SparseAccessorsRaiseThePeaks) {
   EXPECT_FLOAT_EQ(top, 4);
 }
 
-TEST(RealWorld, AlphaModesAndCutoffsArriveInTheMaterials) {
-  REQUIRE_MODELS();
-  LoadedModel model =
-      load_glb(kModels / "AlphaBlendModeTest/glTF-Binary/AlphaBlendModeTest.glb", "alpha");
-  std::map<std::string, const Material*> by_name;
-  for (const Material& m : model.materials) by_name[m.name] = &m;
-  ASSERT_TRUE(by_name.count("MatBlend") && by_name.count("MatCutoff25") &&
-              by_name.count("MatOpaque"));
-  EXPECT_EQ(by_name["MatBlend"]->alpha_mode, AlphaMode::blend);
-  EXPECT_TRUE(by_name["MatBlend"]->opacity_map);  // the base colour texture's alpha
-  EXPECT_EQ(by_name["MatCutoff25"]->alpha_mode, AlphaMode::mask);
-  EXPECT_FLOAT_EQ(by_name["MatCutoff25"]->alpha_cutoff, 0.25f);
-  EXPECT_EQ(by_name["MatOpaque"]->alpha_mode, AlphaMode::opaque);
-  EXPECT_FALSE(by_name["MatOpaque"]->opacity_map);  // opaque: alpha ignored, not decoded
-}
-
-TEST(RealWorld, EmissionAndOcclusionMapsArriveInTheMaterials) {
-  REQUIRE_MODELS();
-  LoadedModel helmet = load_gltf(kModels / "DamagedHelmet/glTF/DamagedHelmet.gltf", "helmet");
-  ASSERT_EQ(helmet.materials.size(), 1u);
-  const Material& m = helmet.materials[0];
-  EXPECT_TRUE(m.emission_map);
-  EXPECT_TRUE(m.occlusion_map);
-  test::expect_near(m.emission, {1, 1, 1});
-  // MultiUVTest's emissive logo reads the second texture-coordinate set.
-  LoadedModel multi = load_glb(kModels / "MultiUVTest/glTF-Binary/MultiUVTest.glb", "multi");
-  ASSERT_FALSE(multi.materials.empty());
-  EXPECT_TRUE(multi.materials[0].emission_map);
-  EXPECT_EQ(multi.materials[0].emission_map.uv_set, 1);
-}
-
 // ---------------------------------------------------------------------------
 // Every model of the README's table (issue 18's proof): each complete one
 // rendered small with a check of something it must show, each incomplete
@@ -149,6 +121,7 @@ struct Shot {
   LinearImage image;
   // The same scene rendered from another view, for a check that looks again.
   std::function<LinearImage(const ModelView&)> from;
+  std::vector<Material> materials = {};  // as loaded, for what a picture cannot tell
 
   Shot again(const ModelView& view) const { return {from(view), from}; }
 
@@ -249,6 +222,25 @@ void alpha_holes(const Shot& s) {
   EXPECT_GT(s.share(opaque_top, greenish), 0.3f);
   EXPECT_LT(s.share(cutoff75_top, greenish), 0.1f) << "no hole";
   EXPECT_GT(s.share(cutoff75_bottom, greenish), 0.3f);
+  // The modes and cutoffs as the materials have them (BLEND renders opaque:
+  // it is not composited yet).
+  std::map<std::string, const Material*> by_name;
+  for (const Material& m : s.materials) by_name[m.name] = &m;
+  ASSERT_TRUE(by_name.count("MatBlend") && by_name.count("MatCutoff25") &&
+              by_name.count("MatOpaque"));
+  EXPECT_EQ(by_name["MatBlend"]->alpha_mode, AlphaMode::blend);
+  EXPECT_TRUE(by_name["MatBlend"]->opacity_map);  // the base colour texture's alpha
+  EXPECT_EQ(by_name["MatCutoff25"]->alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(by_name["MatCutoff25"]->alpha_cutoff, 0.25f);
+  EXPECT_EQ(by_name["MatOpaque"]->alpha_mode, AlphaMode::opaque);
+  EXPECT_FALSE(by_name["MatOpaque"]->opacity_map);  // opaque: alpha ignored, not decoded
+}
+
+// The first material with an emission map, or none.
+const Material* emissive(const Shot& s) {
+  for (const Material& m : s.materials)
+    if (m.emission_map) return &m;
+  return nullptr;
 }
 
 // MultiUVTest: the glTF logo is an emission map on the second uv set,
@@ -257,6 +249,8 @@ void emissive_logo(const Shot& s) {
   const float bright = s.share({0.3f, 0.3f, 0.7f, 0.7f}, [](Rgb c) { return c.y > 0.35f; });
   EXPECT_GT(bright, 0.1f);
   EXPECT_LT(bright, 0.7f);
+  ASSERT_TRUE(emissive(s));
+  EXPECT_EQ(emissive(s)->emission_map.uv_set, 1);
 }
 
 // The normal-map tests: hemispheres beside normal-mapped squares, each
@@ -422,9 +416,12 @@ TEST(RealWorld, EveryCompleteModelShowsWhatItMust) {
     }
     std::string name = m.folder;
     std::replace(name.begin(), name.end(), '/', '-');
-    Shot shot{render_model(path, name, kWidth, kHeight, m.view), [=](const ModelView& v) {
-                return render_model(path, name + "-again", kWidth, kHeight, v);
-              }};
+    std::vector<Material> materials;
+    LinearImage image = render_model(path, name, kWidth, kHeight, m.view, &materials);
+    Shot shot{
+        std::move(image),
+        [=](const ModelView& v) { return render_model(path, name + "-again", kWidth, kHeight, v); },
+        std::move(materials)};
     m.check(shot);
     if (!m.twin.empty()) {
       // The same model in another container (or Draco-compressed): the same
@@ -492,6 +489,9 @@ void truck(const Shot& s) {
 void helmet(const Shot& s) {
   EXPECT_GT(s.covered(), 0.12f);
   EXPECT_GT(s.share({}, [](Rgb c) { return luminance(c) > 0.1f && c.z > 1.3f * c.x; }), 0.015f);
+  ASSERT_TRUE(emissive(s));
+  EXPECT_TRUE(emissive(s)->occlusion_map);
+  test::expect_near(emissive(s)->emission, {1, 1, 1});
 }
 // Duck: yellow, the orange beak up front, not upside down.
 void duck(const Shot& s) {
@@ -613,7 +613,12 @@ Shot spoiled(const SampleModel& m, const std::function<void(Scene&)>& spoil, boo
     options.height = 120;
     return test::render(scene, 2, options);
   };
-  Shot shot{render(m.view), render};
+  Scene scene = load_scene_or_model(kModels / m.folder / m.file, {}, m.view);
+  spoil(scene);
+  RenderOptions options;
+  options.width = 160;
+  options.height = 120;
+  Shot shot{test::render(scene, 2, options), render, scene.materials};
   const LinearImage image = shot.image;
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x)
