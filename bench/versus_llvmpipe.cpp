@@ -287,7 +287,7 @@ class LlvmpipeScene {
     const std::size_t count = std::size_t(level.width) * std::size_t(level.height);
     std::vector<unsigned char> bytes(count * 4);
     for (std::size_t i = 0; i < count; ++i) {
-      const Vec4 c = map.image->texels()[level.first + i];
+      const Rgb c = map.image->texel(level.first + i);
       const float v[3] = {c.x, c.y, c.z};
       for (int k = 0; k < 3; ++k)
         bytes[4 * i + std::size_t(k)] = quantize(colour ? srgb_from_linear(v[k]) : v[k]);

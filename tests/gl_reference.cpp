@@ -672,11 +672,16 @@ GlFrame render_gl(const Scene& scene, int width, int height, ShadingModel shadin
         if (m.texture.sampler.filter == TextureFilter::trilinear)
           throw std::runtime_error("the GL reference samples textures without mip-maps");
         const Texture::Level& level = m.texture.image->levels()[0];
+        std::vector<Vec4> texels(std::size_t(level.width) * std::size_t(level.height));
+        for (std::size_t t = 0; t < texels.size(); ++t) {
+          const Rgb c = m.texture.image->texel(level.first + t);
+          texels[t] = {c.x, c.y, c.z, 0};
+        }
         glActiveTexture(GL_TEXTURE7);
         glGenTextures(1, &color_map);
         glBindTexture(GL_TEXTURE_2D, color_map);
         glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, level.width, level.height, 0, GL_RGBA, GL_FLOAT,
-                     &m.texture.image->texels()[level.first]);
+                     texels.data());
         GLint filter = m.texture.sampler.filter == TextureFilter::nearest ? GL_NEAREST : GL_LINEAR;
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);

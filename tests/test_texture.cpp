@@ -165,7 +165,7 @@ TEST(Texture, FarAwayAndNotANumberCoordinatesFindSomeTexel) {
           }
         FootprintLanes batch;
         footprints(map, uv, batch);
-        const std::size_t texel_count = map.image->texels().size();
+        const std::size_t texel_count = map.image->texel_count();
         for (int i = 0; i < uv.count; ++i) {
           SCOPED_TRACE(std::to_string(uv.u[i]) + ", " + std::to_string(uv.v[i]));
           const TexelFootprint one = map.footprint({uv.u[i], uv.v[i]}, {}, {});

@@ -28,9 +28,9 @@ struct Sampler {
 };
 
 // Where a filtered lookup reads, and with what weights: up to 8 texels
-// (trilinear), each an index into Texture::texels(). It depends only on the
-// pyramid's size, the sampler and uv with its level of detail, so maps of
-// one size and sampler (a material's colour and normal maps) share it at
+// (trilinear), each an index into the texture's texels. It depends only on
+// the pyramid's size, the sampler and uv with its level of detail, so maps
+// of one size and sampler (a material's colour and normal maps) share it at
 // each pixel.
 struct TexelFootprint {
   int taps = 0;
@@ -38,27 +38,67 @@ struct TexelFootprint {
   float weight[8];
 };
 
+// How a pyramid holds its texels. Images keep their file's precision
+// (8 or 16 bits a channel, RGB packed without padding), so a 2048^2 map
+// and its mips take 16 MiB at 8 bits instead of 85 MiB as floats; the
+// filtering is done in float, on decoded texels.
+enum class TexelFormat : uint8_t {
+  rgb32f,   // three floats and a fourth of padding: one 16-byte load; any value
+  srgb8,    // 3 bytes, sRGB-encoded (IEC 61966-2-1), decoded by a 256-entry table
+  unorm8,   // 3 bytes, linear, v / 255
+  unorm16,  // 6 bytes, linear, v / 65535
+};
+
+// Memory from malloc, given back with free: stb_image's buffers (its
+// default STBI_MALLOC), which a Texture keeps as its storage.
+struct MallocFree {
+  void operator()(unsigned char* p) const;
+};
+using MallocBytes = std::unique_ptr<unsigned char, MallocFree>;
+
 class Texture {
  public:
   struct Level {
     int width = 0, height = 0;
-    std::size_t first = 0;  // its texel (0, 0) in texels()
+    std::size_t first = 0;  // its texel (0, 0), a texel index
   };
 
   // Builds the pyramid from a level-0 image (row 0 the top row): each level
   // halves the one before (rounding down, at least 1) with a 2x2 box filter
-  // in linear light.
-  Texture(int width, int height, std::vector<Rgb> texels);
+  // in linear light, in float; levels after the first are then rounded to
+  // the format's nearest texel.
+  Texture(int width, int height, std::vector<Rgb> texels);  // rgb32f
+  // Level 0 as packed RGB, row after row: 3 bytes a texel for srgb8 and
+  // unorm8, 3 uint16_t for unorm16, as stb_image gives them.
+  Texture(int width, int height, TexelFormat format, const void* level0);
+  // The same, level 0 in a buffer from malloc that is grown (realloc, in
+  // place for a large block) into the pyramid's storage: no copy of it.
+  Texture(int width, int height, TexelFormat format, MallocBytes level0);
+
+  // The bytes a width x height pyramid takes in `format`, its mips included.
+  static std::uint64_t storage_bytes(int width, int height, TexelFormat format);
 
   const std::vector<Level>& levels() const { return levels_; }
   int width() const { return levels_[0].width; }
   int height() const { return levels_[0].height; }
-  // Every level's texels, level after level, each row by row from the top,
-  // as RGB and a fourth float of padding (0): a texel is one 16-byte load.
-  const std::vector<Vec4>& texels() const { return texels_; }
+  TexelFormat format() const { return format_; }
+  std::size_t texel_count() const { return texel_count_; }
+  // What the texels take in memory.
+  std::size_t byte_size() const { return floats_.size() * sizeof(Vec4) + byte_count_; }
+  // The texels of every level, level after level, each row by row from the
+  // top. rgb32f: as RGB and a fourth float of padding (0).
+  const Vec4* float_texels() const { return floats_.data(); }
+  // The others: packed RGB of 1 or 2 bytes a channel, with padding after
+  // the last texel so that a texel is read as one 4- or 8-byte word.
+  const unsigned char* packed_texels() const { return bytes_.get(); }
+  // srgb8 and unorm8: each byte's linear value.
+  const float* decode_table() const { return table_; }
+
+  // Texel `index` (of texel_count()), decoded to linear RGB.
+  Rgb texel(std::size_t index) const;
   Rgb at(int level, int i, int j) const {
     const Level& l = levels_[std::size_t(level)];
-    return texels_[l.first + std::size_t(j) * std::size_t(l.width) + std::size_t(i)].xyz();
+    return texel(l.first + std::size_t(j) * std::size_t(l.width) + std::size_t(i));
   }
 
   // The filtered colour at uv, (0,0) the bottom-left corner of the image and
@@ -79,13 +119,20 @@ class Texture {
   bool sides_are_powers_of_two() const { return power_of_two_; }
 
  private:
+  void make_levels(int width, int height);
+  void build_pyramid(const Rgb* float_level0);
   void add_nearest(int level, Vec2 uv, const Sampler& sampler, TexelFootprint& f) const;
   void add_bilinear(int level, Vec2 uv, const Sampler& sampler, float weight,
                     TexelFootprint& f) const;
 
   std::vector<Level> levels_;
-  std::vector<Vec4> texels_;
-  bool power_of_two_ = false;  // both sides, so that every level's are too
+  std::size_t texel_count_ = 0;
+  TexelFormat format_ = TexelFormat::rgb32f;
+  std::vector<Vec4> floats_;  // rgb32f
+  MallocBytes bytes_;         // the others
+  std::size_t byte_count_ = 0;
+  const float* table_ = nullptr;  // srgb8, unorm8
+  bool power_of_two_ = false;     // both sides, so that every level's are too
 };
 
 // An affine map of texture coordinates, uv' = A uv + b: glTF's
@@ -147,8 +194,9 @@ struct TextureMap {
 using TextureReservation = std::function<void(int width, int height, std::uint64_t bytes)>;
 
 // Loads a PNG or JPEG (8 or 16 bits; grey, grey + alpha, RGB or RGBA; alpha
-// ignored) through stb_image. Colour maps are sRGB-decoded to linear (`srgb`),
-// data maps (heights, normals) are not. Throws InputError naming the file,
+// ignored) through stb_image. Colour maps (`srgb`) are decoded from sRGB to
+// linear when sampled (8 bits: srgb8) or when loaded (16 bits: unorm16);
+// data maps (heights, normals) are linear (unorm8, unorm16). Throws InputError naming the file,
 // and std::bad_alloc when memory runs out while decoding.
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb,
                                             const TextureReservation& reserve = {});
@@ -159,6 +207,16 @@ std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* byt
                                                         std::size_t size, const std::string& name,
                                                         bool srgb,
                                                         const TextureReservation& reserve = {});
+
+// What load_texture_from_memory reads from an image's header before it
+// decodes: the size, and the bytes it would ask `reserve` for. Throws
+// InputError as the load would for a bad or oversized header.
+struct TextureHeader {
+  int width = 0, height = 0;
+  std::uint64_t bytes = 0;
+};
+TextureHeader texture_header(const unsigned char* bytes, std::size_t size, const std::string& name,
+                             bool srgb);
 
 // An image's alpha channel (linear, in r, g and b of each texel) as a data
 // map, or nullptr when the image has no alpha channel: glTF's base-colour

@@ -52,10 +52,12 @@ void add_scene(const Scene& scene, ShadingModel shading, FrameMemoryEstimate& e,
   }
   std::set<const Texture*> textures;
   for (const Material& material : scene.materials)
-    for (const TextureMap* map : {&material.texture, &material.bump, &material.normal_map,
-                                  &material.specular_map, &material.metallic_roughness})
+    for (const TextureMap* map :
+         {&material.texture, &material.bump, &material.normal_map, &material.specular_map,
+          &material.metallic_roughness, &material.emission_map, &material.occlusion_map,
+          &material.opacity_map})
       if (map->image && textures.insert(map->image.get()).second)
-        e.textures += map->image->texels().size() * sizeof(Vec4);
+        e.textures += map->image->byte_size();
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ SceneSize scene_size(const Scene& scene) {
          {&m.texture, &m.bump, &m.normal_map, &m.specular_map, &m.metallic_roughness,
           &m.emission_map, &m.occlusion_map, &m.opacity_map})
       if (map->image && seen.insert(map->image.get()).second)
-        size.texture_bytes += map->image->texels().size() * sizeof(map->image->texels()[0]);
+        size.texture_bytes += map->image->byte_size();
   size.textures = seen.size();
   return size;
 }

@@ -276,7 +276,7 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
       illum::footprints(map, b.uv_sets[map.uv_set == 1 ? 1 : 0], footprints);
       footprints_of = &map;
     }
-    for (int i = 0; i < count; ++i) out[i] = gather(*map.image, footprints, i);
+    gather(*map.image, footprints, count, &out[0]);
   };
   BatchArray<Rgb> sampled;
   if (material.texture) {

@@ -11,6 +11,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <string_view>
 
@@ -70,34 +71,251 @@ int floor_to_int(float x) {
 
 }  // namespace
 
-Texture::Texture(int width, int height, std::vector<Rgb> texels) {
-  power_of_two_ = (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+namespace {
+
+// Each byte's linear value: sRGB-decoded (IEC 61966-2-1) or v / 255, as the
+// loader computed level 0's floats before texels were kept as bytes.
+const float* srgb_table() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int v = 0; v < 256; ++v) t[std::size_t(v)] = linear_from_srgb(float(v) / 255.0f);
+    return t;
+  }();
+  return table.data();
+}
+
+const float* unorm_table() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int v = 0; v < 256; ++v) t[std::size_t(v)] = float(v) / 255.0f;
+    return t;
+  }();
+  return table.data();
+}
+
+// Linear -> the srgb8 code nearest in linear light, without a power: code
+// c covers (mid[c-1], mid[c]], the midpoints between the table's values,
+// and start[] gives for each 1/4096 of [0, 1] the lowest code there. The
+// codes are at least 1/3300 apart in linear (the toe's 1/(255 * 12.92)), so
+// the loop steps at most twice.
+struct SrgbEncoder {
+  std::array<float, 256> mid{};
+  std::array<uint8_t, 4097> start{};
+
+  SrgbEncoder() {
+    const float* t = srgb_table();
+    for (int c = 0; c < 255; ++c) mid[std::size_t(c)] = 0.5f * (t[c] + t[c + 1]);
+    mid[255] = 2;  // above every value in [0, 1]
+    int c = 0;
+    for (int b = 0; b <= 4096; ++b) {
+      while (float(b) / 4096 > mid[std::size_t(c)]) ++c;
+      start[std::size_t(b)] = uint8_t(c);
+    }
+  }
+  uint8_t operator()(float x) const {
+    x = std::clamp(x, 0.0f, 1.0f);
+    std::size_t c = start[std::size_t(x * 4096)];
+    while (x > mid[c]) ++c;
+    return uint8_t(c);
+  }
+};
+
+const SrgbEncoder& srgb_encoder() {
+  static const SrgbEncoder encoder;
+  return encoder;
+}
+
+int bytes_per_texel(TexelFormat format) {
+  switch (format) {
+    case TexelFormat::rgb32f:
+      return int(sizeof(Vec4));
+    case TexelFormat::srgb8:
+    case TexelFormat::unorm8:
+      return 3;
+    case TexelFormat::unorm16:
+      return 6;
+  }
+  return 0;
+}
+
+// Past the last texel, so that any texel is one 8-byte read (texture_lanes.h).
+constexpr std::size_t kPadding = 8;
+
+std::size_t pyramid_texels(int width, int height) {
   std::size_t total = 0;
   for (int w = width, h = height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
     total += std::size_t(w) * std::size_t(h);
     if (w == 1 && h == 1) break;
   }
-  texels_.reserve(total);
-  std::vector<Rgb> level = std::move(texels);
-  for (;;) {
-    levels_.push_back({width, height, texels_.size()});
-    for (const Rgb& t : level) texels_.push_back({t.x, t.y, t.z, 0});
-    if (width == 1 && height == 1) break;
-    const int src_width = width, src_height = height;
-    width = std::max(1, width / 2);
-    height = std::max(1, height / 2);
-    std::vector<Rgb> next(std::size_t(width) * std::size_t(height));
-    auto src = [&](int i, int j) {
-      return level[std::size_t(j) * std::size_t(src_width) + std::size_t(i)];
-    };
-    for (int j = 0; j < height; ++j)
-      for (int i = 0; i < width; ++i) {
-        int i0 = std::min(2 * i, src_width - 1), i1 = std::min(2 * i + 1, src_width - 1);
-        int j0 = std::min(2 * j, src_height - 1), j1 = std::min(2 * j + 1, src_height - 1);
-        next[std::size_t(j) * std::size_t(width) + std::size_t(i)] =
-            (src(i0, j0) + src(i1, j0) + src(i0, j1) + src(i1, j1)) * 0.25f;
+  return total;
+}
+
+// One row of the next level from rows a and b (2j and 2j + 1) of a level w
+// texels wide: the 2x2 box, (a_i0 + a_i1 + b_i0 + b_i1) / 4 in that order,
+// so the floats are those of the pyramid built as one float level after
+// another. Four channels in one register (the fourth is padding).
+void halve_rows(const Vec4* a, const Vec4* b, int w, int next_w, Vec4* out) {
+  for (int i = 0; i < next_w; ++i) {
+    const int i0 = std::min(2 * i, w - 1), i1 = std::min(2 * i + 1, w - 1);
+#if defined(__SSE2__)
+    const __m128 sum =
+        _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_loadu_ps(&a[i0].x), _mm_loadu_ps(&a[i1].x)),
+                              _mm_loadu_ps(&b[i0].x)),
+                   _mm_loadu_ps(&b[i1].x));
+    _mm_storeu_ps(&out[i].x, _mm_mul_ps(sum, _mm_set1_ps(0.25f)));
+#else
+    for (int c = 0; c < 4; ++c)
+      (&out[i].x)[c] = ((&a[i0].x)[c] + (&a[i1].x)[c] + (&b[i0].x)[c] + (&b[i1].x)[c]) * 0.25f;
+#endif
+  }
+}
+
+// Rounds v in [0, 1] to the nearest of `levels` + 1 steps.
+uint32_t to_unorm(float v, float levels) {
+  return uint32_t(std::clamp(v, 0.0f, 1.0f) * levels + 0.5f);
+}
+
+}  // namespace
+
+void Texture::make_levels(int width, int height) {
+  power_of_two_ = (width & (width - 1)) == 0 && (height & (height - 1)) == 0;
+  std::size_t first = 0;
+  for (int w = width, h = height;; w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+    levels_.push_back({w, h, first});
+    first += std::size_t(w) * std::size_t(h);
+    if (w == 1 && h == 1) break;
+  }
+  texel_count_ = first;
+}
+
+std::uint64_t Texture::storage_bytes(int width, int height, TexelFormat format) {
+  const std::uint64_t texels = pyramid_texels(width, height);
+  return texels * std::uint64_t(bytes_per_texel(format)) +
+         (format == TexelFormat::rgb32f ? 0 : kPadding);
+}
+
+void MallocFree::operator()(unsigned char* p) const {
+  std::free(p);
+}
+
+namespace {
+
+MallocBytes copy_level0(int width, int height, TexelFormat format, const void* level0) {
+  const std::size_t size =
+      std::size_t(width) * std::size_t(height) * std::size_t(bytes_per_texel(format));
+  MallocBytes bytes(static_cast<unsigned char*>(std::malloc(size)));
+  if (!bytes) throw std::bad_alloc();
+  std::memcpy(bytes.get(), level0, size);
+  return bytes;
+}
+
+}  // namespace
+
+Texture::Texture(int width, int height, std::vector<Rgb> texels) {
+  make_levels(width, height);
+  floats_.resize(texel_count_);
+  build_pyramid(texels.data());
+}
+
+Texture::Texture(int width, int height, TexelFormat format, const void* level0)
+    : Texture(width, height, format, copy_level0(width, height, format, level0)) {}
+
+Texture::Texture(int width, int height, TexelFormat format, MallocBytes level0) : format_(format) {
+  ILLUM_ASSERT(format != TexelFormat::rgb32f, "packed formats only");
+  make_levels(width, height);
+  byte_count_ = std::size_t(storage_bytes(width, height, format));
+  // The mips are written before they are read, so the growth is left
+  // uninitialized: no memset of the 4 MiB they take for a 2048^2 map.
+  void* grown = std::realloc(level0.get(), byte_count_);
+  if (!grown) throw std::bad_alloc();  // level0 still owns the old block
+  (void)level0.release();
+  bytes_.reset(static_cast<unsigned char*>(grown));
+  std::memset(bytes_.get() + byte_count_ - kPadding, 0, kPadding);
+  if (format == TexelFormat::srgb8) table_ = srgb_table();
+  if (format == TexelFormat::unorm8) table_ = unorm_table();
+  build_pyramid(nullptr);
+}
+
+Rgb Texture::texel(std::size_t index) const {
+  switch (format_) {
+    case TexelFormat::rgb32f:
+      return floats_[index].xyz();
+    case TexelFormat::srgb8:
+    case TexelFormat::unorm8: {
+      const unsigned char* p = bytes_.get() + 3 * index;
+      return {table_[p[0]], table_[p[1]], table_[p[2]]};
+    }
+    case TexelFormat::unorm16: {
+      uint16_t v[3];
+      std::memcpy(v, bytes_.get() + 6 * index, sizeof v);
+      return {float(v[0]) / 65535.0f, float(v[1]) / 65535.0f, float(v[2]) / 65535.0f};
+    }
+  }
+  return {};
+}
+
+// Level 0 is stored as given; the pyramid is then built row by row: each
+// level keeps its last even row, and with the odd row after it makes the
+// next level's row (a level of height 1 pairs its one row with itself; an
+// odd height's last row takes no part, as in the 2x2 box rounding down).
+// So only two float rows a level are held, never a float level.
+void Texture::build_pyramid(const Rgb* float_level0) {
+  const std::size_t bpt = std::size_t(bytes_per_texel(format_));
+  std::vector<std::vector<Vec4>> pending(levels_.size()), row(levels_.size());
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    pending[l].resize(std::size_t(levels_[l].width));
+    row[l].resize(std::size_t(levels_[l].width));
+  }
+  const SrgbEncoder* encoder = format_ == TexelFormat::srgb8 ? &srgb_encoder() : nullptr;
+  auto store = [&](std::size_t l, int j) {
+    const Level& level = levels_[l];
+    const std::size_t first = level.first + std::size_t(j) * std::size_t(level.width);
+    for (int i = 0; i < level.width; ++i) {
+      const Vec4& v = row[l][std::size_t(i)];
+      unsigned char* p = bytes_ ? bytes_.get() + (first + std::size_t(i)) * bpt : nullptr;
+      switch (format_) {
+        case TexelFormat::rgb32f:
+          floats_[first + std::size_t(i)] = v;
+          break;
+        case TexelFormat::srgb8:
+          p[0] = (*encoder)(v.x), p[1] = (*encoder)(v.y), p[2] = (*encoder)(v.z);
+          break;
+        case TexelFormat::unorm8:
+          p[0] = uint8_t(to_unorm(v.x, 255)), p[1] = uint8_t(to_unorm(v.y, 255)),
+          p[2] = uint8_t(to_unorm(v.z, 255));
+          break;
+        case TexelFormat::unorm16: {
+          const uint16_t u[3] = {uint16_t(to_unorm(v.x, 65535)), uint16_t(to_unorm(v.y, 65535)),
+                                 uint16_t(to_unorm(v.z, 65535))};
+          std::memcpy(p, u, sizeof u);
+          break;
+        }
       }
-    level = std::move(next);
+    }
+  };
+  // Row j of level l is in row[l]: store it (level 0 is stored), and pass it on.
+  auto push = [&](auto& self, std::size_t l, int j) -> void {
+    if (l > 0) store(l, j);
+    if (l + 1 == levels_.size()) return;
+    const Level& level = levels_[l];
+    if (level.height > 1 && j % 2 == 0) {
+      std::swap(pending[l], row[l]);
+      return;
+    }
+    const std::vector<Vec4>& a = level.height > 1 ? pending[l] : row[l];
+    halve_rows(a.data(), row[l].data(), level.width, levels_[l + 1].width, row[l + 1].data());
+    self(self, l + 1, j / 2);
+  };
+  const int w = levels_[0].width;
+  for (int j = 0; j < levels_[0].height; ++j) {
+    const std::size_t first = std::size_t(j) * std::size_t(w);
+    for (int i = 0; i < w; ++i) {
+      const Rgb t =
+          float_level0 ? float_level0[first + std::size_t(i)] : texel(first + std::size_t(i));
+      row[0][std::size_t(i)] = {t.x, t.y, t.z, 0};
+    }
+    if (float_level0) store(0, j);
+    push(push, 0, j);
   }
 }
 
@@ -194,8 +412,12 @@ float Texture::lod(Vec2 duv_dx, Vec2 duv_dy) const {
 }
 
 Rgb Texture::gather(const TexelFootprint& f) const {
-  return weighted_sum(
-      *this, f.taps, [&](int k) { return f.texel[k]; }, [&](int k) { return f.weight[k]; });
+  Rgb out;
+  with_format(*this, [&](auto format) {
+    out = weighted_sum_in<decltype(format)::value>(
+        *this, f.taps, [&](int k) { return f.texel[k]; }, [&](int k) { return f.weight[k]; });
+  });
+  return out;
 }
 
 void lods(const Texture& texture, const UvLanes& uv, float* out) {
@@ -336,11 +558,11 @@ bool memory_ran_out(int w, int h, bool wide) {
 }
 
 // At most what decoding a w x h image holds at once: stb's output and its
-// inflated rows (3 channels of up to 2 bytes each), the level-0 texels
-// (Rgb) and the pyramid (a Vec4 per texel, 4/3 of level 0's).
-std::uint64_t decoding_bytes(int w, int h) {
+// inflated rows or component planes (3 channels of up to 2 bytes each), and
+// the pyramid in the texels' format (its float rows are a few KiB).
+std::uint64_t decoding_bytes(int w, int h, TexelFormat format) {
   const std::uint64_t texels = std::uint64_t(w) * std::uint64_t(h);
-  return texels * (2 * 6 + sizeof(Rgb)) + texels * sizeof(Vec4) * 4 / 3;
+  return texels * 2 * 6 + Texture::storage_bytes(w, h, format);
 }
 
 // A PNG's pixel data inflates to at most 1032 times its deflate stream
@@ -373,33 +595,46 @@ void read_header(const ImageSource& src, int& w, int& h, int& channels) {
                          " texels exceeds the limit of " + std::to_string(kMaxTextureSide));
 }
 
+// A 16-bit colour map's values made linear, still 16 bits (an error of at
+// most 1/131070, where 8 bits would lose the dark end): through a table of
+// every value once the image has more channel values than the table.
+void linearize_16(stbi_us* data, std::size_t values) {
+  auto convert = [](stbi_us v) {
+    return stbi_us(to_unorm(linear_from_srgb(float(v) / 65535.0f), 65535));
+  };
+  if (values < 65536) {
+    for (std::size_t i = 0; i < values; ++i) data[i] = convert(data[i]);
+    return;
+  }
+  std::vector<stbi_us> table(65536);
+  for (std::size_t v = 0; v < table.size(); ++v) table[v] = convert(stbi_us(v));
+  for (std::size_t i = 0; i < values; ++i) data[i] = table[data[i]];
+}
+
+// 16-bit images keep 16 bits; 8-bit colour maps their sRGB bytes.
+TexelFormat texel_format(const ImageSource& src, bool srgb) {
+  return src.is_16_bit() ? TexelFormat::unorm16 : srgb ? TexelFormat::srgb8 : TexelFormat::unorm8;
+}
+
 std::shared_ptr<const Texture> decode(const ImageSource& src, bool srgb,
                                       const TextureReservation& reserve) {
   const std::string& name = src.name;
   int w = 0, h = 0, channels = 0;
   read_header(src, w, h, channels);
-  if (reserve) reserve(w, h, decoding_bytes(w, h));
+  const bool wide = src.is_16_bit();
+  const TexelFormat format = texel_format(src, srgb);
+  if (reserve) reserve(w, h, decoding_bytes(w, h, format));
   check_png_fits_its_file(src, w, h);
-  const std::size_t count = std::size_t(w) * std::size_t(h);
-  std::vector<Rgb> texels(count);
-  auto decode_channel = [&](float v) { return srgb ? linear_from_srgb(v) : v; };
-  if (src.is_16_bit()) {
-    stbi_us* data = src.load_16(w, h, channels);
+  if (wide) {
+    MallocBytes data(reinterpret_cast<unsigned char*>(src.load_16(w, h, channels)));
     if (!data) fail_decoding(name, w, h, true);
-    for (std::size_t i = 0; i < count; ++i)
-      for (int c = 0; c < 3; ++c)
-        texels[i][c] = decode_channel(float(data[3 * i + std::size_t(c)]) / 65535.0f);
-    stbi_image_free(data);
-  } else {
-    stbi_uc* data = src.load_8(w, h, channels);
-    if (!data) fail_decoding(name, w, h, false);
-    std::array<float, 256> table;
-    for (int v = 0; v < 256; ++v) table[std::size_t(v)] = decode_channel(float(v) / 255.0f);
-    for (std::size_t i = 0; i < count; ++i)
-      for (int c = 0; c < 3; ++c) texels[i][c] = table[data[3 * i + std::size_t(c)]];
-    stbi_image_free(data);
+    if (srgb)
+      linearize_16(reinterpret_cast<stbi_us*>(data.get()), std::size_t(w) * std::size_t(h) * 3);
+    return std::make_shared<const Texture>(w, h, format, std::move(data));
   }
-  return std::make_shared<const Texture>(w, h, std::move(texels));
+  MallocBytes data(src.load_8(w, h, channels));
+  if (!data) fail_decoding(name, w, h, false);
+  return std::make_shared<const Texture>(w, h, format, std::move(data));
 }
 
 // The image's alpha channel as a data map (alpha in r, g and b), or nullptr
@@ -412,20 +647,17 @@ std::shared_ptr<const Texture> decode_alpha(const ImageSource& src, bool grey_wi
   read_header(src, w, h, channels);
   const bool has_alpha = channels == 2 || channels == 4;
   if (!has_alpha && !grey_without_alpha) return nullptr;
-  if (reserve) reserve(w, h, decoding_bytes(w, h));
+  if (reserve) reserve(w, h, decoding_bytes(w, h, TexelFormat::unorm8));
   check_png_fits_its_file(src, w, h);
   // 8 bits per channel: a 16-bit image's alpha is rounded to 1/255.
   stbi_uc* data = stbi_load_from_memory(src.bytes, int(src.size), &w, &h, &channels, 4);
   if (!data) fail_decoding(name, w, h, false);
   const std::size_t count = std::size_t(w) * std::size_t(h);
   const std::size_t channel = has_alpha ? 3 : 0;
-  std::vector<Rgb> texels(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const float a = float(data[4 * i + channel]) / 255.0f;
-    texels[i] = {a, a, a};
-  }
-  stbi_image_free(data);
-  return std::make_shared<const Texture>(w, h, std::move(texels));
+  // In place: texel i's three bytes are written after texel i's four are read.
+  for (std::size_t i = 0; i < count; ++i)
+    data[3 * i] = data[3 * i + 1] = data[3 * i + 2] = data[4 * i + channel];
+  return std::make_shared<const Texture>(w, h, TexelFormat::unorm8, MallocBytes(data));
 }
 
 }  // namespace
@@ -449,6 +681,16 @@ std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, b
   return decode(
       ImageSource{name, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, srgb,
       reserve);
+}
+
+TextureHeader texture_header(const unsigned char* bytes, std::size_t size, const std::string& name,
+                             bool srgb) {
+  const ImageSource src{name, bytes, size};
+  TextureHeader header;
+  int channels = 0;
+  read_header(src, header.width, header.height, channels);
+  header.bytes = decoding_bytes(header.width, header.height, texel_format(src, srgb));
+  return header;
 }
 
 std::shared_ptr<const Texture> load_texture_from_memory(const unsigned char* bytes,

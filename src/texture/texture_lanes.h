@@ -5,6 +5,8 @@
 
 #include "illum/texture.h"
 
+#include <type_traits>
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -30,31 +32,81 @@ struct FootprintLanes {
   float weight[8][kCapacity];
 };
 
-// The sum over k < taps of texture.texels()[texel(k)] * weight(k).
-template <class TexelOf, class WeightOf>
-[[gnu::always_inline]] inline Rgb weighted_sum(const Texture& texture, int taps, TexelOf texel,
-                                               WeightOf weight) {
-  const Vec4* texels = texture.texels().data();
+#if defined(__SSE2__)
+// Texel `index` of a texture in format F, linear RGB in the first three
+// floats (the fourth is padding or another texel's channel: never read).
+template <TexelFormat F>
+[[gnu::always_inline]] inline __m128 load_texel(const Texture& texture, uint32_t index) {
+  if constexpr (F == TexelFormat::rgb32f) {
+    return _mm_loadu_ps(&texture.float_texels()[index].x);
+  } else if constexpr (F == TexelFormat::unorm16) {
+    // One 8-byte read (the texels end with padding), widened to 4 x 32 bits.
+    const __m128i v = _mm_loadl_epi64(
+        reinterpret_cast<const __m128i*>(texture.packed_texels() + 6 * std::size_t(index)));
+    return _mm_div_ps(_mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128())),
+                      _mm_set1_ps(65535.0f));
+  } else {
+    const unsigned char* p = texture.packed_texels() + 3 * std::size_t(index);
+    const float* table = texture.decode_table();
+    return _mm_setr_ps(table[p[0]], table[p[1]], table[p[2]], 0.0f);
+  }
+}
+#endif
+
+// The sum over k < taps of texel(k)'s linear colour * weight(k), for a
+// texture in format F (one branch a run of samples, not one a tap).
+template <TexelFormat F, class TexelOf, class WeightOf>
+[[gnu::always_inline]] inline Rgb weighted_sum_in(const Texture& texture, int taps, TexelOf texel,
+                                                  WeightOf weight) {
 #if defined(__SSE2__)
   // The scalar loop's sums, the three channels in one register.
   __m128 sum = _mm_setzero_ps();
   for (int k = 0; k < taps; ++k)
-    sum = _mm_add_ps(sum, _mm_mul_ps(_mm_loadu_ps(&texels[texel(k)].x), _mm_set1_ps(weight(k))));
+    sum = _mm_add_ps(sum, _mm_mul_ps(load_texel<F>(texture, texel(k)), _mm_set1_ps(weight(k))));
   alignas(16) float out[4];
   _mm_store_ps(out, sum);
   return {out[0], out[1], out[2]};
 #else
   Rgb sum{};
-  for (int k = 0; k < taps; ++k) sum += texels[texel(k)].xyz() * weight(k);
+  for (int k = 0; k < taps; ++k) sum += texture.texel(texel(k)) * weight(k);
   return sum;
 #endif
 }
 
+// Calls body(weighted-sum function) with the one for texture's format.
+template <class Body>
+[[gnu::always_inline]] inline void with_format(const Texture& texture, Body body) {
+  switch (texture.format()) {
+    case TexelFormat::rgb32f:
+      return body(std::integral_constant<TexelFormat, TexelFormat::rgb32f>{});
+    case TexelFormat::srgb8:
+      return body(std::integral_constant<TexelFormat, TexelFormat::srgb8>{});
+    case TexelFormat::unorm8:
+      return body(std::integral_constant<TexelFormat, TexelFormat::unorm8>{});
+    case TexelFormat::unorm16:
+      return body(std::integral_constant<TexelFormat, TexelFormat::unorm16>{});
+  }
+}
+
+// Texture::gather for samples [0, count) of a run, into out.
+inline void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out) {
+  with_format(texture, [&](auto format) {
+    for (int i = 0; i < count; ++i)
+      out[i] = weighted_sum_in<decltype(format)::value>(
+          texture, f.taps[i], [&](int k) { return f.texel[k][i]; },
+          [&](int k) { return f.weight[k][i]; });
+  });
+}
+
 // Texture::gather for sample i of a run.
-[[gnu::always_inline]] inline Rgb gather(const Texture& texture, const FootprintLanes& f, int i) {
-  return weighted_sum(
-      texture, f.taps[i], [&](int k) { return f.texel[k][i]; },
-      [&](int k) { return f.weight[k][i]; });
+inline Rgb gather(const Texture& texture, const FootprintLanes& f, int i) {
+  Rgb out;
+  with_format(texture, [&](auto format) {
+    out = weighted_sum_in<decltype(format)::value>(
+        texture, f.taps[i], [&](int k) { return f.texel[k][i]; },
+        [&](int k) { return f.weight[k][i]; });
+  });
+  return out;
 }
 
 // Texture::lod at each of `uv`'s samples, into out[0 .. uv.count).
