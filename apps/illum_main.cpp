@@ -61,9 +61,12 @@ struct RenderCommand {
   bool no_fsync = false;
 };
 
-// A scene file, or a model file placed in a scene of its own.
-Scene load_input(const std::string& path, const LoadLimits& limits, const ViewArguments& view) {
+// A scene file, or a model file placed in a scene of its own, its images
+// decoded on `threads` threads.
+Scene load_input(const std::string& path, LoadLimits limits, const ViewArguments& view,
+                 int threads) {
   if (path.empty()) return demo_scene();
+  limits.threads = threads;
   Scene scene = load_scene_or_model(path, limits, view.model_view());
   for (const std::string& w : scene.warnings)
     std::fprintf(stderr, "illum: warning: %s\n", w.c_str());
@@ -90,7 +93,7 @@ long peak_resident_kib() {
 // Whole frames, file writing excluded: one warm-up frame, then `frames`
 // timed ones. Prints the median and minimum, and the rates they imply.
 int run_bench(const BenchCommand& cmd) {
-  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
+  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   RenderStats stats;
@@ -136,7 +139,7 @@ void print_stats(const RenderCommand& cmd, const Scene& scene, double load_ms, d
   std::FILE* out = cmd.output == kStandardOutput ? stderr : stdout;
   SceneSize size = scene_size(scene);
   std::fprintf(out, "triangles   %zu\n", size.triangles);
-  std::fprintf(out, "textures    %zu, %.1f MiB with their mip levels\n", size.textures,
+  std::fprintf(out, "textures    %zu, %.2f MiB with their mip levels\n", size.textures,
                double(size.texture_bytes) / (1 << 20));
   std::fprintf(out, "load        %.1f ms\n", load_ms);
   std::fprintf(out, "frame       %.1f ms\n", frame_ms);
@@ -150,7 +153,7 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 
 int run_render(const RenderCommand& cmd) {
   auto load_start = std::chrono::steady_clock::now();
-  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
+  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
   double load_ms = ms_since(load_start);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
@@ -187,7 +190,7 @@ struct ViewCommand {
 };
 
 int run_view(const ViewCommand& cmd) {
-  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view);
+  Scene scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
   viewer::ViewerOptions options;
   options.width = cmd.width;
   options.height = cmd.height;
@@ -402,8 +405,9 @@ int main(int argc, char** argv) {
 
   ViewCommand view;
   CLI::App* view_cmd = app.add_subcommand("view", "Show a scene or model in a window (SDL2)");
-  view_cmd->add_option("scene", view.scene,
-                       "Scene file (.json), or a model (.obj, .gltf, .glb, .ply, .stl); none: the demo");
+  view_cmd->add_option(
+      "scene", view.scene,
+      "Scene file (.json), or a model (.obj, .gltf, .glb, .ply, .stl); none: the demo");
   view_cmd->add_option("--width", view.width, "Window width")->check(CLI::Range(64, 4096));
   view_cmd->add_option("--height", view.height, "Window height")->check(CLI::Range(64, 4096));
   view_cmd->add_option("--threads", view.threads, "Worker threads (0: one per core)")

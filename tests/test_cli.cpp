@@ -330,6 +330,34 @@ TEST(Cli, GltfTexturedBoxShowsItsTexture) {
   EXPECT_GT(blue, 50);
 }
 
+// `--stats` counts the scene: triangles, textures, and their memory as
+// stored, 3 bytes a texel for 8-bit maps (colour as sRGB, bump as linear),
+// mips included (a 512^2 map has 349,525 texels in 10 levels, 256^2
+// 87,381), with 8 bytes of padding each. Times are printed, never checked.
+TEST(Cli, StatsCountTrianglesTexturesAndTheirBytes) {
+  illum::Image8 colour{512, 512, std::vector<uint8_t>(512 * 512 * 3)};
+  for (std::size_t i = 0; i < colour.rgb.size(); ++i) colour.rgb[i] = uint8_t(i * 7 % 251);
+  illum::Image8 bump{256, 256, std::vector<uint8_t>(256 * 256 * 3, 128)};
+  illum::write_png(dir() / "stats_colour.png", colour);
+  illum::write_png(dir() / "stats_bump.png", bump);
+  write("stats.mtl", "newmtl m\nKd 1 1 1\nmap_Kd stats_colour.png\nmap_bump stats_bump.png\n");
+  fs::path obj = write("stats.obj",
+                       "mtllib stats.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n"
+                       "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\nusemtl m\n"
+                       "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n");
+  fs::path out = dir() / "stats.png";
+  Result r = run("render " + obj.string() + " --width 64 --height 48 --threads 2 --stats -o " +
+                 out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("triangles   2\n"), std::string::npos) << r.out;
+  const double mib = double(3 * 349525 + 8 + 3 * 87381 + 8) / (1 << 20);  // 1.25
+  char textures[64];
+  std::snprintf(textures, sizeof textures, "textures    2, %.2f MiB", mib);
+  EXPECT_NE(r.out.find(textures), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nload        "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nframe       "), std::string::npos) << r.out;
+}
+
 TEST(Cli, AStoppedRenderLeavesTheOldOutputOrTheWholeNewOne) {
   // A render stopped by a signal at any moment, before, while or after it
   // writes: the output is the old file or the complete new image, never a

@@ -291,8 +291,8 @@ TEST(Framing, StatsPrintTheScenesSizeAndTimes) {
   double mib = 0;
   ASSERT_EQ(std::sscanf(values["textures"].c_str(), "%u, %lf MiB", &textures, &mib), 2) << r.out;
   EXPECT_EQ(textures, 1u);
-  // One 256 x 256 image of 16-byte texels and its mips: about 1.3 MiB.
-  EXPECT_GT(mib, 0.1);
+  // One 256 x 256 image of 3-byte sRGB texels and its mips: 0.25 MiB.
+  EXPECT_NEAR(mib, 0.25, 0.005);
   EXPECT_NE(values["load"].find(" ms"), std::string::npos) << r.out;
   EXPECT_NE(values["frame"].find(" ms"), std::string::npos) << r.out;
   // Without --stats, nothing is printed.

@@ -24,6 +24,9 @@ struct LoadLimits {
   // libraries, glTF buffers and images, textures) must resolve, symlinks
   // followed, inside this folder (`illum render --confine`).
   std::optional<std::filesystem::path> confine_to;
+  // Threads that may decode a model's images at once (`--threads`); <= 0:
+  // one per core.
+  int threads = 1;
 };
 
 Scene load_scene_file(const std::filesystem::path& path, const LoadLimits& limits = {});

@@ -14,8 +14,10 @@
 #include <optional>
 #include <set>
 #include <string_view>
+#include <thread>
 
 #include "core/read_file.h"
+#include "core/thread_pool.h"
 #include "illum/error.h"
 #include "scene/gltf_compression.h"
 #include "scene/json_object.h"
@@ -162,17 +164,19 @@ class GltfReader {
  public:
   // `warnings` are tinygltf's: an external image it could not read is one.
   // `folder` is the glTF file's, where external images are looked for.
-  GltfReader(const tinygltf::Model& model, const std::string& name, std::size_t max_triangles,
-             std::string warnings, MemoryLedger* memory, std::filesystem::path folder)
+  GltfReader(const tinygltf::Model& model, const std::string& name, const ModelLoadContext& context,
+             std::string warnings, std::filesystem::path folder)
       : model_(model),
         name_(name),
-        max_triangles_(max_triangles),
+        max_triangles_(context.max_triangles),
         warnings_(std::move(warnings)),
-        memory_(memory),
+        memory_(context.memory),
+        threads_(context.threads),
         folder_(std::move(folder)) {}
 
   LoadedModel read() {
     check_version_and_extensions(model_.asset.version, model_.extensionsRequired, name_);
+    decode_images_in_parallel();
     for (std::size_t i = 0; i < model_.materials.size(); ++i)
       out_.materials.push_back(material(int(i)));
     std::vector<int> roots = root_nodes();
@@ -645,11 +649,84 @@ class GltfReader {
     }
   }
 
+  // An image a material's map reads, which decode_images_in_parallel
+  // decoded (charged already), threw for (thrown now, as it would be now),
+  // or not: then decoded here.
+  struct Decoded {
+    std::shared_ptr<const Texture> texture;
+    std::exception_ptr error;
+  };
+
+  // The metallic-roughness materials' images (all five maps: the common
+  // case), decoded across threads_ before the materials are read: a
+  // 2048^2 JPEG takes 60 ms to decode. They are charged to the memory
+  // budget first, one after another in the order the materials ask for
+  // them, from their headers (so the refusal names the same image); the
+  // first image refused, and any the materials ask for otherwise, are left
+  // to image(). Which thread decodes which image changes no result.
+  void decode_images_in_parallel() {
+    struct Job {
+      std::pair<int, bool> key;
+      std::string name;
+      std::pair<const unsigned char*, std::size_t> bytes;
+    };
+    std::vector<Job> jobs;
+    std::set<std::pair<int, bool>> seen;
+    bool refused = false;  // then the rest go to image(), in order
+    auto want = [&](int texture, bool srgb) {
+      if (refused || texture < 0 || texture >= int(model_.textures.size())) return;
+      const int source = model_.textures[std::size_t(texture)].source;
+      if (source < 0 || source >= int(model_.images.size()) || !seen.insert({source, srgb}).second)
+        return;
+      const std::string name = name_ + ": images[" + std::to_string(source) + "]";
+      try {
+        const auto bytes = image_bytes(source, "");
+        const TextureHeader header = texture_header(bytes.first, bytes.second, name, srgb);
+        if (memory_) reservation(name)(header.width, header.height, header.bytes);
+        jobs.push_back({{source, srgb}, name, bytes});
+      } catch (const InputError&) {
+        refused = true;
+      }
+    };
+    for (const tinygltf::Material& m : model_.materials) {
+      want(m.pbrMetallicRoughness.baseColorTexture.index, true);
+      want(m.pbrMetallicRoughness.metallicRoughnessTexture.index, false);
+      want(m.normalTexture.index, false);
+      want(m.emissiveTexture.index, true);
+      want(m.occlusionTexture.index, false);
+    }
+    std::vector<Decoded> decoded(jobs.size());
+    auto decode = [&](std::size_t k, int) {
+      try {
+        const Job& job = jobs[k];
+        decoded[k].texture =
+            load_texture_from_memory(job.bytes.first, job.bytes.second, job.name, job.key.second);
+      } catch (...) {
+        decoded[k].error = std::current_exception();
+      }
+    };
+    if (threads_ == 1 || jobs.size() < 2) {
+      for (std::size_t k = 0; k < jobs.size(); ++k) decode(k, 0);
+    } else {
+      const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
+      ThreadPool pool(
+          int(std::min<std::size_t>(jobs.size(), std::size_t(threads_ > 0 ? threads_ : hardware))));
+      pool.parallel_for(jobs.size(), decode);
+    }
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+      decoded_.emplace(jobs[k].key, std::move(decoded[k]));
+  }
+
   std::shared_ptr<const Texture> image(int source, bool srgb, const std::string& where) {
     if (source < 0 || source >= int(model_.images.size())) fail(where, "texture has no image");
     auto key = std::make_pair(source, srgb);
     auto cached = images_.find(key);
     if (cached != images_.end()) return cached->second;
+    if (auto done = decoded_.find(key); done != decoded_.end()) {
+      if (done->second.error) std::rethrow_exception(done->second.error);
+      images_.emplace(key, done->second.texture);
+      return done->second.texture;
+    }
     std::string image_name = name_ + ": images[" + std::to_string(source) + "]";
     auto [bytes, size] = image_bytes(source, where);
     auto t = load_texture_from_memory(bytes, size, image_name, srgb, reservation(image_name));
@@ -1076,12 +1153,14 @@ class GltfReader {
   std::size_t max_triangles_;
   std::string warnings_;
   MemoryLedger* memory_;
+  int threads_;  // for decoding images; <= 0: one per core
   std::filesystem::path folder_;
   std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
   std::map<int, std::shared_ptr<const Texture>> alphas_;  // nullptr: no alpha channel
+  std::map<std::pair<int, bool>, Decoded> decoded_;       // by decode_images_in_parallel
   std::vector<UvSlots> uv_slots_;                         // per material
 };
 
@@ -1187,8 +1266,7 @@ LoadedModel load(const std::filesystem::path& path, const std::string& name, boo
   // Nothing is decoded for a file that is refused anyway.
   check_version_and_extensions(model.asset.version, model.extensionsRequired, name);
   decode_compressed(model, name, context.memory);
-  return GltfReader(model, name, context.max_triangles, warn, context.memory, path.parent_path())
-      .read();
+  return GltfReader(model, name, context, warn, path.parent_path()).read();
 }
 
 }  // namespace

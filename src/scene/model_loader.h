@@ -56,6 +56,7 @@ struct ModelLoadContext {
   std::size_t max_triangles = kNoTriangleLimit;
   FileAccess files;
   MemoryLedger* memory = nullptr;
+  int threads = 1;  // that may decode a model's images at once; <= 0: one per core
 };
 
 // Throws InputError naming `display_name` for anything malformed, and for

@@ -462,7 +462,8 @@ class SceneParser {
     auto cached = models_.find(key);
     if (cached == models_.end()) {
       LoadedModel model =
-          format->load(path, path.string(), {limits_.max_triangles - triangles_, files_, &memory_});
+          format->load(path, path.string(),
+                       {limits_.max_triangles - triangles_, files_, &memory_, limits_.threads});
       if (models_.empty()) {
         first_model_cameras_ = model.cameras;
         first_model_lights_ = model.lights;
