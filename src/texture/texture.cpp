@@ -309,12 +309,24 @@ void Texture::build_pyramid(const Rgb* float_level0) {
   const int w = levels_[0].width;
   for (int j = 0; j < levels_[0].height; ++j) {
     const std::size_t first = std::size_t(j) * std::size_t(w);
-    for (int i = 0; i < w; ++i) {
-      const Rgb t =
-          float_level0 ? float_level0[first + std::size_t(i)] : texel(first + std::size_t(i));
-      row[0][std::size_t(i)] = {t.x, t.y, t.z, 0};
+    Vec4* out = row[0].data();
+    // Decoded as texel() does, one branch a row: the call and switch per
+    // texel were a tenth of DamagedHelmet's load.
+    if (float_level0) {
+      for (int i = 0; i < w; ++i) {
+        const Rgb& t = float_level0[first + std::size_t(i)];
+        out[i] = {t.x, t.y, t.z, 0};
+      }
+      store(0, j);
+    } else if (table_) {
+      const unsigned char* p = bytes_.get() + 3 * first;
+      for (int i = 0; i < w; ++i, p += 3) out[i] = {table_[p[0]], table_[p[1]], table_[p[2]], 0};
+    } else {
+      for (int i = 0; i < w; ++i) {
+        const Rgb t = texel(first + std::size_t(i));
+        out[i] = {t.x, t.y, t.z, 0};
+      }
     }
-    if (float_level0) store(0, j);
     push(push, 0, j);
   }
 }
