@@ -227,7 +227,9 @@ TEST(Paths, AnImageIsChargedToTheBudgetFromItsHeader) {
   test::CommandResult r = run_cli(render + " --max-memory 1G");
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("materials.m.texture: "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("huge.png: a 16384 x 16384 texture needs 11.3 GiB"), std::string::npos)
+  // stb's buffers (12 bytes a texel at most) and the pyramid of 3-byte
+  // texels: 16384^2 * (12 + 3 * 4/3) bytes.
+  EXPECT_NE(r.out.find("huge.png: a 16384 x 16384 texture needs 4.0 GiB"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("over the memory budget of 1.0 GiB (see --max-memory)"), std::string::npos)
       << r.out;
@@ -361,8 +363,9 @@ TEST(Paths, RunningOutOfMemoryInsideTinygltfIsBadAlloc) {
 
 // Memory running out inside stb is not the file's fault: std::bad_alloc
 // (the command line's exit 4), never an InputError (exit 1). Run in a child
-// whose address space leaves room for illum's texels (12 bytes a texel)
-// but not for stb's buffers besides (3 more each).
+// whose address space leaves room for illum's pyramid (3-byte texels and
+// their mips, 4 bytes a texel) but not for stb's inflated rows and output
+// (3 bytes a texel each) besides.
 TEST(Paths, RunningOutOfMemoryInsideStbIsBadAlloc) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   GTEST_SKIP() << "sanitizers reserve more address space than any limit here allows";
@@ -370,7 +373,7 @@ TEST(Paths, RunningOutOfMemoryInsideStbIsBadAlloc) {
   const int side = 2048;
   const std::string bytes = png(side, side);
   const std::uint64_t texels = std::uint64_t(side) * side;
-  EXPECT_EQ(status_with_headroom(15 * texels,
+  EXPECT_EQ(status_with_headroom(4 * texels,
                                  [&] {
                                    load_texture_from_memory(
                                        reinterpret_cast<const unsigned char*>(bytes.data()),
