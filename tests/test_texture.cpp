@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "illum/error.h"
+#include "illum/image.h"
 #include "illum/texture.h"
 #include "render/frame.h"
 #include "test_support.h"
@@ -182,6 +183,77 @@ TEST(Texture, FarAwayAndNotANumberCoordinatesFindSomeTexel) {
       }
 }
 
+// Packed texels against the float pyramid of the same image: level 0
+// decodes to the same floats exactly, and each mip is the float mip
+// rounded to the format's nearest value (half an sRGB step in encoded
+// terms for srgb8, half of 1/255 or 1/65535 for unorm8 and unorm16). The
+// gathers of the lanes are those of one lookup at a time, bit for bit.
+TEST(Texture, PackedTexelsAreTheFloatPyramidRounded) {
+  const int w = 64, h = 24;  // 24: an odd height (3) on the way down
+  std::vector<uint8_t> bytes(std::size_t(w * h * 3));
+  std::vector<uint16_t> words(bytes.size());
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    bytes[i] = uint8_t((i * 97 + i / 7) % 256);
+    words[i] = uint16_t((i * 40503) % 65536);
+  }
+  struct Case {
+    TexelFormat format;
+    const void* level0;
+    float (*decode)(unsigned);
+    float (*encode)(float);  // where the rounding is uniform
+    float step;
+  };
+  const Case cases[] = {
+      {TexelFormat::srgb8, bytes.data(),
+       [](unsigned v) { return linear_from_srgb(float(v) / 255); }, srgb_from_linear, 1.0f / 255},
+      {TexelFormat::unorm8, bytes.data(), [](unsigned v) { return float(v) / 255; },
+       [](float v) { return v; }, 1.0f / 255},
+      {TexelFormat::unorm16, words.data(), [](unsigned v) { return float(v) / 65535; },
+       [](float v) { return v; }, 1.0f / 65535},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(int(c.format));
+    std::vector<Rgb> floats(std::size_t(w * h));
+    for (std::size_t i = 0; i < floats.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        floats[i][k] = c.decode(c.format == TexelFormat::unorm16 ? words[3 * i + std::size_t(k)]
+                                                                 : bytes[3 * i + std::size_t(k)]);
+    const Texture packed(w, h, c.format, c.level0), reference(w, h, floats);
+    ASSERT_EQ(packed.texel_count(), reference.texel_count());
+    EXPECT_EQ(packed.byte_size(), Texture::storage_bytes(w, h, c.format));
+    for (std::size_t l = 0; l < packed.levels().size(); ++l)
+      for (int j = 0; j < packed.levels()[l].height; ++j)
+        for (int i = 0; i < packed.levels()[l].width; ++i)
+          for (int k = 0; k < 3; ++k) {
+            const float got = packed.at(int(l), i, j)[k], want = reference.at(int(l), i, j)[k];
+            if (l == 0)
+              ASSERT_EQ(got, want) << i << ", " << j;
+            else
+              ASSERT_LE(std::abs(c.encode(got) - c.encode(want)), c.step * 0.5001f)
+                  << l << ": " << i << ", " << j;
+          }
+    const TextureMap map{"", std::make_shared<const Texture>(w, h, c.format, c.level0), {}, {}, 0};
+    UvLanes uv;
+    uv.count = 40;
+    for (int i = 0; i < uv.count; ++i) {
+      uv.u[i] = 0.013f * float(i * i);
+      uv.v[i] = 0.9f - 0.031f * float(i);
+      uv.du_dx[i] = 0.0007f * float(i * i);
+      uv.dv_dx[i] = uv.du_dy[i] = 0;
+      uv.dv_dy[i] = 0.002f * float(i % 5);
+    }
+    FootprintLanes batch;
+    footprints(map, uv, batch);
+    Rgb lanes[UvLanes::kCapacity];
+    gather(*map.image, batch, uv.count, lanes);
+    for (int i = 0; i < uv.count; ++i) {
+      const TexelFootprint one =
+          map.footprint({uv.u[i], uv.v[i]}, {uv.du_dx[i], uv.dv_dx[i]}, {uv.du_dy[i], uv.dv_dy[i]});
+      EXPECT_EQ(lanes[i], map.image->gather(one)) << i;
+    }
+  }
+}
+
 TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {
   fs::path dir = test::output_dir() / "textures";
   fs::create_directories(dir);
@@ -206,6 +278,8 @@ TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {
   EXPECT_NEAR(mid, 0.2158605f, 1e-6f);
   auto texel = [](const std::shared_ptr<const Texture>& t, int i) { return t->at(0, i, 0); };
   auto g = load_texture(dir / "grey.png", true);
+  EXPECT_EQ(g->format(), TexelFormat::srgb8);
+  EXPECT_EQ(load_texture(dir / "grey.png", false)->format(), TexelFormat::unorm8);
   EXPECT_FLOAT_EQ(texel(g, 0).x, mid);  // grey replicated to RGB
   EXPECT_FLOAT_EQ(texel(g, 0).z, mid);
   EXPECT_FLOAT_EQ(texel(g, 1).y, 1);
@@ -219,6 +293,7 @@ TEST(Texture, LoadsEveryPixelFormatAndDecodesSrgb) {
   EXPECT_GT(texel(j, 0).x, 0.9f);
   EXPECT_LT(texel(j, 1).x, 0.1f);
   auto d = load_texture(dir / "deep.png", false);
+  EXPECT_EQ(d->format(), TexelFormat::unorm16);
   EXPECT_FLOAT_EQ(texel(d, 0).x, 1);
   EXPECT_NEAR(texel(d, 0).y, 32768.0f / 65535, 1e-6f);
   EXPECT_FLOAT_EQ(texel(d, 1).z, 1);
