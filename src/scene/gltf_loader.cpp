@@ -695,8 +695,18 @@ class GltfReader {
       want(m.emissiveTexture.index, true);
       want(m.occlusionTexture.index, false);
     }
+    // Largest file first: the images that hold the most while decoding (a
+    // progressive JPEG keeps every coefficient, 6 bytes a texel) run while
+    // the fewest finished pyramids are held. The charges above stay in the
+    // materials' order.
+    std::vector<std::size_t> order(jobs.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return jobs[a].bytes.second > jobs[b].bytes.second;
+    });
     std::vector<Decoded> decoded(jobs.size());
-    auto decode = [&](std::size_t k, int) {
+    auto decode = [&](std::size_t i, int) {
+      const std::size_t k = order[i];
       try {
         const Job& job = jobs[k];
         decoded[k].texture =
