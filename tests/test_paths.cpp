@@ -280,7 +280,7 @@ TEST(Paths, TheFrameEstimateCountsEveryMapAndVertexStream) {
        {&m.texture, &m.bump, &m.normal_map, &m.specular_map, &m.metallic_roughness, &m.emission_map,
         &m.occlusion_map, &m.opacity_map}) {
     map->image = texture(side);
-    const std::uint64_t bytes = map->image->texels().size() * sizeof(map->image->texels()[0]);
+    const std::uint64_t bytes = map->image->byte_size();
     EXPECT_EQ(estimate().textures, before + bytes) << "map of side " << side;
     before += bytes;
     side *= 2;
