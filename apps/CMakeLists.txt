@@ -6,7 +6,9 @@ add_library(illum_gallery STATIC gallery/gallery.cpp gallery/plates.cpp gallery/
 target_include_directories(illum_gallery PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                          PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(illum_gallery PUBLIC ILLUM_GALLERY_FONT="${ILLUM_GALLERY_FONT}")
-target_link_libraries(illum_gallery PUBLIC illum PRIVATE illum_warnings PkgConfig::STB)
+target_link_libraries(illum_gallery PUBLIC illum PRIVATE illum_warnings)
+# stb_truetype is compiled here: its header, not libstb (see src/CMakeLists.txt).
+target_include_directories(illum_gallery SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
 # g++ 12 reports its own std::string concatenation (GCC bug 105651).
 target_compile_options(illum_gallery PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

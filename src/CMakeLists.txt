@@ -55,6 +55,10 @@ target_compile_features(illum PUBLIC cxx_std_20)
 # below as well, so the exported target names them (as $<LINK_ONLY:...>) and
 # illumConfig.cmake finds them. nlohmann_json is header-only and stays out of
 # the public headers: only this build needs it.
+# libdraco carries a copy of stb of its own and exports it: libstb must come
+# before it on every link line, or the dynamic linker binds illum's stbi_*
+# calls to draco's copy (and --as-needed drops libstb). So nothing links
+# PkgConfig::STB after illum; tests/link/stb_binding.sh checks the binding.
 target_link_libraries(illum
   PUBLIC Threads::Threads
   PRIVATE $<BUILD_INTERFACE:illum_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>

@@ -48,10 +48,12 @@ target_compile_definitions(test_paths PRIVATE
 add_dependencies(test_paths illum_cli)
 gtest_discover_tests(test_paths DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness)
 find_package(PNG REQUIRED)
-target_link_libraries(test_texture PRIVATE PNG::PNG PkgConfig::STB)
-# Tests that write their own image maps.
-target_link_libraries(test_emission PRIVATE PkgConfig::STB)
-target_link_libraries(test_alpha_mask PRIVATE PkgConfig::STB)
+target_link_libraries(test_texture PRIVATE PNG::PNG)
+# Tests that write their own image maps: stb's headers; libstb comes with
+# illum, ahead of libdraco (src/CMakeLists.txt).
+foreach(name test_texture test_emission test_alpha_mask)
+  target_include_directories(${name} SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
+endforeach()
 
 # The command line, run as a user would: exit codes, messages, output files.
 add_executable(test_cli test_cli.cpp)
@@ -106,6 +108,10 @@ add_test(NAME Viewer.KeysChangeTheWindowAsTheySayUnderXvfb
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:illum_cli>
                  ${CMAKE_CURRENT_SOURCE_DIR}/viewer/scene.json ${PROJECT_BINARY_DIR}/test-output/viewer)
 set_tests_properties(Viewer.KeysChangeTheWindowAsTheySayUnderXvfb PROPERTIES TIMEOUT 600)
+
+# The stb the command line runs is Debian's libstb (tests/link/stb_binding.sh).
+add_test(NAME Link.StbComesFromDebiansLibstb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/link/stb_binding.sh $<TARGET_FILE:illum_cli>)
 
 # What the viewer decides without a window: the orbit, the keys, the scene.
 add_executable(test_viewer test_viewer.cpp)
