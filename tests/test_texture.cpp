@@ -568,6 +568,29 @@ TEST(Texture, APngClaimingMoreRowsThanItsBytesCanHoldIsRefusedFromItsHeader) {
   }
 }
 
+// fuzz_image: a 34 KiB PNG whose IDAT chunk claimed 1.5 GB made stb_image
+// grow its buffer to 2 GiB before it found the data short. A chunk longer
+// than the bytes after it is refused before stb sees the file.
+TEST(Texture, APngChunkLongerThanTheFileIsRefusedBeforeDecoding) {
+  std::vector<unsigned char> png = black_png(16, 16);
+  std::size_t at = 8;  // the first chunk, after the signature (PNG 1.2, 5.3)
+  while (!std::equal(png.begin() + std::ptrdiff_t(at) + 4, png.begin() + std::ptrdiff_t(at) + 8,
+                     "IDAT")) {
+    const std::size_t length = std::size_t(png[at]) << 24 | std::size_t(png[at + 1]) << 16 |
+                               std::size_t(png[at + 2]) << 8 | png[at + 3];
+    at += 12 + length;
+    ASSERT_LT(at + 8, png.size());
+  }
+  png[at] = 0x60;  // 1610612736 bytes, big-endian
+  png[at + 1] = png[at + 2] = png[at + 3] = 0;
+  try {
+    load_texture_from_memory(png.data(), png.size(), "long-chunk.png", true);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("claims 1610612736 bytes"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Texture, AHighlyCompressedPngStillLoads) {
   // 2048 x 2048 zeros: 4.2 MB of rows in a file of a few KB, within 2x of
   // the limit the check above assumes, and well formed.

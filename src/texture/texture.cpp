@@ -581,9 +581,28 @@ std::uint64_t decoding_bytes(int w, int h, TexelFormat format) {
 // (RFC 1951: at best a 258-byte match in two bits), so a header that claims
 // more rows than the file's bytes can hold is a truncated or hostile file,
 // refused from its IHDR (PNG 1.2, 11.2.2) before anything is allocated.
+//
+// Every chunk's length (PNG 1.2, 5.3: 4 bytes, big-endian, then the type,
+// the data and a CRC) must also fit in the bytes after it: stb_image grows
+// its buffer of IDAT data to a chunk's claimed length before it reads it,
+// so a 34 KiB file claiming a 2 GiB chunk made it allocate 2 GiB (found by
+// fuzz_image). Such a file is refused before stb sees it.
 void check_png_fits_its_file(const ImageSource& src, int w, int h) {
   static constexpr unsigned char kMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (src.size < 26 || !std::equal(kMagic, kMagic + 8, src.bytes)) return;
+  for (std::size_t at = 8; at + 8 <= src.size;) {
+    const unsigned char* chunk = src.bytes + at;
+    const std::uint64_t length = std::uint64_t(chunk[0]) << 24 | std::uint64_t(chunk[1]) << 16 |
+                                 std::uint64_t(chunk[2]) << 8 | std::uint64_t(chunk[3]);
+    const std::uint64_t room = src.size - at - 8;
+    if (length > room)
+      throw InputError(src.name, "",
+                       "PNG chunk at byte " + std::to_string(at) + " claims " +
+                           std::to_string(length) + " bytes, where " + std::to_string(room) +
+                           " are left: truncated");
+    if (std::equal(chunk + 4, chunk + 8, "IEND")) break;
+    at += 12 + std::size_t(length);
+  }
   const unsigned depth = src.bytes[24], colour_type = src.bytes[25];
   const unsigned samples = colour_type == 2 ? 3 : colour_type == 4 ? 2 : colour_type == 6 ? 4 : 1;
   // Each row: a filter byte and its packed samples (interlacing adds more).
