@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/assert.h"
-
 namespace illum {
 
 namespace {
