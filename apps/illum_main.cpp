@@ -39,6 +39,8 @@ struct ViewArguments {
   std::string camera;
   std::vector<CLI::Option*> options;  // whether any was given
   CLI::Option* camera_option = nullptr;
+  // `--environment FILE|sky|none`: for a model or a scene file alike.
+  std::string environment;
 
   // The arguments as a ModelView, once parsed.
   ModelView model_view() const {
@@ -61,13 +63,36 @@ struct RenderCommand {
   bool no_fsync = false;
 };
 
+// `--environment`: the built-in sky, none, or a map file, in place of the
+// scene's own environment; its intensity, rotation and visibility kept.
+void apply_environment_option(const std::string& option, Scene& scene) {
+  if (option.empty()) return;
+  if (option == "none") {
+    scene.environment.reset();
+    return;
+  }
+  Environment e = scene.environment.value_or(Environment{});
+  if (option == "sky") {
+    e.map = sky_environment_map();
+  } else {
+    e.map = load_environment_map(option);
+  }
+  e.path = option;
+  scene.environment = e;
+}
+
 // A scene file, or a model file placed in a scene of its own, its images
 // decoded on `threads` threads.
 Scene load_input(const std::string& path, LoadLimits limits, const ViewArguments& view,
                  int threads) {
-  if (path.empty()) return demo_scene();
+  if (path.empty()) {
+    Scene demo = demo_scene();
+    apply_environment_option(view.environment, demo);
+    return demo;
+  }
   limits.threads = threads;
   Scene scene = load_scene_or_model(path, limits, view.model_view());
+  apply_environment_option(view.environment, scene);
   for (const std::string& w : scene.warnings)
     std::fprintf(stderr, "illum: warning: %s\n", w.c_str());
   return scene;
@@ -290,6 +315,9 @@ void add_view_options(CLI::App* cmd, ViewArguments& v) {
           ->check(CLI::IsMember({"y", "z"}))
           ->capture_default_str(),
       v.camera_option};
+  cmd->add_option("--environment", v.environment,
+                  "Light from all around: an equirectangular map (.hdr, .exr, .png, .jpg), "
+                  "'sky' (the built-in sky gradient) or 'none'; replaces the scene's");
 }
 
 // The view options apply to a model given alone (spec, "Additions: framing

@@ -28,6 +28,8 @@ add_library(illum
   ${ILLUM_LIGHT_SOURCES}
   brdf/brdf_registry.cpp
   # the pipeline
+  environment/environment_map.cpp
+  environment/environment_lighting.cpp
   cull/cluster_cull.cpp
   vertex/vertex_stage.cpp
   clip/clip.cpp
@@ -36,6 +38,7 @@ add_library(illum
   raster/rasterizer.cpp
   shade/illumination.cpp
   shade/fragment_stage.cpp
+  shade/environment_shading.cpp
   shadow/shadow_map.cpp
   texture/texture.cpp
   resolve/resolve.cpp

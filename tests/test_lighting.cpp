@@ -219,7 +219,7 @@ TEST(Illumination, AmbientOnceAndEveryLightSummed) {
   surface.normal[0] = kUp;
   surface.to_viewer[0] = kUp;
   Rgb out;
-  illuminate(lights, {0.2f, 0.2f, 0.2f}, m, surface, &out);
+  illuminate(lights, Rgb{0.2f, 0.2f, 0.2f}, m, surface, &out);
   // I = I_a k_a + 0.8 (1 * 1 + 0.5 * cos 60 + 4 * 1) - with three lights the
   // ambient term still counts once.
   expect_rgb(out, 0.2f * 0.5f + 0.8f * (1 + 0.25f + 4), 1e-5f);
@@ -245,7 +245,7 @@ TEST(Illumination, BatchDispatchMatchesOnePointAtATime) {
     all.to_viewer[i] = normalize(Vec3{0, 1, 1});
   }
   Rgb batch[kBatchSize];
-  illuminate(lights, {0.3f, 0.3f, 0.3f}, m, all, batch);
+  illuminate(lights, Rgb{0.3f, 0.3f, 0.3f}, m, all, batch);
   for (int i = 0; i < kBatchSize; ++i) {
     SurfaceBatch one;
     one.count = 1;
@@ -253,7 +253,7 @@ TEST(Illumination, BatchDispatchMatchesOnePointAtATime) {
     one.normal[0] = all.normal[i];
     one.to_viewer[0] = all.to_viewer[i];
     Rgb single;
-    illuminate(lights, {0.3f, 0.3f, 0.3f}, m, one, &single);
+    illuminate(lights, Rgb{0.3f, 0.3f, 0.3f}, m, one, &single);
     EXPECT_EQ(single, batch[i]) << i;
   }
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "illum/brdf.h"
+#include "illum/environment.h"
 #include "illum/light.h"
 #include "illum/math.h"
 #include "illum/texture.h"
@@ -144,6 +145,7 @@ struct Scene {
   ShadingModel shading = ShadingModel::phong;
   Rgb ambient{0.1f, 0.1f, 0.1f};  // I_a, including every ambient light
   Fog fog;
+  std::optional<Environment> environment;    // none: no light from all around
   std::optional<std::vector<Light>> lights;  // none: the spec's default light
   std::vector<Material> materials;           // [0] is the default material
   std::vector<Instance> instances;           // in file order: depth ties go to the first

@@ -6,8 +6,10 @@
 // immutable while it runs.
 #pragma once
 
+#include <optional>
 #include <vector>
 
+#include "environment/environment_lighting.h"
 #include "illum/scene.h"
 
 namespace illum {
@@ -40,6 +42,15 @@ struct LightGroups {
   std::vector<const ShadowMap*> maps;  // parallel to `shadowed`
 };
 
+// The camera's ray through each sample, for a background that shows the
+// environment: corner + (sx + 1/2) step_x + (sy + 1/2) step_y, unnormalized.
+struct SampleRays {
+  Vec3 corner, step_x, step_y;
+  Vec3 through(int sx, int sy) const {
+    return corner + step_x * (float(sx) + 0.5f) + step_y * (float(sy) + 0.5f);
+  }
+};
+
 struct Frame {
   RasterPass raster;  // the main pass's
   Camera camera;
@@ -49,6 +60,9 @@ struct Frame {
   Fog fog;
   ShadingModel shading = ShadingModel::phong;
   Rgb background;
+  // The environment, where the scene has one, made ready by the renderer.
+  std::optional<EnvironmentLight> environment;
+  SampleRays rays;
   std::vector<const ShadowMap*> shadows;  // per light: its shadow map, or nullptr
   LightGroups groups;
 };

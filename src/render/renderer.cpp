@@ -1,6 +1,7 @@
 // One frame through the pipeline. Each stage is a function over the previous
 // stage's output; the only shared mutable state is each tile's own output.
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 #include "core/assert.h"
@@ -35,6 +36,17 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
   f.fog = scene.fog;
   f.shading = shading;
   f.background = scene.image.background;
+  // The camera's rays (the inverse of look_at and perspective): samples at
+  // (sx + 1/2) / (k W) across the image, as the rasterizer places them.
+  const Vec3 forward = normalize(f.camera.target - f.camera.position);
+  const Vec3 right = normalize(cross(forward, f.camera.up));
+  const Vec3 up = cross(right, forward);
+  const float tan_y = std::tan(radians(f.camera.fov_y) / 2);
+  const float tan_x = tan_y * float(width) / float(height);
+  const float sw = float(f.raster.sample_width()), sh = float(f.raster.sample_height());
+  f.rays.step_x = right * (2 * tan_x / sw);
+  f.rays.step_y = up * (-2 * tan_y / sh);
+  f.rays.corner = forward - right * tan_x + up * tan_y;
   return f;
 }
 
@@ -44,7 +56,28 @@ struct TileScratch {
   Rgb colors[kTileSize * kTileSize];
 };
 
+// The prefiltered environment of the last scene rendered, kept while its
+// map lives and its colour stays (Renderer::render reuses it).
+struct EnvironmentCache {
+  std::weak_ptr<const EnvironmentMap> source;
+  std::optional<Rgb> color;  // a uniform environment's
+  std::shared_ptr<const PrefilteredEnvironment> prefiltered;
+
+  const PrefilteredEnvironment& get(const Environment& e, ThreadPool& pool) {
+    const bool same =
+        prefiltered && (e.map ? !color && source.lock() == e.map : color && *color == e.color);
+    if (!same) {
+      auto map = e.map ? e.map : uniform_environment_map(e.color);
+      prefiltered = std::make_shared<const PrefilteredEnvironment>(map, pool);
+      source = e.map;
+      color = e.map ? std::nullopt : std::optional<Rgb>(e.color);
+    }
+    return *prefiltered;
+  }
+};
+
 struct FrameMemory {
+  EnvironmentCache environment;
   ShadowRenderer shadow_renderer;
   std::vector<ShadowMap> shadow_maps;
   std::vector<Draw> draws;
@@ -80,6 +113,9 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   // Before anything is allocated: a frame over the budget is refused at once.
   check_frame_memory(scene, width, height, samples, shading, options.max_memory);
   Frame frame = make_frame(scene, width, height, samples, shading);
+  if (scene.environment)
+    frame.environment.emplace(*scene.environment,
+                              memory_->environment.get(*scene.environment, *pool_));
 
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;

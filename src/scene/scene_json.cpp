@@ -11,6 +11,7 @@
 #include "core/file_names.h"
 #include "core/memory_budget.h"
 #include "core/read_file.h"
+#include "environment/environment_map.h"
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
@@ -221,6 +222,8 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   m.normal_map = map_key("normal_map");
   m.specular_map = map_key("specular_map");
   parse_emission_and_alpha(o, m, map_key("emission_map"));
+  m.occlusion_map = map_key("occlusion_map");
+  m.occlusion_strength = o.number("occlusion_strength", m.occlusion_strength, 0, 1);
   o.finish();
   return m;
 }
@@ -323,6 +326,8 @@ class SceneParser {
                              {"phong", ShadingModel::phong}});
     scene_.ambient = top.color("ambient", scene_.ambient);
     if (auto fog = top.optional_object("fog")) scene_.fog = parse_fog(*fog);
+    if (auto environment = top.optional_object("environment"))
+      scene_.environment = parse_environment(*environment);
     if (const json* lights = top.find("lights")) parse_lights(*lights);
     scene_.materials.push_back(Material{});
     scene_.materials[0].name = "(default)";
@@ -347,6 +352,36 @@ class SceneParser {
                       scene_.ambient))
         scene_.lights->push_back(light);
     }
+  }
+
+  // Spec, "Additions: environment light": a map or a colour, its intensity,
+  // rotation and visibility.
+  Environment parse_environment(JsonObject o) {
+    Environment e;
+    std::optional<std::string> map = o.optional_string("map");
+    if (map && o.has("color")) o.fail("color", "give \"map\" or \"color\", not both");
+    if (map) {
+      e.path = (base_dir_ / file_path_value(o, "map", *map)).string();
+      const TextureReservation charge = [&](int w, int h, std::uint64_t n) {
+        memory_.charge(n, "a " + std::to_string(w) + " x " + std::to_string(h) + " environment map",
+                       e.path);
+      };
+      try {
+        e.map =
+            decode_environment_map(e.path, files_.read(e.path, e.path, kMaxImageFileBytes), charge);
+      } catch (const InputError& error) {
+        throw InputError(file_, "environment.map", error.what());
+      }
+    } else if (o.has("color")) {
+      e.color = o.color("color", e.color);
+    } else {
+      o.fail_here("an environment needs \"map\" or \"color\"");
+    }
+    e.intensity = o.number("intensity", e.intensity, 0);
+    e.rotation = o.number("rotation", e.rotation);
+    e.visible = o.boolean("visible", e.visible);
+    o.finish();
+    return e;
   }
 
   void parse_materials(const json& value) {
@@ -387,6 +422,7 @@ class SceneParser {
     load_map(m.normal_map, MapKind::data, "normal_map");
     load_map(m.specular_map, MapKind::colour, "specular_map");
     load_map(m.emission_map, MapKind::colour, "emission_map");
+    load_map(m.occlusion_map, MapKind::data, "occlusion_map");
     load_map(m.opacity_map, MapKind::opacity, "opacity_map");
     // Spec: "opacity ... times the texture's alpha where the texture has
     // one", read only where alpha is used, through the colour map's uv.

@@ -32,7 +32,7 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
   const std::size_t groups = 1 + frame.groups.shadowed.size();
   scratch.flat_diffuse.resize(groups);
   scratch.flat_specular.resize(groups);
-  illuminate_groups(frame.groups, frame.ambient, *draw.material, surface,
+  illuminate_groups(frame.groups, indirect_light(frame), *draw.material, surface,
                     [&](int k, const Rgb* diffuse, const Rgb* specular) {
                       scratch.flat_diffuse[std::size_t(k)] = diffuse[0];
                       scratch.flat_specular[std::size_t(k)] = specular[0];
@@ -160,6 +160,9 @@ struct BatchPlan {
   // Emission (spec, "Additions: transparency, emission") is added at the
   // pixel in every shading model: it depends on neither normal nor light.
   bool emits = false;
+  // The occlusion map darkens the ambient and environment terms where the
+  // equation is evaluated per pixel (Phong shading), as bump maps act.
+  bool occludes = false;
   bool samples_maps = false;
   bool second_set = false;  // a map reads the second uv set
   // The extra varyings exist for meshes with a second uv set, tangents or
@@ -184,8 +187,9 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
   plan.per_pixel_brdf = phong && takes_texels(material.brdf) &&
                         (material.texture || material.metallic_roughness || plan.vertex_colors);
   plan.emits = material.emits();
+  plan.occludes = phong && material.occlusion_map;
   plan.samples_maps = material.has_colour_maps() || plan.perturbs || plan.per_pixel_brdf ||
-                      (plan.emits && material.emission_map);
+                      (plan.emits && material.emission_map) || plan.occludes;
   plan.second_set = material.reads_second_uv_set();
   plan.reads_extra =
       !draw.extra.empty() && (plan.vertex_colors || (plan.samples_maps && plan.second_set) ||
@@ -208,6 +212,7 @@ struct BatchSurface {
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
   BatchArray<Rgb> emission_texel;  // multiplies the emission, where it has a map
+  BatchArray<float> occlusion;     // scales the ambient and environment terms, where mapped
   UvLanes uv_sets[2];
 };
 
@@ -296,6 +301,12 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
   }
   if (plan.perturbs && material.normal_map) sample(material.normal_map, normal_texels);
   if (plan.emits && material.emission_map) sample(material.emission_map, b.emission_texel);
+  if (plan.occludes) {
+    // glTF 2.0, 3.9.3: occluded = 1 + strength * (texel's red - 1).
+    sample(material.occlusion_map, sampled);
+    for (int i = 0; i < count; ++i)
+      b.occlusion[i] = 1 + material.occlusion_strength * (sampled[i].x - 1);
+  }
 }
 
 // Bump and normal maps turn the interpolated normal (Phong shading).
@@ -342,9 +353,9 @@ void test_shadows(const Frame& frame, const BatchSurface& b, ShadingScratch& scr
 // combine_* gives the unclamped colour before fog.
 
 // Phong shading: the equation at every pixel.
-void combine_phong(const Frame& frame, const Material& material, const BatchSurface& b,
-                   const SurfaceTexels* brdf_texels, const ShadingScratch& scratch,
-                   BatchArray<Rgb>& lit) {
+void combine_phong(const Frame& frame, const BatchPlan& plan, const Material& material,
+                   const BatchSurface& b, const SurfaceTexels* brdf_texels,
+                   const ShadingScratch& scratch, BatchArray<Rgb>& lit) {
   SurfaceBatch surface;
   surface.count = b.count;
   for (int i = 0; i < b.count; ++i) {
@@ -354,7 +365,9 @@ void combine_phong(const Frame& frame, const Material& material, const BatchSurf
   }
   BatchArray<Rgb> diffuse, specular;
   const bool shadowed = !frame.groups.maps.empty();
-  illuminate_split(frame.lights, frame.ambient, material, surface, diffuse, specular,
+  IndirectLight indirect = indirect_light(frame);
+  if (plan.occludes) indirect.occlusion = b.occlusion;
+  illuminate_split(frame.lights, indirect, material, surface, diffuse, specular,
                    shadowed ? std::span<const float* const>(scratch.light_visibility)
                             : std::span<const float* const>(),
                    brdf_texels);
@@ -481,7 +494,7 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
   BatchArray<Rgb> lit;
   switch (frame.shading) {
     case ShadingModel::phong:
-      combine_phong(frame, *draw.material, b, brdf_texels, scratch, lit);
+      combine_phong(frame, plan, *draw.material, b, brdf_texels, scratch, lit);
       break;
     case ShadingModel::gouraud:
       combine_gouraud(frame, draw, fragments, b, scratch, lit);
@@ -495,6 +508,13 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
   for (int i = 0; i < count; ++i)
     colors[fragments[i].index] =
         plan.fogged ? apply_fog(frame.fog, lit[i], length(b.position[i] - frame.eye)) : lit[i];
+}
+
+// Spec: the clear colour, or with a visible environment the environment
+// seen through the camera at the sample.
+Rgb background(const Frame& frame, int sx, int sy) {
+  if (!frame.environment || !frame.environment->visible()) return frame.background;
+  return frame.environment->radiance(normalize(frame.rays.through(sx, sy)));
 }
 
 }  // namespace
@@ -518,7 +538,7 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
     for (int x = 0; x < tile.width; ++x) {
       const int i = y * kTileSize + x;
       if (tile.triangle[i] == kNoTriangle) {
-        colors[i] = frame.background;
+        colors[i] = background(frame, tile.x0 + x, tile.y0 + y);
         continue;
       }
       const TileTriangle& tt = tile.triangles[tile.triangle[i]];

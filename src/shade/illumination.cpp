@@ -8,6 +8,7 @@
 
 #include "core/assert.h"
 #include "light/incident_lanes.h"
+#include "shade/environment_shading.h"
 
 // Function multi-versioning below (GCC, x86-64): what runs inside the
 // cloned function must be inlined into it to be built for each target.
@@ -146,22 +147,29 @@ void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBa
   });
 }
 
-void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
-                      const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
-                      std::span<const float* const> visibility, const SurfaceTexels* texels) {
+void illuminate_split(std::span<const Light> lights, const IndirectLight& indirect,
+                      const Material& material, const SurfaceBatch& surface, Rgb* diffuse,
+                      Rgb* specular, std::span<const float* const> visibility,
+                      const SurfaceTexels* texels) {
   LightSums sums;
   sum_lights(lights, material.brdf, surface, sums, visibility, texels);
-  Rgb ambient_term = ambient * material.ka;
+  const Rgb ambient_term = indirect.ambient * material.ka;
   for (int i = 0; i < surface.count; ++i) {
-    diffuse[i] = (texels ? ambient_term * texels->base_color[i] : ambient_term) + sums.diffuse[i];
+    Rgb ambient = texels ? ambient_term * texels->base_color[i] : ambient_term;
+    if (indirect.occlusion) ambient = ambient * indirect.occlusion[i];
+    diffuse[i] = ambient + sums.diffuse[i];
     specular[i] = sums.specular[i];
   }
+  if (indirect.environment)
+    add_environment(*indirect.environment, material.brdf, surface, texels, indirect.occlusion,
+                    diffuse, specular);
 }
 
-void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
-                const SurfaceBatch& surface, Rgb* out, std::span<const float* const> visibility) {
+void illuminate(std::span<const Light> lights, const IndirectLight& indirect,
+                const Material& material, const SurfaceBatch& surface, Rgb* out,
+                std::span<const float* const> visibility) {
   BatchArray<Rgb> diffuse, specular;
-  illuminate_split(lights, ambient, material, surface, diffuse, specular, visibility);
+  illuminate_split(lights, indirect, material, surface, diffuse, specular, visibility);
   for (int i = 0; i < surface.count; ++i) out[i] = diffuse[i] + specular[i];
 }
 

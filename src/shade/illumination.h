@@ -44,25 +44,45 @@ void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBa
                 LightSums& out, std::span<const float* const> visibility = {},
                 const SurfaceTexels* texels = nullptr);
 
+// The light that arrives from all around rather than from a light source:
+// I_a, and the environment where the scene has one (spec, "Additions:
+// environment light"). `occlusion`, where given, scales both at each point
+// of the batch (the occlusion map's red channel).
+struct IndirectLight {
+  Rgb ambient;
+  const EnvironmentLight* environment = nullptr;
+  const float* occlusion = nullptr;
+  IndirectLight(Rgb ambient_light, const EnvironmentLight* environment_light = nullptr,
+                const float* occlusion_at = nullptr)
+      : ambient(ambient_light), environment(environment_light), occlusion(occlusion_at) {}
+};
+
+// A frame's indirect light, without occlusion.
+inline IndirectLight indirect_light(const Frame& frame) {
+  return {frame.ambient, frame.environment ? &*frame.environment : nullptr};
+}
+
 // The equation split as texturing needs it (spec, "Gouraud with a texture"):
 // diffuse = I_a k_a + the lights' diffuse terms, which a texel multiplies, and
-// specular = the lights' specular terms, added after. Unclamped. With
-// `texels` (a TexturedModel), they are already in both parts: the
-// base-colour texel multiplies k_a and the model.
-void illuminate_split(std::span<const Light> lights, Rgb ambient, const Material& material,
-                      const SurfaceBatch& surface, Rgb* diffuse, Rgb* specular,
-                      std::span<const float* const> visibility = {},
+// specular = the lights' specular terms, added after; the environment's
+// terms go to each part alike. Unclamped. With `texels` (a TexturedModel),
+// they are already in both parts: the base-colour texel multiplies k_a and
+// the model.
+void illuminate_split(std::span<const Light> lights, const IndirectLight& indirect,
+                      const Material& material, const SurfaceBatch& surface, Rgb* diffuse,
+                      Rgb* specular, std::span<const float* const> visibility = {},
                       const SurfaceTexels* texels = nullptr);
 
 // The equation by light group (LightGroups, spec "Gouraud with shadows"):
 // store(0, diffuse, specular) receives illuminate_split's parts for I_a k_a
-// and the unshadowed lights, store(1 + j, diffuse, specular) the sums of
-// shadowed light j alone, to be scaled later by its lit fraction.
+// (and the environment, which casts no shadow) and the unshadowed lights,
+// store(1 + j, diffuse, specular) the sums of shadowed light j alone, to
+// be scaled later by its lit fraction.
 template <class Store>
-void illuminate_groups(const LightGroups& groups, Rgb ambient, const Material& material,
-                       const SurfaceBatch& surface, Store&& store) {
+void illuminate_groups(const LightGroups& groups, const IndirectLight& indirect,
+                       const Material& material, const SurfaceBatch& surface, Store&& store) {
   BatchArray<Rgb> diffuse, specular;
-  illuminate_split(groups.unshadowed, ambient, material, surface, diffuse, specular);
+  illuminate_split(groups.unshadowed, indirect, material, surface, diffuse, specular);
   store(0, diffuse, specular);
   for (std::size_t j = 0; j < groups.shadowed.size(); ++j) {
     LightSums sums;
@@ -72,8 +92,8 @@ void illuminate_groups(const LightGroups& groups, Rgb ambient, const Material& m
 }
 
 // I for each point of the batch, unclamped.
-void illuminate(std::span<const Light> lights, Rgb ambient, const Material& material,
-                const SurfaceBatch& surface, Rgb* out,
+void illuminate(std::span<const Light> lights, const IndirectLight& indirect,
+                const Material& material, const SurfaceBatch& surface, Rgb* out,
                 std::span<const float* const> visibility = {});
 
 // Atmospheric attenuation (lecture; spec "Then fog"): the fraction f of the

@@ -49,7 +49,7 @@ void light_vertices(const Frame& frame, const Material& material, const GouraudL
       if (extra)
         for (int i = 0; i < count; ++i) diffuse[i] = diffuse[i] * extra[i].color;
     };
-    illuminate_groups(frame.groups, frame.ambient, material, surface,
+    illuminate_groups(frame.groups, indirect_light(frame), material, surface,
                       [&](int k, Rgb* diffuse, const Rgb* specular) {
                         tint(diffuse);
                         store(k, diffuse, specular);
