@@ -104,8 +104,7 @@ TEST(AlphaMask, TheWallShowsThroughTheHolesOnly) {
       {R"(, "alpha_mode": "mask", "alpha_cutoff": 0.9)", 1, 0.9f, true},
       {R"(, "alpha_mode": "mask", "opacity": 0.7)", 0.7f, 0.5f, true},
       {R"(, "alpha_mode": "mask", "opacity": 0.5)", 0.5f, 0.5f, true},
-      {"", 1, 0.5f, false},                            // opaque: alpha ignored
-      {R"(, "alpha_mode": "blend")", 1, 0.5f, false},  // not composited yet: opaque
+      {"", 1, 0.5f, false},  // opaque: alpha ignored
   };
   for (const MaskCase& c : cases)
     for (const char* image : {"", R"(, "samples": 4)"}) {

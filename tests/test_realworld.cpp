@@ -215,15 +215,19 @@ struct SampleModel {
 
 // AlphaBlendModeTest: the MASK bars are cut where their texture's alpha
 // falls below the cutoff, showing the marble wall behind them above their
-// green; the OPAQUE bar keeps its stripes to the top.
+// green; the OPAQUE bar keeps its stripes to the top; the BLEND bar's
+// stripes fade into the marble toward its top (alpha 0 there) and stay
+// strong at its bottom (alpha 1).
 void alpha_holes(const Shot& s) {
   const Rect opaque_top{0.22f, 0.43f, 0.27f, 0.48f}, cutoff75_top{0.7f, 0.43f, 0.74f, 0.5f};
   const Rect cutoff75_bottom{0.7f, 0.55f, 0.74f, 0.57f};
+  const Rect blend_top{0.37f, 0.425f, 0.415f, 0.46f}, blend_bottom{0.37f, 0.55f, 0.415f, 0.575f};
   EXPECT_GT(s.share(opaque_top, greenish), 0.3f);
   EXPECT_LT(s.share(cutoff75_top, greenish), 0.1f) << "no hole";
   EXPECT_GT(s.share(cutoff75_bottom, greenish), 0.3f);
-  // The modes and cutoffs as the materials have them (BLEND renders opaque:
-  // it is not composited yet).
+  EXPECT_LT(s.share(blend_top, greenish), 0.1f) << "not blended";
+  EXPECT_GT(s.share(blend_bottom, greenish), 0.3f);
+  // The modes and cutoffs as the materials have them.
   std::map<std::string, const Material*> by_name;
   for (const Material& m : s.materials) by_name[m.name] = &m;
   ASSERT_TRUE(by_name.count("MatBlend") && by_name.count("MatCutoff25") &&
@@ -646,6 +650,16 @@ TEST(RealWorld, TheChecksFailOnWrongPictures) {
     }
   };
   auto none = [](Scene&) {};
+  // The picture blending as opaque, the materials as loaded: only the
+  // picture can fail the check.
+  const SampleModel& blend_test = by_folder["AlphaBlendModeTest/glTF-Binary"];
+  Shot blend_drawn_opaque = spoiled(blend_test, each_material([](Material& m) {
+                                      if (m.alpha_mode == AlphaMode::blend)
+                                        m.alpha_mode = AlphaMode::opaque;
+                                    }));
+  blend_drawn_opaque.materials =
+      load_scene_or_model(kModels / blend_test.folder / blend_test.file, {}, blend_test.view)
+          .materials;
   const std::vector<std::tuple<std::string, std::string, Shot>> wrong = {
       {"BoxTextured/glTF", "untextured",
        spoiled(by_folder["BoxTextured/glTF"], each_material([](Material& m) { m.texture = {}; }))},
@@ -668,6 +682,7 @@ TEST(RealWorld, TheChecksFailOnWrongPictures) {
        spoiled(by_folder["TextureCoordinateTest/glTF"], none, false, true)},
       {"OrientationTest/glTF-Binary", "mirrored",
        spoiled(by_folder["OrientationTest/glTF-Binary"], none, true)},
+      {"AlphaBlendModeTest/glTF-Binary", "blend drawn opaque", blend_drawn_opaque},
   };
   for (const auto& [folder, how, shot] : wrong)
     EXPECT_GT(failures(by_folder[folder].check, shot), 0) << folder << " " << how;

@@ -52,7 +52,10 @@ struct RenderStats {
   // second frame on (of the submitted; setup culls the other back faces).
   std::size_t triangles_culled_in_clusters = 0;
   std::size_t triangles_rasterized = 0;  // after culling and clipping
-  std::size_t samples_shaded = 0;
+  std::size_t samples_shaded = 0;        // opaque samples and blended fragments
+  // Fragments of blended surfaces composited, and those dropped beyond the
+  // per-sample layer budget (docs/architecture.md, "Transparency").
+  std::size_t blended_fragments = 0, blended_fragments_dropped = 0;
 };
 
 class Renderer {

@@ -20,6 +20,46 @@ void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
 
 namespace {
 
+// A triangle's walk over the part of its sample box inside the tile: the
+// integer edge functions at the first sample and their constant steps
+// (edge functions are affine), and the affine depth plane through the three
+// snapped vertices, z = z0 + dz/dx (x - x0) + dz/dy (y - y0).
+struct TriangleWalk {
+  int x_begin, x_end, y_begin, y_end;
+  int64_t row[3], step_x[3], step_y[3];
+  double dzdx, dzdy, slope, z_origin;
+  bool empty() const { return x_begin > x_end || y_begin > y_end; }
+};
+
+[[gnu::always_inline]] inline TriangleWalk walk_in_tile(const SetupTriangle& t,
+                                                        const TileBuffer& tile, float depth_bias,
+                                                        float depth_slope_bias) {
+  TriangleWalk w;
+  w.x_begin = std::max(t.min_x, tile.x0);
+  w.x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
+  w.y_begin = std::max(t.min_y, tile.y0);
+  w.y_end = std::min(t.max_y, tile.y0 + tile.height - 1);
+  if (w.empty()) return w;
+  const int64_t px = sample_centre(w.x_begin), py = sample_centre(w.y_begin);
+  for (int i = 0; i < 3; ++i) {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    w.row[i] = t.edge(i, px, py) + t.edge_bias[i];
+    w.step_x[i] = -int64_t(t.y[b] - t.y[a]) * kSubpixelOne;
+    w.step_y[i] = int64_t(t.x[b] - t.x[a]) * kSubpixelOne;
+  }
+  const double area = double(t.area);
+  const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
+  const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
+  const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
+  w.dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
+  w.dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
+  w.slope = std::max(std::abs(w.dzdx), std::abs(w.dzdy));
+  const double offset = depth_bias + depth_slope_bias * w.slope;
+  w.z_origin = t.z[0] + offset +
+               (w.dzdx * double(px - t.x[0]) + w.dzdy * double(py - t.y[0])) / double(kSubpixelOne);
+  return w;
+}
+
 // Scan-converts t into the tile; `keep(sx, sy)` decides, for a sample that
 // passes the depth test, whether it is drawn (the alpha test) before any
 // write. Inlined with a constant `true` for opaque triangles: the same code
@@ -29,55 +69,29 @@ template <class Keep>
                                                      TileBuffer& tile, float depth_bias,
                                                      float depth_slope_bias, bool record_slope,
                                                      Keep&& keep) {
-  const int x_begin = std::max(t.min_x, tile.x0),
-            x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
-  const int y_begin = std::max(t.min_y, tile.y0),
-            y_end = std::min(t.max_y, tile.y0 + tile.height - 1);
-  if (x_begin > x_end || y_begin > y_end) return;
-
-  // Edge functions are affine: step them by their constant increments.
-  int64_t row[3], step_x[3], step_y[3];
-  const int64_t px = sample_centre(x_begin), py = sample_centre(y_begin);
-  for (int i = 0; i < 3; ++i) {
-    int a = (i + 1) % 3, b = (i + 2) % 3;
-    row[i] = t.edge(i, px, py) + t.edge_bias[i];
-    step_x[i] = -int64_t(t.y[b] - t.y[a]) * kSubpixelOne;
-    step_y[i] = int64_t(t.x[b] - t.x[a]) * kSubpixelOne;
-  }
-  // Depth is affine in screen space: z = z0 + dz/dx (x - x0) + dz/dy (y - y0),
-  // from the plane through the three snapped vertices.
-  const double area = double(t.area);
-  const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
-  const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
-  const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
-  const double dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
-  const double dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
-  const double slope = std::max(std::abs(dzdx), std::abs(dzdy));
-  const double offset = depth_bias + depth_slope_bias * slope;
-  const double z_origin =
-      t.z[0] + offset +
-      (dzdx * double(px - t.x[0]) + dzdy * double(py - t.y[0])) / double(kSubpixelOne);
-
-  for (int y = y_begin; y <= y_end; ++y) {
+  const TriangleWalk w = walk_in_tile(t, tile, depth_bias, depth_slope_bias);
+  if (w.empty()) return;
+  int64_t row[3] = {w.row[0], w.row[1], w.row[2]};
+  for (int y = w.y_begin; y <= w.y_end; ++y) {
     int64_t e0 = row[0], e1 = row[1], e2 = row[2];
     float* depth = &tile.depth[(y - tile.y0) * kTileSize];
     uint32_t* visible = &tile.triangle[(y - tile.y0) * kTileSize];
-    const double z_row = z_origin + dzdy * (y - y_begin);
-    for (int x = x_begin; x <= x_end; ++x) {
+    const double z_row = w.z_origin + w.dzdy * (y - w.y_begin);
+    for (int x = w.x_begin; x <= w.x_end; ++x) {
       if ((e0 | e1 | e2) >= 0) {
-        float z = std::clamp(float(z_row + dzdx * (x - x_begin)), 0.0f, 1.0f);
+        float z = std::clamp(float(z_row + w.dzdx * (x - w.x_begin)), 0.0f, 1.0f);
         int i = x - tile.x0;
         if (z < depth[i] && keep(x, y)) {
           depth[i] = z;
           visible[i] = id;
-          if (record_slope) tile.slope[(y - tile.y0) * kTileSize + i] = float(slope);
+          if (record_slope) tile.slope[(y - tile.y0) * kTileSize + i] = float(w.slope);
         }
       }
-      e0 += step_x[0];
-      e1 += step_x[1];
-      e2 += step_x[2];
+      e0 += w.step_x[0];
+      e1 += w.step_x[1];
+      e2 += w.step_x[2];
     }
-    for (int i = 0; i < 3; ++i) row[i] += step_y[i];
+    for (int i = 0; i < 3; ++i) row[i] += w.step_y[i];
   }
 }
 
@@ -146,6 +160,7 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
       if (first < next.tile_start[t + 1]) __builtin_prefetch(&next.tile_triangles[first]);
     }
     const SetupChunk& chunk = chunks[c];
+    if (chunk.blended) continue;  // drawn after the opaque ones (rasterize_blended_tile)
     // A chunk holds one draw's triangles: its alpha test, if any, is found once.
     const AlphaTest* test = setup.alpha_tests.empty() || !setup.alpha_tests[chunk.draw].draw
                                 ? nullptr
@@ -166,6 +181,76 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
       tile.triangles.push_back({&triangle, &chunk});
     }
   }
+}
+
+namespace {
+
+// Inserts a fragment at depth z into a sample's layers, kept nearest first;
+// `alpha()` is read only for a fragment that is kept. Fragments arrive in
+// drawing order, so one at the depth of a kept layer goes behind it.
+template <class Alpha>
+[[gnu::always_inline]] inline void insert_layer(BlendLayer* kept, uint8_t& count, float z,
+                                                uint32_t id, LayerBuffer& layers, Alpha&& alpha) {
+  int at = count;
+  while (at > 0 && kept[at - 1].depth > z) --at;
+  if (at == kMaxLayers) {  // behind the budget's nearest
+    ++layers.dropped;
+    return;
+  }
+  const float a = alpha();
+  if (!(a > 0)) return;  // C = 0 C_src + 1 C_behind: nothing to composite
+  if (count == kMaxLayers)
+    ++layers.dropped;  // the farthest falls off
+  else
+    ++count;
+  for (int l = count - 1; l > at; --l) kept[l] = kept[l - 1];
+  kept[at] = {z, std::min(a, 1.0f), id};
+}
+
+void rasterize_layers(const SetupTriangle& t, uint32_t id, const AlphaTest& alpha,
+                      const SetupChunk& chunk, const TileBuffer& tile, LayerBuffer& layers) {
+  const TriangleWalk w = walk_in_tile(t, tile, 0, 0);
+  if (w.empty()) return;
+  int64_t row[3] = {w.row[0], w.row[1], w.row[2]};
+  for (int y = w.y_begin; y <= w.y_end; ++y) {
+    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    const int row_start = (y - tile.y0) * kTileSize;
+    const double z_row = w.z_origin + w.dzdy * (y - w.y_begin);
+    for (int x = w.x_begin; x <= w.x_end; ++x) {
+      if ((e0 | e1 | e2) >= 0) {
+        const float z = std::clamp(float(z_row + w.dzdx * (x - w.x_begin)), 0.0f, 1.0f);
+        const int i = row_start + x - tile.x0;
+        // In front of the opaque surface; a tie goes to it, drawn first.
+        if (z < tile.depth[i])
+          insert_layer(&layers.layers[std::size_t(i) * kMaxLayers], layers.count[std::size_t(i)], z,
+                       id, layers, [&] { return alpha_at(alpha, t, chunk, x, y); });
+      }
+      e0 += w.step_x[0];
+      e1 += w.step_x[1];
+      e2 += w.step_x[2];
+    }
+    for (int i = 0; i < 3; ++i) row[i] += w.step_y[i];
+  }
+}
+
+}  // namespace
+
+void rasterize_blended_tile(const SetupFrame& setup, TileBuffer& tile, LayerBuffer& layers) {
+  constexpr std::size_t kSamples = std::size_t(kTileSize) * kTileSize;
+  layers.count.assign(kSamples, 0);
+  layers.layers.resize(kSamples * kMaxLayers);
+  layers.fragments = layers.dropped = 0;
+  const int t = (tile.y0 / kTileSize) * setup.grid.tiles_x + tile.x0 / kTileSize;
+  for (const SetupChunk& chunk : setup.chunks) {
+    if (!chunk.blended) continue;
+    const AlphaTest& alpha = setup.blend_alphas[chunk.draw];
+    for (uint32_t k = chunk.tile_start[t]; k < chunk.tile_start[t + 1]; ++k) {
+      const SetupTriangle& triangle = chunk.triangles[chunk.tile_triangles[k]];
+      rasterize_layers(triangle, uint32_t(tile.triangles.size()), alpha, chunk, tile, layers);
+      tile.triangles.push_back({&triangle, &chunk});
+    }
+  }
+  for (uint8_t n : layers.count) layers.fragments += n;
 }
 
 NeighbourWeights perspective_weights_and_neighbours(const SetupTriangle& t, int sx, int sy) {

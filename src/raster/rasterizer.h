@@ -47,9 +47,37 @@ void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test
                       const SetupChunk& chunk, TileBuffer& tile, float depth_bias = 0,
                       float depth_slope_bias = 0, bool record_slope = false);
 
-// Rasterizes every triangle binned to tile (tile_x, tile_y), each masked
-// draw's with its alpha test.
+// Rasterizes every triangle binned to tile (tile_x, tile_y) but the blended
+// ones, each masked draw's with its alpha test.
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);
+
+// Order-independent transparency (spec, "Additions: transparency"): each
+// sample keeps up to kMaxLayers fragments of blended triangles in front of
+// the opaque depth, nearest first. Beyond the budget the farthest fall off:
+// a new fragment behind the kMaxLayers nearest is dropped, one in front of
+// the farthest pushes it out. The kept layers are then the sample's nearest
+// whatever the order the triangles came in (docs/architecture.md).
+inline constexpr int kMaxLayers = 8;
+
+struct BlendLayer {
+  float depth;
+  float alpha;        // opacity times the opacity map, in (0, 1]
+  uint32_t triangle;  // index into TileBuffer::triangles
+};
+
+// Per-worker memory of the blended pass, sized once (about 50 kB a layer).
+struct LayerBuffer {
+  std::vector<uint8_t> count;      // per sample of the tile: layers kept
+  std::vector<BlendLayer> layers;  // [sample * kMaxLayers + l], nearest first
+  std::size_t fragments = 0;       // this tile's kept fragments
+  std::size_t dropped = 0;         // this tile's fragments beyond the budget
+};
+
+// After rasterize_tile: every blended triangle binned to the tile, depth
+// tested against the opaque depth (z < depth, no write) and appended to the
+// sample's layers when its alpha is above 0. The order of the layers is
+// (depth, then drawing order): nearer first, a depth tie to the first drawn.
+void rasterize_blended_tile(const SetupFrame& setup, TileBuffer& tile, LayerBuffer& layers);
 
 // Perspective-correct barycentric weights at sample (sx, sy) (GL 4.6 spec,
 // eq. 14.9): screen-space weights lambda_i = edge_i / area, then

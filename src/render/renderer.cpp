@@ -41,7 +41,14 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
 struct TileScratch {
   TileBuffer tile;
   ShadingScratch shading;
+  LayerBuffer layers;  // empty until a frame has blended surfaces
   Rgb colors[kTileSize * kTileSize];
+};
+
+// Per tile, for the stats: counted apart, since neighbouring tiles' counts
+// would share a cache line.
+struct TileCounts {
+  std::size_t visible = 0, blended = 0, dropped = 0;
 };
 
 struct FrameMemory {
@@ -52,7 +59,7 @@ struct FrameMemory {
   std::vector<DrawCulling> culling;
   SetupFrame setup;
   std::vector<std::unique_ptr<TileScratch>> tiles;  // one per worker
-  std::vector<std::size_t> visible;                 // per tile, for the stats
+  std::vector<TileCounts> counts;                   // per tile, for the stats
 };
 
 Renderer::Renderer(int threads)
@@ -117,21 +124,27 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   image.width = width;
   image.height = height;
   image.pixels.resize(std::size_t(width) * std::size_t(height));
-  std::vector<std::size_t>& visible = memory_->visible;
-  visible.assign(std::size_t(setup.grid.count()), 0);
+  std::vector<TileCounts>& counts = memory_->counts;
+  counts.assign(std::size_t(setup.grid.count()), {});
   pool_->parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
     TileScratch& s = *memory_->tiles[std::size_t(worker)];
     int tx = int(t) % setup.grid.tiles_x, ty = int(t) / setup.grid.tiles_x;
     rasterize_tile(setup, tx, ty, s.tile);
     shade_tile(frame, draws, s.tile, s.shading, s.colors);
+    if (setup.has_blended()) {
+      // Blended surfaces after every opaque one, against its depth.
+      rasterize_blended_tile(setup, s.tile, s.layers);
+      shade_layers(frame, draws, s.tile, s.layers, s.shading, s.colors);
+      counts[t].blended = s.layers.fragments;
+      counts[t].dropped = s.layers.dropped;
+    }
     resolve_tile(s.tile, s.colors, frame.raster.samples_per_side, image);
     if (stats) {
-      // Counted apart: neighbouring tiles' counts share a cache line.
       std::size_t covered = 0;
       for (int y = 0; y < s.tile.height; ++y)
         for (int x = 0; x < s.tile.width; ++x)
           covered += s.tile.triangle[y * kTileSize + x] != kNoTriangle;
-      visible[t] = covered;
+      counts[t].visible = covered;
     }
   });
 
@@ -149,7 +162,11 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     for (std::size_t d = 0; d < draws.size(); ++d)
       stats->triangles_culled_in_clusters += memory_->culling[d].culled_triangles;
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();
-    for (std::size_t v : visible) stats->samples_shaded += v;
+    for (const TileCounts& c : counts) {
+      stats->samples_shaded += c.visible + c.blended;
+      stats->blended_fragments += c.blended;
+      stats->blended_fragments_dropped += c.dropped;
+    }
   }
 }
 

@@ -25,6 +25,7 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   const bool double_sided = draw.material->double_sided || !cull_back_faces;
   chunk.clear();
   chunk.draw = draw_index;
+  chunk.blended = draw.material->alpha_mode == AlphaMode::blend;
   auto& binned = chunk.binned;
   auto emit = [&](const auto& vertices, const uint32_t(&refs)[3], uint32_t face) {
     SetupTriangle t;
@@ -91,25 +92,39 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   chunk.tile_start[0] = 0;
 }
 
+// Draw d's alpha: opacity times its opacity map, read at level 0.
+AlphaTest alpha_of(const Draw& draw) {
+  const Material& m = *draw.material;
+  AlphaTest test;
+  test.draw = &draw;
+  test.map = m.opacity_map ? &m.opacity_map : nullptr;
+  test.opacity = m.opacity;
+  test.cutoff = m.alpha_cutoff;
+  if (test.map) {
+    test.base_level = m.opacity_map.sampler;
+    if (test.base_level.filter == TextureFilter::trilinear)
+      test.base_level.filter = TextureFilter::bilinear;
+  }
+  return test;
+}
+
 // The alpha test of each masked draw. A mask whose alpha cannot fall below
-// the cutoff (no map, opacity at or above it) tests nothing.
-void find_alpha_tests(const std::vector<Draw>& draws, std::vector<AlphaTest>& out) {
-  out.clear();
+// the cutoff (no map, opacity at or above it) tests nothing. And, outside
+// depth-only passes, each blended draw's alpha.
+void find_alpha_tests(const std::vector<Draw>& draws, bool depth_only,
+                      std::vector<AlphaTest>& tests, std::vector<AlphaTest>& blends) {
+  tests.clear();
+  blends.clear();
   for (std::size_t d = 0; d < draws.size(); ++d) {
     const Material& m = *draws[d].material;
+    if (m.alpha_mode == AlphaMode::blend && !depth_only) {
+      blends.resize(draws.size());
+      blends[d] = alpha_of(draws[d]);
+    }
     if (m.alpha_mode != AlphaMode::mask || (!m.opacity_map && m.opacity >= m.alpha_cutoff))
       continue;
-    out.resize(draws.size());
-    AlphaTest& test = out[d];
-    test.draw = &draws[d];
-    test.map = m.opacity_map ? &m.opacity_map : nullptr;
-    test.opacity = m.opacity;
-    test.cutoff = m.alpha_cutoff;
-    if (test.map) {
-      test.base_level = m.opacity_map.sampler;
-      if (test.base_level.filter == TextureFilter::trilinear)
-        test.base_level.filter = TextureFilter::bilinear;
-    }
+    tests.resize(draws.size());
+    tests[d] = alpha_of(draws[d]);
   }
 }
 
@@ -128,7 +143,7 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
   out.depth_bias = pass.depth_bias;
   out.depth_slope_bias = pass.depth_slope_bias;
   out.record_slopes = pass.depth_only;
-  find_alpha_tests(draws, out.alpha_tests);
+  find_alpha_tests(draws, pass.depth_only, out.alpha_tests, out.blend_alphas);
   // The guard band keeps |screen coordinate| <= kMaxScreenCoordinate.
   int side = std::max(out.viewport.width, out.viewport.height);
   ClipPlanes planes{float(2 * kMaxScreenCoordinate / side - 1)};
@@ -137,7 +152,8 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
   out.screen.resize(draws.size());
   std::vector<ChunkRange> vertex_ranges;
   for (std::size_t d = 0; d < draws.size(); ++d) {
-    const std::size_t n = draws[d].clip.size();
+    const std::size_t n =
+        skipped_in_pass(*draws[d].material, pass.depth_only) ? 0 : draws[d].clip.size();
     out.screen[d].vertices.resize(n);
     out.screen[d].outcodes.resize(n);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
@@ -159,7 +175,9 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
 
   std::vector<ChunkRange> ranges;
   for (std::size_t d = 0; d < draws.size(); ++d)
-    for (std::size_t b = 0; b < draws[d].triangle_count(); b += kTrianglesPerChunk)
+    for (std::size_t b = 0;
+         !skipped_in_pass(*draws[d].material, pass.depth_only) && b < draws[d].triangle_count();
+         b += kTrianglesPerChunk)
       ranges.push_back({d, b, std::min(draws[d].triangle_count(), b + kTrianglesPerChunk)});
   out.chunks.resize(ranges.size());
   pool.parallel_for(ranges.size(), [&](std::size_t i, int) {

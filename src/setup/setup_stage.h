@@ -27,6 +27,10 @@ struct TileGrid {
 // whose push_backs would otherwise share the lines of the vectors' ends.
 struct alignas(64) SetupChunk {
   uint32_t draw = 0;  // the one draw whose triangles it holds
+  // The draw's material is blended (alpha_mode "blend"): its triangles are
+  // kept out of the depth-writing pass and rasterized afterwards into the
+  // tile's layers (rasterize_blended_tile).
+  bool blended = false;
   std::vector<SetupTriangle> triangles;
   std::vector<ClipVertex> clipped_vertices;  // new vertices made by clipping
   // Triangles overlapping tile t: tile_triangles[tile_start[t] .. tile_start[t+1]).
@@ -46,7 +50,8 @@ struct ScreenVertices {
 
 // A masked material's alpha test (spec, "Additions: transparency"): a
 // sample whose alpha, opacity times the opacity map at its uv, is below
-// alpha_cutoff is discarded before it writes depth, in every pass.
+// alpha_cutoff is discarded before it writes depth, in every pass. A
+// blended material's alpha is read the same way (the cutoff unused).
 struct AlphaTest {
   const Draw* draw = nullptr;       // null: the draw is not tested
   const TextureMap* map = nullptr;  // null: alpha is the opacity alone
@@ -64,7 +69,12 @@ struct SetupFrame {
   // Per draw, for a frame with masked materials; empty in any other, so
   // that an opaque frame's only cost is one test per chunk.
   std::vector<AlphaTest> alpha_tests;
+  // Per draw, for a main pass with blended materials (their alpha); empty
+  // in any other. A depth-only pass makes no chunks of blended draws: they
+  // cast no shadow.
+  std::vector<AlphaTest> blend_alphas;
   std::vector<SetupChunk> chunks;
+  bool has_blended() const { return !blend_alphas.empty(); }
 };
 
 // A set-up triangle's vertex attributes, wherever they live: in the draw's

@@ -497,38 +497,29 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
         plan.fogged ? apply_fog(frame.fog, lit[i], length(b.position[i] - frame.eye)) : lit[i];
 }
 
-}  // namespace
-
-void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
-                ShadingScratch& scratch, Rgb* colors) {
-  // Each shadowed light's row of lit fractions, and for Phong shading the
-  // same rows by light index (null for lights without shadows).
+// Each shadowed light's row of lit fractions, and for Phong shading the
+// same rows by light index (null for lights without shadows).
+void prepare_visibility(const Frame& frame, ShadingScratch& scratch) {
   const std::size_t shadowed = frame.groups.maps.size();
   scratch.visibility.resize(shadowed * kBatchSize);
   scratch.light_visibility.assign(frame.lights.size(), nullptr);
   for (std::size_t l = 0, j = 0; l < frame.lights.size(); ++l)
     if (frame.shadows[l]) scratch.light_visibility[l] = &scratch.visibility[j++ * kBatchSize];
+}
 
-  // The visible samples, in scan order, grouped by draw (one material each).
-  std::vector<std::vector<Fragment>>& by_draw = scratch.fragments_by_draw;
-  if (by_draw.size() < draws.size()) by_draw.resize(draws.size());
-  std::vector<uint32_t>& touched = scratch.draws_in_tile;
-  touched.clear();
-  for (int y = 0; y < tile.height; ++y)
-    for (int x = 0; x < tile.width; ++x) {
-      const int i = y * kTileSize + x;
-      if (tile.triangle[i] == kNoTriangle) {
-        colors[i] = frame.background;
-        continue;
-      }
-      const TileTriangle& tt = tile.triangles[tile.triangle[i]];
-      std::vector<Fragment>& list = by_draw[tt.triangle->draw];
-      if (list.empty()) touched.push_back(tt.triangle->draw);
-      list.push_back({i, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk});
-    }
+// Appends a fragment to its draw's list, noting the draws met.
+inline void gather(const TileTriangle& tt, const Fragment& f, ShadingScratch& scratch) {
+  std::vector<Fragment>& list = scratch.fragments_by_draw[tt.triangle->draw];
+  if (list.empty()) scratch.draws_in_tile.push_back(tt.triangle->draw);
+  list.push_back(f);
+}
 
-  for (uint32_t d : touched) {
-    std::vector<Fragment>& list = by_draw[d];
+// Shades the gathered lists, each draw's in batches; fragment f's colour
+// goes to colors[f.index]. Empties the lists.
+void shade_gathered(const Frame& frame, const std::vector<Draw>& draws, ShadingScratch& scratch,
+                    Rgb* colors) {
+  for (uint32_t d : scratch.draws_in_tile) {
+    std::vector<Fragment>& list = scratch.fragments_by_draw[d];
     const Draw& draw = draws[d];
     const BatchPlan plan = plan_batches(frame, draw);
     if (frame.shading == ShadingModel::flat) {
@@ -552,6 +543,62 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
     }
     list.clear();
   }
+  scratch.draws_in_tile.clear();
+}
+
+}  // namespace
+
+void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
+                ShadingScratch& scratch, Rgb* colors) {
+  prepare_visibility(frame, scratch);
+  // The visible samples, in scan order, grouped by draw (one material each).
+  if (scratch.fragments_by_draw.size() < draws.size())
+    scratch.fragments_by_draw.resize(draws.size());
+  scratch.draws_in_tile.clear();
+  for (int y = 0; y < tile.height; ++y)
+    for (int x = 0; x < tile.width; ++x) {
+      const int i = y * kTileSize + x;
+      if (tile.triangle[i] == kNoTriangle) {
+        colors[i] = frame.background;
+        continue;
+      }
+      const TileTriangle& tt = tile.triangles[tile.triangle[i]];
+      gather(tt, {i, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk}, scratch);
+    }
+  shade_gathered(frame, draws, scratch, colors);
+}
+
+void shade_layers(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
+                  const LayerBuffer& layers, ShadingScratch& scratch, Rgb* colors) {
+  if (layers.fragments == 0) return;
+  prepare_visibility(frame, scratch);
+  // Every kept layer, shaded as the opaque samples are (the same batches
+  // and code paths), its colour to layer_colors[sample * kMaxLayers + l].
+  scratch.layer_colors.resize(layers.layers.size());
+  scratch.draws_in_tile.clear();
+  for (int y = 0; y < tile.height; ++y)
+    for (int x = 0; x < tile.width; ++x) {
+      const int i = y * kTileSize + x;
+      for (int l = 0; l < layers.count[std::size_t(i)]; ++l) {
+        const int slot = i * kMaxLayers + l;
+        const TileTriangle& tt = tile.triangles[layers.layers[std::size_t(slot)].triangle];
+        gather(tt, {slot, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk}, scratch);
+      }
+    }
+  shade_gathered(frame, draws, scratch, scratch.layer_colors.data());
+  // Back to front over the opaque colour (or the background): spec,
+  // C = a C_src + (1 - a) C_behind, in linear light, before any clamp.
+  for (int y = 0; y < tile.height; ++y)
+    for (int x = 0; x < tile.width; ++x) {
+      const std::size_t i = std::size_t(y) * kTileSize + std::size_t(x);
+      Rgb c = colors[i];
+      for (int l = layers.count[i] - 1; l >= 0; --l) {
+        const std::size_t slot = i * kMaxLayers + std::size_t(l);
+        const float a = layers.layers[slot].alpha;
+        c = scratch.layer_colors[slot] * a + c * (1 - a);
+      }
+      colors[i] = c;
+    }
 }
 
 }  // namespace illum

@@ -33,12 +33,18 @@ struct ShadingScratch {
   // Flat shading's colour at the centroid, split for texturing: [0] ambient
   // and the unshadowed lights, [1 + j] shadowed light j.
   std::vector<Rgb> flat_diffuse, flat_specular;
-  SurfaceTexels brdf_texels;  // for a model that takes texels (TexturedModel), per pixel
+  SurfaceTexels brdf_texels;      // for a model that takes texels (TexturedModel), per pixel
+  std::vector<Rgb> layer_colors;  // shade_layers': per blended layer, sized at first use
 };
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:
 // the background where no triangle is visible.
 void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
                 ShadingScratch& scratch, Rgb* colors);
+
+// After shade_tile: shades every blended layer that rasterize_blended_tile
+// kept and composites each sample's layers back to front over its colour.
+void shade_layers(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
+                  const LayerBuffer& layers, ShadingScratch& scratch, Rgb* colors);
 
 }  // namespace illum

@@ -71,6 +71,8 @@ struct InstanceBox {
 std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& to_light) {
   std::vector<InstanceBox> out;
   for (const Instance& inst : scene.instances) {
+    // Blended surfaces cast no shadow (spec, "Additions: transparency").
+    if (scene.materials[inst.material].alpha_mode == AlphaMode::blend) continue;
     Scene::Bounds object;
     for (Vec3 p : inst.mesh->positions) {
       object.lo = min(object.lo, p);

@@ -109,7 +109,8 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     draws[d].instance = &inst;
     draws[d].material = &scene.materials[inst.material];
     draws[d].culling = culling ? &(*culling)[d] : nullptr;
-    std::size_t n = inst.mesh->positions.size();
+    std::size_t n =
+        skipped_in_pass(*draws[d].material, depth_only) ? 0 : inst.mesh->positions.size();
     draws[d].clip.resize(n);
     // A masked material's alpha test reads its uv in the depth-only pass too.
     const bool positions_only = depth_only && draws[d].material->alpha_mode != AlphaMode::mask;

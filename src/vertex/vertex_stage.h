@@ -73,6 +73,12 @@ inline ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
   return r;
 }
 
+// A blended draw in a depth-only pass: not drawn at all (spec: blended
+// surfaces cast no shadow). Vertex processing and setup both skip it.
+inline bool skipped_in_pass(const Material& material, bool depth_only) {
+  return depth_only && material.alpha_mode == AlphaMode::blend;
+}
+
 // One instance after vertex processing, as parallel streams: triangle setup
 // reads only the clip positions, shading only the varyings (and under Gouraud
 // the colours), and a depth-only pass writes only the positions.
