@@ -420,7 +420,7 @@ TEST(Cli, ViewWithoutADisplayRefusesInsteadOfDrawingNowhere) {
 TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
   fs::path folder = dir() / "gallery";
   fs::remove_all(folder);
-  // Fourteen plates take over 20 s under ThreadSanitizer on two cores: the
+  // Seventeen plates take over 20 s under ThreadSanitizer on two cores: the
   // watchdog guards against a hang, so it gets room.
   Result r = run("gallery -o " + folder.string(), "", 90);
   ASSERT_EQ(r.status, 0) << r.out;
@@ -440,6 +440,7 @@ TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
       for (int x = 0; x < image.width; ++x) ink += image.at(x, y)[0] < 100;
     EXPECT_GT(ink, 100) << e.path();
   }
-  EXPECT_EQ(plates, 14);
+  EXPECT_EQ(plates, 17);  // the lecture's 14 and the additions' 3
   EXPECT_NE(html.find("T-vertices"), std::string::npos);
+  EXPECT_NE(html.find("alpha_mode blend"), std::string::npos);
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include "gallery/plates.h"
@@ -148,6 +149,86 @@ TEST(Gallery, TheShadowPlateShowsTheDepthMapAndTheShadow) {
     return s / double(image.rgb.size());
   };
   EXPECT_LT(mean(p[1]), mean(p[2]) - 2);  // the shadow darkens the floor
+}
+
+TEST(Gallery, TheAdditionsFollowTheLecturesPlates) {
+  std::vector<Plate> all = gallery_plates();
+  ASSERT_EQ(all.size(), lecture_plates().size() + 3);
+  std::set<std::string> files;
+  for (const Plate& p : all) {
+    EXPECT_TRUE(files.insert(p.file).second) << p.file;
+    EXPECT_GT(p.explanation.size(), 40u) << p.file;
+  }
+  for (const char* f : {"15_alpha_mask", "16_alpha_blend", "17_emission"})
+    EXPECT_TRUE(files.count(f)) << f;
+}
+
+// The mean of each channel over the image.
+Rgb mean_colour(const Image8& image) {
+  double s[3] = {};
+  for (std::size_t i = 0; i < image.rgb.size(); ++i) s[i % 3] += image.rgb[i];
+  const double n = double(image.rgb.size() / 3);
+  return {float(s[0] / n), float(s[1] / n), float(s[2] / n)};
+}
+
+int count_if(const Image8& image, const std::function<bool(const uint8_t*)>& pred) {
+  int n = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) n += pred(image.at(x, y));
+  return n;
+}
+
+TEST(Gallery, TheCutOutLeafCastsLessShadowThanItsSquare) {
+  std::vector<Image8> p = render_panels(plate(gallery_plates(), "15_alpha_mask"));
+  // The light floor shows where the square's corners and its shadow's were.
+  auto lit_floor = [](const uint8_t* c) {
+    return luma(c) > 150 && std::abs(int(c[0]) - int(c[2])) < 30;
+  };
+  auto shadowed_floor = [](const uint8_t* c) {
+    return luma(c) > 60 && luma(c) < 120 && std::abs(int(c[0]) - int(c[2])) < 20;
+  };
+  EXPECT_GT(count_if(p[0], lit_floor), count_if(p[1], lit_floor) + 300);
+  EXPECT_GT(count_if(p[0], shadowed_floor), 100);  // the leaf's shadow is there
+  // The leaf is green in both, the whole square in the opaque one.
+  auto green = [](const uint8_t* c) { return c[1] > c[0] + 20 && c[1] > c[2] + 20; };
+  EXPECT_GT(count_if(p[0], green), 300);
+  EXPECT_GT(count_if(p[1], green), count_if(p[0], green) + 200);
+}
+
+TEST(Gallery, TheGlassPanesAreOrderIndependentAndCastNoShadow) {
+  std::vector<Image8> p = render_panels(plate(gallery_plates(), "16_alpha_blend"));
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0].rgb, p[1].rgb);  // drawn in reverse order: the same picture
+  EXPECT_NE(p[0].rgb, p[2].rgb);
+  // The opaque panes shadow the floor; the blended ones leave only the
+  // sphere's and the cube's shadows.
+  // (The floor fills the image's lower half, which the background does not reach.)
+  auto shadowed_floor = [](const Image8& image) {
+    int n = 0;
+    for (int y = image.height / 2; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const uint8_t* c = image.at(x, y);
+        n += luma(c) < 150 && std::abs(int(c[0]) - int(c[2])) < 12;
+      }
+    return n;
+  };
+  EXPECT_GT(shadowed_floor(p[2]), shadowed_floor(p[0]) + 100);
+  // The red sphere is seen through the blue glass (pink: red above green,
+  // blue not below it, unlike the amber pane), and hidden behind the opaque panes.
+  auto pink = [](const uint8_t* c) { return c[0] > c[1] + 40 && c[2] + 15 > c[1]; };
+  EXPECT_GT(count_if(p[0], pink), count_if(p[2], pink) + 50);
+}
+
+TEST(Gallery, TheGlowingRingIsBrighterThanAnythingLit) {
+  std::vector<Image8> p = render_panels(plate(gallery_plates(), "17_emission"));
+  // Orange (1, 0.55, 0.15) and more in sRGB; the dim light gives no more than grey.
+  auto glowing = [](const uint8_t* c) { return c[0] > 240 && c[1] > 170 && c[2] < 140; };
+  EXPECT_GT(count_if(p[0], glowing), 200);
+  // The emission map's checks: bright cyan squares on the ball.
+  auto cyan = [](const uint8_t* c) { return c[2] > 200 && c[1] > 150 && c[0] < 160; };
+  EXPECT_GT(count_if(p[1], cyan), 100);
+  EXPECT_EQ(count_if(p[0], cyan), 0);
+  EXPECT_GT(mean_colour(p[1]).z, mean_colour(p[0]).z);
 }
 
 }  // namespace

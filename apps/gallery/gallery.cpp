@@ -50,7 +50,7 @@ void write_gallery(const std::filesystem::path& dir, const GalleryOptions& optio
   if (ec) throw OutputError(dir.string() + ": cannot make the folder: " + ec.message());
   Renderer renderer(options.threads);
   OutputSet files(options.output);
-  std::vector<Plate> plates = lecture_plates();
+  std::vector<Plate> plates = gallery_plates();
   int total = 0, done = 0;
   for (const Plate& p : plates) total += int(p.panels.size());
   const int pw = options.panel_width, ph = options.panel_height;

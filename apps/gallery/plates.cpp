@@ -487,4 +487,10 @@ std::vector<Plate> lecture_plates() {
           texture_bump(),       cook_torrance()};
 }
 
+std::vector<Plate> gallery_plates() {
+  std::vector<Plate> plates = lecture_plates();
+  for (Plate& p : surface_plates()) plates.push_back(std::move(p));
+  return plates;
+}
+
 }  // namespace illum::gallery

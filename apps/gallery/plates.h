@@ -29,4 +29,11 @@ struct Plate {
 // The fourteen plates, in the lecture's order.
 std::vector<Plate> lecture_plates();
 
+// The spec's additions: a cut-out leaf (mask) and its shadow, crossing
+// glass panes (blend), emission (surface_plates.cpp).
+std::vector<Plate> surface_plates();
+
+// What `illum gallery` draws: the lecture's plates, then the additions'.
+std::vector<Plate> gallery_plates();
+
 }  // namespace illum::gallery
