@@ -133,6 +133,9 @@ int run_bench(const BenchCommand& cmd) {
   std::printf("stages      shadows %.2f, vertex %.2f, setup %.2f, tiles %.2f ms (medians)\n",
               median_of(shadow_ms), median_of(vertex_ms), median_of(setup_ms), median_of(tiles_ms));
   if (stats.shadow_views) std::printf("shadow maps %zu\n", stats.shadow_views);
+  if (stats.blended_fragments)
+    std::printf("blended     %zu layers composited, %zu beyond the budget dropped\n",
+                stats.blended_fragments, stats.blended_fragments_dropped);
   std::printf("peak RSS    %.1f MiB\n", double(peak_resident_kib()) / 1024);
   return kExitOk;
 }

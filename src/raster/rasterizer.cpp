@@ -102,7 +102,7 @@ float sample_alpha(const AlphaTest& test, Vec2 uv) {
   return map.image->sample(at, 0, test.base_level).x;
 }
 
-// The alpha of a masked triangle at sample (sx, sy): opacity times the
+// The alpha of a masked or blended triangle at sample (sx, sy): opacity times the
 // opacity map at the perspective-correct uv, interpolated as the fragment
 // stage interpolates it (a mesh without the map's uv set reads (0, 0)).
 float alpha_at(const AlphaTest& test, const SetupTriangle& t, const SetupChunk& chunk, int sx,
