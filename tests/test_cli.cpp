@@ -420,9 +420,9 @@ TEST(Cli, ViewWithoutADisplayRefusesInsteadOfDrawingNowhere) {
 TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
   fs::path folder = dir() / "gallery";
   fs::remove_all(folder);
-  // Seventeen plates take over 20 s under ThreadSanitizer on two cores: the
+  // Nineteen plates take over 20 s under ThreadSanitizer on two cores: the
   // watchdog guards against a hang, so it gets room.
-  Result r = run("gallery -o " + folder.string(), "", 90);
+  Result r = run("gallery -o " + folder.string(), "", 240);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out, "");  // no progress bar when stderr is not a terminal
   std::ifstream in(folder / "index.html");
@@ -440,7 +440,37 @@ TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
       for (int x = 0; x < image.width; ++x) ink += image.at(x, y)[0] < 100;
     EXPECT_GT(ink, 100) << e.path();
   }
-  EXPECT_EQ(plates, 17);  // the lecture's 14 and the additions' 3
+  EXPECT_EQ(plates, 19);  // the lecture's 14 and the additions' 5
   EXPECT_NE(html.find("T-vertices"), std::string::npos);
   EXPECT_NE(html.find("alpha_mode blend"), std::string::npos);
+}
+
+TEST(Cli, EnvironmentLightsAModelAndAMissingMapIsNamed) {
+  const fs::path plain = dir() / "env_plain.png", sky = dir() / "env_sky.png";
+  const std::string model = "render /usr/share/assimp/models/OBJ/box.obj --width 64 --height 48 ";
+  ASSERT_EQ(run(model + "-o " + plain.string()).status, 0);
+  Result r = run(model + "--environment sky -o " + sky.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  // The sky is the background, and it lights the box: every pixel changes.
+  const illum::Image8 a = illum::read_png(plain), b = illum::read_png(sky);
+  int changed = 0;
+  for (std::size_t i = 0; i < a.rgb.size(); i += 3) changed += a.rgb[i + 2] != b.rgb[i + 2];
+  EXPECT_GT(changed, int(a.rgb.size() / 3) * 9 / 10);
+  // `none` takes a scene's own environment away.
+  const fs::path scene = write("env_scene.json", R"({"image": {"width": 40, "height": 30},
+    "environment": {"color": [0.5, 0.5, 0.5]},
+    "objects": [{"primitive": "sphere"}]})");
+  const fs::path none = dir() / "env_none.png", own = dir() / "env_own.png";
+  ASSERT_EQ(run("render " + scene.string() + " -o " + own.string()).status, 0);
+  ASSERT_EQ(run("render " + scene.string() + " --environment none -o " + none.string()).status, 0);
+  EXPECT_EQ(illum::read_png(none).at(0, 0)[0], 0);  // the black background again
+  EXPECT_GT(illum::read_png(own).at(0, 0)[0], 100);
+  // A map that is not there: one line naming it, exit 1, no output.
+  const fs::path out = dir() / "env_missing.png";
+  fs::remove(out);
+  r = run(model + "--environment no_such_map.hdr -o " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("no_such_map.hdr"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(fs::exists(out));
 }

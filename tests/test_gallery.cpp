@@ -153,13 +153,14 @@ TEST(Gallery, TheShadowPlateShowsTheDepthMapAndTheShadow) {
 
 TEST(Gallery, TheAdditionsFollowTheLecturesPlates) {
   std::vector<Plate> all = gallery_plates();
-  ASSERT_EQ(all.size(), lecture_plates().size() + 3);
+  ASSERT_EQ(all.size(), lecture_plates().size() + 5);
   std::set<std::string> files;
   for (const Plate& p : all) {
     EXPECT_TRUE(files.insert(p.file).second) << p.file;
     EXPECT_GT(p.explanation.size(), 40u) << p.file;
   }
-  for (const char* f : {"15_alpha_mask", "16_alpha_blend", "17_emission"})
+  for (const char* f : {"15_alpha_mask", "16_alpha_blend", "17_emission",
+                        "18_environment_cook_torrance", "19_environment_blinn_phong"})
     EXPECT_TRUE(files.count(f)) << f;
 }
 
@@ -232,4 +233,47 @@ TEST(Gallery, TheGlowingRingIsBrighterThanAnythingLit) {
 }
 
 }  // namespace
+namespace {
+
+// The spread of luma over the middle of a panel (inside its sphere): a
+// sharp reflection of the map's checks and sun spreads it, a blurred one
+// does not.
+double centre_spread(const Image8& image) {
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (int y = image.height * 3 / 8; y < image.height * 5 / 8; ++y)
+    for (int x = image.width * 3 / 8; x < image.width * 5 / 8; ++x) {
+      const double l = luma(image.at(x, y));
+      sum += l;
+      sum2 += l * l;
+      ++n;
+    }
+  const double mean = sum / n;
+  return std::sqrt(std::max(sum2 / n - mean * mean, 0.0));
+}
+
+}  // namespace
+
+TEST(Gallery, EnvironmentReflectionsBlurWithRoughnessAndSharpenWithTheExponent) {
+  // 18: metals (top row) and dielectrics by roughness 0.05, 0.25, 0.5, 0.85.
+  std::vector<Image8> ct = render_panels(plate(gallery_plates(), "18_environment_cook_torrance"));
+  ASSERT_EQ(ct.size(), 8u);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_GT(centre_spread(ct[std::size_t(i)]), centre_spread(ct[std::size_t(i) + 1]))
+        << "metal, panel " << i;
+  EXPECT_GT(centre_spread(ct[0]), 4 * centre_spread(ct[3]));
+  // A metal reflects more of the checks than the dielectric of its roughness.
+  EXPECT_GT(centre_spread(ct[0]), 2 * centre_spread(ct[4]));
+  // 19: Blinn-Phong (top) and Phong by p 5, 30, 200, 1000.
+  std::vector<Image8> pf = render_panels(plate(gallery_plates(), "19_environment_blinn_phong"));
+  ASSERT_EQ(pf.size(), 8u);
+  for (std::size_t row : {0u, 4u}) {
+    for (std::size_t i = row; i < row + 3; ++i)
+      EXPECT_LT(centre_spread(pf[i]), centre_spread(pf[i + 1])) << "panel " << i;
+    EXPECT_GT(centre_spread(pf[row + 3]), 2 * centre_spread(pf[row]));
+  }
+  // Phong's lobe of the same exponent is the narrower.
+  EXPECT_GT(centre_spread(pf[5]), centre_spread(pf[1]));
+}
+
 }  // namespace illum::gallery

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "gallery/panels.h"
 #include "illum/scene_loader.h"
 #include "illum/texture.h"
 #include "scene/tangents.h"
@@ -11,25 +12,6 @@
 namespace illum::gallery {
 
 namespace {
-
-Scene scene_from(const std::string& json) {
-  return parse_scene(json, "gallery", ".");
-}
-
-// A panel that renders `scene` (its own camera, lights and settings).
-Panel rendered(std::string label, Scene scene) {
-  auto shared = std::make_shared<const Scene>(std::move(scene));
-  return {std::move(label), [shared](Renderer& renderer, int width, int height) {
-            RenderOptions options;
-            options.width = width;
-            options.height = height;
-            return encode(renderer.render(*shared, options), shared->image.encoding);
-          }};
-}
-
-Panel rendered(std::string label, const std::string& json) {
-  return rendered(std::move(label), scene_from(json));
-}
 
 std::string number(double v) {
   char buf[32];
@@ -490,6 +472,7 @@ std::vector<Plate> lecture_plates() {
 std::vector<Plate> gallery_plates() {
   std::vector<Plate> plates = lecture_plates();
   for (Plate& p : surface_plates()) plates.push_back(std::move(p));
+  for (Plate& p : environment_plates()) plates.push_back(std::move(p));
   return plates;
 }
 

@@ -33,6 +33,10 @@ std::vector<Plate> lecture_plates();
 // glass panes (blend), emission (surface_plates.cpp).
 std::vector<Plate> surface_plates();
 
+// The environment light: Cook-Torrance by roughness and metallic, the Phong
+// family by exponent, lit by a map alone (environment_plates.cpp).
+std::vector<Plate> environment_plates();
+
 // What `illum gallery` draws: the lecture's plates, then the additions'.
 std::vector<Plate> gallery_plates();
 

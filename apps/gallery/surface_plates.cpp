@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "gallery/panels.h"
 #include "gallery/plates.h"
 #include "illum/scene_loader.h"
 #include "illum/texture.h"
@@ -13,20 +14,6 @@
 namespace illum::gallery {
 
 namespace {
-
-Scene scene_from(const std::string& json) {
-  return parse_scene(json, "gallery", ".");
-}
-
-Panel rendered(std::string label, Scene scene) {
-  auto shared = std::make_shared<const Scene>(std::move(scene));
-  return {std::move(label), [shared](Renderer& renderer, int width, int height) {
-            RenderOptions options;
-            options.width = width;
-            options.height = height;
-            return encode(renderer.render(*shared, options), shared->image.encoding);
-          }};
-}
 
 constexpr float kPi = 3.14159265358979f;
 
