@@ -387,7 +387,8 @@ Image8 screenshot_of(const std::string& folder) {
 }
 
 // Renders and screenshots in pairs, four pairs a row, in the table's order.
-void write_contact_sheet(const std::vector<std::pair<std::string, Image8>>& renders, int w, int h) {
+void write_contact_sheet(const std::vector<std::pair<std::string, Image8>>& renders, int w, int h,
+                         const std::string& file = "sample_models.png") {
   constexpr int kPairs = 4, kGap = 6;
   const int pair_w = 2 * w + 2, rows = int(renders.size() + kPairs - 1) / kPairs;
   Image8 sheet{kPairs * pair_w + (kPairs - 1) * kGap, rows * h + (rows - 1) * kGap, {}};
@@ -403,7 +404,7 @@ void write_contact_sheet(const std::vector<std::pair<std::string, Image8>>& rend
     blit(renders[i].second, ox, oy);
     blit(fit(screenshot_of(renders[i].first), w, h), ox + w + 2, oy);
   }
-  write_png(test::output_dir() / "realworld" / "sample_models.png", sheet);
+  write_png(test::output_dir() / "realworld" / file, sheet);
 }
 
 TEST(RealWorld, EveryCompleteModelShowsWhatItMust) {
@@ -441,6 +442,39 @@ TEST(RealWorld, EveryCompleteModelShowsWhatItMust) {
     shots.emplace(m.folder, std::move(shot));
   }
   write_contact_sheet(renders, kWidth, kHeight);
+}
+
+TEST(RealWorld, TheDefaultEnvironmentLightsTheSampleModels) {
+  // Issue 19: metals that rendered flat and dark under the default light
+  // alone reflect `--environment sky`; every model's own pixels (where the
+  // render without it is not the black background) are brighter with it.
+  REQUIRE_MODELS();
+  constexpr int kWidth = 240, kHeight = 180;
+  std::map<std::string, SampleModel> by_folder;
+  for (const SampleModel& m : sample_models()) by_folder[m.folder] = m;
+  std::vector<std::pair<std::string, Image8>> renders;
+  for (const char* folder :
+       {"DamagedHelmet/glTF-Binary", "WaterBottle/glTF", "NormalTangentTest/glTF-Binary",
+        "AlphaBlendModeTest/glTF-Binary", "MultiUVTest/glTF-Binary"}) {
+    SCOPED_TRACE(folder);
+    const SampleModel& m = by_folder.at(folder);
+    Scene scene = load_scene_or_model(kModels / m.folder / m.file, {}, m.view);
+    RenderOptions options;
+    options.width = kWidth;
+    options.height = kHeight;
+    const LinearImage plain = test::render(scene, 2, options);
+    scene.environment = sky_environment();
+    const LinearImage lit = test::render(scene, 2, options);
+    double before = 0, after = 0;
+    for (std::size_t i = 0; i < plain.pixels.size(); ++i)
+      if (plain.pixels[i] != Rgb{0, 0, 0}) {
+        before += luminance(plain.pixels[i]);
+        after += luminance(lit.pixels[i]);
+      }
+    EXPECT_GT(after, 1.1 * before);
+    renders.emplace_back(m.folder, encode(lit, Encoding::srgb));
+  }
+  write_contact_sheet(renders, kWidth, kHeight, "environment_models.png");
 }
 
 // The checks of the models whose pictures are simpler than a test layout.
