@@ -510,11 +510,10 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
         plan.fogged ? apply_fog(frame.fog, lit[i], length(b.position[i] - frame.eye)) : lit[i];
 }
 
-// Spec: the clear colour, or with a visible environment the environment
+// Spec: with a visible environment, the background is the environment
 // seen through the camera at the sample.
-Rgb background(const Frame& frame, int sx, int sy) {
-  if (!frame.environment || !frame.environment->visible()) return frame.background;
-  return frame.environment->radiance(normalize(frame.rays.through(sx, sy)));
+const EnvironmentLight* visible_environment(const Frame& frame) {
+  return frame.environment && frame.environment->visible() ? &*frame.environment : nullptr;
 }
 
 // Each shadowed light's row of lit fractions, and for Phong shading the
@@ -575,11 +574,13 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
   if (scratch.fragments_by_draw.size() < draws.size())
     scratch.fragments_by_draw.resize(draws.size());
   scratch.draws_in_tile.clear();
+  const EnvironmentLight* seen = visible_environment(frame);
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
       const int i = y * kTileSize + x;
       if (tile.triangle[i] == kNoTriangle) {
-        colors[i] = background(frame, tile.x0 + x, tile.y0 + y);
+        colors[i] = seen ? seen->radiance(normalize(frame.rays.through(tile.x0 + x, tile.y0 + y)))
+                         : frame.background;
         continue;
       }
       const TileTriangle& tt = tile.triangles[tile.triangle[i]];
