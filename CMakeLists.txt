@@ -22,6 +22,10 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# 16-bit PNG output (stb_image_write has 8 bits only), and OpenEXR output
+# and input (Debian libpng-dev, libopenexr-dev).
+find_package(PNG REQUIRED)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 
 # Tests mix int, float and double freely in expected values, so the library
 # alone is held to -Wconversion.

@@ -58,6 +58,7 @@ struct RenderCommand {
   LoadLimits limits;
   int threads = 0;
   std::vector<std::string> aovs;
+  int bit_depth = 8;  // PNG only
   bool no_fsync = false;
 };
 
@@ -165,21 +166,25 @@ int run_render(const RenderCommand& cmd) {
   LinearImage image = renderer.render(scene, options);
   double frame_ms = ms_since(frame_start);
   if (cmd.stats) print_stats(cmd, scene, load_ms, frame_ms);
-  Image8 encoded = encode(image, scene.image.encoding);
+  WriteOptions write;
+  write.bit_depth = cmd.bit_depth;
   if (cmd.output == kStandardOutput) {
-    write_to_standard_output(png_bytes(encoded));
+    write_to_standard_output(cmd.bit_depth == 16 ? png16_bytes(image, scene.image.encoding)
+                                                 : png_bytes(encode(image, scene.image.encoding)));
     return kExitOk;
   }
   // The image and its AOVs are replaced together, or none of them.
   OutputSet files({.sync = !cmd.no_fsync});
-  files.add(cmd.output, image_file_bytes(cmd.output, encoded));
+  files.add(cmd.output, image_file_bytes(cmd.output, image, scene.image.encoding, write));
   // Each shadow map beside the image, in its format: OUT.jpg -> OUT.shadow-light0.jpg, ...
+  // Its greys are normalized depths, not light: never sRGB-encoded, in EXR
+  // and 16-bit PNG at their full precision.
   if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end()) {
     std::filesystem::path out(cmd.output);
-    for (const NamedImage& map : renderer.shadow_map_images()) {
+    for (const NamedLinearImage& map : renderer.shadow_map_depth_images()) {
       std::filesystem::path file = out;
       file.replace_filename(out.stem().string() + ".shadow-" + map.name + out.extension().string());
-      files.add(file, image_file_bytes(file, map.image));
+      files.add(file, image_file_bytes(file, map.image, Encoding::linear, write));
     }
   }
   files.commit();
@@ -327,7 +332,8 @@ void add_scene_options(CLI::App* cmd, std::string& scene, RenderOptions& o, Load
 }
 
 // What CLI11 cannot check in `illum render`'s arguments, before anything is
-// read or rendered: the output's format (its extension), and extra
+// read or rendered: the output's format (its extension, and 16 bits for PNG
+// only; `-o -` is a PNG of either depth), and extra
 // arguments, as in `illum render scene.json out.png`, which reads as if
 // out.png were the output (CLI11 would only call it unexpected). Returns the
 // message, or "" when all is well.
@@ -338,12 +344,9 @@ std::string render_argument_error(const CLI::App& render, const RenderCommand& c
   if (extras.empty()) {
     if (output == kStandardOutput)
       return cmd.aovs.empty() ? "" : "--aov writes files beside -o's: give -o a file name, not -";
-    if (is_image_file_name(output)) return "";
-    std::string ext = std::filesystem::path(output).extension().string();
-    return output + ": " +
-           (ext.empty() ? "no extension to tell the image format by"
-                        : "unknown image format \"" + std::string(ext) + "\"") +
-           " (" + image_extension_list() + ")";
+    WriteOptions write;
+    write.bit_depth = cmd.bit_depth;
+    return image_output_problem(output, write);
   }
   if (extras.size() == 1) {
     std::string message = "unexpected argument \"" + extras[0] + "\"";
@@ -359,6 +362,23 @@ std::string render_argument_error(const CLI::App& render, const RenderCommand& c
 const char* const kNoFsyncHelp =
     "Skip the fsync of each output and its folder: faster, and still never a partial file, "
     "but a crash of the machine may lose what was written";
+
+// What `illum render` writes besides the image, and how.
+void add_render_output_options(CLI::App* cmd, RenderCommand& render) {
+  cmd->add_option("--aov", render.aovs,
+                  "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
+                  "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
+      ->check(CLI::IsMember({"shadowmap"}));
+  cmd->add_option("--bit-depth", render.bit_depth,
+                  "Bits per channel of a PNG output: 8 or 16 (16: round(v * 65535) of the "
+                  "encoded value)")
+      ->check(CLI::IsMember({8, 16}))
+      ->capture_default_str();
+  cmd->add_flag("--no-fsync", render.no_fsync, kNoFsyncHelp);
+  cmd->add_flag("--stats", render.stats,
+                "Print the triangles, the textures and their memory, the load time and "
+                "the frame time");
+}
 
 // CLI11's own message for a parse error, except that no subcommand at all
 // gets the usage, which lists the subcommands.
@@ -384,18 +404,11 @@ int main(int argc, char** argv) {
   CLI::Option* output =
       render_cmd
           ->add_option("-o,--output", render.output,
-                       "Output image: .png, .jpg or .jpeg; '-' writes a PNG to standard output")
+                       "Output image: .png, .jpg or .jpeg (sRGB or as the scene's encoding says), "
+                       ".exr (32-bit float linear, unclamped); '-' writes a PNG to standard output")
           ->capture_default_str();
   render_cmd->allow_extras();  // for render_argument_error's message
-  render_cmd
-      ->add_option("--aov", render.aovs,
-                   "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
-                   "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
-      ->check(CLI::IsMember({"shadowmap"}));
-  render_cmd->add_flag("--no-fsync", render.no_fsync, kNoFsyncHelp);
-  render_cmd->add_flag("--stats", render.stats,
-                       "Print the triangles, the textures and their memory, the load time and "
-                       "the frame time");
+  add_render_output_options(render_cmd, render);
   add_view_options(render_cmd, render.view);
 
   BenchCommand bench;

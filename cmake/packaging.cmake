@@ -42,7 +42,7 @@ endforeach()
 # `pkg-config --static` adds them.
 if(ILLUM_LIBRARY_TYPE STREQUAL "STATIC_LIBRARY")
   # meshoptimizer installs no .pc file: its library is named directly.
-  set(ILLUM_PC_PRIVATE "Requires.private: stb tinyobjloader tinygltf draco\nLibs.private: -lmeshoptimizer -pthread")
+  set(ILLUM_PC_PRIVATE "Requires.private: stb tinyobjloader tinygltf draco libpng OpenEXR\nLibs.private: -lmeshoptimizer -pthread")
 else()
   set(ILLUM_PC_PRIVATE "")
 endif()

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config
   nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libstb-dev libpng-dev
+  libopenexr-dev openexr
   libdraco-dev libmeshoptimizer-dev gltfpack
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev assimp-testmodels

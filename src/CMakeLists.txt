@@ -42,6 +42,7 @@ add_library(illum
   resolve/encode.cpp
   resolve/png_file.cpp
   resolve/image_file.cpp
+  resolve/exr_file.cpp
   resolve/output_file.cpp
   render/renderer.cpp
   render/memory_estimate.cpp
@@ -63,7 +64,7 @@ target_link_libraries(illum
   PUBLIC Threads::Threads
   PRIVATE $<BUILD_INTERFACE:illum_warnings> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
           tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PkgConfig::STB draco::draco
-          meshoptimizer::meshoptimizer)
+          meshoptimizer::meshoptimizer PNG::PNG PkgConfig::OPENEXR)
 target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
 # Nothing reads errno after a math call or the floating-point exception
 # flags: without them, sqrt in the shading loops is one instruction, both

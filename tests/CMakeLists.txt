@@ -85,6 +85,20 @@ target_compile_definitions(test_outputs PRIVATE
 add_dependencies(test_outputs illum_cli)
 gtest_discover_tests(test_outputs DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness)
 
+# The output formats: EXR, 16-bit PNG, JPEG, by extension; read_exr. Through
+# the library and the command line; OpenEXR's own writer and exrheader
+# (Debian openexr) as a second opinion.
+add_executable(test_image_formats test_image_formats.cpp)
+target_include_directories(test_image_formats PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(test_image_formats SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
+target_link_libraries(test_image_formats PRIVATE illum illum_test_warnings GTest::gtest_main
+                      PkgConfig::OPENEXR)
+target_compile_definitions(test_image_formats PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_image_formats illum_cli)
+gtest_discover_tests(test_image_formats DISCOVERY_TIMEOUT 60)
+
 # Conformance against Mesa's OpenGL through OSMesa (Debian libosmesa6-dev).
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 add_executable(test_conformance test_conformance.cpp gl_reference.cpp)

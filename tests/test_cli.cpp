@@ -274,14 +274,14 @@ TEST(Cli, AnUnknownOutputFormatIsRefusedBeforeAnythingElse) {
   std::ofstream(bmp) << "old";
   Result r = run("render " + scene.string() + " --aov shadowmap -o " + bmp.string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.out,
-            "illum: " + bmp.string() + ": unknown image format \".bmp\" (.png, .jpg, .jpeg)\n");
+  EXPECT_EQ(r.out, "illum: " + bmp.string() +
+                       ": unknown image format \".bmp\" (.png, .jpg, .jpeg, .exr)\n");
   EXPECT_TRUE(file_bytes(bmp) == "old");  // not replaced
   // Checked before the scene is read: a missing scene is not what it says.
   r = run("render /nonexistent.json -o " + (dir() / "out").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.out, "illum: " + (dir() / "out").string() +
-                       ": no extension to tell the image format by (.png, .jpg, .jpeg)\n");
+                       ": no extension to tell the image format by (.png, .jpg, .jpeg, .exr)\n");
   EXPECT_FALSE(fs::exists(dir() / "out"));
 }
 

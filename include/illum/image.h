@@ -48,16 +48,51 @@ void write_png(const std::filesystem::path& path, const Image8& image, OutputOpt
 // PNG, lossily compressed.
 std::vector<uint8_t> jpeg_bytes(const Image8& image);
 
+// Spec ("Additions: outputs"): 16-bit PNG = floor(clamp(v, 0, 1) * 65535 + 0.5)
+// of the encoded value.
+uint16_t quantize16(float v);
+
+// A 16-bit RGB PNG through libpng: `image` encoded as `encoding` says, each
+// channel quantize16'd (no gAMA or sRGB chunk, as the 8-bit PNG has none).
+std::vector<uint8_t> png16_bytes(const LinearImage& image, Encoding encoding);
+
 // The formats an image is written in, told apart by the file's extension
-// in any case: .png, and .jpg or .jpeg for JPEG.
+// in any case: .png, .jpg or .jpeg for JPEG, and .exr (OpenEXR: 32-bit float
+// linear RGB, unclamped, whatever the encoding).
 bool is_image_file_name(const std::filesystem::path& path);
-// ".png, .jpg, .jpeg", for messages.
+// ".png, .jpg, .jpeg, .exr", for messages.
 std::string image_extension_list();
-// `image` encoded in the format of `path`'s extension, for an OutputSet;
-// throws OutputError for a name is_image_file_name refuses.
-std::vector<uint8_t> image_file_bytes(const std::filesystem::path& path, const Image8& image);
-// Writes `image` (as write_file_atomically does) in the format of `path`'s
-// extension; throws OutputError for a name is_image_file_name refuses.
+
+// How write_image writes a LinearImage: bits per channel, 8 or 16 (16 only
+// for PNG: `illum render --bit-depth 16`), and the OutputSet's options.
+struct WriteOptions {
+  int bit_depth = 8;
+  OutputOptions output;
+};
+
+// Why `path` cannot be written with `options` (an unknown or missing
+// extension, a bit depth other than 8 or 16, 16 bits for other than PNG),
+// as one line naming the path; "" when it can. Check it before rendering.
+std::string image_output_problem(const std::filesystem::path& path,
+                                 const WriteOptions& options = {});
+
+// `image` in the format of `path`'s extension, for an OutputSet: PNG and
+// JPEG encoded as `encoding` says (the spec's image.encoding) and clamped,
+// EXR the linear values as they are. Throws OutputError with
+// image_output_problem's message.
+std::vector<uint8_t> image_file_bytes(const std::filesystem::path& path, const LinearImage& image,
+                                      Encoding encoding, const WriteOptions& options = {});
+// Writes that (as write_file_atomically does): the file is replaced whole or
+// left untouched; throws OutputError naming the path.
+void write_image(const std::filesystem::path& path, const LinearImage& image, Encoding encoding,
+                 const WriteOptions& options = {});
+
+// Bytes already encoded, in the format of `path`'s extension: PNG and JPEG
+// as they are, 16-bit PNG each byte b as b * 257, EXR each byte as b / 255
+// (the encoded value, not decoded to linear). Throws OutputError with
+// image_output_problem's message.
+std::vector<uint8_t> image_file_bytes(const std::filesystem::path& path, const Image8& image,
+                                      const WriteOptions& options = {});
 void write_image(const std::filesystem::path& path, const Image8& image,
                  OutputOptions options = {});
 

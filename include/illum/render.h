@@ -39,6 +39,11 @@ struct NamedImage {
   Image8 image;
 };
 
+struct NamedLinearImage {
+  std::string name;
+  LinearImage image;
+};
+
 struct RenderStats {
   std::size_t shadow_views = 0;  // depth images rendered for shadows (a cube map counts 6)
   // Wall times: the shadow pass, then the main pass's stages (vertex
@@ -75,6 +80,9 @@ class Renderer {
   // the light source") as grey images, near black and far white, named
   // "light<i>" or, for cube maps, "light<i>_<face>" (px, nx, py, ny, pz, nz).
   std::vector<NamedImage> shadow_map_images() const;
+  // The same greys unquantized, in [0, 1] (each channel alike), for EXR and
+  // 16-bit PNG: shadow_map_images() is these, quantize()d.
+  std::vector<NamedLinearImage> shadow_map_depth_images() const;
 
  private:
   std::unique_ptr<ThreadPool> pool_;

@@ -153,10 +153,10 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   }
 }
 
-std::vector<NamedImage> Renderer::shadow_map_images() const {
+std::vector<NamedLinearImage> Renderer::shadow_map_depth_images() const {
   // Depth as grey: the nearest texel black, the farthest white, texels
   // nothing covered (depth 1) white as well.
-  std::vector<NamedImage> out;
+  std::vector<NamedLinearImage> out;
   static const char* kFaces[6] = {"px", "nx", "py", "ny", "pz", "nz"};
   for (std::size_t l = 0; l < memory_->shadow_maps.size(); ++l) {
     const ShadowMap& map = memory_->shadow_maps[l];
@@ -168,18 +168,25 @@ std::vector<NamedImage> Renderer::shadow_map_images() const {
           lo = std::min(lo, d);
           hi = std::max(hi, d);
         }
-      NamedImage img;
+      NamedLinearImage img;
       img.name =
           "light" + std::to_string(l) + (map.views.size() == 6 ? std::string("_") + kFaces[v] : "");
       img.image.width = img.image.height = map.resolution;
-      img.image.rgb.resize(depth.size() * 3);
+      img.image.pixels.resize(depth.size());
       for (std::size_t i = 0; i < depth.size(); ++i) {
         float g = depth[i] >= 1 || hi <= lo ? 1.0f : (depth[i] - lo) / (hi - lo);
-        std::fill_n(&img.image.rgb[3 * i], 3, quantize(g));
+        img.image.pixels[i] = {g, g, g};
       }
       out.push_back(std::move(img));
     }
   }
+  return out;
+}
+
+std::vector<NamedImage> Renderer::shadow_map_images() const {
+  std::vector<NamedImage> out;
+  for (NamedLinearImage& map : shadow_map_depth_images())
+    out.push_back({std::move(map.name), encode(map.image, Encoding::linear)});
   return out;
 }
 
