@@ -120,7 +120,16 @@ TEST(ImageFormats, ReadExrTakesHalfLuminanceAndAnyDataWindow) {
     file.setFrameBuffer(frame);
     file.writePixels(h);
   }
-  LinearImage image = read_exr(path);
+  std::uint64_t reserved = 0;
+  LinearImage image = read_exr(path, [&](int rw, int rh, std::uint64_t bytes) {
+    EXPECT_EQ(rw, w);
+    EXPECT_EQ(rh, h);
+    reserved = bytes;
+  });
+  EXPECT_EQ(reserved, std::uint64_t(w * h * 12));
+  // A reserve that refuses: the refusal is what the reader throws.
+  EXPECT_THROW(read_exr(path, [](int, int, std::uint64_t) { throw InputError("x", "", "no"); }),
+               InputError);
   ASSERT_EQ(image.width, w);
   ASSERT_EQ(image.height, h);
   for (int r = 0; r < h; ++r)

@@ -73,7 +73,7 @@ const char* const kChannels[3] = {"R", "G", "B"};
 // a read or write is as deterministic and confined as the rest of illum.
 constexpr int kExrThreads = 0;
 
-LinearImage decode(Imf::InputFile& file, const std::string& name) {
+LinearImage decode(Imf::InputFile& file, const std::string& name, const ExrReserve& reserve) {
   const Imf::Header& header = file.header();
   const Imath::Box2i window = header.dataWindow();
   const int64_t w = int64_t(window.max.x) - window.min.x + 1;
@@ -82,6 +82,7 @@ LinearImage decode(Imf::InputFile& file, const std::string& name) {
     throw InputError(name, "",
                      "EXR image of " + std::to_string(w) + " x " + std::to_string(h) +
                          " pixels exceeds the limit of " + std::to_string(kMaxExrSide));
+  if (reserve) reserve(int(w), int(h), std::uint64_t(w) * std::uint64_t(h) * sizeof(Rgb));
   LinearImage image;
   image.width = int(w);
   image.height = int(h);
@@ -127,11 +128,12 @@ std::vector<uint8_t> exr_bytes(const LinearImage& image) {
   return std::move(stream.bytes);
 }
 
-LinearImage read_exr_bytes(std::string_view bytes, const std::string& name) {
+LinearImage read_exr_bytes(std::string_view bytes, const std::string& name,
+                           const ExrReserve& reserve) {
   try {
     ByteSpanStream stream(bytes, name);
     Imf::InputFile file(stream, kExrThreads);
-    return decode(file, name);
+    return decode(file, name, reserve);
   } catch (const InputError&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -145,9 +147,9 @@ LinearImage read_exr_bytes(std::string_view bytes, const std::string& name) {
   }
 }
 
-LinearImage read_exr(const std::filesystem::path& path) {
+LinearImage read_exr(const std::filesystem::path& path, const ExrReserve& reserve) {
   std::string bytes = read_regular_file(path, path.string(), kMaxImageFileBytes);
-  return read_exr_bytes(bytes, path.string());
+  return read_exr_bytes(bytes, path.string(), reserve);
 }
 
 }  // namespace illum

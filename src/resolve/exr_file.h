@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -36,8 +37,13 @@ inline constexpr int kMaxExrSide = 16384;
 // read_exr reads the file itself (a regular file of at most
 // kMaxImageFileBytes, src/core/read_file.h); read_exr_bytes decodes bytes
 // that the caller read (through a FileAccess, say), `name` naming them in
-// messages.
-LinearImage read_exr(const std::filesystem::path& path);
-LinearImage read_exr_bytes(std::string_view bytes, const std::string& name);
+// messages. `reserve`, when given, is told the size and the bytes the pixels
+// will take (width * height * 12) from the header, before they are
+// allocated, and may throw to refuse them (a MemoryLedger's charge: a small
+// compressed file can claim 16384 x 16384 pixels, 3 GiB).
+using ExrReserve = std::function<void(int width, int height, std::uint64_t bytes)>;
+LinearImage read_exr(const std::filesystem::path& path, const ExrReserve& reserve = {});
+LinearImage read_exr_bytes(std::string_view bytes, const std::string& name,
+                           const ExrReserve& reserve = {});
 
 }  // namespace illum
