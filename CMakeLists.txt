@@ -11,6 +11,9 @@ option(ILLUM_BUILD_TESTS "Build the test suite" ON)
 option(ILLUM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(ILLUM_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
 option(ILLUM_BUILD_BENCH "Build the benchmarks in bench/ (with the tests)" ON)
+set(ILLUM_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python module (python/): ON (pybind11 required), OFF, or AUTO (when found)")
+set_property(CACHE ILLUM_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
@@ -41,8 +44,37 @@ if(ILLUM_NATIVE)
   add_compile_options(-march=native)
 endif()
 
+# The Python module is for Debian's interpreter, the one Debian's pybind11
+# and numpy are for, ahead of any other on PATH (a pyenv's, say).
+set(ILLUM_PYTHON OFF)
+if(NOT ILLUM_BUILD_PYTHON STREQUAL "OFF")
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(ILLUM_PYTHON_FIND QUIET)
+  if(ILLUM_BUILD_PYTHON STREQUAL "ON")
+    set(ILLUM_PYTHON_FIND REQUIRED)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module ${ILLUM_PYTHON_FIND})
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG ${ILLUM_PYTHON_FIND})
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(ILLUM_PYTHON ON)
+  endif()
+  message(STATUS "illum: Python module ${ILLUM_PYTHON} (${Python3_EXECUTABLE})")
+endif()
+
 include(GNUInstallDirs)
 add_subdirectory(src)
+if(ILLUM_PYTHON)
+  # A shared module links libillum.a: its code must be position-independent.
+  # Without semantic interposition, -fPIC inlines and optimizes as the
+  # default -fPIE does, so the command line loses nothing by it.
+  set_target_properties(illum PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(illum PRIVATE -fno-semantic-interposition)
+  add_subdirectory(python)
+endif()
 add_subdirectory(apps)
 include(cmake/packaging.cmake)
 

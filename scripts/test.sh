@@ -20,7 +20,11 @@ scripts/setup.sh
 jobs=$(nproc)
 for preset in release asan tsan; do
   echo "== $preset build and tests"
-  cmake --preset "$preset" -DILLUM_BUILD_TESTS=ON >/dev/null
+  # The release build must build the Python module (tests/python/); the
+  # sanitizer presets leave it out (python is not built with their runtimes).
+  extra=()
+  [ "$preset" = release ] && extra=(-DILLUM_BUILD_PYTHON=ON)
+  cmake --preset "$preset" -DILLUM_BUILD_TESTS=ON "${extra[@]}" >/dev/null
   cmake --build --preset "$preset"
   ctest --preset "$preset" -j "$jobs"
 done

@@ -213,3 +213,23 @@ add_test(NAME Source.NoFunctionOver100Lines COMMAND ${PROJECT_SOURCE_DIR}/script
 add_test(NAME Source.CommitMessagesFollowTheConvention
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_commit_messages.sh)
 set_tests_properties(Source.CommitMessagesFollowTheConvention PROPERTIES SKIP_RETURN_CODE 77)
+
+# The Python module (python/, tests/python/), with Debian's pytest: its API,
+# the same bytes as the command line, the GIL and memory; the lecture
+# notebook run headless; `pip install .` offline into a venv (a build of
+# its own, the slowest: label "pip").
+if(ILLUM_PYTHON)
+  set(ILLUM_PYTHON_TEST_ENV
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "ILLUM_BINARY=$<TARGET_FILE:illum_cli>"
+    "ILLUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1")
+  foreach(file module cli_parity threads_memory)
+    add_test(NAME Python.${file}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${PROJECT_BINARY_DIR}/pytest-${file}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${file}.py)
+    set_tests_properties(Python.${file} PROPERTIES ENVIRONMENT "${ILLUM_PYTHON_TEST_ENV}"
+                         TIMEOUT 1200)
+  endforeach()
+endif()
