@@ -224,7 +224,7 @@ if(ILLUM_PYTHON)
     "ILLUM_BINARY=$<TARGET_FILE:illum_cli>"
     "ILLUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "PYTHONDONTWRITEBYTECODE=1")
-  foreach(file module cli_parity threads_memory)
+  foreach(file module cli_parity threads_memory pip_install)
     add_test(NAME Python.${file}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      --basetemp=${PROJECT_BINARY_DIR}/pytest-${file}
@@ -232,4 +232,5 @@ if(ILLUM_PYTHON)
     set_tests_properties(Python.${file} PROPERTIES ENVIRONMENT "${ILLUM_PYTHON_TEST_ENV}"
                          TIMEOUT 1200)
   endforeach()
+  set_tests_properties(Python.pip_install PROPERTIES LABELS pip)
 endif()
