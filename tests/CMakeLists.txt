@@ -224,7 +224,7 @@ if(ILLUM_PYTHON)
     "ILLUM_BINARY=$<TARGET_FILE:illum_cli>"
     "ILLUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
     "PYTHONDONTWRITEBYTECODE=1")
-  foreach(file module cli_parity threads_memory pip_install)
+  foreach(file module cli_parity threads_memory notebook pip_install)
     add_test(NAME Python.${file}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      --basetemp=${PROJECT_BINARY_DIR}/pytest-${file}
