@@ -3,6 +3,7 @@
 // Renderers), into a LinearImage whose buffer becomes the returned array.
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -50,7 +51,8 @@ struct PyRenderer {
   std::mutex busy;
   // Whether the GIL was held while the last frame was rendered, seen from
   // inside the render (PyGILState_Check): the tests' proof that it was not.
-  bool gil_held_during_last_render = true;
+  // Atomic: read by any thread, with the GIL, while another renders.
+  std::atomic<bool> gil_held_during_last_render = true;
 };
 
 py::object render(PyRenderer& r, const Scene& scene, std::optional<int> width,
@@ -112,7 +114,10 @@ render at once.)");
                py::arg("threads") = py::none());
   renderer.def_property_readonly("threads",
                                  [](const PyRenderer& r) { return r.renderer.threads(); });
-  renderer.def_readonly("_gil_held_during_last_render", &PyRenderer::gil_held_during_last_render);
+  renderer.def_property_readonly(
+      "_gil_held_during_last_render",
+      [](const PyRenderer& r) { return r.gil_held_during_last_render.load(); },
+      "For the tests: whether the GIL was held inside the last render (PyGILState_Check).");
   renderer.def("render", &render, py::arg("scene"), py::arg("width") = py::none(),
                py::arg("height") = py::none(), py::arg("shading") = py::none(),
                py::arg("samples") = py::none(), py::arg("aov") = std::vector<std::string>{},
