@@ -6,12 +6,16 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config
   nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libstb-dev libpng-dev
+  libopenexr-dev openexr
   libdraco-dev libmeshoptimizer-dev gltfpack
   libgtest-dev libgmock-dev libbenchmark-dev
   libosmesa6-dev assimp-testmodels
   clang-14 libclang-rt-14-dev fonts-dejavu-core
   libsdl2-dev xvfb xdotool x11-apps
   universal-ctags strace
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pil
+  python3-setuptools python3-wheel python3-pip python3-venv
+  python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel
 )
 
 missing=()

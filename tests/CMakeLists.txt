@@ -85,6 +85,20 @@ target_compile_definitions(test_outputs PRIVATE
 add_dependencies(test_outputs illum_cli)
 gtest_discover_tests(test_outputs DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robustness)
 
+# The output formats: EXR, 16-bit PNG, JPEG, by extension; read_exr. Through
+# the library and the command line; OpenEXR's own writer and exrheader
+# (Debian openexr) as a second opinion.
+add_executable(test_image_formats test_image_formats.cpp)
+target_include_directories(test_image_formats PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(test_image_formats SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
+target_link_libraries(test_image_formats PRIVATE illum illum_test_warnings GTest::gtest_main
+                      PkgConfig::OPENEXR)
+target_compile_definitions(test_image_formats PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_image_formats illum_cli)
+gtest_discover_tests(test_image_formats DISCOVERY_TIMEOUT 60)
+
 # Conformance against Mesa's OpenGL through OSMesa (Debian libosmesa6-dev).
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 add_executable(test_conformance test_conformance.cpp gl_reference.cpp)
@@ -199,3 +213,24 @@ add_test(NAME Source.NoFunctionOver100Lines COMMAND ${PROJECT_SOURCE_DIR}/script
 add_test(NAME Source.CommitMessagesFollowTheConvention
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_commit_messages.sh)
 set_tests_properties(Source.CommitMessagesFollowTheConvention PROPERTIES SKIP_RETURN_CODE 77)
+
+# The Python module (python/, tests/python/), with Debian's pytest: its API,
+# the same bytes as the command line, the GIL and memory; the lecture
+# notebook run headless; `pip install .` offline into a venv (a build of
+# its own, the slowest: label "pip").
+if(ILLUM_PYTHON)
+  set(ILLUM_PYTHON_TEST_ENV
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+    "ILLUM_BINARY=$<TARGET_FILE:illum_cli>"
+    "ILLUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1")
+  foreach(file module cli_parity threads_memory notebook pip_install)
+    add_test(NAME Python.${file}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${PROJECT_BINARY_DIR}/pytest-${file}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${file}.py)
+    set_tests_properties(Python.${file} PROPERTIES ENVIRONMENT "${ILLUM_PYTHON_TEST_ENV}"
+                         TIMEOUT 1200)
+  endforeach()
+  set_tests_properties(Python.pip_install PROPERTIES LABELS pip)
+endif()
