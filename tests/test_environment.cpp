@@ -11,6 +11,7 @@
 #include <random>
 
 #include "environment/lat_long.h"
+#include "resolve/exr_file.h"
 #include "illum/brdf/cook_torrance.h"
 #include "illum/error.h"
 #include "illum/image.h"
@@ -455,4 +456,22 @@ TEST(Environment, BadEnvironmentsNameTheirKey) {
   std::ofstream(environment_dir() / "not_an_image.hdr") << "hello";
   EXPECT_NE(message(R"({"map": "not_an_image.hdr"})").find("cannot read environment map"),
             std::string::npos);
+}
+
+TEST(Environment, AnExrMapIsReadExactlyAboveOne) {
+  // An OpenEXR file as illum writes one: float radiance kept to the bit,
+  // a sun of 50 included.
+  LinearImage image;
+  image.width = 8;
+  image.height = 4;
+  for (int i = 0; i < 32; ++i) image.pixels.push_back({float(i) * 0.25f, 50, 0.001f * float(i)});
+  const std::vector<uint8_t> bytes = exr_bytes(image);
+  const fs::path file = environment_dir() / "sky.exr";
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  const Scene scene =
+      parse_scene(empty_view(R"({"map": "sky.exr"})"), "exr.json", environment_dir());
+  ASSERT_TRUE(scene.environment && scene.environment->map);
+  EXPECT_EQ(scene.environment->map->width, 8);
+  EXPECT_TRUE(scene.environment->map->radiance == image.pixels);
 }

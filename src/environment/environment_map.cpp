@@ -10,6 +10,7 @@
 #include "illum/environment.h"
 #include "illum/error.h"
 #include "illum/image.h"
+#include "resolve/exr_file.h"
 
 namespace illum {
 
@@ -29,22 +30,53 @@ struct StbFree {
       std::string("cannot read environment map: ") + (reason ? reason : "unknown format"));
 }
 
-// Radiance .hdr (RGBE) as linear floats; 8- and 16-bit PNG or JPEG as
-// sRGB-encoded values, decoded. stb_image tells the kinds apart by their
-// bytes, whatever the file's name.
+void check_size(const std::string& name, int w, int h) {
+  if (w <= 0 || h <= 0 || std::size_t(w) * std::size_t(h) > kMaxEnvironmentTexels)
+    throw InputError(name, "",
+                     "environment map of " + std::to_string(w) + " x " + std::to_string(h) +
+                         " texels exceeds the limit of 8192 x 4096");
+}
+
+// The float texels, their pyramid (a third more) and the decoder's buffer.
+std::uint64_t map_bytes(int w, int h) {
+  return std::uint64_t(w) * std::uint64_t(h) * (12 * 4 / 3 + 12);
+}
+
+void check_radiance(const std::string& name, const EnvironmentMap& map) {
+  for (const Rgb& r : map.radiance)
+    if (!is_finite(r) || r.x < 0 || r.y < 0 || r.z < 0)
+      throw InputError(name, "", "environment map holds a negative or non-finite radiance");
+}
+
+std::shared_ptr<EnvironmentMap> decode_exr(const std::string& name, const std::string& bytes,
+                                           const TextureReservation& reserve) {
+  LinearImage image = read_exr_bytes(bytes, name, [&](int w, int h, std::uint64_t) {
+    check_size(name, w, h);
+    if (reserve) reserve(w, h, map_bytes(w, h));
+  });
+  auto map = std::make_shared<EnvironmentMap>();
+  map->width = image.width;
+  map->height = image.height;
+  map->radiance = std::move(image.pixels);
+  check_radiance(name, *map);
+  return map;
+}
+
+// OpenEXR through read_exr; Radiance .hdr (RGBE) as linear floats; 8- and
+// 16-bit PNG or JPEG as sRGB-encoded values, decoded. The kinds are told
+// apart by their bytes, whatever the file's name.
 std::shared_ptr<EnvironmentMap> decode(const std::string& name, const std::string& bytes,
                                        const TextureReservation& reserve) {
+  // OpenEXR's magic number (0x762f3101, little-endian): linear already.
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "\x76\x2f\x31\x01") == 0)
+    return decode_exr(name, bytes, reserve);
   if (bytes.size() > std::size_t(INT32_MAX)) throw InputError(name, "", "image too large");
   const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
   const int size = int(bytes.size());
   int w = 0, h = 0, channels = 0;
   if (!stbi_info_from_memory(data, size, &w, &h, &channels)) cannot_read(name);
-  if (w <= 0 || h <= 0 || std::size_t(w) * std::size_t(h) > kMaxEnvironmentTexels)
-    throw InputError(name, "",
-                     "environment map of " + std::to_string(w) + " x " + std::to_string(h) +
-                         " texels exceeds the limit of 8192 x 4096");
-  // The float texels, their pyramid (a third more) and the decoder's buffer.
-  if (reserve) reserve(w, h, std::uint64_t(w) * std::uint64_t(h) * (12 * 4 / 3 + 12));
+  check_size(name, w, h);
+  if (reserve) reserve(w, h, map_bytes(w, h));
   auto map = std::make_shared<EnvironmentMap>();
   map->width = w;
   map->height = h;
@@ -65,9 +97,7 @@ std::shared_ptr<EnvironmentMap> decode(const std::string& name, const std::strin
       map->radiance[i] = {table[v.get()[3 * i]], table[v.get()[3 * i + 1]],
                           table[v.get()[3 * i + 2]]};
   }
-  for (const Rgb& r : map->radiance)
-    if (!is_finite(r) || r.x < 0 || r.y < 0 || r.z < 0)
-      throw InputError(name, "", "environment map holds a negative or non-finite radiance");
+  check_radiance(name, *map);
   return map;
 }
 
