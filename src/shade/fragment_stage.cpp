@@ -574,18 +574,24 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
   if (scratch.fragments_by_draw.size() < draws.size())
     scratch.fragments_by_draw.resize(draws.size());
   scratch.draws_in_tile.clear();
-  const EnvironmentLight* seen = visible_environment(frame);
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
       const int i = y * kTileSize + x;
       if (tile.triangle[i] == kNoTriangle) {
-        colors[i] = seen ? seen->radiance(normalize(frame.rays.through(tile.x0 + x, tile.y0 + y)))
-                         : frame.background;
+        colors[i] = frame.background;
         continue;
       }
       const TileTriangle& tt = tile.triangles[tile.triangle[i]];
       gather(tt, {i, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk}, scratch);
     }
+  // Apart, so that the loop above stays as it was without an environment
+  // (a select in it cost 1% of a Gouraud frame).
+  if (const EnvironmentLight* seen = visible_environment(frame))
+    for (int y = 0; y < tile.height; ++y)
+      for (int x = 0; x < tile.width; ++x)
+        if (tile.triangle[y * kTileSize + x] == kNoTriangle)
+          colors[y * kTileSize + x] =
+              seen->radiance(normalize(frame.rays.through(tile.x0 + x, tile.y0 + y)));
   shade_gathered(frame, draws, scratch, colors);
 }
 
