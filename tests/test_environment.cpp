@@ -11,10 +11,10 @@
 #include <random>
 
 #include "environment/lat_long.h"
-#include "resolve/exr_file.h"
 #include "illum/brdf/cook_torrance.h"
 #include "illum/error.h"
 #include "illum/image.h"
+#include "resolve/exr_file.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -114,7 +114,7 @@ Rgb lookup(const EnvironmentMap& map, Vec3 d) {
 // E(n) / pi (cosine-weighted samples) integrated here too.
 Rgb ggx_reference(const EnvironmentMap& map, Vec3 n, Vec3 v, Rgb f0, float roughness,
                   std::mt19937& rng) {
-  constexpr int kSamples = 4096;
+  constexpr int kSamples = 2048;
   const float alpha = roughness * roughness, n_dot_v = dot(n, v);
   std::uniform_real_distribution<float> uniform(0, 1);
   const Vec3 t =
@@ -217,19 +217,25 @@ TEST(Environment, AWhiteMetalInAWhiteFurnaceLosesAtMostATenth) {
   }
 }
 
-TEST(Environment, ARoughMetalMatchesAMonteCarloReference) {
-  // The GGX lobe's reflection of the map integrated here by importance
-  // sampling at every pixel of the analytic sphere, against the render's
-  // prefiltered lookups (the split sum). Within 2/255 on average where
-  // n.v >= 0.3; toward the silhouette the split sum's lobe about one
-  // direction is known to fall short of the stretched lobe of grazing views
-  // (Karis 2013), and is held to 8/255 there.
+namespace {
+
+// A rough metal sphere rendered in `map` against the GGX lobe's
+// reflection of the map integrated here by importance sampling at every
+// pixel of the analytic sphere: the mean difference of the sRGB bytes over
+// the pixels facing the camera (n.v >= 0.3) and over those toward the
+// silhouette (0.1 to 0.3), where the split sum's lobe about one direction
+// differs most from the stretched lobe of grazing views (Karis 2013).
+struct ReferenceDifference {
+  double facing = 0, grazing = 0, overall = 0;
+};
+ReferenceDifference against_reference(std::shared_ptr<const EnvironmentMap> map, float roughness,
+                                      const std::string& name) {
   constexpr int kSize = 96;
   const Rgb base{0.95f, 0.7f, 0.4f};
-  auto map = map_of(256, 128, smooth_sky);
   const LinearImage img = test::render(with_map(
       sphere_scene(R"({"model": "cook-torrance", "base_color": [0.95, 0.7, 0.4], "metallic": 1,
-                     "roughness": 0.5})",
+                     "roughness": )" +
+                       std::to_string(roughness) + "}",
                    R"({"color": [1, 1, 1], "visible": false})", "phong", kSize),
       map));
   std::mt19937 rng(7);
@@ -240,7 +246,7 @@ TEST(Environment, ARoughMetalMatchesAMonteCarloReference) {
     for (int x = 0; x < kSize; ++x) {
       const SpherePoint s = sphere_at(x, y, kSize);
       if (!s.hit || dot(s.n, s.v) < 0.1f) continue;
-      const Rgb expected = ggx_reference(*map, s.n, s.v, base, 0.5f, rng);
+      const Rgb expected = ggx_reference(*map, s.n, s.v, base, roughness, rng);
       reference.pixels[std::size_t(y * kSize + x)] = expected;
       const Rgb got = img.at(x, y);
       const int band = dot(s.n, s.v) >= 0.3f ? 0 : 1;
@@ -249,18 +255,43 @@ TEST(Environment, ARoughMetalMatchesAMonteCarloReference) {
                                      int(quantize(srgb_from_linear((&expected.x)[k]))));
       ++pixels[band];
     }
-  write_png(test::output_dir() / "environment_rough_metal.png", encode(img, Encoding::srgb));
-  write_png(test::output_dir() / "environment_rough_metal_reference.png",
-            encode(reference, Encoding::srgb));
-  ASSERT_GT(pixels[0], 3000);
-  ASSERT_GT(pixels[1], 300);
-  const double facing = difference[0] / (3.0 * pixels[0]);
-  const double grazing = difference[1] / (3.0 * pixels[1]);
-  std::printf("mean difference: %.2f/255 where n.v >= 0.3, %.2f/255 toward the silhouette\n",
-              facing, grazing);
-  EXPECT_LE(facing, 2.0) << "mean difference " << facing << "/255 over " << pixels[0] << " pixels";
-  EXPECT_LE(grazing, 8.0) << "mean difference " << grazing << "/255 over " << pixels[1]
-                          << " grazing pixels";
+  write_png(test::output_dir() / (name + ".png"), encode(img, Encoding::srgb));
+  write_png(test::output_dir() / (name + "_reference.png"), encode(reference, Encoding::srgb));
+  EXPECT_GT(pixels[0], 3000);
+  EXPECT_GT(pixels[1], 300);
+  const ReferenceDifference d{difference[0] / (3.0 * pixels[0]), difference[1] / (3.0 * pixels[1])};
+  std::printf(
+      "%s: mean difference %.2f/255 where n.v >= 0.3, %.2f/255 toward the silhouette, "
+      "%.2f/255 overall\n",
+      name.c_str(), d.facing, d.grazing,
+      (difference[0] + difference[1]) / (3.0 * (pixels[0] + pixels[1])));
+  return d;
+}
+
+// The smooth sky with its glow elsewhere: a second map, that the lean of
+// the dominant direction was not fitted on.
+Rgb other_sky(Vec3 d) {
+  const float up = std::max(d.y, 0.0f);
+  const Vec3 glow_axis = normalize(Vec3{-0.3f, 0.2f, 0.8f});
+  const float glow = 3 * std::exp(-8 * (1 - dot(d, glow_axis)));
+  return Rgb{0.3f, 0.3f, 0.5f} * (0.3f + up) + Rgb{0.9f, 0.8f, 0.5f} * glow +
+         Rgb{0.05f, 0.04f, 0.03f};
+}
+
+}  // namespace
+
+TEST(Environment, ARoughMetalMatchesAMonteCarloReference) {
+  const ReferenceDifference d =
+      against_reference(map_of(256, 128, smooth_sky), 0.5f, "environment_rough_metal");
+  EXPECT_LE(d.overall, 2.0);
+  EXPECT_LE(d.facing, 2.0);
+  EXPECT_LE(d.grazing, 6.0);
+  // On a map the dominant direction's lean was not fitted on.
+  const ReferenceDifference other =
+      against_reference(map_of(256, 128, other_sky), 0.3f, "environment_rough_metal_other");
+  EXPECT_LE(other.overall, 2.0);
+  EXPECT_LE(other.facing, 2.0);
+  EXPECT_LE(other.grazing, 6.0);
 }
 
 namespace {

@@ -40,13 +40,16 @@ EnvironmentTerms respond(const EnvironmentLight& env, const CookTorrance& model,
   const Rgb irradiance = env.irradiance(n);
   const Rgb diffuse_colour = model.base_color * (1 - model.metallic);
   // The lobe's dominant direction leans from r toward n as it widens
-  // (Lagarde and de Rousiers 2014, "Moving Frostbite to PBR", listing 21):
-  // the split sum's lobe about r alone misses the off-specular peak of
-  // grazing views (against tests/test_environment.cpp's Monte Carlo
-  // reference, 3.4/255 off on average without, 2.0 with).
+  // (Lagarde and de Rousiers 2014, "Moving Frostbite to PBR", listing 21,
+  // whose lean 1 - s (sqrt(s) + alpha), s = 1 - alpha, is a fit), here
+  // scaled by 2 sqrt(1 - n.v): the off-specular shift is small facing the
+  // viewer and large at grazing views. Fitted on one map at roughness 0.5
+  // and checked on another at 0.3 and 0.75 against Monte Carlo references
+  // (docs/architecture.md, "Environment light"): better than Frostbite's
+  // in every case measured, 11/255 -> 3/255 at a rough silhouette.
   const float smooth = 1 - model.alpha;
-  const float toward_r = smooth * (std::sqrt(smooth) + model.alpha);
-  const Vec3 dominant = normalize(lerp(n, reflected(n, v), toward_r));
+  const float lean = (1 - smooth * (std::sqrt(smooth) + model.alpha)) * 2 * std::sqrt(1 - n_dot_v);
+  const Vec3 dominant = normalize(lerp(reflected(n, v), n, std::min(lean, 1.0f)));
   return {diffuse_colour * (Rgb{1, 1, 1} - single - multiple) * irradiance,
           single * env.ggx(dominant, roughness) + multiple * irradiance};
 }
