@@ -175,9 +175,11 @@ TEST(Render, StatsCountTrianglesAndSamples) {
   EXPECT_EQ(stats.triangles_rasterized, 2u);
   EXPECT_EQ(stats.samples_shaded, 14u * 14u);
   // The stages follow one another within the frame.
-  for (double stage : {stats.shadow_pass_ms, stats.vertex_ms, stats.setup_ms, stats.tiles_ms})
+  for (double stage : {stats.environment_ms, stats.shadow_pass_ms, stats.vertex_ms, stats.setup_ms,
+                       stats.tiles_ms})
     EXPECT_GE(stage, 0.0);
-  EXPECT_LE(stats.shadow_pass_ms + stats.vertex_ms + stats.setup_ms + stats.tiles_ms,
+  EXPECT_LE(stats.environment_ms + stats.shadow_pass_ms + stats.vertex_ms + stats.setup_ms +
+                stats.tiles_ms,
             stats.frame_ms + 1e-9);  // the same interval, summed in rounded parts
 }
 

@@ -46,9 +46,11 @@ struct NamedLinearImage {
 
 struct RenderStats {
   std::size_t shadow_views = 0;  // depth images rendered for shadows (a cube map counts 6)
-  // Wall times: the shadow pass, then the main pass's stages (vertex
+  // Wall times: prefiltering the environment (0 but on the frame that
+  // meets a new map), the shadow pass, then the main pass's stages (vertex
   // processing; clipping, setup and binning; rasterizing, shading and
   // resolving the tiles), and the whole frame.
+  double environment_ms = 0;
   double shadow_pass_ms = 0;
   double vertex_ms = 0, setup_ms = 0, tiles_ms = 0;
   double frame_ms = 0;

@@ -13,6 +13,15 @@ namespace {
 
 constexpr int kTableSize = 32;  // the split-sum table's n.v and roughness steps
 
+// Importance sampling's directions for one lobe around +z, with their
+// weights and the source level of detail each reads (Krivanek and Colbert
+// 2008, "Real-time shading with filtered importance sampling").
+struct LobeSamples {
+  std::vector<Vec3> direction;
+  std::vector<float> weight;
+  std::vector<float> lod;
+};
+
 // Hammersley's point i of n (Pharr, Jakob and Humphreys, pbrt 4, 8.6.1):
 // (i / n, the bits of i mirrored about the binary point). Fixed points, so
 // that prefiltering gives the same texels every time.

@@ -23,15 +23,6 @@ struct LatLongImage {
   Rgb bilinear(Vec2 uv) const;
 };
 
-// Importance sampling's directions for one lobe around +z, with their
-// weights and the source level of detail each reads (Krivanek and Colbert
-// 2008, "Real-time shading with filtered importance sampling").
-struct LobeSamples {
-  std::vector<Vec3> direction;
-  std::vector<float> weight;
-  std::vector<float> lod;
-};
-
 // The map-dependent part: built from the map alone, shared by every frame
 // and scene that shows the same map (Renderer's cache).
 class PrefilteredEnvironment {

@@ -123,6 +123,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   if (scene.environment)
     frame.environment.emplace(*scene.environment,
                               memory_->environment.get(*scene.environment, *pool_));
+  const auto environment_end = std::chrono::steady_clock::now();
 
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
@@ -188,7 +189,8 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     *stats = {};
     using ms = std::chrono::duration<double, std::milli>;
     const auto frame_end = std::chrono::steady_clock::now();
-    stats->shadow_pass_ms = ms(shadow_end - frame_start).count();
+    stats->environment_ms = ms(environment_end - frame_start).count();
+    stats->shadow_pass_ms = ms(shadow_end - environment_end).count();
     stats->vertex_ms = ms(vertex_end - shadow_end).count();
     stats->setup_ms = ms(setup_end - vertex_end).count();
     stats->tiles_ms = ms(frame_end - setup_end).count();
