@@ -9,11 +9,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "camera_rays.h"
 #include "illum/image.h"
 #include "render/frame.h"
 #include "test_support.h"
 
 using namespace illum;
+using test::camera_ray;
+using test::Ray;
+using test::steady;
 namespace fs = std::filesystem;
 
 namespace {
@@ -46,30 +50,6 @@ int cell_of(float local_x, float local_z) {
   if (!(u > 0 && u < 1 && v > 0 && v < 1)) return -1;
   int i = int(u * kCells), j = int((1 - v) * kCells);
   return j * kCells + i;
-}
-
-struct Ray {
-  Vec3 origin, dir;
-};
-
-// The camera's ray through image point (px, py), in pixels from the top left.
-Ray camera_ray(const Frame& frame, const Mat4& world_from_clip, float px, float py) {
-  float nx = px / float(frame.raster.width) * 2 - 1;
-  float ny = 1 - py / float(frame.raster.height) * 2;
-  Vec4 p0 = world_from_clip * Vec4{nx, ny, -1, 1}, p1 = world_from_clip * Vec4{nx, ny, 1, 1};
-  Vec3 origin = p0.xyz() / p0.w;
-  return {origin, normalize(p1.xyz() / p1.w - origin)};
-}
-
-// The same question at a pixel's centre and at points `reach` pixels away
-// in each diagonal: the answer, or nullopt where they differ (an edge).
-template <class F>
-std::optional<int> steady(float x, float y, float reach, F&& at) {
-  int here = at(x + 0.5f, y + 0.5f);
-  for (float dx : {-reach, reach})
-    for (float dy : {-reach, reach})
-      if (at(x + 0.5f + dx, y + 0.5f + dy) != here) return std::nullopt;
-  return here;
 }
 
 // A leaf (a plane of size 2 facing the camera, drawn first) before a red
@@ -123,7 +103,7 @@ TEST(AlphaMask, TheWallShowsThroughTheHolesOnly) {
       int kept = 0, holes = 0, wrong = 0;
       for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
-          std::optional<int> cell = steady(float(x), float(y), 0.75f, leaf_cell);
+          std::optional<int> cell = steady(x, y, 0.75f, leaf_cell);
           if (!cell || *cell < 0) continue;
           const bool keep =
               !c.masked || !(c.opacity * cell_alpha(*cell % kCells, *cell / kCells) < c.cutoff);
@@ -190,7 +170,7 @@ ShadowCount compare_floor(const Scene& scene, const LinearImage& img, bool holes
   ShadowCount n;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
-      std::optional<int> cell = steady(float(x), float(y), 1.0f, shadow_cell);
+      std::optional<int> cell = steady(x, y, 1.0f, shadow_cell);
       if (!cell || *cell == -2) continue;
       const bool solid = *cell >= 0 && cell_alpha(*cell % kCells, *cell / kCells) >= 0.5f;
       const bool hole = *cell >= 0 && !solid;

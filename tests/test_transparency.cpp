@@ -12,12 +12,16 @@
 #include <optional>
 #include <random>
 
+#include "camera_rays.h"
 #include "illum/image.h"
 #include "raster/rasterizer.h"
 #include "render/frame.h"
 #include "test_support.h"
 
 using namespace illum;
+using test::camera_ray;
+using test::Ray;
+using test::steady;
 namespace fs = std::filesystem;
 
 namespace {
@@ -35,31 +39,6 @@ Rgb over(Rgb src, float alpha, Rgb behind) {
 
 bool near(Rgb a, Rgb b, float eps = 1e-5f) {
   return std::abs(a.x - b.x) <= eps && std::abs(a.y - b.y) <= eps && std::abs(a.z - b.z) <= eps;
-}
-
-struct Ray {
-  Vec3 origin, dir;
-};
-
-// The camera's ray through image point (px, py), in pixels from the top left.
-Ray camera_ray(const Frame& frame, const Mat4& world_from_clip, float px, float py) {
-  float nx = px / float(frame.raster.width) * 2 - 1;
-  float ny = 1 - py / float(frame.raster.height) * 2;
-  Vec4 p0 = world_from_clip * Vec4{nx, ny, -1, 1}, p1 = world_from_clip * Vec4{nx, ny, 1, 1};
-  Vec3 origin = p0.xyz() / p0.w;
-  return {origin, normalize(p1.xyz() / p1.w - origin)};
-}
-
-// `at(x, y)` at the pixel's centre, or nullopt where it differs at any
-// point `reach` pixels away diagonally (an edge or an intersection).
-template <class F>
-std::optional<int> steady(int x, int y, float reach, F&& at) {
-  const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
-  const int here = at(cx, cy);
-  for (float dx : {-reach, reach})
-    for (float dy : {-reach, reach})
-      if (at(cx + dx, cy + dy) != here) return std::nullopt;
-  return here;
 }
 
 // Emission-only materials and no light: a surface's colour is its emission.
