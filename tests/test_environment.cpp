@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include "environment/lat_long.h"
@@ -505,4 +506,28 @@ TEST(Environment, AnExrMapIsReadExactlyAboveOne) {
   ASSERT_TRUE(scene.environment && scene.environment->map);
   EXPECT_EQ(scene.environment->map->width, 8);
   EXPECT_TRUE(scene.environment->map->radiance == image.pixels);
+}
+
+TEST(Environment, APngChunkLongerThanTheFileIsRefusedBeforeDecoding) {
+  // The texture maps' guard (a 34 KiB PNG claiming a 1.5 GB IDAT chunk made
+  // stb allocate it) holds for environment maps too.
+  const fs::path file = environment_dir() / "long_chunk.png";
+  unsigned char texels[16 * 8 * 3] = {};
+  ASSERT_NE(stbi_write_png(file.c_str(), 16, 8, 3, texels, 16 * 3), 0);
+  std::ifstream in(file, std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  png[idat - 4] = '\x60';  // its length, big-endian: 1610612736 bytes
+  png[idat - 3] = png[idat - 2] = png[idat - 1] = '\0';
+  std::ofstream(file, std::ios::binary) << png;
+  try {
+    parse_scene(empty_view(R"({"map": "long_chunk.png"})"), "long.json", environment_dir());
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("environment.map"), std::string::npos) << message;
+    EXPECT_NE(message.find("claims 1610612736 bytes"), std::string::npos) << message;
+  }
 }

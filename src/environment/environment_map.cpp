@@ -11,6 +11,7 @@
 #include "illum/error.h"
 #include "illum/image.h"
 #include "resolve/exr_file.h"
+#include "texture/png_guard.h"
 
 namespace illum {
 
@@ -77,6 +78,9 @@ std::shared_ptr<EnvironmentMap> decode(const std::string& name, const std::strin
   if (!stbi_info_from_memory(data, size, &w, &h, &channels)) cannot_read(name);
   check_size(name, w, h);
   if (reserve) reserve(w, h, map_bytes(w, h));
+  // The texture maps' guard: a PNG chunk longer than the file makes stb
+  // allocate what it claims.
+  check_png_fits_its_file(name, data, bytes.size(), w, h);
   auto map = std::make_shared<EnvironmentMap>();
   map->width = w;
   map->height = h;

@@ -1,5 +1,6 @@
 #include "illum/texture.h"
 
+#include "texture/png_guard.h"
 #include "texture/texture_lanes.h"
 
 #include "illum/fast_math.h"
@@ -692,6 +693,11 @@ std::shared_ptr<const Texture> decode_alpha(const ImageSource& src, bool grey_wi
 }
 
 }  // namespace
+
+void check_png_fits_its_file(const std::string& name, const unsigned char* bytes, std::size_t size,
+                             int w, int h) {
+  check_png_fits_its_file(ImageSource{name, bytes, size}, w, h);
+}
 
 std::shared_ptr<const Texture> load_alpha_from_memory(const unsigned char* bytes, std::size_t size,
                                                       const std::string& name,
