@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "gallery/gallery.h"
+#include "illum/aov.h"
 #include "illum/error.h"
 #include "illum/image.h"
 #include "illum/output.h"
@@ -184,11 +185,49 @@ double ms_since(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+// `--aov`'s names as the renderer takes them (all but shadowmap, which
+// every render keeps).
+std::vector<Aov> render_aovs(const std::vector<std::string>& names) {
+  std::vector<Aov> out;
+  for (const std::string& n : names)
+    if (std::optional<Aov> aov = aov_from_name(n)) out.push_back(*aov);
+  return out;
+}
+
+// Each AOV beside the image, in its format (spec): OUT.png -> OUT.diffuse.png,
+// OUT.visibility.0.png, OUT.shadowmap.1.+x.png. In an 8- or 16-bit file
+// the terms and the albedo are encoded as the image is; normals, depths,
+// lit fractions and the shadow maps' normalized depths are data, written
+// as they are (aov_for_display); EXR keeps every value.
+void add_aov_files(const RenderCommand& cmd, const Renderer& renderer, Encoding encoding,
+                   OutputSet& files) {
+  const std::filesystem::path out(cmd.output);
+  std::string extension = out.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  const bool exr = extension == ".exr";
+  WriteOptions write;
+  write.bit_depth = cmd.bit_depth;
+  auto add = [&](const std::string& name, const LinearImage& image, Encoding e) {
+    std::filesystem::path file = out;
+    file.replace_filename(out.stem().string() + "." + name + out.extension().string());
+    files.add(file, image_file_bytes(file, image, e, write));
+  };
+  const AovImages& aovs = renderer.aov_images();
+  for (const AovImage& a : aovs.images)
+    add(a.name(), exr ? a.image : aov_for_display(a, aovs),
+        aov_is_light(a.aov) ? encoding : Encoding::linear);
+  if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end())
+    for (const NamedLinearImage& map : renderer.shadow_map_depth_images())
+      add(shadow_map_aov_name(map.name), map.image, Encoding::linear);
+}
+
 int run_render(const RenderCommand& cmd) {
   auto load_start = std::chrono::steady_clock::now();
   Scene scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
   double load_ms = ms_since(load_start);
-  const RenderOptions& options = cmd.options;
+  RenderOptions options = cmd.options;
+  options.aovs = render_aovs(cmd.aovs);
   Renderer renderer(cmd.threads);
   auto frame_start = std::chrono::steady_clock::now();
   LinearImage image = renderer.render(scene, options);
@@ -204,17 +243,7 @@ int run_render(const RenderCommand& cmd) {
   // The image and its AOVs are replaced together, or none of them.
   OutputSet files({.sync = !cmd.no_fsync});
   files.add(cmd.output, image_file_bytes(cmd.output, image, scene.image.encoding, write));
-  // Each shadow map beside the image, in its format: OUT.jpg -> OUT.shadow-light0.jpg, ...
-  // Its greys are normalized depths, not light: never sRGB-encoded, in EXR
-  // and 16-bit PNG at their full precision.
-  if (std::find(cmd.aovs.begin(), cmd.aovs.end(), "shadowmap") != cmd.aovs.end()) {
-    std::filesystem::path out(cmd.output);
-    for (const NamedLinearImage& map : renderer.shadow_map_depth_images()) {
-      std::filesystem::path file = out;
-      file.replace_filename(out.stem().string() + ".shadow-" + map.name + out.extension().string());
-      files.add(file, image_file_bytes(file, map.image, Encoding::linear, write));
-    }
-  }
+  add_aov_files(cmd, renderer, scene.image.encoding, files);
   files.commit();
   return kExitOk;
 }
@@ -396,10 +425,19 @@ const char* const kNoFsyncHelp =
 
 // What `illum render` writes besides the image, and how.
 void add_render_output_options(CLI::App* cmd, RenderCommand& render) {
+  std::vector<std::string> names;
+  for (Aov aov : kEveryAov) names.emplace_back(aov_name(aov));
+  names.emplace_back("shadowmap");
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ",") + n;
   cmd->add_option("--aov", render.aovs,
-                  "Extra images beside OUT: 'shadowmap' writes each light's depth map as "
-                  "OUT.shadow-light<i>[_<face>].EXT, in OUT's format")
-      ->check(CLI::IsMember({"shadowmap"}));
+                  "Extra images beside OUT, in its format, comma-separated: OUT_STEM.TERM.EXT "
+                  "for each of " +
+                      list +
+                      " (visibility and shadowmap per light: .visibility.<light>, "
+                      ".shadowmap.<light>[.<face>])")
+      ->delimiter(',')
+      ->check(CLI::IsMember(names));
   cmd->add_option("--bit-depth", render.bit_depth,
                   "Bits per channel of a PNG output: 8 or 16 (16: round(v * 65535) of the "
                   "encoded value)")

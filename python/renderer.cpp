@@ -15,24 +15,18 @@ namespace illum::python {
 
 namespace {
 
-// The AOVs render() knows today; the per-term ones come with the shading
-// stage's support for them (issue 20).
-const std::vector<std::string> kAovNames = {"shadowmap"};
+// The AOV names render() takes: the renderer's, and the shadow maps.
+std::vector<std::string> aov_names() {
+  std::vector<std::string> names;
+  for (Aov aov : kEveryAov) names.emplace_back(aov_name(aov));
+  names.emplace_back("shadowmap");
+  return names;
+}
 
 std::string aov_list() {
   std::string out;
-  for (const std::string& n : kAovNames) out += (out.empty() ? "" : ", ") + n;
+  for (const std::string& n : aov_names()) out += (out.empty() ? "" : ", ") + n;
   return out;
-}
-
-// "light1_px" (Renderer::shadow_map_images) as the spec names AOV files:
-// "shadowmap.1.+x".
-std::string shadow_map_key(const std::string& name) {
-  std::string rest = name.substr(5);  // after "light"
-  std::size_t face = rest.find('_');
-  if (face == std::string::npos) return "shadowmap." + rest;
-  std::string f = rest.substr(face + 1);  // px, nx, ...
-  return "shadowmap." + rest.substr(0, face) + "." + (f[0] == 'p' ? "+" : "-") + f.substr(1);
 }
 
 py::array_t<float> grey_array(LinearImage&& image) {
@@ -73,27 +67,37 @@ py::object render(PyRenderer& r, const Scene& scene, std::optional<int> width,
   options.max_memory = default_memory_budget();
   bool shadow_maps = false;
   for (const std::string& name : aov) {
-    if (std::find(kAovNames.begin(), kAovNames.end(), name) == kAovNames.end())
+    if (name == "shadowmap")
+      shadow_maps = true;
+    else if (std::optional<Aov> a = aov_from_name(name))
+      options.aovs.push_back(*a);
+    else
       throw py::value_error("unknown AOV \"" + name + "\" (" + aov_list() + ")");
-    shadow_maps = shadow_maps || name == "shadowmap";
   }
   // A copy taken under the GIL: edits from other threads cannot race the
   // render. Meshes and textures are shared, not copied.
   Scene frame_scene = scene;
   LinearImage image;
   std::vector<NamedLinearImage> maps;
+  std::vector<AovImage> images;
   {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(r.busy);
     r.gil_held_during_last_render = PyGILState_Check() != 0;
     r.renderer.render(frame_scene, options, image);
     if (shadow_maps) maps = r.renderer.shadow_map_depth_images();
+    if (!options.aovs.empty()) images = r.renderer.aov_images().images;
   }
   py::array_t<float> array = to_array(std::move(image));
   if (aov.empty()) return array;
   py::dict aovs;
+  // Colours as (H, W, 3), depth and lit fractions as (H, W): EXR's values.
+  for (AovImage& a : images)
+    aovs[py::str(a.name())] = a.aov == Aov::depth || a.aov == Aov::visibility
+                                  ? grey_array(std::move(a.image))
+                                  : to_array(std::move(a.image));
   for (NamedLinearImage& map : maps)
-    aovs[py::str(shadow_map_key(map.name))] = grey_array(std::move(map.image));
+    aovs[py::str(shadow_map_aov_name(map.name))] = grey_array(std::move(map.image));
   return py::make_tuple(array, aovs);
 }
 
@@ -126,9 +130,15 @@ render at once.)");
 width, height, shading ("flat", "gouraud", "phong") and samples (1, 4, 16)
 override the scene's, as the command line's options do. The values are
 linear and unclamped (illum.encode makes them bytes). With aov, a tuple
-(image, dict) instead; aov names today: "shadowmap", each shadow-casting
-light's depth map as float32 (R, R) greys in [0, 1] (near black, far
-white), keyed "shadowmap.<light>" or, for a cube map,
+(image, dict) instead, keyed as the command line names the files:
+"ambient", "diffuse", "specular", "emission", "environment" (the
+equation's terms before fog: for a scene without fog they add up to the
+image), "albedo" (k_d with its texture), "normal" (world space, facing the
+side lit, 0 where no surface is) as float32 (H, W, 3); "depth" (-z_eye,
+inf where no surface is) and "visibility.<light>" (each shadow-casting
+light's lit fraction) as float32 (H, W); "shadowmap" gives each
+shadow-casting light's depth map as float32 (R, R) greys in [0, 1] (near
+black, far white), keyed "shadowmap.<light>" or, for a cube map,
 "shadowmap.<light>.<face>" (+x, -x, +y, -y, +z, -z). ValueError for another
 name or a bad option; illum.InputError when the frame would exceed the memory
 budget.)");

@@ -42,6 +42,7 @@ add_library(illum
   shadow/shadow_map.cpp
   texture/texture.cpp
   resolve/resolve.cpp
+  resolve/aov.cpp
   resolve/encode.cpp
   resolve/png_file.cpp
   resolve/image_file.cpp

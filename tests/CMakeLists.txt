@@ -10,7 +10,7 @@ set(ILLUM_TESTS
   test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
   test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl
-  test_emission test_alpha_mask test_transparency test_gltf_compression test_cluster_cull test_environment)
+  test_emission test_alpha_mask test_transparency test_gltf_compression test_cluster_cull test_environment test_aov)
 foreach(name ${ILLUM_TESTS})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -27,8 +27,10 @@ foreach(name ${ILLUM_TESTS})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
-target_compile_definitions(test_cluster_cull PRIVATE
-  ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance")
+foreach(name test_cluster_cull test_aov)
+  target_compile_definitions(${name} PRIVATE
+    ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance")
+endforeach()
 target_compile_definitions(test_robustness PRIVATE
   ILLUM_CONFORMANCE_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/conformance"
   ILLUM_FUZZ_REGRESSIONS="${PROJECT_SOURCE_DIR}/fuzz/regressions"

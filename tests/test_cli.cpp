@@ -222,12 +222,12 @@ TEST(Cli, AovShadowmapWritesEachLightsDepthMap) {
                {"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "shadow": {"resolution": 64}}],
     "objects": [{"primitive": "plane", "size": 4}, {"primitive": "cube", "transform": {"translate": [0, 0.5, 0]}}]})");
   fs::path out = dir() / "shadowed.png";
-  fs::remove(dir() / "shadowed.shadow-light0.png");
+  fs::remove(dir() / "shadowed.shadowmap.0.png");
   Result r = run("render " + scene.string() + " -o " + out.string() + " --aov shadowmap");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(illum::read_png(dir() / "shadowed.shadow-light0.png").width, 128);
-  EXPECT_EQ(illum::read_png(dir() / "shadowed.shadow-light2.png").width, 64);
-  EXPECT_FALSE(fs::exists(dir() / "shadowed.shadow-light1.png"));  // the point light casts none
+  EXPECT_EQ(illum::read_png(dir() / "shadowed.shadowmap.0.png").width, 128);
+  EXPECT_EQ(illum::read_png(dir() / "shadowed.shadowmap.2.png").width, 64);
+  EXPECT_FALSE(fs::exists(dir() / "shadowed.shadowmap.1.png"));  // the point light casts none
   EXPECT_EQ(run("render " + scene.string() + " -o " + out.string() + " --aov normals").status, 2);
 }
 
@@ -263,9 +263,9 @@ TEST(Cli, TheOutputsExtensionPicksItsFormat) {
   for (std::size_t i = 0; i < a.rgb.size(); ++i) error += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
   EXPECT_LT(error / double(a.rgb.size()), 2.0);
   // AOVs beside OUT take its extension and format.
-  fs::remove(dir() / "formats.shadow-light0.jpg");
+  fs::remove(dir() / "formats.shadowmap.0.jpg");
   ASSERT_EQ(run("render " + scene.string() + " --aov shadowmap -o " + jpg.string()).status, 0);
-  EXPECT_EQ(file_bytes(dir() / "formats.shadow-light0.jpg").substr(0, 3), "\xFF\xD8\xFF");
+  EXPECT_EQ(file_bytes(dir() / "formats.shadowmap.0.jpg").substr(0, 3), "\xFF\xD8\xFF");
 }
 
 TEST(Cli, AnUnknownOutputFormatIsRefusedBeforeAnythingElse) {

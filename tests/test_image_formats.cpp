@@ -363,12 +363,65 @@ TEST(ImageFormats, AWrongFormatOrDepthIsRefusedBeforeRenderingAndWritesNothing) 
   EXPECT_FALSE(fs::exists("x.png"));
 }
 
+// --aov's terms beside OUT, named as the spec says; in EXR they add up to
+// the image; in PNG the terms are encoded as the image and normals as data.
+TEST(ImageFormats, AovTermsAreWrittenBesideTheImageAndAddUpToIt) {
+  fs::path scene = dir() / "terms.json";
+  write_bytes(scene, R"({"image": {"width": 64, "height": 48},
+    "camera": {"position": [0, 2, 4], "target": [0, 0.3, 0]},
+    "ambient": [0.2, 0.2, 0.2], "environment": {"color": [0.2, 0.3, 0.4]},
+    "lights": [{"type": "spot", "position": [1, 4, 1], "direction": [-1, -4, -1], "cutoff": 50,
+                "shadow": {"resolution": 128}},
+               {"type": "point", "position": [-2, 2, 2]}],
+    "materials": {"m": {"model": "blinn-phong", "kd": [0.6, 0.4, 0.3], "ks": [0.5, 0.5, 0.5],
+                        "shininess": 30, "emission": [0.05, 0, 0]}},
+    "objects": [{"primitive": "plane", "size": 4},
+                {"primitive": "sphere", "radius": 0.6, "material": "m", "transform": {"translate": [0, 0.6, 0]}}]})");
+  const std::string terms = "ambient,diffuse,specular,emission,environment";
+  const std::vector<std::string> names = {"ambient",      "diffuse",    "specular", "emission",
+                                          "environment",  "albedo",     "normal",   "depth",
+                                          "visibility.0", "shadowmap.0"};
+  for (const std::string& n : names) fs::remove(dir() / ("terms." + n + ".exr"));
+  test::CommandResult r =
+      run_cli("render " + scene.string() + " -o " + (dir() / "terms.exr").string() + " --aov " +
+              terms + ",albedo,normal,depth --aov visibility,shadowmap");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const std::string& n : names) EXPECT_TRUE(fs::exists(dir() / ("terms." + n + ".exr"))) << n;
+  EXPECT_FALSE(fs::exists(dir() / "terms.visibility.1.exr"));  // the point light has no shadow map
+  const LinearImage image = read_exr(dir() / "terms.exr");
+  std::vector<LinearImage> parts;
+  for (const char* n : {"ambient", "diffuse", "specular", "emission", "environment"})
+    parts.push_back(read_exr(dir() / (std::string("terms.") + n + ".exr")));
+  float worst = 0;
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    Rgb sum{};
+    for (const LinearImage& p : parts) sum += p.pixels[i];
+    worst = std::max(worst, length(sum - image.pixels[i]));
+  }
+  EXPECT_LT(worst, 1e-5f);
+  // PNG: the diffuse term sRGB-encoded like the image, the normal (n + 1) / 2.
+  fs::path png = dir() / "terms.png";
+  ASSERT_EQ(
+      run_cli("render " + scene.string() + " -o " + png.string() + " --aov diffuse,normal").status,
+      0);
+  const Image8 diffuse = read_png(dir() / "terms.diffuse.png");
+  const Image8 normal = read_png(dir() / "terms.normal.png");
+  const LinearImage diffuse_exr = read_exr(dir() / "terms.diffuse.exr");
+  const LinearImage normal_exr = read_exr(dir() / "terms.normal.exr");
+  const int x = 32, y = 40;  // on the floor, in front of the ball
+  EXPECT_EQ(diffuse.at(x, y)[0], quantize(srgb_from_linear(diffuse_exr.at(x, y).x)));
+  EXPECT_EQ(normal.at(x, y)[1], quantize((normal_exr.at(x, y).y + 1) / 2));
+  EXPECT_GT(normal.at(x, y)[1], 250);  // the floor's normal is +y
+  // `-o -` has nowhere to put them.
+  EXPECT_EQ(run_cli("render " + scene.string() + " -o - --aov diffuse").status, 2);
+}
+
 // --aov shadowmap takes OUT's format: the normalized depth greys, never
 // sRGB-encoded, at full precision in EXR and 16-bit PNG, and the same
 // greys as the 8-bit PNG once quantized.
 TEST(ImageFormats, ShadowMapsTakeTheOutputsFormatAndPrecision) {
   fs::path scene = bright_scene();
-  auto map = [](const std::string& ext) { return dir() / ("sm.shadow-light0" + ext); };
+  auto map = [](const std::string& ext) { return dir() / ("sm.shadowmap.0" + ext); };
   for (const char* ext : {".png", ".exr"}) fs::remove(map(ext));
   ASSERT_EQ(
       run_cli("render " + scene.string() + " --aov shadowmap -o " + (dir() / "sm.png").string())

@@ -304,14 +304,14 @@ TEST(Outputs, AFailedAovLeavesTheImageAsItWas) {
     "lights": [{"type": "directional", "direction": [-1, -1, -1], "shadow": {"resolution": 32}}],
     "objects": [{"primitive": "plane", "size": 4}]})");
   write_text(d / "out.png", "old");
-  fs::create_directories(d / "out.shadow-light0.png");
+  fs::create_directories(d / "out.shadowmap.0.png");
   CliResult r = run_cli("render " + (d / "scene.json").string() + " --aov shadowmap -o " +
                         (d / "out.png").string());
   EXPECT_EQ(r.status, 3) << r.out;
-  EXPECT_EQ(r.out, "illum: " + (d / "out.shadow-light0.png").string() +
+  EXPECT_EQ(r.out, "illum: " + (d / "out.shadowmap.0.png").string() +
                        ": not a regular file (a folder): not replaced\n");
   EXPECT_EQ(read_text(d / "out.png"), "old");
-  EXPECT_EQ(extra_entries(d, {"scene.json", "out.png", "out.shadow-light0.png"}),
+  EXPECT_EQ(extra_entries(d, {"scene.json", "out.png", "out.shadowmap.0.png"}),
             std::vector<std::string>{});
 }
 

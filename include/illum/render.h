@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "illum/aov.h"
 #include "illum/image.h"
 #include "illum/scene.h"
 
@@ -28,6 +29,10 @@ struct RenderOptions {
   // estimate exceeds it is refused (InputError) before anything is
   // allocated; `illum render --max-memory`.
   std::uint64_t max_memory = std::uint64_t(-1);
+  // The AOVs to keep (illum/aov.h), read after the render from
+  // Renderer::aov_images(). None: the render keeps nothing but its image,
+  // and costs nothing more.
+  std::vector<Aov> aovs;
 };
 
 // `illum`'s default memory budget: 80% of the smaller of the physical
@@ -88,6 +93,9 @@ class Renderer {
   // The same greys unquantized, in [0, 1] (each channel alike), for EXR and
   // 16-bit PNG: shadow_map_images() is these, quantize()d.
   std::vector<NamedLinearImage> shadow_map_depth_images() const;
+  // The AOVs the last render's options asked for, in the order asked
+  // (visibility: one image per light with a shadow map, by light index).
+  const AovImages& aov_images() const;
 
  private:
   std::unique_ptr<ThreadPool> pool_;

@@ -65,6 +65,9 @@ struct Frame {
   SampleRays rays;
   std::vector<const ShadowMap*> shadows;  // per light: its shadow map, or nullptr
   LightGroups groups;
+  // The shading stages keep the AOVs (illum/aov.h) as well as the colour.
+  bool keeps_aovs = false;
+  Vec3 view_axis;  // unit, the camera's: depth is dot(p - eye, view_axis)
 };
 
 Frame make_frame(const Scene& scene, int width, int height, int samples, ShadingModel shading);

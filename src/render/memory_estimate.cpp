@@ -74,7 +74,7 @@ std::string FrameMemoryEstimate::breakdown() const {
 }
 
 FrameMemoryEstimate estimate_frame_memory(const Scene& scene, int width, int height, int samples,
-                                          ShadingModel shading) {
+                                          ShadingModel shading, const std::vector<Aov>& aovs) {
   FrameMemoryEstimate e;
   std::uint64_t chunks = 0;
   add_scene(scene, shading, e, chunks);
@@ -94,13 +94,17 @@ FrameMemoryEstimate estimate_frame_memory(const Scene& scene, int width, int hei
   // The linear image and its 8-bit encoding; per tile a count and, per
   // chunk of triangles, where its list starts.
   e.image = pixels * (sizeof(Rgb) + 3) + tiles * (sizeof(std::size_t) + 4 * (chunks + 1));
+  // Each AOV's image (visibility's per shadowed light) and their coverage.
+  std::uint64_t aov_images = aovs.empty() ? 0 : 1;
+  for (Aov aov : aovs) aov_images += aov == Aov::visibility ? e.shadowed_lights : 1;
+  e.image += saturating_product(pixels, aov_images * sizeof(Rgb));
   return e;
 }
 
 void check_frame_memory(const Scene& scene, int width, int height, int samples,
-                        ShadingModel shading, std::uint64_t budget) {
+                        ShadingModel shading, std::uint64_t budget, const std::vector<Aov>& aovs) {
   if (budget == kNoMemoryLimit) return;
-  FrameMemoryEstimate e = estimate_frame_memory(scene, width, height, samples, shading);
+  FrameMemoryEstimate e = estimate_frame_memory(scene, width, height, samples, shading, aovs);
   if (e.total() > budget)
     throw InputError(scene.source, "",
                      over_budget("the frame (" + e.breakdown() + ")", e.total(), 0, budget));

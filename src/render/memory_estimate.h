@@ -26,11 +26,13 @@ struct FrameMemoryEstimate {
   std::string breakdown() const;
 };
 
+// `aovs`: those the frame keeps (RenderOptions::aovs), each an image more.
 FrameMemoryEstimate estimate_frame_memory(const Scene& scene, int width, int height, int samples,
-                                          ShadingModel shading);
+                                          ShadingModel shading, const std::vector<Aov>& aovs = {});
 
 // Throws InputError naming the scene when the estimate exceeds `budget`.
 void check_frame_memory(const Scene& scene, int width, int height, int samples,
-                        ShadingModel shading, std::uint64_t budget);
+                        ShadingModel shading, std::uint64_t budget,
+                        const std::vector<Aov>& aovs = {});
 
 }  // namespace illum

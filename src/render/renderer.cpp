@@ -1,5 +1,6 @@
 // One frame through the pipeline. Each stage is a function over the previous
 // stage's output; the only shared mutable state is each tile's own output.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -47,6 +48,7 @@ Frame make_frame(const Scene& scene, int width, int height, int samples, Shading
   f.rays.step_x = right * (2 * tan_x / sw);
   f.rays.step_y = up * (-2 * tan_y / sh);
   f.rays.corner = forward - right * tan_x + up * tan_y;
+  f.view_axis = forward;
   return f;
 }
 
@@ -93,7 +95,84 @@ struct FrameMemory {
   SetupFrame setup;
   std::vector<std::unique_ptr<TileScratch>> tiles;  // one per worker
   std::vector<TileCounts> counts;                   // per tile, for the stats
+  AovImages aovs;
 };
+
+namespace {
+
+// The AOV images `asked` for, sized and named, and the targets that
+// resolve_aov_tile writes them through.
+AovTargets prepare_aov_images(const std::vector<Aov>& asked, const Frame& frame, AovImages& out) {
+  out = {};
+  out.near = frame.camera.near;
+  out.far = frame.camera.far;
+  const int width = frame.raster.width, height = frame.raster.height;
+  auto image = [&](Aov aov, int light) {
+    AovImage a;
+    a.aov = aov;
+    a.light = light;
+    a.image.width = width;
+    a.image.height = height;
+    a.image.pixels.resize(std::size_t(width) * std::size_t(height));
+    out.images.push_back(std::move(a));
+  };
+  for (Aov aov : asked) {
+    if (std::any_of(out.images.begin(), out.images.end(),
+                    [&](const AovImage& a) { return a.aov == aov; }))
+      continue;
+    if (aov != Aov::visibility) {
+      image(aov, -1);
+      continue;
+    }
+    for (std::size_t l = 0; l < frame.lights.size(); ++l)
+      if (frame.shadows[l]) image(aov, int(l));
+  }
+  out.coverage.width = width;
+  out.coverage.height = height;
+  out.coverage.pixels.resize(std::size_t(width) * std::size_t(height));
+  // Pointers once every image is in place.
+  AovTargets targets;
+  targets.coverage = &out.coverage;
+  targets.visibility.assign(frame.groups.maps.size(), nullptr);
+  for (AovImage& a : out.images) {
+    if (a.aov == Aov::depth) {
+      targets.depth = &a.image;
+    } else if (a.aov == Aov::visibility) {
+      // The shadowed lights' order is the lights' (render()'s grouping).
+      const auto j = std::count_if(frame.shadows.begin(), frame.shadows.begin() + a.light,
+                                   [](const ShadowMap* m) { return m != nullptr; });
+      targets.visibility[std::size_t(j)] = &a.image;
+    } else {
+      targets.colors[int(a.aov)] = &a.image;
+    }
+  }
+  return targets;
+}
+
+// The frame's lights split by whether the shadow pass gave them a map.
+void group_lights(const Scene& scene, std::vector<ShadowMap>& maps, Frame& frame) {
+  frame.groups.unshadowed.clear();
+  for (std::size_t l = 0; l < frame.lights.size(); ++l) {
+    if (maps[l].views.empty()) {
+      frame.groups.unshadowed.push_back(frame.lights[l]);
+      continue;
+    }
+    frame.shadows[l] = &maps[l];
+    frame.groups.shadowed.push_back(frame.lights[l]);
+    frame.groups.maps.push_back(&maps[l]);
+  }
+  ILLUM_ASSERT(
+      frame.groups.maps.size() == frame.groups.shadowed.size() &&
+          frame.groups.unshadowed.size() + frame.groups.shadowed.size() == frame.lights.size(),
+      "every light is in one group, each shadowed one with its map");
+  if (frame.shading == ShadingModel::gouraud &&
+      frame.groups.shadowed.size() > std::size_t(kMaxGouraudShadowedLights))
+    throw InputError(scene.source, "lights",
+                     "Gouraud shading takes at most " + std::to_string(kMaxGouraudShadowedLights) +
+                         " lights with shadows");
+}
+
+}  // namespace
 
 Renderer::Renderer(int threads)
     : pool_(std::make_unique<ThreadPool>(threads)), memory_(std::make_unique<FrameMemory>()) {
@@ -118,7 +197,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   const int samples = options.samples.value_or(scene.image.samples);
   const ShadingModel shading = options.shading.value_or(scene.shading);
   // Before anything is allocated: a frame over the budget is refused at once.
-  check_frame_memory(scene, width, height, samples, shading, options.max_memory);
+  check_frame_memory(scene, width, height, samples, shading, options.max_memory, options.aovs);
   Frame frame = make_frame(scene, width, height, samples, shading);
   if (scene.environment)
     frame.environment.emplace(*scene.environment,
@@ -129,25 +208,14 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
   memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup);
   const auto shadow_end = std::chrono::steady_clock::now();
-  frame.groups.unshadowed.clear();
-  for (std::size_t l = 0; l < frame.lights.size(); ++l) {
-    if (maps[l].views.empty()) {
-      frame.groups.unshadowed.push_back(frame.lights[l]);
-      continue;
-    }
-    frame.shadows[l] = &maps[l];
-    frame.groups.shadowed.push_back(frame.lights[l]);
-    frame.groups.maps.push_back(&maps[l]);
-  }
-  ILLUM_ASSERT(
-      frame.groups.maps.size() == frame.groups.shadowed.size() &&
-          frame.groups.unshadowed.size() + frame.groups.shadowed.size() == frame.lights.size(),
-      "every light is in one group, each shadowed one with its map");
-  if (frame.shading == ShadingModel::gouraud &&
-      frame.groups.shadowed.size() > std::size_t(kMaxGouraudShadowedLights))
-    throw InputError(scene.source, "lights",
-                     "Gouraud shading takes at most " + std::to_string(kMaxGouraudShadowedLights) +
-                         " lights with shadows");
+  group_lights(scene, maps, frame);
+
+  frame.keeps_aovs = !options.aovs.empty();
+  AovTargets aov_targets;
+  if (frame.keeps_aovs)
+    aov_targets = prepare_aov_images(options.aovs, frame, memory_->aovs);
+  else
+    memory_->aovs = {};
 
   std::vector<Draw>& draws = memory_->draws;
   cull_clusters(scene, frame.eye, frame.raster.cull_back_faces, memory_->clusters, *pool_,
@@ -176,6 +244,8 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
       counts[t].dropped = s.layers.dropped;
     }
     resolve_tile(s.tile, s.colors, frame.raster.samples_per_side, image);
+    if (frame.keeps_aovs)
+      resolve_aov_tile(s.tile, s.shading.aovs, frame.raster.samples_per_side, aov_targets);
     if (stats) {
       std::size_t covered = 0;
       for (int y = 0; y < s.tile.height; ++y)
@@ -236,6 +306,10 @@ std::vector<NamedLinearImage> Renderer::shadow_map_depth_images() const {
     }
   }
   return out;
+}
+
+const AovImages& Renderer::aov_images() const {
+  return memory_->aovs;
 }
 
 std::vector<NamedImage> Renderer::shadow_map_images() const {

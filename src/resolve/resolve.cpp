@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include "core/assert.h"
 
@@ -58,6 +59,52 @@ void resolve_tile(const TileBuffer& tile, const Rgb* colors, int k, LinearImage&
         for (int i = 0; i < k; ++i) sum += colors[(py * k + j) * kTileSize + px * k + i];
       int x = tile.x0 / k + px, y = tile.y0 / k + py;
       image.pixels[std::size_t(y) * std::size_t(image.width) + std::size_t(x)] = sum * weight;
+    }
+}
+
+namespace {
+
+// Pixel (px, py) of the tile as the mean of its k x k samples of `value`.
+template <class T, class Sample>
+T mean_of_samples(int px, int py, int k, Sample&& value) {
+  T sum{};
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < k; ++i) sum += value((py * k + j) * kTileSize + px * k + i);
+  return sum * (1.0f / float(k * k));
+}
+
+}  // namespace
+
+void resolve_aov_tile(const TileBuffer& tile, const AovTile& aovs, int k,
+                      const AovTargets& targets) {
+  for (int py = 0; py < tile.height / k; ++py)
+    for (int px = 0; px < tile.width / k; ++px) {
+      const std::size_t pixel =
+          std::size_t(tile.y0 / k + py) * std::size_t(targets.coverage->width) +
+          std::size_t(tile.x0 / k + px);
+      for (int a = 0; a < kColorAovs; ++a)
+        if (LinearImage* image = targets.colors[a])
+          image->pixels[pixel] = mean_of_samples<Rgb>(
+              px, py, k, [&](int s) { return aovs.colors[a][std::size_t(s)]; });
+      for (std::size_t j = 0; j < targets.visibility.size(); ++j)
+        if (LinearImage* image = targets.visibility[j]) {
+          const float v = mean_of_samples<float>(
+              px, py, k, [&](int s) { return aovs.visibility[j * aovs.samples + std::size_t(s)]; });
+          image->pixels[pixel] = {v, v, v};
+        }
+      const float covered = mean_of_samples<float>(
+          px, py, k, [&](int s) { return tile.triangle[s] != kNoTriangle ? 1.0f : 0.0f; });
+      targets.coverage->pixels[pixel] = {covered, covered, covered};
+      if (targets.depth) {
+        float depth = std::numeric_limits<float>::infinity();
+        if (covered > 0) {
+          const float sum = mean_of_samples<float>(px, py, k, [&](int s) {
+            return tile.triangle[s] != kNoTriangle ? aovs.depth[std::size_t(s)] : 0.0f;
+          });
+          depth = sum / covered;
+        }
+        targets.depth->pixels[pixel] = {depth, depth, depth};
+      }
     }
 }
 

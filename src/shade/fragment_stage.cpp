@@ -37,6 +37,12 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
                       scratch.flat_diffuse[std::size_t(k)] = diffuse[0];
                       scratch.flat_specular[std::size_t(k)] = specular[0];
                     });
+  if (frame.keeps_aovs) {
+    scratch.flat_terms.resize(groups);
+    illuminate_group_terms(
+        frame.groups, indirect_light(frame), *draw.material, surface,
+        [&](int k, const EquationTerms* terms) { scratch.flat_terms[std::size_t(k)] = terms[0]; });
+  }
   return surface.normal[0];
 }
 
@@ -174,6 +180,9 @@ struct BatchPlan {
   // Gouraud shading with nothing per pixel but the interpolation: no maps,
   // shadows or fog (shade_plain_gouraud).
   bool plain_gouraud = false;
+  // The frame keeps AOVs; under Gouraud, the albedo takes the vertex colours.
+  bool keeps_aovs = false;
+  bool albedo_colors = false;
 };
 
 BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
@@ -195,10 +204,14 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
       !draw.extra.empty() && (plan.vertex_colors || (plan.samples_maps && plan.second_set) ||
                               (plan.perturbs && material.normal_map && !mesh.tangents.empty()));
   plan.fogged = frame.fog.mode != FogMode::none;
-  plan.needs_position = phong || shadowed || plan.fogged;
-  plan.needs_normal = phong || shadowed;
+  plan.keeps_aovs = frame.keeps_aovs;
+  plan.albedo_colors =
+      frame.keeps_aovs && frame.shading == ShadingModel::gouraud && !mesh.colors.empty();
+  plan.reads_extra = plan.reads_extra || plan.albedo_colors;
+  plan.needs_position = phong || shadowed || plan.fogged || plan.keeps_aovs;
+  plan.needs_normal = phong || shadowed || plan.keeps_aovs;
   plan.plain_gouraud = frame.shading == ShadingModel::gouraud && !plan.samples_maps && !shadowed &&
-                       !plan.fogged && !plan.emits;
+                       !plan.fogged && !plan.emits && !plan.keeps_aovs;
   return plan;
 }
 
@@ -350,12 +363,28 @@ void test_shadows(const Frame& frame, const BatchSurface& b, ShadingScratch& scr
 }
 
 // The three evaluation points of the one equation (style note 3): each
-// combine_* gives the unclamped colour before fog.
+// combine_* gives the unclamped colour before fog, and in a frame that
+// keeps AOVs (`terms` not null) the same colour's terms apart.
+
+// Terms with a fragment's texels applied as the colour has them: the colour
+// texel multiplies the diffuse parts, the specular texel the specular ones.
+EquationTerms textured_terms(const EquationTerms& t, Rgb texel, Rgb specular_texel) {
+  EquationTerms out;
+  for (TermPart p : {kAmbientPart, kDiffusePart, kEnvironmentDiffusePart}) out[p] = t[p] * texel;
+  for (TermPart p : {kSpecularPart, kEnvironmentSpecularPart}) out[p] = t[p] * specular_texel;
+  return out;
+}
+
+// `t` += `light`'s terms times its lit fraction.
+void add_shadowed_terms(EquationTerms& t, const EquationTerms& light, float lit) {
+  t[kDiffusePart] += light[kDiffusePart] * lit;
+  t[kSpecularPart] += light[kSpecularPart] * lit;
+}
 
 // Phong shading: the equation at every pixel.
 void combine_phong(const Frame& frame, const BatchPlan& plan, const Material& material,
                    const BatchSurface& b, const SurfaceTexels* brdf_texels,
-                   const ShadingScratch& scratch, BatchArray<Rgb>& lit) {
+                   const ShadingScratch& scratch, BatchArray<Rgb>& lit, EquationTerms* terms) {
   SurfaceBatch surface;
   surface.count = b.count;
   for (int i = 0; i < b.count; ++i) {
@@ -367,13 +396,18 @@ void combine_phong(const Frame& frame, const BatchPlan& plan, const Material& ma
   const bool shadowed = !frame.groups.maps.empty();
   IndirectLight indirect = indirect_light(frame);
   if (plan.occludes) indirect.occlusion = b.occlusion;
-  illuminate_split(frame.lights, indirect, material, surface, diffuse, specular,
-                   shadowed ? std::span<const float* const>(scratch.light_visibility)
-                            : std::span<const float* const>(),
+  const std::span<const float* const> visibility =
+      shadowed ? std::span<const float* const>(scratch.light_visibility)
+               : std::span<const float* const>();
+  illuminate_split(frame.lights, indirect, material, surface, diffuse, specular, visibility,
                    brdf_texels);
   // Spec: the texel multiplies k_d and k_a.
   for (int i = 0; i < b.count; ++i)
     lit[i] = b.texel[i] * diffuse[i] + b.specular_texel[i] * specular[i];
+  if (!terms) return;
+  illuminate_terms(frame.lights, indirect, material, surface, terms, visibility, brdf_texels);
+  for (int i = 0; i < b.count; ++i)
+    terms[i] = textured_terms(terms[i], b.texel[i], b.specular_texel[i]);
 }
 
 // Gouraud shading: the equation at the vertices, its colours interpolated.
@@ -398,11 +432,38 @@ struct GouraudCorners {
       t.back_facing ? 1 : 0};
 }
 
+// The terms that combine_gouraud's colour at fragment i adds up: the vertex
+// terms interpolated, textured and shadowed as the colours are, then
+// scaled as its clamp scales their sum.
+EquationTerms gouraud_terms(const GouraudLayout& layout, const GouraudCorners& g, const Weights& w,
+                            const BatchSurface& b, int i, const ShadingScratch& scratch,
+                            std::size_t shadowed, bool clamps) {
+  auto group = [&](int k) {
+    EquationTerms t;
+    const int first = layout.terms_at(g.side, k);
+    for (int p = 0; p < kTermParts; ++p) t.part[p] = g.at(first + p, w);
+    // An untextured material's colour is its diffuse part: the texel (1,
+    // or the vertex colour's) multiplies the specular terms too.
+    return textured_terms(t, b.texel[i], layout.parts == 2 ? b.specular_texel[i] : b.texel[i]);
+  };
+  EquationTerms t = group(0);
+  for (std::size_t j = 0; j < shadowed; ++j)
+    add_shadowed_terms(t, group(1 + int(j)), scratch.visibility[j * kBatchSize + std::size_t(i)]);
+  if (clamps) {
+    Rgb sum{};
+    for (const Rgb& part : t.part) sum += part;
+    const Rgb ratio = clamp_ratio(sum);
+    for (Rgb& part : t.part) part = part * ratio;
+  }
+  return t;
+}
+
 // Spec: per pixel I = clamp(T * primary + secondary); each shadowed light's
 // vertex terms interpolated on their own and scaled by the pixel's lit
 // fraction.
 void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragments,
-                     const BatchSurface& b, const ShadingScratch& scratch, BatchArray<Rgb>& lit) {
+                     const BatchSurface& b, const ShadingScratch& scratch, BatchArray<Rgb>& lit,
+                     EquationTerms* terms) {
   const GouraudLayout& layout = draw.gouraud_layout;
   const std::size_t shadowed = frame.groups.maps.size();
   const bool clamps = shadowed > 0 || draw.material->has_colour_maps();
@@ -419,6 +480,7 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
     for (std::size_t j = 0; j < shadowed; ++j)
       color += term(1 + int(j)) * scratch.visibility[j * kBatchSize + std::size_t(i)];
     lit[i] = clamps ? clamp01(color) : color;
+    if (terms) terms[i] = gouraud_terms(layout, g, w, b, i, scratch, shadowed, clamps);
   }
 }
 
@@ -440,7 +502,7 @@ void shade_plain_gouraud(const Draw& draw, const Fragment* fragments, int count,
 // Flat shading. Spec: "the colour is lit at the centroid; the texel, the
 // shadow test and fog are per pixel".
 void combine_flat(const Frame& frame, const BatchSurface& b, const ShadingScratch& scratch,
-                  BatchArray<Rgb>& lit) {
+                  BatchArray<Rgb>& lit, EquationTerms* terms) {
   for (int i = 0; i < b.count; ++i) {
     Rgb color =
         b.texel[i] * scratch.flat_diffuse[0] + b.specular_texel[i] * scratch.flat_specular[0];
@@ -449,6 +511,12 @@ void combine_flat(const Frame& frame, const BatchSurface& b, const ShadingScratc
           (b.texel[i] * scratch.flat_diffuse[j] + b.specular_texel[i] * scratch.flat_specular[j]) *
           scratch.visibility[(j - 1) * kBatchSize + std::size_t(i)];
     lit[i] = color;
+    if (!terms) continue;
+    const Rgb texel = b.texel[i], specular_texel = b.specular_texel[i];
+    terms[i] = textured_terms(scratch.flat_terms[0], texel, specular_texel);
+    for (std::size_t j = 1; j <= frame.groups.maps.size(); ++j)
+      add_shadowed_terms(terms[i], textured_terms(scratch.flat_terms[j], texel, specular_texel),
+                         scratch.visibility[(j - 1) * kBatchSize + std::size_t(i)]);
   }
 }
 
@@ -460,6 +528,50 @@ void add_emission(const Material& material, const BatchSurface& b, BatchArray<Rg
     for (int i = 0; i < b.count; ++i) lit[i] += material.emission * b.emission_texel[i];
   else
     for (int i = 0; i < b.count; ++i) lit[i] += material.emission;
+}
+
+// The diffuse reflectance k_d at fragment i, with its texel (and, under
+// Gouraud, its vertex colour, which the vertices' lighting took).
+Rgb albedo_at(const BatchPlan& plan, const Material& material, const BatchSurface& b,
+              const SurfaceTexels* brdf_texels, int i) {
+  Rgb kd = std::visit(
+      [&](const auto& model) {
+        if constexpr (TexturedModel<std::decay_t<decltype(model)>>)
+          if (brdf_texels)
+            return model
+                .textured(brdf_texels->base_color[i], brdf_texels->roughness[i],
+                          brdf_texels->metallic[i])
+                .coefficients()
+                .kd;
+        return model.coefficients().kd;
+      },
+      material.brdf);
+  kd = kd * b.texel[i];
+  return plan.albedo_colors ? kd * b.corners.at(i, &ExtraVaryings::color) : kd;
+}
+
+// A frame that keeps AOVs: each fragment's terms and surface into the tile's.
+void keep_aovs(const Frame& frame, const BatchPlan& plan, const Material& material,
+               const Fragment* fragments, const BatchSurface& b, const SurfaceTexels* brdf_texels,
+               const EquationTerms* terms, ShadingScratch& scratch) {
+  AovTile& aovs = *scratch.aov_target;
+  for (int i = 0; i < b.count; ++i) {
+    const int at = fragments[i].index;
+    const EquationTerms& t = terms[i];
+    aovs.at(Aov::ambient, at) = t[kAmbientPart];
+    aovs.at(Aov::diffuse, at) = t[kDiffusePart];
+    aovs.at(Aov::specular, at) = t[kSpecularPart];
+    aovs.at(Aov::environment, at) = t[kEnvironmentDiffusePart] + t[kEnvironmentSpecularPart];
+    aovs.at(Aov::emission, at) =
+        !plan.emits
+            ? Rgb{}
+            : (material.emission_map ? material.emission * b.emission_texel[i] : material.emission);
+    aovs.at(Aov::albedo, at) = albedo_at(plan, material, b, brdf_texels, i);
+    aovs.at(Aov::normal, at) = b.normal[i];
+    aovs.depth[std::size_t(at)] = dot(b.position[i] - frame.eye, frame.view_axis);
+    for (std::size_t j = 0; j < frame.groups.maps.size(); ++j)
+      aovs.visibility_at(j, at) = scratch.visibility[j * kBatchSize + std::size_t(i)];
+  }
 }
 
 // Shades `count` fragments of `draw`. Under flat shading they share one
@@ -492,18 +604,21 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
   }
   test_shadows(frame, b, scratch);
   BatchArray<Rgb> lit;
+  BatchArray<EquationTerms> kept_terms;
+  EquationTerms* terms = plan.keeps_aovs ? &kept_terms[0] : nullptr;
   switch (frame.shading) {
     case ShadingModel::phong:
-      combine_phong(frame, plan, *draw.material, b, brdf_texels, scratch, lit);
+      combine_phong(frame, plan, *draw.material, b, brdf_texels, scratch, lit, terms);
       break;
     case ShadingModel::gouraud:
-      combine_gouraud(frame, draw, fragments, b, scratch, lit);
+      combine_gouraud(frame, draw, fragments, b, scratch, lit, terms);
       break;
     case ShadingModel::flat:
-      combine_flat(frame, b, scratch, lit);
+      combine_flat(frame, b, scratch, lit, terms);
       break;
   }
   if (plan.emits) add_emission(*draw.material, b, lit);
+  if (terms) keep_aovs(frame, plan, *draw.material, fragments, b, brdf_texels, terms, scratch);
   // Fog is per pixel in every shading model, from the eye-to-surface distance.
   for (int i = 0; i < count; ++i)
     colors[fragments[i].index] =
@@ -565,11 +680,33 @@ void shade_gathered(const Frame& frame, const std::vector<Draw>& draws, ShadingS
   scratch.draws_in_tile.clear();
 }
 
+// The equation's terms of a sample's blended layers over its own, as
+// shade_layers composites the colours: compositing is linear, so the
+// composited terms add up to the composited colour. The other AOVs stay
+// the opaque surface's.
+void composite_layer_terms(const TileBuffer& tile, const LayerBuffer& layers,
+                           ShadingScratch& scratch) {
+  for (Aov aov : {Aov::ambient, Aov::diffuse, Aov::specular, Aov::emission, Aov::environment})
+    for (int y = 0; y < tile.height; ++y)
+      for (int x = 0; x < tile.width; ++x) {
+        const int i = y * kTileSize + x;
+        Rgb c = scratch.aovs.at(aov, i);
+        for (int l = layers.count[std::size_t(i)] - 1; l >= 0; --l) {
+          const int slot = i * kMaxLayers + l;
+          const float a = layers.layers[std::size_t(slot)].alpha;
+          c = scratch.layer_aovs.at(aov, slot) * a + c * (1 - a);
+        }
+        scratch.aovs.at(aov, i) = c;
+      }
+}
+
 }  // namespace
 
 void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
                 ShadingScratch& scratch, Rgb* colors) {
   prepare_visibility(frame, scratch);
+  if (frame.keeps_aovs) scratch.aovs.prepare(frame.groups.maps.size());
+  scratch.aov_target = &scratch.aovs;
   // The visible samples, in scan order, grouped by draw (one material each).
   if (scratch.fragments_by_draw.size() < draws.size())
     scratch.fragments_by_draw.resize(draws.size());
@@ -593,6 +730,11 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
           colors[y * kTileSize + x] =
               seen->radiance(normalize(frame.rays.through(tile.x0 + x, tile.y0 + y)));
   shade_gathered(frame, draws, scratch, colors);
+  if (frame.keeps_aovs)
+    for (int y = 0; y < tile.height; ++y)
+      for (int x = 0; x < tile.width; ++x)
+        if (tile.triangle[y * kTileSize + x] == kNoTriangle)
+          scratch.aovs.set_background(y * kTileSize + x, colors[y * kTileSize + x]);
 }
 
 void shade_layers(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
@@ -612,7 +754,10 @@ void shade_layers(const Frame& frame, const std::vector<Draw>& draws, const Tile
         gather(tt, {slot, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk}, scratch);
       }
     }
+  if (frame.keeps_aovs) scratch.layer_aovs.prepare(frame.groups.maps.size(), layers.layers.size());
+  scratch.aov_target = &scratch.layer_aovs;
   shade_gathered(frame, draws, scratch, scratch.layer_colors.data());
+  if (frame.keeps_aovs) composite_layer_terms(tile, layers, scratch);
   // Back to front over the opaque colour (or the background): spec,
   // C = a C_src + (1 - a) C_behind, in linear light, before any clamp.
   for (int y = 0; y < tile.height; ++y)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raster/rasterizer.h"
+#include "shade/aov_tile.h"
 #include "shade/illumination.h"
 
 namespace illum {
@@ -35,10 +36,18 @@ struct ShadingScratch {
   std::vector<Rgb> flat_diffuse, flat_specular;
   SurfaceTexels brdf_texels;      // for a model that takes texels (TexturedModel), per pixel
   std::vector<Rgb> layer_colors;  // shade_layers': per blended layer, sized at first use
+  // A frame that keeps AOVs: flat shading's terms at the centroid, by light
+  // group as flat_diffuse; the tile's AOVs, which shade_tile fills and
+  // shade_layers composites its layers' terms into; the layers' AOVs; and
+  // which of the two the batches being shaded write.
+  std::vector<EquationTerms> flat_terms;
+  AovTile aovs, layer_aovs;
+  AovTile* aov_target = nullptr;
 };
 
 // Writes the linear colour of every sample of `tile` to colors[row * kTileSize + col]:
-// the background where no triangle is visible.
+// the background where no triangle is visible. A frame that keeps AOVs
+// also fills scratch.aovs.
 void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
                 ShadingScratch& scratch, Rgb* colors);
 

@@ -165,6 +165,30 @@ void illuminate_split(std::span<const Light> lights, const IndirectLight& indire
                     diffuse, specular);
 }
 
+void illuminate_terms(std::span<const Light> lights, const IndirectLight& indirect,
+                      const Material& material, const SurfaceBatch& surface, EquationTerms* out,
+                      std::span<const float* const> visibility, const SurfaceTexels* texels) {
+  LightSums sums;
+  sum_lights(lights, material.brdf, surface, sums, visibility, texels);
+  const Rgb ambient_term = indirect.ambient * material.ka;
+  BatchArray<Rgb> environment_diffuse, environment_specular;
+  for (int i = 0; i < surface.count; ++i) {
+    Rgb ambient = texels ? ambient_term * texels->base_color[i] : ambient_term;
+    if (indirect.occlusion) ambient = ambient * indirect.occlusion[i];
+    out[i][kAmbientPart] = ambient;
+    out[i][kDiffusePart] = sums.diffuse[i];
+    out[i][kSpecularPart] = sums.specular[i];
+    environment_diffuse[i] = environment_specular[i] = {};
+  }
+  if (indirect.environment)
+    add_environment(*indirect.environment, material.brdf, surface, texels, indirect.occlusion,
+                    environment_diffuse, environment_specular);
+  for (int i = 0; i < surface.count; ++i) {
+    out[i][kEnvironmentDiffusePart] = environment_diffuse[i];
+    out[i][kEnvironmentSpecularPart] = environment_specular[i];
+  }
+}
+
 void illuminate(std::span<const Light> lights, const IndirectLight& indirect,
                 const Material& material, const SurfaceBatch& surface, Rgb* out,
                 std::span<const float* const> visibility) {

@@ -11,6 +11,7 @@
 #include "illum/light.h"
 #include "illum/scene.h"
 #include "render/frame.h"
+#include "shade/equation_terms.h"
 
 namespace illum {
 
@@ -88,6 +89,28 @@ void illuminate_groups(const LightGroups& groups, const IndirectLight& indirect,
     LightSums sums;
     sum_lights(std::span(&groups.shadowed[j], 1), material.brdf, surface, sums);
     store(1 + int(j), sums.diffuse, sums.specular);
+  }
+}
+
+// illuminate_split, its terms apart: out[i] for each point of the batch.
+void illuminate_terms(std::span<const Light> lights, const IndirectLight& indirect,
+                      const Material& material, const SurfaceBatch& surface, EquationTerms* out,
+                      std::span<const float* const> visibility = {},
+                      const SurfaceTexels* texels = nullptr);
+
+// illuminate_groups, its terms apart: store(k, terms) for each group k as
+// illuminate_groups has them (the shadowed groups' ambient and environment
+// parts are zero).
+template <class Store>
+void illuminate_group_terms(const LightGroups& groups, const IndirectLight& indirect,
+                            const Material& material, const SurfaceBatch& surface, Store&& store) {
+  EquationTerms terms[kBatchSize];
+  illuminate_terms(groups.unshadowed, indirect, material, surface, terms);
+  store(0, terms);
+  const IndirectLight none{{}};
+  for (std::size_t j = 0; j < groups.shadowed.size(); ++j) {
+    illuminate_terms(std::span(&groups.shadowed[j], 1), none, material, surface, terms);
+    store(1 + int(j), terms);
   }
 }
 

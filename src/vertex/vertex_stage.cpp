@@ -17,6 +17,31 @@ struct WorkItem {
   std::size_t draw, begin, end;
 };
 
+// The AOVs' terms of light group k on `side`, tinted and clamped as its
+// colours are: each part of the colour that the clamp scales scales its
+// terms alike, so that they add up to the stored colour.
+void store_terms(const GouraudLayout& layout, int side, int k, const ExtraVaryings* extra,
+                 const EquationTerms* terms, Rgb* out, int count) {
+  const std::size_t stride = std::size_t(layout.stride());
+  Rgb* block = out + std::size_t(layout.terms_at(side, k));
+  for (int i = 0; i < count; ++i, block += stride) {
+    EquationTerms t = terms[i];
+    if (extra)
+      for (TermPart p : {kAmbientPart, kDiffusePart, kEnvironmentDiffusePart})
+        t[p] = t[p] * extra[i].color;
+    Rgb diffuse_ratio, specular_ratio;
+    if (layout.parts == 2) {
+      diffuse_ratio = clamp_ratio(t.diffuse_sum());
+      specular_ratio = clamp_ratio(t.specular_sum());
+    } else {
+      diffuse_ratio = specular_ratio = clamp_ratio(t.diffuse_sum() + t.specular_sum());
+    }
+    for (TermPart p : {kAmbientPart, kDiffusePart, kEnvironmentDiffusePart})
+      block[p] = t[p] * diffuse_ratio;
+    for (TermPart p : {kSpecularPart, kEnvironmentSpecularPart}) block[p] = t[p] * specular_ratio;
+  }
+}
+
 // `extra` is null for a mesh without colours.
 void light_vertices(const Frame& frame, const Material& material, const GouraudLayout& layout,
                     const SurfaceVaryings* v, const ExtraVaryings* extra, Rgb* out, int count) {
@@ -54,6 +79,11 @@ void light_vertices(const Frame& frame, const Material& material, const GouraudL
                         tint(diffuse);
                         store(k, diffuse, specular);
                       });
+    if (layout.terms)
+      illuminate_group_terms(frame.groups, indirect_light(frame), material, surface,
+                             [&](int k, const EquationTerms* terms) {
+                               store_terms(layout, side, k, extra, terms, out, count);
+                             });
   }
 }
 
@@ -122,6 +152,7 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     layout.sides = draws[d].material->double_sided ? 2 : 1;
     layout.groups = 1 + int(shadowed_lights);
     layout.parts = draws[d].material->has_colour_maps() ? 2 : 1;
+    layout.terms = shading && shading->keeps_aovs;
     draws[d].gouraud.resize(gouraud ? n * std::size_t(layout.stride()) : 0);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
       items.push_back({d, b, std::min(n, b + kVerticesPerItem)});

@@ -9,6 +9,7 @@
 #include "core/thread_pool.h"
 #include "cull/cluster_cull.h"
 #include "render/frame.h"
+#include "shade/equation_terms.h"
 
 namespace illum {
 
@@ -41,13 +42,23 @@ struct Varyings {
 // shadows; group 1 + j: shadowed light j), the diffuse part and, for a
 // textured material, the specular part apart. An untextured material keeps
 // the whole clamped colour as its diffuse part.
+// A frame that keeps its AOVs also keeps, after the colours, each (side,
+// group)'s equation terms (EquationTerms' kTermParts), scaled as the
+// colour's clamp scaled their sum: interpolated, they add up to the colour.
 struct GouraudLayout {
   int sides = 1, groups = 1, parts = 1;
-  int stride() const { return sides * groups * parts; }
+  bool terms = false;
+  int colors() const { return sides * groups * parts; }
+  int stride() const { return colors() + (terms ? sides * groups * kTermParts : 0); }
   // Where a vertex's colour block holds (side, group, part: 0 diffuse, 1 specular).
   int at(int side, int group, int part) const { return (side * groups + group) * parts + part; }
+  // Where its terms start, with `terms`.
+  int terms_at(int side, int group) const {
+    return colors() + (side * groups + group) * kTermParts;
+  }
 };
-inline constexpr int kMaxGouraudColors = 2 * (1 + kMaxGouraudShadowedLights) * 2;
+inline constexpr int kMaxGouraudColors =
+    2 * (1 + kMaxGouraudShadowedLights) * 2 + 2 * (1 + kMaxGouraudShadowedLights) * kTermParts;
 
 // A whole vertex, as clipping makes new ones.
 struct ClipVertex {

@@ -133,8 +133,27 @@ def test_aov_shadowmap_gives_each_lights_depth_map(renderer):
     assert 0 <= depth.min() < 1 and depth.max() == 1
     assert aovs["shadowmap.1.-y"].shape == (32, 32)
     assert np.array_equal(renderer.render(scene), image)
-    with pytest.raises(ValueError, match=r'unknown AOV "diffuse" \(shadowmap\)'):
-        renderer.render(scene, aov=["diffuse"])
+    with pytest.raises(ValueError, match=r'unknown AOV "diffuse2" \(ambient, .*, shadowmap\)'):
+        renderer.render(scene, aov=["diffuse2"])
+
+
+def test_aov_terms_add_up_to_the_image(renderer):
+    scene = illum.Scene.from_dict(dict(SPHERE, ambient=[0.2, 0.2, 0.2], lights=[
+        {"type": "directional", "direction": [-1, -1, -1], "shadow": {"resolution": 64}},
+        {"type": "point", "position": [3, 3, 3]}]))
+    terms = ("ambient", "diffuse", "specular", "emission", "environment")
+    for shading in ("flat", "gouraud", "phong"):
+        image, aovs = renderer.render(scene, shading=shading,
+                                      aov=terms + ("normal", "depth", "visibility"))
+        assert sorted(aovs) == sorted(terms + ("normal", "depth", "visibility.0"))
+        total = sum(aovs[t] for t in terms)
+        assert np.allclose(total, image, rtol=1e-5, atol=1e-6), shading
+        assert aovs["diffuse"].max() > 0.1 and aovs["ambient"].max() > 0.01
+        assert aovs["normal"].shape == image.shape and aovs["depth"].shape == image.shape[:2]
+        lit = aovs["visibility.0"]
+        assert lit.min() >= 0 and lit.max() <= 1
+        assert np.isinf(aovs["depth"]).any() and np.isfinite(aovs["depth"]).any()
+        assert np.array_equal(renderer.render(scene, shading=shading), image)
 
 
 def test_encode_to_bytes(renderer):
