@@ -101,6 +101,25 @@ TEST(ViewState, ModelsCycleThroughEveryRegisteredOneAndBack) {
   EXPECT_TRUE(std::holds_alternative<Phong>(view_scene(scene, s).materials.back().brdf));
 }
 
+TEST(ViewState, ACyclesThroughTheTermsAndBackToTheImage) {
+  Scene scene = demo();
+  ViewState s = initial_state(scene, 640, 480);
+  EXPECT_FALSE(shown_aov(s));
+  std::vector<Aov> seen;
+  for (std::size_t k = 0; k < std::size(kViewerAovs); ++k) {
+    EXPECT_TRUE(press(s, 'a'));
+    ASSERT_TRUE(shown_aov(s));
+    seen.push_back(*shown_aov(s));
+  }
+  EXPECT_EQ(seen.front(), Aov::ambient);
+  EXPECT_EQ(seen[1], Aov::diffuse);
+  EXPECT_EQ(seen[2], Aov::specular);
+  EXPECT_NE(status_line(s, 1, 1).find("showing depth"), std::string::npos) << status_line(s, 1, 1);
+  EXPECT_TRUE(press(s, 'a'));
+  EXPECT_FALSE(shown_aov(s));
+  EXPECT_EQ(status_line(s, 1, 1).find("showing"), std::string::npos);
+}
+
 TEST(ViewState, StatusLineShowsFrameTimeAndTriangles) {
   Scene scene = demo();
   ViewState s = initial_state(scene, 640, 480);

@@ -140,6 +140,9 @@ bool press(ViewState& s, int key) {
     case 'r':
       s.camera = s.home;
       return true;
+    case 'a':
+      s.shown = s.shown + 1 >= int(std::size(kViewerAovs)) ? -1 : s.shown + 1;
+      return true;
     case 'l':
       if (s.lights.size() < 2) return false;
       s.selected_light = (s.selected_light + 1) % int(s.lights.size());
@@ -155,6 +158,11 @@ bool press(ViewState& s, int key) {
     default:
       return false;
   }
+}
+
+std::optional<Aov> shown_aov(const ViewState& s) {
+  if (s.shown < 0) return std::nullopt;
+  return kViewerAovs[s.shown];
 }
 
 Scene view_scene(const Scene& base, const ViewState& s) {
@@ -183,17 +191,19 @@ std::vector<std::string> help_lines() {
           "f       fog on / off",
           "t       texture, bump and normal maps on / off",
           "l       select the next light; arrows move it",
+          "a       show the next term: ambient, diffuse, specular, ..., the image",
           "r       reset the camera",
           "h       this help;  q or Esc quits"};
 }
 
 std::string status_line(const ViewState& s, double frame_ms, std::size_t triangles) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%.1f ms  %zu triangles  %s  %s  light %d/%zu%s%s%s", frame_ms,
+  const std::string shown = s.shown < 0 ? "" : "  showing " + std::string(aov_name(*shown_aov(s)));
+  std::snprintf(buf, sizeof buf, "%.1f ms  %zu triangles  %s  %s  light %d/%zu%s%s%s%s", frame_ms,
                 triangles, shading_name(s.shading),
                 s.model < 0 ? "own models" : model_name(s.model), s.selected_light + 1,
                 s.lights.size(), s.shadows ? "" : "  no shadows", s.fog ? "" : "  no fog",
-                s.maps ? "" : "  no maps");
+                s.maps ? "" : "  no maps", shown.c_str());
   return buf;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "illum/aov.h"
 #include "illum/scene.h"
 
 namespace illum::viewer {
@@ -32,7 +33,16 @@ struct ViewState {
   bool shadows = true, fog = true, maps = true, help = false;
   std::vector<Light> lights;
   int selected_light = 0;
+  int shown = -1;  // what the window shows: -1 the image, else kViewerAovs[shown]
 };
+
+// What `a` cycles through after the image: the equation's terms one by
+// one, then what the surface is.
+inline constexpr Aov kViewerAovs[] = {Aov::ambient,     Aov::diffuse, Aov::specular, Aov::emission,
+                                      Aov::environment, Aov::albedo,  Aov::normal,   Aov::depth};
+
+// The AOV the window shows, if not the image.
+std::optional<Aov> shown_aov(const ViewState& state);
 
 ViewState initial_state(const Scene& scene, int width, int height);
 

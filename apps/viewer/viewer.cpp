@@ -73,6 +73,18 @@ void require_a_real_driver() {
                       "\" draws nowhere)");
 }
 
+// The frame, or the AOV `shown` as an image file shows it: a term or the
+// albedo encoded as the image, a normal or depth as data.
+Image8 render_shown(Renderer& renderer, const Scene& scene, RenderOptions options,
+                    std::optional<Aov> shown) {
+  if (shown) options.aovs = {*shown};
+  const LinearImage image = renderer.render(scene, options);
+  if (!shown) return encode(image, scene.image.encoding);
+  const AovImages& aovs = renderer.aov_images();
+  return encode(aov_for_display(aovs.images.at(0), aovs),
+                aov_is_light(*shown) ? scene.image.encoding : Encoding::linear);
+}
+
 }  // namespace
 
 void run(const Scene& scene, const std::string& name, const ViewerOptions& options) {
@@ -148,7 +160,7 @@ void run(const Scene& scene, const std::string& name, const ViewerOptions& optio
     }
     if (!running || !dirty) continue;
     auto start = std::chrono::steady_clock::now();
-    Image8 image = encode(renderer.render(view_scene(scene, state), size), scene.image.encoding);
+    Image8 image = render_shown(renderer, view_scene(scene, state), size, shown_aov(state));
     frame_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     overlay(image, font, 0, status_line(state, frame_ms, triangles) + "   h: help");
