@@ -3,7 +3,7 @@
 set(ILLUM_GALLERY_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" CACHE FILEPATH
     "TrueType font of the gallery's labels")
 add_library(illum_gallery STATIC gallery/gallery.cpp gallery/plates.cpp gallery/surface_plates.cpp
-  gallery/environment_plates.cpp gallery/text.cpp)
+  gallery/environment_plates.cpp gallery/equation_plates.cpp gallery/text.cpp)
 target_include_directories(illum_gallery PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                          PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(illum_gallery PUBLIC ILLUM_GALLERY_FONT="${ILLUM_GALLERY_FONT}")

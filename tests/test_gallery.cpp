@@ -153,14 +153,15 @@ TEST(Gallery, TheShadowPlateShowsTheDepthMapAndTheShadow) {
 
 TEST(Gallery, TheAdditionsFollowTheLecturesPlates) {
   std::vector<Plate> all = gallery_plates();
-  ASSERT_EQ(all.size(), lecture_plates().size() + 5);
+  ASSERT_EQ(all.size(), lecture_plates().size() + 6);
   std::set<std::string> files;
   for (const Plate& p : all) {
     EXPECT_TRUE(files.insert(p.file).second) << p.file;
     EXPECT_GT(p.explanation.size(), 40u) << p.file;
   }
-  for (const char* f : {"15_alpha_mask", "16_alpha_blend", "17_emission",
-                        "18_environment_cook_torrance", "19_environment_blinn_phong"})
+  for (const char* f :
+       {"15_alpha_mask", "16_alpha_blend", "17_emission", "18_environment_cook_torrance",
+        "19_environment_blinn_phong", "20_equation_terms"})
     EXPECT_TRUE(files.count(f)) << f;
 }
 
@@ -274,6 +275,36 @@ TEST(Gallery, EnvironmentReflectionsBlurWithRoughnessAndSharpenWithTheExponent) 
   }
   // Phong's lobe of the same exponent is the narrower.
   EXPECT_GT(centre_spread(pf[5]), centre_spread(pf[1]));
+}
+
+TEST(Gallery, TheEquationsTermsAddUpToTheImage) {
+  std::vector<Image8> p = render_panels(plate(gallery_plates(), "20_equation_terms"));
+  ASSERT_EQ(p.size(), 8u);
+  for (int row = 0; row < 2; ++row) {
+    const Image8 *ambient = &p[std::size_t(4 * row)], *diffuse = ambient + 1,
+                 *specular = ambient + 2, *sum = ambient + 3;
+    // Decoded to linear, the terms add up to the image up to each one's
+    // 8-bit rounding, where the sum is not clamped.
+    double worst = 0;
+    int compared = 0;
+    for (std::size_t i = 0; i < sum->rgb.size(); ++i) {
+      auto lin = [&](const Image8* im) { return linear_from_srgb(im->rgb[i] / 255.0f); };
+      const double terms = lin(ambient) + lin(diffuse) + lin(specular);
+      if (terms > 0.95) continue;
+      worst = std::max(worst, std::abs(terms - lin(sum)));
+      ++compared;
+    }
+    EXPECT_GT(compared, int(sum->rgb.size()) / 4);
+    EXPECT_LT(worst, 0.012) << "row " << row;
+    // Each term is there: the highlight is specular only, the lit side diffuse.
+    EXPECT_GT(max_luma(*specular), 100) << row;
+    EXPECT_GT(max_luma(*diffuse), 100) << row;
+    EXPECT_GT(max_luma(*ambient), 40) << row;
+    EXPECT_LT(max_luma(*ambient), 120) << row;  // I_a k_a: uniform and dim
+  }
+  // Gouraud's highlight on the coarse sphere is spread out: fewer bright
+  // specular pixels than Phong's peak makes.
+  EXPECT_NE(p[2].rgb, p[6].rgb);
 }
 
 }  // namespace illum::gallery

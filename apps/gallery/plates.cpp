@@ -473,6 +473,7 @@ std::vector<Plate> gallery_plates() {
   std::vector<Plate> plates = lecture_plates();
   for (Plate& p : surface_plates()) plates.push_back(std::move(p));
   for (Plate& p : environment_plates()) plates.push_back(std::move(p));
+  for (Plate& p : equation_plates()) plates.push_back(std::move(p));
   return plates;
 }
 

@@ -37,6 +37,9 @@ std::vector<Plate> surface_plates();
 // family by exponent, lit by a map alone (environment_plates.cpp).
 std::vector<Plate> environment_plates();
 
+// The illumination equation term by term, and its sum (equation_plates.cpp).
+std::vector<Plate> equation_plates();
+
 // What `illum gallery` draws: the lecture's plates, then the additions'.
 std::vector<Plate> gallery_plates();
 
