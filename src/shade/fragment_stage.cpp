@@ -604,8 +604,9 @@ void shade_batch(const Frame& frame, const Draw& draw, const BatchPlan& plan,
   }
   test_shadows(frame, b, scratch);
   BatchArray<Rgb> lit;
-  BatchArray<EquationTerms> kept_terms;
-  EquationTerms* terms = plan.keeps_aovs ? &kept_terms[0] : nullptr;
+  // On the heap: on the stack they would grow every batch's frame.
+  if (plan.keeps_aovs) scratch.batch_terms.resize(kBatchSize);
+  EquationTerms* terms = plan.keeps_aovs ? scratch.batch_terms.data() : nullptr;
   switch (frame.shading) {
     case ShadingModel::phong:
       combine_phong(frame, plan, *draw.material, b, brdf_texels, scratch, lit, terms);

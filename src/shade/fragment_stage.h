@@ -37,10 +37,10 @@ struct ShadingScratch {
   SurfaceTexels brdf_texels;      // for a model that takes texels (TexturedModel), per pixel
   std::vector<Rgb> layer_colors;  // shade_layers': per blended layer, sized at first use
   // A frame that keeps AOVs: flat shading's terms at the centroid, by light
-  // group as flat_diffuse; the tile's AOVs, which shade_tile fills and
+  // group as flat_diffuse, and a batch's terms; the tile's AOVs, which shade_tile fills and
   // shade_layers composites its layers' terms into; the layers' AOVs; and
   // which of the two the batches being shaded write.
-  std::vector<EquationTerms> flat_terms;
+  std::vector<EquationTerms> flat_terms, batch_terms;
   AovTile aovs, layer_aovs;
   AovTile* aov_target = nullptr;
 };

@@ -149,10 +149,9 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     const bool extras = !mesh.uvs1.empty() || !mesh.tangents.empty() || !mesh.colors.empty();
     draws[d].extra.resize(positions_only || !extras ? 0 : n);
     GouraudLayout& layout = draws[d].gouraud_layout;
-    layout.sides = draws[d].material->double_sided ? 2 : 1;
-    layout.groups = 1 + int(shadowed_lights);
-    layout.parts = draws[d].material->has_colour_maps() ? 2 : 1;
-    layout.terms = shading && shading->keeps_aovs;
+    layout = GouraudLayout::make(draws[d].material->double_sided ? 2 : 1, 1 + int(shadowed_lights),
+                                 draws[d].material->has_colour_maps() ? 2 : 1,
+                                 shading && shading->keeps_aovs);
     draws[d].gouraud.resize(gouraud ? n * std::size_t(layout.stride()) : 0);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
       items.push_back({d, b, std::min(n, b + kVerticesPerItem)});

@@ -48,8 +48,16 @@ struct Varyings {
 struct GouraudLayout {
   int sides = 1, groups = 1, parts = 1;
   bool terms = false;
+  // Computed once: stride() is read for every vertex a fragment interpolates.
+  int block = 1;
+
+  static GouraudLayout make(int sides, int groups, int parts, bool terms) {
+    GouraudLayout l{sides, groups, parts, terms, 0};
+    l.block = l.colors() + (terms ? sides * groups * kTermParts : 0);
+    return l;
+  }
   int colors() const { return sides * groups * parts; }
-  int stride() const { return colors() + (terms ? sides * groups * kTermParts : 0); }
+  int stride() const { return block; }
   // Where a vertex's colour block holds (side, group, part: 0 diffuse, 1 specular).
   int at(int side, int group, int part) const { return (side * groups + group) * parts + part; }
   // Where its terms start, with `terms`.
