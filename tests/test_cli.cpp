@@ -440,9 +440,10 @@ TEST(Cli, GalleryWritesEveryPlateAndAnIndex) {
       for (int x = 0; x < image.width; ++x) ink += image.at(x, y)[0] < 100;
     EXPECT_GT(ink, 100) << e.path();
   }
-  EXPECT_EQ(plates, 19);  // the lecture's 14 and the additions' 5
+  EXPECT_EQ(plates, 20);  // the lecture's 14 and the additions' 6
   EXPECT_NE(html.find("T-vertices"), std::string::npos);
   EXPECT_NE(html.find("alpha_mode blend"), std::string::npos);
+  EXPECT_NE(html.find("term by term"), std::string::npos);
 }
 
 TEST(Cli, EnvironmentLightsAModelAndAMissingMapIsNamed) {
