@@ -25,7 +25,9 @@ def test_the_lecture_notebook_runs_and_plots(source_dir, tmp_path):
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     pngs = [o for o in outputs if "data" in o and "image/png" in o["data"]]
-    # The two sweeps' figures, then illum.Image's own PNG.
-    assert len(pngs) == 3, [o.get("data", {}).keys() for o in outputs]
+    # The two sweeps' figures, illum.Image's own PNG, the terms' figure.
+    assert len(pngs) == 4, [o.get("data", {}).keys() for o in outputs]
     text = "".join(o.get("text", "") for o in outputs)
     assert "peak linear value" in text
+    difference = float(text.split("sum of its terms:")[1].split()[0])
+    assert difference < 1e-4
