@@ -13,6 +13,7 @@ add_library(illum
   # scene loading
   scene/json_object.cpp
   scene/scene_json.cpp
+  scene/animation.cpp
   scene/scene.cpp
   scene/model_loader.cpp
   scene/obj_loader.cpp

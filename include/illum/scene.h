@@ -17,6 +17,8 @@
 
 namespace illum {
 
+class Animation;  // src/scene/animation.h; illum/animation.h evaluates it
+
 enum class Encoding { srgb, linear };
 enum class ShadingModel { flat, gouraud, phong };
 enum class FogMode { none, linear, exp, exp2 };
@@ -153,6 +155,9 @@ struct Scene {
   // missing draws with the default material), one line each naming the
   // file, for the caller to show.
   std::vector<std::string> warnings;
+  // The `animation` block, shared by every frame's copy; none: the scene
+  // does not move (illum/animation.h).
+  std::shared_ptr<const Animation> animation;
 
   // Bounding box of all instances in world space; empty when lo > hi.
   struct Bounds {

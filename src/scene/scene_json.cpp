@@ -15,9 +15,11 @@
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
+#include "scene/animation.h"
 #include "scene/json_object.h"
 #include "scene/model_loader.h"
 #include "scene/primitives.h"
+#include "scene/scene_parts.h"
 #include "scene/tangents.h"
 
 namespace illum {
@@ -228,7 +230,8 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   return m;
 }
 
-Transform parse_transform(JsonObject o) {
+// Its parts too, for the animation's tracks to replace.
+Transform parse_transform(JsonObject o, AnimatedObject& parts) {
   Vec3 t = o.vec3("translate", {});
   Vec3 r = o.vec3("rotate", {});
   Vec3 s{1, 1, 1};
@@ -242,9 +245,10 @@ Transform parse_transform(JsonObject o) {
     if (s.x == 0 || s.y == 0 || s.z == 0) o.fail("scale", "must not be zero");
   }
   o.finish();
-  // Spec: T * Rz * Ry * Rx * S.
-  return Transform(translation(t) * rotation_z(r.z) * rotation_y(r.y) * rotation_x(r.x) *
-                   scaling(s));
+  parts.translate = t;
+  parts.rotate = r;
+  parts.scale = s;
+  return trs_transform(t, r, s);
 }
 
 float positive(JsonObject& o, const char* key, float fallback) {
@@ -325,6 +329,7 @@ class SceneParser {
                              {"gouraud", ShadingModel::gouraud},
                              {"phong", ShadingModel::phong}});
     scene_.ambient = top.color("ambient", scene_.ambient);
+    animated_.ambient = scene_.ambient;
     if (auto fog = top.optional_object("fog")) scene_.fog = parse_fog(*fog);
     if (auto environment = top.optional_object("environment"))
       scene_.environment = parse_environment(*environment);
@@ -338,6 +343,13 @@ class SceneParser {
     count_primitives(*objects);
     for (std::size_t i = 0; i < objects->size(); ++i)
       parse_object(JsonObject((*objects)[i], "objects[" + std::to_string(i) + "]", file_));
+    if (const json* animation = top.find("animation")) {
+      animated_.camera = doc.contains("camera") ? &doc.at("camera") : nullptr;
+      animated_.lights = doc.contains("lights") ? &doc.at("lights") : nullptr;
+      animated_.materials = doc.contains("materials") ? &doc.at("materials") : nullptr;
+      animated_.material_index = material_index_;
+      scene_.animation = parse_animation(*animation, std::move(animated_), file_, base_dir_);
+    }
     top.finish();
     return std::move(scene_);
   }
@@ -455,7 +467,9 @@ class SceneParser {
       material = it->second;
     }
     Transform transform;
-    if (auto t = o.optional_object("transform")) transform = parse_transform(*t);
+    AnimatedObject placed;
+    placed.first_instance = scene_.instances.size();
+    if (auto t = o.optional_object("transform")) transform = parse_transform(*t, placed);
     std::optional<std::string> mesh = o.optional_string("mesh");
     std::optional<std::string> primitive = o.optional_string("primitive");
     if (mesh) file_path_value(o, "mesh", *mesh);
@@ -469,6 +483,8 @@ class SceneParser {
     } else {
       add_model(o, *mesh, material, transform);
     }
+    placed.instance_count = scene_.instances.size() - placed.first_instance;
+    animated_.objects.push_back(placed);
     o.finish();
   }
 
@@ -596,6 +612,7 @@ class SceneParser {
   std::map<std::string, Cached> models_;
   std::map<std::pair<std::string, MapKind>, std::shared_ptr<const Texture>> textures_;
   std::map<std::pair<const Mesh*, int>, TangentMesh> tangent_meshes_;
+  AnimatedSceneParts animated_;  // what the `animation` block's tracks move
 
  public:
   // The first model file's own camera and lights (glTF), for a model
@@ -656,6 +673,27 @@ void turn_z_up(Scene& scene) {
 }
 
 }  // namespace
+
+Camera parse_camera_block(const json& camera, const std::string& path, const std::string& file) {
+  return parse_camera(JsonObject(camera, path, file));
+}
+
+bool parse_light_block(const json& light, const std::string& path, const std::string& file,
+                       Light& out, Rgb& ambient) {
+  return parse_light(JsonObject(light, path, file), out, ambient);
+}
+
+Material parse_material_block(const json& material, const std::string& path,
+                              const std::string& file, const std::string& name,
+                              const fs::path& base_dir) {
+  return parse_material(JsonObject(material, path, file), name, base_dir);
+}
+
+Transform trs_transform(Vec3 translate, Vec3 rotate_degrees, Vec3 scale) {
+  // Spec: T * Rz * Ry * Rx * S.
+  return Transform(translation(translate) * rotation_z(rotate_degrees.z) *
+                   rotation_y(rotate_degrees.y) * rotation_x(rotate_degrees.x) * scaling(scale));
+}
 
 Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir,
                   const LoadLimits& limits) {
