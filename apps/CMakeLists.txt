@@ -20,6 +20,7 @@ target_include_directories(illum_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                         PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(illum_viewer PUBLIC illum illum_gallery PRIVATE illum_warnings PkgConfig::SDL2)
 
-add_executable(illum_cli illum_main.cpp)
+add_executable(illum_cli illum_main.cpp sequence/frame_sequence.cpp sequence/encode.cpp)
+target_include_directories(illum_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(illum_cli PROPERTIES OUTPUT_NAME illum RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(illum_cli PRIVATE illum illum_gallery illum_viewer illum_warnings CLI11::CLI11)

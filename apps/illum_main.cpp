@@ -12,11 +12,13 @@
 #include <unistd.h>
 
 #include "gallery/gallery.h"
+#include "illum/animation.h"
 #include "illum/error.h"
 #include "illum/image.h"
 #include "illum/output.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
+#include "sequence/frame_sequence.h"
 #include "viewer/viewer.h"
 
 namespace {
@@ -51,6 +53,17 @@ struct ViewArguments {
   }
 };
 
+// `illum render`'s frames of a moving scene (spec, "Additions: animation").
+struct SequenceArguments {
+  std::string frames;  // "A-B"
+  int frame = 0;
+  std::string shard;  // "K/N"
+  int turntable = 0;
+  bool skip_existing = false;
+  std::vector<CLI::Option*> options;  // --frames, --shard, --turntable, --skip-existing
+  CLI::Option* frame_option = nullptr;
+};
+
 struct RenderCommand {
   std::string scene;
   ViewArguments view;
@@ -62,6 +75,7 @@ struct RenderCommand {
   std::vector<std::string> aovs;
   int bit_depth = 8;  // PNG only
   bool no_fsync = false;
+  SequenceArguments sequence;
 };
 
 // `--environment`: the built-in sky, none, or a map file, in place of the
@@ -188,6 +202,12 @@ int run_render(const RenderCommand& cmd) {
   auto load_start = std::chrono::steady_clock::now();
   Scene scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
   double load_ms = ms_since(load_start);
+  if (cmd.sequence.frame >= frame_count(scene))
+    throw InputError(cmd.scene, "",
+                     "--frame " + std::to_string(cmd.sequence.frame) + ": the scene has " +
+                         std::to_string(frame_count(scene)) + " frames, 0 to " +
+                         std::to_string(frame_count(scene) - 1));
+  scene = scene_at_frame(scene, cmd.sequence.frame);
   const RenderOptions& options = cmd.options;
   Renderer renderer(cmd.threads);
   auto frame_start = std::chrono::steady_clock::now();
@@ -216,6 +236,117 @@ int run_render(const RenderCommand& cmd) {
     }
   }
   files.commit();
+  return kExitOk;
+}
+
+// Whether `illum render` writes frames to numbered files rather than one
+// image: a sequence option, or -o with a frame number in it.
+bool is_sequence(const RenderCommand& cmd) {
+  for (const CLI::Option* o : cmd.sequence.options)
+    if (o->count()) return true;
+  std::string problem;
+  return sequence::parse_frame_pattern(cmd.output, problem).has_value();
+}
+
+// What CLI11 cannot check of the sequence options; "" when all is well.
+std::string sequence_argument_error(const RenderCommand& cmd) {
+  const SequenceArguments& s = cmd.sequence;
+  std::string problem;
+  std::optional<sequence::FramePattern> pattern =
+      sequence::parse_frame_pattern(cmd.output, problem);
+  if (!problem.empty()) return "-o " + problem;
+  if (!is_sequence(cmd)) return "";
+  if (!pattern)
+    return "-o " + cmd.output + " names one file; frames need a number in the name, as " +
+           "out_%04d.png";
+  int a = 0, b = 0;
+  if (!s.frames.empty() && !sequence::parse_frame_range(s.frames, a, b))
+    return "--frames takes A-B with A <= B, as 0-119, or one frame F";
+  if (!s.shard.empty() && !sequence::parse_shard(s.shard, a, b))
+    return "--shard takes K/N with 0 <= K < N, as 2/8";
+  if (s.frame_option->count() && (!s.frames.empty() || !s.shard.empty()))
+    return "--frame renders one frame: give it without --frames and --shard";
+  if (s.turntable > 0 && (cmd.scene.empty() || !is_model_file(cmd.scene)))
+    return "--turntable applies to a model file given alone, not to " +
+           std::string(cmd.scene.empty() ? "the demo" : "a scene file");
+  if (s.turntable > 0 && cmd.view.camera_option->count())
+    return "--turntable moves the framed camera: give it without --camera";
+  if (!cmd.aovs.empty()) return "--aov is for a single frame (--frame F -o FILE), not a sequence";
+  if (cmd.stats) return "--stats is for a single frame (--frame F -o FILE), not a sequence";
+  return "";
+}
+
+// `illum render` over frames: each to its numbered file (-o's pattern).
+int run_sequence(const RenderCommand& cmd) {
+  const SequenceArguments& s = cmd.sequence;
+  sequence::SequenceJob job;
+  job.scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
+  job.turntable_frames = s.turntable;
+  const int count = s.turntable > 0 ? s.turntable : frame_count(job.scene);
+  int first = 0, last = count - 1, shard = 0, shards = 1;
+  if (!s.frames.empty()) sequence::parse_frame_range(s.frames, first, last);
+  if (s.frame_option->count()) first = last = s.frame;
+  if (last >= count)
+    throw InputError(cmd.scene.empty() ? "(demo)" : cmd.scene, "",
+                     "frame " + std::to_string(last) + " asked for; the scene has " +
+                         std::to_string(count) + " frames, 0 to " + std::to_string(count - 1));
+  if (!s.shard.empty()) sequence::parse_shard(s.shard, shard, shards);
+  job.frames = sequence::frames_of_shard(first, last, shard, shards);
+  std::string problem;
+  job.output = *sequence::parse_frame_pattern(cmd.output, problem);
+  job.options = cmd.options;
+  job.write.bit_depth = cmd.bit_depth;
+  job.write.output.sync = !cmd.no_fsync;
+  job.threads = cmd.threads;
+  job.skip_existing = s.skip_existing;
+  sequence::render_sequence(job);
+  return kExitOk;
+}
+
+void add_sequence_options(CLI::App* cmd, SequenceArguments& s) {
+  s.options = {
+      cmd->add_option("--frames", s.frames,
+                      "Render frames A-B (inclusive; default: all) to -o's numbered files, as "
+                      "out_%04d.png"),
+      cmd->add_option("--shard", s.shard,
+                      "Render only the frames f with f mod N = K (K/N, for job arrays)"),
+      cmd->add_option("--turntable", s.turntable,
+                      "A model given alone: the framed camera once around it in N frames")
+          ->check(CLI::Range(1, 10000000)),
+      cmd->add_flag("--skip-existing", s.skip_existing,
+                    "Render only the frames whose file is missing (resuming a sequence)")};
+  s.frame_option = cmd->add_option("--frame", s.frame,
+                                   "Render frame F alone (time F / fps): to -o, or its "
+                                   "numbered file when -o has a frame number")
+                       ->check(CLI::NonNegativeNumber);
+}
+
+struct EncodeCommand {
+  std::string frames;
+  std::string output;
+  double fps = 30;
+};
+
+// `illum encode out_%04d.png -o movie.mp4 --fps 30`, through ffmpeg.
+int run_encode(const EncodeCommand& cmd) {
+  std::string problem;
+  std::optional<sequence::FramePattern> pattern =
+      sequence::parse_frame_pattern(cmd.frames, problem);
+  if (!pattern) {
+    std::fprintf(
+        stderr, "illum: %s\n",
+        (problem.empty() ? "\"" + cmd.frames + "\" has no frame number, as out_%04d.png" : problem)
+            .c_str());
+    return kExitUsage;
+  }
+  sequence::encode_movie(*pattern, cmd.output, cmd.fps);
+  return kExitOk;
+}
+
+// `illum frames SCENE`: "24 frames 30 fps", for scripts (scripts/slurm/).
+int run_frames(const std::string& scene_path, const LoadLimits& limits) {
+  Scene scene = load_scene_or_model(scene_path, limits);
+  std::printf("%d frames %.9g fps\n", frame_count(scene), double(frames_per_second(scene)));
   return kExitOk;
 }
 
@@ -411,6 +542,31 @@ void add_render_output_options(CLI::App* cmd, RenderCommand& render) {
                 "the frame time");
 }
 
+// `illum encode` and `illum frames`, the sequences' own commands.
+struct SequenceCommands {
+  EncodeCommand encode;
+  CLI::App* encode_cmd = nullptr;
+  std::string frames_scene;
+  LoadLimits frames_limits;
+  CLI::App* frames_cmd = nullptr;
+};
+
+void add_sequence_commands(CLI::App& app, SequenceCommands& c) {
+  c.frames_cmd =
+      app.add_subcommand("frames", "Print a scene's frame count and rate: \"24 frames 30 fps\"");
+  c.frames_cmd->add_option("scene", c.frames_scene, "Scene file (.json) or model")->required();
+  add_load_options(c.frames_cmd, c.frames_limits, nullptr);
+  c.encode_cmd = app.add_subcommand(
+      "encode", "Encode numbered frames (out_%04d.png) into a movie with ffmpeg (on PATH)");
+  c.encode_cmd->add_option("frames", c.encode.frames, "The frames' names, as out_%04d.png")
+      ->required();
+  c.encode_cmd->add_option("-o,--output", c.encode.output, "The movie: .mp4, .mkv, .mov (H.264)")
+      ->required();
+  c.encode_cmd->add_option("--fps", c.encode.fps, "Frames per second")
+      ->check(CLI::Range(0.001, 1000.0))
+      ->capture_default_str();
+}
+
 // CLI11's own message for a parse error, except that no subcommand at all
 // gets the usage, which lists the subcommands.
 int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
@@ -441,6 +597,10 @@ int main(int argc, char** argv) {
   render_cmd->allow_extras();  // for render_argument_error's message
   add_render_output_options(render_cmd, render);
   add_view_options(render_cmd, render.view);
+  add_sequence_options(render_cmd, render.sequence);
+
+  SequenceCommands sequence_commands;
+  add_sequence_commands(app, sequence_commands);
 
   BenchCommand bench;
   CLI::App* bench_cmd =
@@ -485,6 +645,7 @@ int main(int argc, char** argv) {
   if (render_cmd->parsed()) {
     error = render_argument_error(*render_cmd, render, output->count() > 0);
     if (error.empty()) error = view_argument_error(render.scene, render.view);
+    if (error.empty()) error = sequence_argument_error(render);
   }
   if (bench_cmd->parsed()) error = view_argument_error(bench.scene, bench.view);
   if (view_cmd->parsed()) error = view_argument_error(view.scene, view.view);
@@ -494,7 +655,11 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (render_cmd->parsed() && is_sequence(render)) return run_sequence(render);
     if (render_cmd->parsed()) return run_render(render);
+    if (sequence_commands.encode_cmd->parsed()) return run_encode(sequence_commands.encode);
+    if (sequence_commands.frames_cmd->parsed())
+      return run_frames(sequence_commands.frames_scene, sequence_commands.frames_limits);
     if (bench_cmd->parsed()) return run_bench(bench);
     if (gallery_cmd->parsed()) return run_gallery(gallery_args);
     if (view_cmd->parsed()) return run_view(view);

@@ -235,3 +235,14 @@ if(ILLUM_PYTHON)
   endforeach()
   set_tests_properties(Python.pip_install PROPERTIES LABELS pip)
 endif()
+
+# Frame sequences through the command line: the same bytes however split,
+# resumed runs, failures, the turntable, `illum encode` (Debian ffmpeg).
+add_executable(test_sequence test_sequence.cpp)
+target_link_libraries(test_sequence PRIVATE illum illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_sequence PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_sequence illum_cli)
+gtest_discover_tests(test_sequence DISCOVERY_TIMEOUT 60)
+
