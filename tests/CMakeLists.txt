@@ -246,3 +246,11 @@ target_compile_definitions(test_sequence PRIVATE
 add_dependencies(test_sequence illum_cli)
 gtest_discover_tests(test_sequence DISCOVERY_TIMEOUT 60)
 
+# A real single-node Slurm (Debian slurmctld, slurmd, munge) renders a
+# sequence as a job array (scripts/slurm/render-array.sh); skipped, saying
+# why, only where the daemons cannot start.
+add_test(NAME Slurm.ArrayOf4TasksRendersTheLocalRunsBytes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_array_test.sh $<TARGET_FILE:illum_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.ArrayOf4TasksRendersTheLocalRunsBytes PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
