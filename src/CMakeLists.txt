@@ -21,6 +21,7 @@ add_library(illum
   scene/ply_stl_loader.cpp
   scene/stl_reader.cpp
   scene/gltf_loader.cpp
+  scene/gltf_animation.cpp
   scene/gltf_compression.cpp
   scene/primitives.cpp
   scene/normals.cpp

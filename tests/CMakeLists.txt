@@ -11,7 +11,7 @@ set(ILLUM_TESTS
   test_math test_clip test_fill_rule test_interpolation test_primitives
   test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl
   test_emission test_alpha_mask test_transparency test_gltf_compression test_cluster_cull test_environment
-  test_animation)
+  test_animation test_gltf_animation)
 foreach(name ${ILLUM_TESTS})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -242,6 +242,7 @@ add_executable(test_sequence test_sequence.cpp)
 target_link_libraries(test_sequence PRIVATE illum illum_test_warnings GTest::gtest_main)
 target_compile_definitions(test_sequence PRIVATE
   ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_REALWORLD_MODELS="${ILLUM_REALWORLD_MODELS}"
   ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 add_dependencies(test_sequence illum_cli)
 gtest_discover_tests(test_sequence DISCOVERY_TIMEOUT 60)

@@ -228,3 +228,31 @@ TEST(Sequence, EncodeMakesAMovieOfEveryFrameThroughFfmpeg) {
       << gap.out;
   EXPECT_FALSE(fs::exists(d / "gap.mp4"));
 }
+
+TEST(Sequence, ASkinnedGltfModelsFramesAreTheSameBytesAloneAndInShards) {
+  const std::string model =
+      std::string(ILLUM_REALWORLD_MODELS) + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  if (!fs::exists(model)) GTEST_SKIP() << model << " is not here";
+  fs::path d = fresh_dir("skinned");
+  std::string size = " --width 80 --height 96";
+  ASSERT_EQ(
+      run("render " + model + size + " --frames 0-5 --threads 2 -o " + (d / "f_%04d.png").string())
+          .status,
+      0);
+  fs::create_directories(d / "shards");
+  for (int k = 0; k < 2; ++k)
+    ASSERT_EQ(run("render " + model + size + " --frames 0-5 --threads 1 --shard " +
+                  std::to_string(k) + "/2 -o " + (d / "shards" / "f_%04d.png").string())
+                  .status,
+              0);
+  for (int f = 0; f < 6; ++f) {
+    fs::path alone = d / ("alone_" + std::to_string(f) + ".png");
+    ASSERT_EQ(
+        run("render " + model + size + " --frame " + std::to_string(f) + " -o " + alone.string())
+            .status,
+        0);
+    EXPECT_EQ(bytes_of(alone), bytes_of(d / frame_name(f))) << f;
+    EXPECT_EQ(bytes_of(d / "shards" / frame_name(f)), bytes_of(d / frame_name(f))) << f;
+  }
+  EXPECT_NE(bytes_of(d / frame_name(0)), bytes_of(d / frame_name(5)));
+}

@@ -309,6 +309,23 @@ void apply_materials(const Animation& a, float t, Scene& out) {
   }
 }
 
+// Each glTF model posed at t: a rigid part moved with its node, a skinned
+// or morphed one given its deformed mesh.
+void apply_gltf(const Animation& a, float t, Scene& out) {
+  for (const AnimatedGltf& g : a.gltf) {
+    if (g.clip < 0) continue;
+    GltfPose pose_at_t = pose(*g.rig, &g.rig->clips[std::size_t(g.clip)], t);
+    for (std::size_t k = 0; k < g.instance_count && k < g.rig->parts.size(); ++k) {
+      Instance& instance = out.instances[g.first_instance + k];
+      PosedPart posed = pose_part(*g.rig, k, pose_at_t, instance.mesh);
+      if (posed.mesh)
+        instance.mesh = std::move(posed.mesh);
+      else
+        instance.world_from_object = Transform(instance.world_from_object.matrix() * posed.moved);
+    }
+  }
+}
+
 }  // namespace
 
 std::array<float, 3> interpolate(const std::vector<AnimationKey>& keys, Interpolation interpolation,
@@ -339,14 +356,24 @@ std::array<float, 3> interpolate(const std::vector<AnimationKey>& keys, Interpol
   return v;
 }
 
-std::shared_ptr<const Animation> parse_animation(const json& block, AnimatedSceneParts parts,
+std::shared_ptr<const Animation> parse_animation(const json* block, AnimatedSceneParts parts,
                                                  const std::string& file,
                                                  const std::filesystem::path& base_dir) {
   auto animation = std::make_shared<Animation>();
   Animation& a = *animation;
   a.file = file;
   a.base_dir = base_dir;
-  JsonObject o(block, "animation", file);
+  a.gltf = parts.gltf;
+  if (!block) {
+    // Spec: fps 30 and as many frames as the longest animation lasts.
+    float longest = 0;
+    for (const AnimatedGltf& g : a.gltf)
+      if (g.clip >= 0) longest = std::max(longest, g.rig->clips[std::size_t(g.clip)].duration);
+    a.frames = std::clamp(int(std::ceil(double(longest) * a.fps - 1e-6)), 1, kMaxFrames);
+    a.objects = std::move(parts.objects);
+    return animation;
+  }
+  JsonObject o(*block, "animation", file);
   a.frames = o.integer("frames", 1, 1, kMaxFrames);
   a.fps = o.number("fps", 30, 0, 1000);
   if (!(a.fps > 0)) o.fail("fps", "must be > 0");
@@ -390,6 +417,7 @@ Scene scene_at_frame(const Scene& scene, int frame) {
     if (a.moves(AnimationTrack::Target::light)) apply_lights(a, t, out);
     if (a.moves(AnimationTrack::Target::object)) apply_objects(a, t, out);
     if (a.moves(AnimationTrack::Target::material)) apply_materials(a, t, out);
+    apply_gltf(a, t, out);
   } catch (const InputError& e) {
     char at[64];
     std::snprintf(at, sizeof at, "at frame %d (t = %g s): ", frame, double(t));

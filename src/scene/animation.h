@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "illum/scene.h"
+#include "scene/gltf_animation.h"
 
 namespace illum {
 
@@ -47,6 +48,15 @@ struct AnimatedObject {
   Vec3 translate{0, 0, 0}, rotate{0, 0, 0}, scale{1, 1, 1};
 };
 
+// A scene file's object whose glTF model animates: its instances (one per
+// part of the model, in order) and the animation it plays (-1: none, the
+// rest pose).
+struct AnimatedGltf {
+  std::size_t first_instance = 0, instance_count = 0;
+  std::shared_ptr<const GltfRig> rig;
+  int clip = -1;
+};
+
 class Animation {
  public:
   int frames = 1;
@@ -61,6 +71,7 @@ class Animation {
   std::vector<AnimatedObject> objects;
   std::map<std::string, nlohmann::json> materials;  // by name
   std::map<std::string, uint32_t> material_index;   // into Scene::materials
+  std::vector<AnimatedGltf> gltf;
 
   bool moves(AnimationTrack::Target target) const {
     for (const AnimationTrack& t : tracks)
@@ -77,12 +88,15 @@ struct AnimatedSceneParts {
   std::vector<AnimatedObject> objects;
   const nlohmann::json* materials = nullptr;
   std::map<std::string, uint32_t> material_index;
+  std::vector<AnimatedGltf> gltf;
 };
 
 // The `animation` block at JSON path "animation": every track's target
 // and every key's shape and value checked against the scene (an error
-// names the track: "animation.tracks[2].target: no light 3").
-std::shared_ptr<const Animation> parse_animation(const nlohmann::json& block,
+// names the track: "animation.tracks[2].target: no light 3"). Without a
+// block (null), the glTF models' animations at 30 fps, as many frames as
+// the longest lasts.
+std::shared_ptr<const Animation> parse_animation(const nlohmann::json* block,
                                                  AnimatedSceneParts parts, const std::string& file,
                                                  const std::filesystem::path& base_dir);
 

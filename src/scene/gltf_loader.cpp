@@ -10,6 +10,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
 #include <new>
 #include <optional>
 #include <set>
@@ -19,6 +20,7 @@
 #include "core/read_file.h"
 #include "core/thread_pool.h"
 #include "illum/error.h"
+#include "scene/gltf_animation.h"
 #include "scene/gltf_compression.h"
 #include "scene/json_object.h"
 #include "scene/normals.h"
@@ -194,6 +196,7 @@ class GltfReader {
                       name_);
     for (int n : roots) visit(n, Mat4::identity(), 0);
     if (out_.parts.empty()) fail("", "the file has no triangles to draw");
+    if (!model_.animations.empty()) out_.rig = rig(roots);
     return std::move(out_);
   }
 
@@ -323,6 +326,7 @@ class GltfReader {
   void visit(int index, const Mat4& parent, int depth) {
     std::string where = "nodes[" + std::to_string(index) + "]";
     const tinygltf::Node& node = enter(index, depth, where);
+    node_path_.push_back(index);
     Mat4 world = parent * local(node, where);
     for (int k = 0; k < 16; ++k)
       if (!std::isfinite(world.m[std::size_t(k / 4)][std::size_t(k % 4)]))
@@ -338,6 +342,7 @@ class GltfReader {
             where + ".extensions.KHR_lights_punctual.light");
     for (int child : node.children) visit(child, world, depth + 1);
     on_path_.erase(index);
+    node_path_.pop_back();
   }
 
   // The accessor's elements as floats, `components` per element (glTF 2.0,
@@ -646,6 +651,225 @@ class GltfReader {
         for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3)
           std::swap(mesh.indices[i + 1], mesh.indices[i + 2]);
       out_.parts.push_back({std::move(mesh), material});
+      if (!model_.animations.empty())
+        rig_parts_.push_back(rig_part(prim, where, world, pos, out_.parts.back().mesh));
+    }
+  }
+
+  // What poses a part (scene/gltf_animation.h): its node path and world at
+  // rest, and for a skinned or morphed one its own vertices, the loaded
+  // normals turned back into the mesh's space (the inverse of the inverse
+  // transpose is the transpose), its joints and weights, its targets.
+  GltfPart rig_part(const tinygltf::Primitive& prim, const std::string& where, const Mat4& world,
+                    const std::vector<float>& pos, const Mesh& loaded) const {
+    GltfPart part;
+    part.path = node_path_;
+    part.rest_world = world;
+    const tinygltf::Node& node = model_.nodes[std::size_t(node_path_.back())];
+    const bool skinned = node.skin >= 0 && node.skin < int(model_.skins.size()) &&
+                         prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0");
+    if (!skinned && prim.targets.empty()) return part;
+    const std::size_t n = pos.size() / 3;
+    for (std::size_t i = 0; i < n; ++i) {
+      part.positions.push_back({pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]});
+      Vec3 w = loaded.normals[i];
+      part.normals.push_back(
+          normalize(Vec3{world(0, 0) * w.x + world(1, 0) * w.y + world(2, 0) * w.z,
+                         world(0, 1) * w.x + world(1, 1) * w.y + world(2, 1) * w.z,
+                         world(0, 2) * w.x + world(1, 2) * w.y + world(2, 2) * w.z}));
+    }
+    if (skinned) read_skinning(prim, where, node.skin, n, part);
+    for (std::size_t k = 0; k < prim.targets.size(); ++k) {
+      std::string at = where + ".targets[" + std::to_string(k) + "]";
+      auto read_target = [&](const char* name) {
+        std::vector<Vec3> out;
+        auto found = prim.targets[k].find(name);
+        if (found == prim.targets[k].end()) return out;
+        std::vector<float> d = read_floats(found->second, 3, at + "." + name);
+        if (d.size() != 3 * n) fail(at + "." + name, "count differs from POSITION");
+        for (std::size_t i = 0; i < n; ++i) out.push_back({d[3 * i], d[3 * i + 1], d[3 * i + 2]});
+        return out;
+      };
+      part.morph_positions.push_back(read_target("POSITION"));
+      if (part.morph_positions.back().empty()) part.morph_positions.back().assign(n, {0, 0, 0});
+      part.morph_normals.push_back(read_target("NORMAL"));
+    }
+    return part;
+  }
+
+  // The file's nodes, skins and animations, for scene_at_frame to pose.
+  std::shared_ptr<const GltfRig> rig(const std::vector<int>& roots) const {
+    auto rig = std::make_shared<GltfRig>();
+    rig->roots = roots;
+    for (const tinygltf::Node& n : model_.nodes) {
+      GltfNode g;
+      if (n.matrix.size() == 16) {
+        Mat4 m;
+        for (int c = 0; c < 4; ++c)
+          for (int r = 0; r < 4; ++r) m(r, c) = float(n.matrix[std::size_t(c * 4 + r)]);
+        g.matrix = m;
+      }
+      if (n.translation.size() == 3)
+        g.translation = {float(n.translation[0]), float(n.translation[1]), float(n.translation[2])};
+      if (n.rotation.size() == 4)
+        g.rotation = {float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]),
+                      float(n.rotation[3])};
+      if (n.scale.size() == 3) g.scale = {float(n.scale[0]), float(n.scale[1]), float(n.scale[2])};
+      const std::vector<double>* weights = &n.weights;
+      if (weights->empty() && n.mesh >= 0 && n.mesh < int(model_.meshes.size()))
+        weights = &model_.meshes[std::size_t(n.mesh)].weights;
+      for (double w : *weights) g.weights.push_back(float(w));
+      g.children = n.children;
+      rig->nodes.push_back(std::move(g));
+    }
+    for (std::size_t i = 0; i < model_.skins.size(); ++i) rig->skins.push_back(skin(int(i)));
+    for (std::size_t i = 0; i < model_.animations.size(); ++i) rig->clips.push_back(clip(int(i)));
+    rig->parts = rig_parts_;
+    return rig;
+  }
+
+  GltfSkin skin(int index) const {
+    const tinygltf::Skin& s = model_.skins[std::size_t(index)];
+    std::string where = "skins[" + std::to_string(index) + "]";
+    GltfSkin out;
+    for (int j : s.joints) {
+      if (j < 0 || j >= int(model_.nodes.size())) fail(where + ".joints", "no such node");
+      out.joints.push_back(j);
+    }
+    out.inverse_bind.assign(out.joints.size(), Mat4::identity());
+    if (s.inverseBindMatrices >= 0) {
+      std::vector<float> m = read_floats(s.inverseBindMatrices, 16, where + ".inverseBindMatrices");
+      if (m.size() != 16 * out.joints.size())
+        fail(where + ".inverseBindMatrices", "needs one matrix per joint");
+      for (std::size_t j = 0; j < out.joints.size(); ++j)
+        for (int c = 0; c < 4; ++c)
+          for (int r = 0; r < 4; ++r)
+            out.inverse_bind[j](r, c) = m[16 * j + std::size_t(c * 4 + r)];
+    }
+    return out;
+  }
+
+  // glTF 2.0, 3.11: channels that target a node's path, samplers of key
+  // times and values (three per key for CUBICSPLINE).
+  GltfClip clip(int index) const {
+    const tinygltf::Animation& a = model_.animations[std::size_t(index)];
+    std::string where = "animations[" + std::to_string(index) + "]";
+    GltfClip out;
+    out.name = a.name;
+    out.samplers.resize(a.samplers.size());
+    std::vector<bool> read(a.samplers.size(), false);
+    for (std::size_t c = 0; c < a.channels.size(); ++c) {
+      const tinygltf::AnimationChannel& ch = a.channels[c];
+      std::string at = where + ".channels[" + std::to_string(c) + "]";
+      if (ch.target_node < 0) continue;  // an extension's target
+      if (ch.target_node >= int(model_.nodes.size())) fail(at + ".target.node", "no such node");
+      GltfChannel g;
+      g.node = ch.target_node;
+      static const std::map<std::string, GltfChannel::Path> kPaths = {
+          {"translation", GltfChannel::Path::translation},
+          {"rotation", GltfChannel::Path::rotation},
+          {"scale", GltfChannel::Path::scale},
+          {"weights", GltfChannel::Path::weights}};
+      auto path = kPaths.find(ch.target_path);
+      if (path == kPaths.end()) continue;  // "pointer" and other extensions' paths
+      g.path = path->second;
+      if (ch.sampler < 0 || ch.sampler >= int(a.samplers.size()))
+        fail(at + ".sampler", "no such sampler");
+      g.sampler = ch.sampler;
+      int components = g.path == GltfChannel::Path::rotation  ? 4
+                       : g.path == GltfChannel::Path::weights ? morph_target_count(g.node)
+                                                              : 3;
+      std::size_t si = std::size_t(ch.sampler);
+      if (!read[si]) {
+        out.samplers[si] = sampler(a.samplers[si], components,
+                                   where + ".samplers[" + std::to_string(ch.sampler) + "]");
+        read[si] = true;
+        if (!out.samplers[si].input.empty())
+          out.duration = std::max(out.duration, out.samplers[si].input.back());
+      } else if (out.samplers[si].components != components) {
+        fail(at, "its sampler is shared with a channel of another kind");
+      }
+      if (components > 0) out.channels.push_back(g);
+    }
+    return out;
+  }
+
+  int morph_target_count(int node) const {
+    int mesh = model_.nodes[std::size_t(node)].mesh;
+    if (mesh < 0 || mesh >= int(model_.meshes.size())) return 0;
+    const tinygltf::Mesh& m = model_.meshes[std::size_t(mesh)];
+    return m.primitives.empty() ? 0 : int(m.primitives[0].targets.size());
+  }
+
+  GltfSampler sampler(const tinygltf::AnimationSampler& s, int components,
+                      const std::string& where) const {
+    GltfSampler out;
+    out.components = components;
+    if (s.interpolation == "STEP") {
+      out.interpolation = GltfInterpolation::step;
+    } else if (s.interpolation == "CUBICSPLINE") {
+      out.interpolation = GltfInterpolation::cubic_spline;
+    } else if (s.interpolation.empty() || s.interpolation == "LINEAR") {
+      out.interpolation = GltfInterpolation::linear;
+    } else {
+      fail(where + ".interpolation", "must be LINEAR, STEP or CUBICSPLINE");
+    }
+    out.input = read_floats(s.input, 1, where + ".input");
+    if (out.input.empty()) fail(where + ".input", "has no keys");
+    for (std::size_t i = 1; i < out.input.size(); ++i)
+      if (!(out.input[i] > out.input[i - 1])) fail(where + ".input", "key times must increase");
+    if (components == 0) return out;
+    const tinygltf::Accessor* a = s.output >= 0 && s.output < int(model_.accessors.size())
+                                      ? &model_.accessors[std::size_t(s.output)]
+                                      : nullptr;
+    // Weights are scalars, `components` of them a key; the rest vectors.
+    int per_element = a ? tinygltf::GetNumComponentsInType(uint32_t(a->type)) : components;
+    out.output = read_floats(s.output, per_element, where + ".output");
+    std::size_t per_key =
+        std::size_t(components) * (out.interpolation == GltfInterpolation::cubic_spline ? 3 : 1);
+    if (out.output.size() != per_key * out.input.size())
+      fail(where + ".output", "has " + std::to_string(out.output.size()) + " values for " +
+                                  std::to_string(out.input.size()) + " keys of " +
+                                  std::to_string(per_key));
+    return out;
+  }
+
+  // JOINTS_n and WEIGHTS_n, four influences a set, as many sets as given.
+  void read_skinning(const tinygltf::Primitive& prim, const std::string& where, int skin,
+                     std::size_t n, GltfPart& part) const {
+    part.skin = skin;
+    const std::size_t joints = model_.skins[std::size_t(skin)].joints.size();
+    std::vector<std::pair<std::vector<float>, std::vector<float>>> sets;
+    for (int set = 0;; ++set) {
+      std::string j = "JOINTS_" + std::to_string(set), w = "WEIGHTS_" + std::to_string(set);
+      auto js = prim.attributes.find(j), ws = prim.attributes.find(w);
+      if (js == prim.attributes.end() || ws == prim.attributes.end()) break;
+      sets.push_back({read_floats(js->second, 4, where + ".attributes." + j),
+                      read_floats(ws->second, 4, where + ".attributes." + w)});
+      if (sets.back().first.size() != 4 * n || sets.back().second.size() != 4 * n)
+        fail(where + ".attributes." + j, "count differs from POSITION");
+    }
+    const std::size_t k = 4 * sets.size();
+    part.influences = int(k);
+    part.joints.resize(n * k);
+    part.weights.resize(n * k);
+    for (std::size_t v = 0; v < n; ++v) {
+      float sum = 0;
+      for (std::size_t s = 0; s < sets.size(); ++s)
+        for (std::size_t c = 0; c < 4; ++c) {
+          float joint = sets[s].first[4 * v + c], weight = sets[s].second[4 * v + c];
+          if (weight != 0 && !(joint >= 0 && joint < float(joints)))
+            fail(where + ".attributes.JOINTS_" + std::to_string(s),
+                 "joint " + std::to_string(joint) + " is not one of the skin's " +
+                     std::to_string(joints));
+          part.joints[v * k + 4 * s + c] = weight != 0 ? uint32_t(joint) : 0;
+          part.weights[v * k + 4 * s + c] = weight;
+          sum += weight;
+        }
+      // Weights should sum to 1 (glTF 2.0, 3.7.3.3); exporters' rounding
+      // leaves them near it, which would scale the vertex: renormalized.
+      if (sum > 0)
+        for (std::size_t i = 0; i < k; ++i) part.weights[v * k + i] /= sum;
     }
   }
 
@@ -1174,6 +1398,8 @@ class GltfReader {
   std::vector<std::optional<Load>> subtree_;  // per node, once counted
   LoadedModel out_;
   std::set<int> on_path_;
+  std::vector<int> node_path_;       // the nodes from the root to the one visited
+  std::vector<GltfPart> rig_parts_;  // one per part, when the file animates
   std::map<std::pair<int, bool>, std::shared_ptr<const Texture>> images_;
   std::map<int, std::shared_ptr<const Texture>> alphas_;  // nullptr: no alpha channel
   std::map<std::pair<int, bool>, Decoded> decoded_;       // by decode_images_in_parallel

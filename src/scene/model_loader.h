@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,6 +30,8 @@ struct ModelCamera {
   std::string problem;           // why not
 };
 
+struct GltfRig;  // scene/gltf_animation.h
+
 struct LoadedModel {
   struct Part {
     Mesh mesh;
@@ -41,6 +44,9 @@ struct LoadedModel {
   // KHR_lights_punctual lights, used when the file is rendered on its own.
   std::vector<ModelCamera> cameras;
   std::vector<Light> lights;
+  // A glTF file's animations, nodes and skins, one GltfPart per part (in
+  // order), when the file animates; else null.
+  std::shared_ptr<const GltfRig> rig;
   // What was read past rather than refused (an OBJ's missing MTL), one line
   // each naming the file.
   std::vector<std::string> warnings;

@@ -1,6 +1,7 @@
 // The JSON scene format, version 1 (shared/spec/scene-format.md): every key,
 // its default and its range. Anything the spec does not allow is an
 // InputError naming the JSON path.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -343,12 +344,15 @@ class SceneParser {
     count_primitives(*objects);
     for (std::size_t i = 0; i < objects->size(); ++i)
       parse_object(JsonObject((*objects)[i], "objects[" + std::to_string(i) + "]", file_));
-    if (const json* animation = top.find("animation")) {
+    const json* animation = top.find("animation");
+    bool gltf_moves = std::any_of(animated_.gltf.begin(), animated_.gltf.end(),
+                                  [](const AnimatedGltf& g) { return g.clip >= 0; });
+    if (animation || gltf_moves) {
       animated_.camera = doc.contains("camera") ? &doc.at("camera") : nullptr;
       animated_.lights = doc.contains("lights") ? &doc.at("lights") : nullptr;
       animated_.materials = doc.contains("materials") ? &doc.at("materials") : nullptr;
       animated_.material_index = material_index_;
-      scene_.animation = parse_animation(*animation, std::move(animated_), file_, base_dir_);
+      scene_.animation = parse_animation(animation, std::move(animated_), file_, base_dir_);
     }
     top.finish();
     return std::move(scene_);
@@ -475,13 +479,15 @@ class SceneParser {
     if (mesh) file_path_value(o, "mesh", *mesh);
     if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
     if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
+    const json* clip = o.find("gltf_animation");
+    if (clip && primitive) o.fail("gltf_animation", "only a glTF mesh has animations");
     if (primitive) {
       // Counted by count_primitives.
       auto shape = std::make_shared<const Mesh>(
           *parse_primitive(o, *primitive, [](std::size_t) { return true; }));
       add(shape, material.value_or(0), transform);
     } else {
-      add_model(o, *mesh, material, transform);
+      add_model(o, *mesh, material, transform, clip);
     }
     placed.instance_count = scene_.instances.size() - placed.first_instance;
     animated_.objects.push_back(placed);
@@ -489,7 +495,7 @@ class SceneParser {
   }
 
   void add_model(JsonObject& o, const std::string& mesh_path, std::optional<uint32_t> material,
-                 const Transform& transform) {
+                 const Transform& transform, const json* clip) {
     fs::path path = base_dir_ / mesh_path;
     const bool has_extension = !lower_case_extension(path).empty();
     if (has_extension && !has_model_extension(path))
@@ -530,12 +536,40 @@ class SceneParser {
       for (LoadedModel::Part& part : model.parts)
         entry.parts.push_back({std::make_shared<const Mesh>(std::move(part.mesh)),
                                part.material < 0 ? 0u : first_material + uint32_t(part.material)});
+      entry.rig = model.rig;
       cached = models_.emplace(key, std::move(entry)).first;
     }
+    AnimatedGltf animated{scene_.instances.size(), cached->second.parts.size(), cached->second.rig,
+                          pick_clip(o, clip, cached->second.rig.get())};
     for (const auto& part : cached->second.parts) {
       reserve(o, part.mesh->triangle_count());
       add(part.mesh, material.value_or(part.material), transform);
     }
+    if (animated.rig) animated_.gltf.push_back(animated);
+  }
+
+  // `gltf_animation`: an index or a name, null for the rest pose; absent,
+  // the first animation (spec, "Additions: animation").
+  static int pick_clip(JsonObject& o, const json* key, const GltfRig* rig) {
+    const std::size_t clips = rig ? rig->clips.size() : 0;
+    if (!key) return clips > 0 ? 0 : -1;
+    if (key->is_null()) return -1;
+    std::string list;
+    for (std::size_t i = 0; i < clips; ++i)
+      list += (i ? ", " : "") + std::to_string(i) +
+              (rig->clips[i].name.empty() ? "" : " \"" + rig->clips[i].name + "\"");
+    std::string has = clips ? "; its animations are " + list : "; the model has no animations";
+    if (key->is_number_integer()) {
+      long long index = key->get<long long>();
+      if (index < 0 || std::size_t(index) >= clips)
+        o.fail("gltf_animation", "no animation " + std::to_string(index) + has);
+      return int(index);
+    }
+    if (!key->is_string())
+      o.fail("gltf_animation", "must be an animation's index or name, or null");
+    for (std::size_t i = 0; i < clips; ++i)
+      if (rig->clips[i].name == key->get<std::string>()) return int(i);
+    o.fail("gltf_animation", "no animation named \"" + key->get<std::string>() + "\"" + has);
   }
 
   // Every primitive's triangles against the limit before any is made: each
@@ -599,6 +633,7 @@ class SceneParser {
       uint32_t material;
     };
     std::vector<Part> parts;
+    std::shared_ptr<const GltfRig> rig;
   };
 
   std::string file_;
