@@ -203,3 +203,31 @@ TEST(Animation, AValueOutOfRangeAtAFrameNamesTheFrame) {
               "position");
   }
 }
+
+TEST(Animation, AStaticLightsShadowMapIsKeptWhileOnlyTheCameraMoves) {
+  // A point light's cube map (6 views) over a camera orbit: rendered in the
+  // first frame, kept in the next; the images are those of a renderer that
+  // made every map afresh. Then the sphere moves: made again.
+  Scene scene = scene_from(R"({"image": {"width": 48, "height": 32},
+    "camera": {"position": [0, 1, 5]},
+    "lights": [{"type": "point", "position": [1, 3, 1], "shadow": {"resolution": 128}}],
+    "objects": [{"primitive": "sphere", "transform": {"translate": [0, 0.2, 0]}},
+                {"primitive": "plane", "size": 6, "transform": {"translate": [0, -1, 0]}}],
+    "animation": {"frames": 8, "fps": 1, "tracks": [
+      {"target": "camera.position", "keys": [[0, [0, 1, 5]], [3, [5, 1, 0]]]},
+      {"target": "objects[0].transform.translate", "keys": [[3, [0, 0.2, 0]], [5, [1, 0.2, 0]]]}]}})");
+  Renderer sequence(2);
+  std::vector<std::size_t> reused;
+  for (int f = 0; f < 6; ++f) {
+    Scene at = scene_at_frame(scene, f);
+    RenderStats stats;
+    LinearImage image;
+    sequence.render(at, {}, image, &stats);
+    EXPECT_EQ(stats.shadow_views, 6u);
+    reused.push_back(stats.shadow_views_reused);
+    Renderer alone(1);
+    EXPECT_EQ(alone.render(at).pixels, image.pixels) << "frame " << f;
+  }
+  // Frames 1-3: only the camera moved. 4, 5: the sphere did.
+  EXPECT_EQ(reused, (std::vector<std::size_t>{0, 6, 6, 6, 0, 0}));
+}

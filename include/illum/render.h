@@ -46,6 +46,9 @@ struct NamedLinearImage {
 
 struct RenderStats {
   std::size_t shadow_views = 0;  // depth images rendered for shadows (a cube map counts 6)
+  // Of those, the ones kept from the frame before: nothing that casts into
+  // them moved, nor the light (docs/architecture.md, "Shadow pass").
+  std::size_t shadow_views_reused = 0;
   // Wall times: prefiltering the environment (0 but on the frame that
   // meets a new map), the shadow pass, then the main pass's stages (vertex
   // processing; clipping, setup and binning; rasterizing, shading and

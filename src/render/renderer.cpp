@@ -196,6 +196,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     stats->tiles_ms = ms(frame_end - setup_end).count();
     stats->frame_ms = ms(frame_end - frame_start).count();
     for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
+    stats->shadow_views_reused = memory_->shadow_renderer.reused_views();
     for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
     for (std::size_t d = 0; d < draws.size(); ++d)
       stats->triangles_culled_in_clusters += memory_->culling[d].culled_triangles;

@@ -277,13 +277,68 @@ int shadow_view_count(const Light& light) {
                     light.shadow_coverage());
 }
 
+// What a shadow view's depths depend on besides its projection and the
+// light's settings: each instance's mesh (held, so that no other mesh can
+// take its address), transform, and what the depth-only pass reads of its
+// material (culling, and blended casters being skipped).
+struct CasterKey {
+  std::shared_ptr<const Mesh> mesh;
+  Mat4 world;
+  bool double_sided = false;
+  AlphaMode alpha_mode = AlphaMode::opaque;
+  bool operator==(const CasterKey& o) const {
+    return mesh == o.mesh && world.m == o.world.m && double_sided == o.double_sided &&
+           alpha_mode == o.alpha_mode;
+  }
+};
+
+// A light's map as last rendered: the views' projections and its settings.
+struct RenderedMap {
+  std::vector<Mat4> projections;
+  ShadowSettings settings;
+  bool same(const std::vector<Mat4>& p, const ShadowSettings& s) const {
+    if (p.size() != projections.size()) return false;
+    for (std::size_t v = 0; v < p.size(); ++v)
+      if (p[v].m != projections[v].m) return false;
+    return s.resolution == settings.resolution && s.bias == settings.bias &&
+           s.slope_bias == settings.slope_bias && s.filter == settings.filter &&
+           s.kernel == settings.kernel && s.normal_offset == settings.normal_offset;
+  }
+};
+
 struct ShadowPassMemory {
   std::vector<Draw> draws;  // positions only: the main pass's keep their varyings
   std::vector<std::unique_ptr<TileBuffer>> tiles;
+  // For reusing a map from frame to frame: a view is rendered again only
+  // when its casters, projection or settings changed. Masked casters
+  // (their alpha test reads textures) always render again.
+  std::vector<CasterKey> casters;
+  std::vector<RenderedMap> rendered;  // per light
+  std::size_t reused_views = 0;       // in the last render
 };
+
+namespace {
+
+// The casters' keys, or false when a caster's alpha test makes them not
+// enough to tell.
+bool caster_keys(const Scene& scene, std::vector<CasterKey>& out) {
+  out.clear();
+  for (const Instance& inst : scene.instances) {
+    const Material& m = scene.materials[inst.material];
+    if (m.alpha_mode == AlphaMode::mask) return false;
+    out.push_back({inst.mesh, inst.world_from_object.matrix(), m.double_sided, m.alpha_mode});
+  }
+  return true;
+}
+
+}  // namespace
 
 ShadowRenderer::ShadowRenderer() : memory_(std::make_unique<ShadowPassMemory>()) {}
 ShadowRenderer::~ShadowRenderer() = default;
+
+std::size_t ShadowRenderer::reused_views() const {
+  return memory_->reused_views;
+}
 
 void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool& pool,
                             std::vector<ShadowMap>& maps, SetupFrame& setup) {
@@ -294,11 +349,19 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   const bool any_shadow = std::any_of(camera.lights.begin(), camera.lights.end(),
                                       [](const Light& l) { return l.shadow.has_value(); });
   const Scene::Bounds box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
+  std::vector<CasterKey> casters;
+  const bool keyed = any_shadow && caster_keys(scene, casters);
+  const bool same_casters = keyed && casters == memory_->casters;
+  memory_->casters = keyed ? std::move(casters) : std::vector<CasterKey>{};
+  memory_->rendered.resize(camera.lights.size());
+  memory_->reused_views = 0;
   for (std::size_t l = 0; l < camera.lights.size(); ++l) {
     const Light& light = camera.lights[l];
     ShadowMap& map = maps[l];
+    RenderedMap& rendered = memory_->rendered[l];
     if (!light.shadow || box.empty()) {
       map.views.clear();
+      rendered.projections.clear();
       continue;
     }
     map.settings = *light.shadow;
@@ -311,6 +374,16 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
                    coverage);
     std::vector<float> texel_sizes;
     std::vector<Mat4> projections = shadow_projections(light, scene, box, camera, &texel_sizes);
+    // The same casters seen the same way: the depths would be these again.
+    if (same_casters && map.views.size() == projections.size() &&
+        rendered.same(projections, *light.shadow)) {
+      for (std::size_t v = 0; v < projections.size(); ++v)
+        map.views[v].texel_world_size = texel_sizes[v];
+      memory_->reused_views += projections.size();
+      continue;
+    }
+    rendered.projections = projections;
+    rendered.settings = *light.shadow;
     map.views.resize(projections.size());
 
     // The same pipeline with a depth-only target: no lighting at the

@@ -65,6 +65,10 @@ class ShadowRenderer {
   // other, so one set serves both.
   void render(const Scene& scene, const Frame& camera_frame, ThreadPool& pool,
               std::vector<ShadowMap>& maps, SetupFrame& setup);
+  // The views the last render kept from the one before: the same casters
+  // (meshes, transforms, materials' culling and blending), projection and
+  // settings make the same depths, bit for bit. Masked casters never do.
+  std::size_t reused_views() const;
 
  private:
   std::unique_ptr<ShadowPassMemory> memory_;
