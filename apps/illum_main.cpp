@@ -59,6 +59,7 @@ struct SequenceArguments {
   int frame = 0;
   std::string shard;  // "K/N"
   int turntable = 0;
+  float fps = 0;  // 0: the scene's
   bool skip_existing = false;
   std::vector<CLI::Option*> options;  // --frames, --shard, --turntable, --skip-existing
   CLI::Option* frame_option = nullptr;
@@ -202,6 +203,7 @@ int run_render(const RenderCommand& cmd) {
   auto load_start = std::chrono::steady_clock::now();
   Scene scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
   double load_ms = ms_since(load_start);
+  if (cmd.sequence.fps > 0) scene = with_frame_rate(scene, cmd.sequence.fps);
   if (cmd.sequence.frame >= frame_count(scene))
     throw InputError(cmd.scene, "",
                      "--frame " + std::to_string(cmd.sequence.frame) + ": the scene has " +
@@ -281,6 +283,7 @@ int run_sequence(const RenderCommand& cmd) {
   const SequenceArguments& s = cmd.sequence;
   sequence::SequenceJob job;
   job.scene = load_input(cmd.scene, cmd.limits, cmd.view, cmd.threads);
+  if (s.fps > 0) job.scene = with_frame_rate(job.scene, s.fps);
   job.turntable_frames = s.turntable;
   const int count = s.turntable > 0 ? s.turntable : frame_count(job.scene);
   int first = 0, last = count - 1, shard = 0, shards = 1;
@@ -315,6 +318,10 @@ void add_sequence_options(CLI::App* cmd, SequenceArguments& s) {
           ->check(CLI::Range(1, 10000000)),
       cmd->add_flag("--skip-existing", s.skip_existing,
                     "Render only the frames whose file is missing (resuming a sequence)")};
+  cmd->add_option("--fps", s.fps,
+                  "Play the scene at R frames a second (default: its own; a glTF model's "
+                  "animations 30)")
+      ->check(CLI::Range(0.001f, 1000.0f));
   s.frame_option = cmd->add_option("--frame", s.frame,
                                    "Render frame F alone (time F / fps): to -o, or its "
                                    "numbered file when -o has a frame number")

@@ -213,3 +213,14 @@ TEST(GltfAnimation, TheObjectPicksItsAnimationOrTheRestPose) {
               "test.json: objects[0].gltf_animation: only a glTF mesh has animations");
   }
 }
+
+TEST(GltfAnimation, AFrameRateGivesTheClipsAsManyFrames) {
+  ILLUM_REQUIRE_FOLDER(kModels + "/CesiumMan");
+  Scene scene = load_scene_or_model(kModels + "/CesiumMan/glTF-Binary/CesiumMan.glb");
+  Scene at_60 = with_frame_rate(scene, 60);
+  EXPECT_EQ(frame_count(at_60), 2 * frame_count(scene));
+  // Frame 30 at 60 fps is frame 15 at 30: the same time, the same pose.
+  EXPECT_EQ(scene_at_frame(at_60, 30).instances[0].mesh->positions,
+            scene_at_frame(scene, 15).instances[0].mesh->positions);
+  EXPECT_EQ(frame_count(scene), 60);  // the scene itself is untouched
+}

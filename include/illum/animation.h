@@ -12,6 +12,11 @@ namespace illum {
 int frame_count(const Scene& scene);
 float frames_per_second(const Scene& scene);
 
+// `--fps R`: the scene played at R frames a second. A scene whose frames
+// come from its glTF animations (no `animation` block) gets as many as
+// they last at R; a block keeps its frame count. A still scene is as it was.
+Scene with_frame_rate(const Scene& scene, float fps);
+
 // The scene at frame f, time t = f / fps: the camera, lights, object
 // transforms and material keys as its tracks say at t (before the first
 // key the first value holds, after the last the last one). A scene without

@@ -326,6 +326,14 @@ void apply_gltf(const Animation& a, float t, Scene& out) {
   }
 }
 
+// Spec: as many frames as the longest glTF animation lasts, at least 1.
+int gltf_frames(const Animation& a) {
+  float longest = 0;
+  for (const AnimatedGltf& g : a.gltf)
+    if (g.clip >= 0) longest = std::max(longest, g.rig->clips[std::size_t(g.clip)].duration);
+  return std::clamp(int(std::ceil(double(longest) * a.fps - 1e-6)), 1, kMaxFrames);
+}
+
 }  // namespace
 
 std::array<float, 3> interpolate(const std::vector<AnimationKey>& keys, Interpolation interpolation,
@@ -365,11 +373,8 @@ std::shared_ptr<const Animation> parse_animation(const json* block, AnimatedScen
   a.base_dir = base_dir;
   a.gltf = parts.gltf;
   if (!block) {
-    // Spec: fps 30 and as many frames as the longest animation lasts.
-    float longest = 0;
-    for (const AnimatedGltf& g : a.gltf)
-      if (g.clip >= 0) longest = std::max(longest, g.rig->clips[std::size_t(g.clip)].duration);
-    a.frames = std::clamp(int(std::ceil(double(longest) * a.fps - 1e-6)), 1, kMaxFrames);
+    a.frames_from_gltf = true;
+    a.frames = gltf_frames(a);
     a.objects = std::move(parts.objects);
     return animation;
   }
@@ -423,6 +428,16 @@ Scene scene_at_frame(const Scene& scene, int frame) {
     std::snprintf(at, sizeof at, "at frame %d (t = %g s): ", frame, double(t));
     throw InputError(a.file, "animation", at + without_file(e, a.file));
   }
+  return out;
+}
+
+Scene with_frame_rate(const Scene& scene, float fps) {
+  if (!scene.animation) return scene;
+  auto animation = std::make_shared<Animation>(*scene.animation);
+  animation->fps = fps;
+  if (animation->frames_from_gltf) animation->frames = gltf_frames(*animation);
+  Scene out = scene;
+  out.animation = std::move(animation);
   return out;
 }
 

@@ -61,6 +61,7 @@ class Animation {
  public:
   int frames = 1;
   float fps = 30;
+  bool frames_from_gltf = false;  // no `animation` block: as long as the glTF clips
   std::vector<AnimationTrack> tracks;
   std::string file;
   std::filesystem::path base_dir;
