@@ -256,3 +256,20 @@ TEST(Sequence, ASkinnedGltfModelsFramesAreTheSameBytesAloneAndInShards) {
   }
   EXPECT_NE(bytes_of(d / frame_name(0)), bytes_of(d / frame_name(5)));
 }
+
+TEST(Sequence, ATerminalGetsAProgressBar) {
+  if (illum::test::run_command("command -v script >/dev/null").status != 0)
+    GTEST_SKIP() << "script (util-linux) is not on PATH";
+  fs::path d = fresh_dir("progress");
+  fs::path scene = write(d / "moving.json", kMovingScene);
+  // script(1) gives the command a terminal for its stderr.
+  Result r = illum::test::run_command("timeout 60 script -qec '" + std::string(ILLUM_BINARY) +
+                                      " render " + scene.string() + " -o " +
+                                      (d / "f_%04d.png").string() + "' /dev/null");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\rframes [###############...............] 3/6, "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("] 6/6, "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" frames/s, 0:00 left"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("illum: frame"), std::string::npos) << r.out;
+}
