@@ -53,7 +53,9 @@ if [ -n "$turntable" ]; then
   frames=$turntable scene_fps=30
   render_args=(--turntable "$turntable")
 else
-  read -r frames _ scene_fps _ < <("$illum" frames "$scene")
+  # A scene illum cannot read stops here, with illum's message.
+  info=$("$illum" frames "$scene")
+  read -r frames _ scene_fps _ <<<"$info"
 fi
 fps=${fps:-$scene_fps}
 [ -n "$tasks" ] || tasks=$(( (frames + frames_per_task - 1) / frames_per_task ))
