@@ -12,6 +12,7 @@
 
 #include "bindings.h"
 #include "brdf/brdf_registry.h"
+#include "illum/animation.h"
 #include "illum/render.h"
 #include "illum/scene_loader.h"
 
@@ -324,6 +325,23 @@ objects' transforms) apply to the next render; nothing is reloaded.)");
   scene.def(
       "copy", [](const Scene& s) { return std::make_shared<Scene>(s); },
       "A copy to edit apart; meshes and textures are shared, not copied.");
+  // Spec, "Additions: animation".
+  scene.def_property_readonly(
+      "frames", [](const Scene& s) { return frame_count(s); },
+      "Frames of its animation (1 for a scene that does not move).");
+  scene.def_property_readonly(
+      "fps", [](const Scene& s) { return frames_per_second(s); }, "Its frames per second.");
+  scene.def(
+      "at_frame",
+      [](const Scene& s, int frame) {
+        if (frame < 0 || frame >= frame_count(s))
+          throw py::index_error("frame " + std::to_string(frame) + " of " +
+                                std::to_string(frame_count(s)));
+        return std::make_shared<Scene>(scene_at_frame(s, frame));
+      },
+      py::arg("frame"),
+      "The scene at frame f, time f / fps, as `illum render --frame F` renders it: a new "
+      "Scene sharing the meshes and textures.");
   m.def(
       "load_scene",
       [](const std::string& path) {

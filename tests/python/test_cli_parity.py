@@ -51,3 +51,19 @@ def test_the_same_exr_as_the_command_line(illum_binary, source_dir, tmp_path):
     image = illum.Renderer().render(illum.load_scene(str(scene_path)))
     illum.save(str(tmp_path / "py.exr"), image)
     assert (tmp_path / "py.exr").read_bytes() == (tmp_path / "cli.exr").read_bytes()
+
+
+def test_a_frame_of_an_animation_is_the_command_lines(illum_binary, source_dir, tmp_path):
+    scene_path = source_dir / "examples" / "animation" / "light_over_sphere.json"
+    scene = illum.load_scene(str(scene_path))
+    assert (scene.frames, scene.fps) == (120, 30)
+    cli_png = tmp_path / "cli.png"
+    subprocess.run([illum_binary, "render", str(scene_path), "--frame", "45", "--width", "96",
+                    "--height", "54", "-o", str(cli_png)], check=True)
+    image = illum.Renderer(threads=2).render(scene.at_frame(45), width=96, height=54)
+    illum.save(str(tmp_path / "py.png"), image, encoding=scene.encoding)
+    assert (tmp_path / "py.png").read_bytes() == cli_png.read_bytes()
+    still = illum.Renderer(threads=2).render(scene.at_frame(0), width=96, height=54)
+    assert not np.array_equal(illum.encode(still, "srgb"), illum.encode(image, "srgb"))
+    with pytest.raises(IndexError):
+        scene.at_frame(120)
