@@ -45,8 +45,6 @@ positive --cpus-per-task "$cpus"
 # Absolute paths: the tasks run on other nodes, in other folders.
 illum=$(realpath "$illum")
 scene=$(realpath "$scene")
-mkdir -p "$outdir/slurm"
-outdir=$(realpath "$outdir")
 
 render_args=()
 if [ -n "$turntable" ]; then
@@ -57,6 +55,9 @@ else
   info=$("$illum" frames "$scene")
   read -r frames _ scene_fps _ <<<"$info"
 fi
+# Only once the scene reads: a refused one leaves no folder behind.
+mkdir -p "$outdir/slurm"
+outdir=$(realpath "$outdir")
 fps=${fps:-$scene_fps}
 [ -n "$tasks" ] || tasks=$(( (frames + frames_per_task - 1) / frames_per_task ))
 [ "$tasks" -le "$frames" ] || tasks=$frames
