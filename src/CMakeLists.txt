@@ -13,6 +13,7 @@ add_library(illum
   # scene loading
   scene/json_object.cpp
   scene/scene_json.cpp
+  scene/animation.cpp
   scene/scene.cpp
   scene/model_loader.cpp
   scene/obj_loader.cpp
@@ -20,6 +21,7 @@ add_library(illum
   scene/ply_stl_loader.cpp
   scene/stl_reader.cpp
   scene/gltf_loader.cpp
+  scene/gltf_animation.cpp
   scene/gltf_compression.cpp
   scene/primitives.cpp
   scene/normals.cpp

@@ -10,7 +10,8 @@ set(ILLUM_TESTS
   test_assert
   test_math test_clip test_fill_rule test_interpolation test_primitives
   test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl
-  test_emission test_alpha_mask test_transparency test_gltf_compression test_cluster_cull test_environment test_aov)
+  test_emission test_alpha_mask test_transparency test_gltf_compression test_cluster_cull test_environment
+  test_aov test_animation test_gltf_animation)
 foreach(name ${ILLUM_TESTS})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -236,3 +237,23 @@ if(ILLUM_PYTHON)
   endforeach()
   set_tests_properties(Python.pip_install PROPERTIES LABELS pip)
 endif()
+
+# Frame sequences through the command line: the same bytes however split,
+# resumed runs, failures, the turntable, `illum encode` (Debian ffmpeg).
+add_executable(test_sequence test_sequence.cpp)
+target_link_libraries(test_sequence PRIVATE illum illum_test_warnings GTest::gtest_main)
+target_compile_definitions(test_sequence PRIVATE
+  ILLUM_BINARY="$<TARGET_FILE:illum_cli>"
+  ILLUM_REALWORLD_MODELS="${ILLUM_REALWORLD_MODELS}"
+  ILLUM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_sequence illum_cli)
+gtest_discover_tests(test_sequence DISCOVERY_TIMEOUT 60)
+
+# A real single-node Slurm (Debian slurmctld, slurmd, munge) renders a
+# sequence as a job array (scripts/slurm/render-array.sh); skipped, saying
+# why, only where the daemons cannot start.
+add_test(NAME Slurm.ArrayOf4TasksRendersTheLocalRunsBytes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_array_test.sh $<TARGET_FILE:illum_cli>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.ArrayOf4TasksRendersTheLocalRunsBytes PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)

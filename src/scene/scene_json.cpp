@@ -1,6 +1,7 @@
 // The JSON scene format, version 1 (shared/spec/scene-format.md): every key,
 // its default and its range. Anything the spec does not allow is an
 // InputError naming the JSON path.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -15,9 +16,11 @@
 #include "illum/error.h"
 #include "illum/scene_loader.h"
 #include "light/light_registry.h"
+#include "scene/animation.h"
 #include "scene/json_object.h"
 #include "scene/model_loader.h"
 #include "scene/primitives.h"
+#include "scene/scene_parts.h"
 #include "scene/tangents.h"
 
 namespace illum {
@@ -228,7 +231,8 @@ Material parse_material(JsonObject o, const std::string& name, const fs::path& b
   return m;
 }
 
-Transform parse_transform(JsonObject o) {
+// Its parts too, for the animation's tracks to replace.
+Transform parse_transform(JsonObject o, AnimatedObject& parts) {
   Vec3 t = o.vec3("translate", {});
   Vec3 r = o.vec3("rotate", {});
   Vec3 s{1, 1, 1};
@@ -242,9 +246,10 @@ Transform parse_transform(JsonObject o) {
     if (s.x == 0 || s.y == 0 || s.z == 0) o.fail("scale", "must not be zero");
   }
   o.finish();
-  // Spec: T * Rz * Ry * Rx * S.
-  return Transform(translation(t) * rotation_z(r.z) * rotation_y(r.y) * rotation_x(r.x) *
-                   scaling(s));
+  parts.translate = t;
+  parts.rotate = r;
+  parts.scale = s;
+  return trs_transform(t, r, s);
 }
 
 float positive(JsonObject& o, const char* key, float fallback) {
@@ -325,6 +330,7 @@ class SceneParser {
                              {"gouraud", ShadingModel::gouraud},
                              {"phong", ShadingModel::phong}});
     scene_.ambient = top.color("ambient", scene_.ambient);
+    animated_.ambient = scene_.ambient;
     if (auto fog = top.optional_object("fog")) scene_.fog = parse_fog(*fog);
     if (auto environment = top.optional_object("environment"))
       scene_.environment = parse_environment(*environment);
@@ -338,6 +344,16 @@ class SceneParser {
     count_primitives(*objects);
     for (std::size_t i = 0; i < objects->size(); ++i)
       parse_object(JsonObject((*objects)[i], "objects[" + std::to_string(i) + "]", file_));
+    const json* animation = top.find("animation");
+    bool gltf_moves = std::any_of(animated_.gltf.begin(), animated_.gltf.end(),
+                                  [](const AnimatedGltf& g) { return g.clip >= 0; });
+    if (animation || gltf_moves) {
+      animated_.camera = doc.contains("camera") ? &doc.at("camera") : nullptr;
+      animated_.lights = doc.contains("lights") ? &doc.at("lights") : nullptr;
+      animated_.materials = doc.contains("materials") ? &doc.at("materials") : nullptr;
+      animated_.material_index = material_index_;
+      scene_.animation = parse_animation(animation, std::move(animated_), file_, base_dir_);
+    }
     top.finish();
     return std::move(scene_);
   }
@@ -455,25 +471,31 @@ class SceneParser {
       material = it->second;
     }
     Transform transform;
-    if (auto t = o.optional_object("transform")) transform = parse_transform(*t);
+    AnimatedObject placed;
+    placed.first_instance = scene_.instances.size();
+    if (auto t = o.optional_object("transform")) transform = parse_transform(*t, placed);
     std::optional<std::string> mesh = o.optional_string("mesh");
     std::optional<std::string> primitive = o.optional_string("primitive");
     if (mesh) file_path_value(o, "mesh", *mesh);
     if (mesh && primitive) o.fail_here("an object has either \"mesh\" or \"primitive\", not both");
     if (!mesh && !primitive) o.fail_here("an object needs \"mesh\" or \"primitive\"");
+    const json* clip = o.find("gltf_animation");
+    if (clip && primitive) o.fail("gltf_animation", "only a glTF mesh has animations");
     if (primitive) {
       // Counted by count_primitives.
       auto shape = std::make_shared<const Mesh>(
           *parse_primitive(o, *primitive, [](std::size_t) { return true; }));
       add(shape, material.value_or(0), transform);
     } else {
-      add_model(o, *mesh, material, transform);
+      add_model(o, *mesh, material, transform, clip);
     }
+    placed.instance_count = scene_.instances.size() - placed.first_instance;
+    animated_.objects.push_back(placed);
     o.finish();
   }
 
   void add_model(JsonObject& o, const std::string& mesh_path, std::optional<uint32_t> material,
-                 const Transform& transform) {
+                 const Transform& transform, const json* clip) {
     fs::path path = base_dir_ / mesh_path;
     const bool has_extension = !lower_case_extension(path).empty();
     if (has_extension && !has_model_extension(path))
@@ -514,12 +536,40 @@ class SceneParser {
       for (LoadedModel::Part& part : model.parts)
         entry.parts.push_back({std::make_shared<const Mesh>(std::move(part.mesh)),
                                part.material < 0 ? 0u : first_material + uint32_t(part.material)});
+      entry.rig = model.rig;
       cached = models_.emplace(key, std::move(entry)).first;
     }
+    AnimatedGltf animated{scene_.instances.size(), cached->second.parts.size(), cached->second.rig,
+                          pick_clip(o, clip, cached->second.rig.get())};
     for (const auto& part : cached->second.parts) {
       reserve(o, part.mesh->triangle_count());
       add(part.mesh, material.value_or(part.material), transform);
     }
+    if (animated.rig) animated_.gltf.push_back(animated);
+  }
+
+  // `gltf_animation`: an index or a name, null for the rest pose; absent,
+  // the first animation (spec, "Additions: animation").
+  static int pick_clip(JsonObject& o, const json* key, const GltfRig* rig) {
+    const std::size_t clips = rig ? rig->clips.size() : 0;
+    if (!key) return clips > 0 ? 0 : -1;
+    if (key->is_null()) return -1;
+    std::string list;
+    for (std::size_t i = 0; i < clips; ++i)
+      list += (i ? ", " : "") + std::to_string(i) +
+              (rig->clips[i].name.empty() ? "" : " \"" + rig->clips[i].name + "\"");
+    std::string has = clips ? "; its animations are " + list : "; the model has no animations";
+    if (key->is_number_integer()) {
+      long long index = key->get<long long>();
+      if (index < 0 || std::size_t(index) >= clips)
+        o.fail("gltf_animation", "no animation " + std::to_string(index) + has);
+      return int(index);
+    }
+    if (!key->is_string())
+      o.fail("gltf_animation", "must be an animation's index or name, or null");
+    for (std::size_t i = 0; i < clips; ++i)
+      if (rig->clips[i].name == key->get<std::string>()) return int(i);
+    o.fail("gltf_animation", "no animation named \"" + key->get<std::string>() + "\"" + has);
   }
 
   // Every primitive's triangles against the limit before any is made: each
@@ -583,6 +633,7 @@ class SceneParser {
       uint32_t material;
     };
     std::vector<Part> parts;
+    std::shared_ptr<const GltfRig> rig;
   };
 
   std::string file_;
@@ -596,6 +647,7 @@ class SceneParser {
   std::map<std::string, Cached> models_;
   std::map<std::pair<std::string, MapKind>, std::shared_ptr<const Texture>> textures_;
   std::map<std::pair<const Mesh*, int>, TangentMesh> tangent_meshes_;
+  AnimatedSceneParts animated_;  // what the `animation` block's tracks move
 
  public:
   // The first model file's own camera and lights (glTF), for a model
@@ -656,6 +708,27 @@ void turn_z_up(Scene& scene) {
 }
 
 }  // namespace
+
+Camera parse_camera_block(const json& camera, const std::string& path, const std::string& file) {
+  return parse_camera(JsonObject(camera, path, file));
+}
+
+bool parse_light_block(const json& light, const std::string& path, const std::string& file,
+                       Light& out, Rgb& ambient) {
+  return parse_light(JsonObject(light, path, file), out, ambient);
+}
+
+Material parse_material_block(const json& material, const std::string& path,
+                              const std::string& file, const std::string& name,
+                              const fs::path& base_dir) {
+  return parse_material(JsonObject(material, path, file), name, base_dir);
+}
+
+Transform trs_transform(Vec3 translate, Vec3 rotate_degrees, Vec3 scale) {
+  // Spec: T * Rz * Ry * Rx * S.
+  return Transform(translation(translate) * rotation_z(rotate_degrees.z) *
+                   rotation_y(rotate_degrees.y) * rotation_x(rotate_degrees.x) * scaling(scale));
+}
 
 Scene parse_scene(std::string_view json_text, const std::string& file, const fs::path& base_dir,
                   const LoadLimits& limits) {
