@@ -12,8 +12,8 @@
 #include <unistd.h>
 
 #include "gallery/gallery.h"
-#include "illum/aov.h"
 #include "illum/animation.h"
+#include "illum/aov.h"
 #include "illum/error.h"
 #include "illum/image.h"
 #include "illum/output.h"
@@ -654,6 +654,11 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--frames", bench.frames, "Timed frames")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  bench.options.reuse_shadow_maps = false;
+  bench_cmd->add_flag("--reuse-shadows", bench.options.reuse_shadow_maps,
+                      "Keep static lights' shadow maps from frame to frame, as render's "
+                      "sequences and the viewer do (default: every frame renders them, as "
+                      "another renderer's benchmark does)");
   add_view_options(bench_cmd, bench.view);
 
   ViewCommand view;

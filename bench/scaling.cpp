@@ -53,7 +53,9 @@ struct FrameTimes {
 FrameTimes render_once(illum::Renderer& renderer, const illum::Scene& scene,
                        illum::LinearImage& image) {
   RenderStats stats;
-  renderer.render(scene, {}, image, &stats);
+  illum::RenderOptions options;
+  options.reuse_shadow_maps = false;  // the shadow pass is part of every frame measured
+  renderer.render(scene, options, image, &stats);
   return {stats.frame_ms, stats.shadow_pass_ms, stats.vertex_ms, stats.setup_ms, stats.tiles_ms};
 }
 

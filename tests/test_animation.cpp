@@ -230,4 +230,13 @@ TEST(Animation, AStaticLightsShadowMapIsKeptWhileOnlyTheCameraMoves) {
   }
   // Frames 1-3: only the camera moved. 4, 5: the sphere did.
   EXPECT_EQ(reused, (std::vector<std::size_t>{0, 6, 6, 6, 0, 0}));
+  // Without reuse (benchmarks): every frame renders its maps again.
+  RenderOptions fresh;
+  fresh.reuse_shadow_maps = false;
+  for (int f = 1; f < 3; ++f) {
+    RenderStats stats;
+    const LinearImage image = sequence.render(scene_at_frame(scene, f), fresh, &stats);
+    EXPECT_EQ(stats.shadow_views_reused, 0u);
+    EXPECT_EQ(Renderer(1).render(scene_at_frame(scene, f)).pixels, image.pixels);
+  }
 }

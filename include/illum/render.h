@@ -33,6 +33,12 @@ struct RenderOptions {
   // Renderer::aov_images(). None: the render keeps nothing but its image,
   // and costs nothing more.
   std::vector<Aov> aovs;
+  // Keep a light's shadow map from the frame before while nothing casting
+  // into it moved, nor the light (docs/architecture.md, "Shadow pass").
+  // Off: every frame renders its shadow maps, as a benchmark against
+  // another renderer that draws them each frame must (`illum bench`,
+  // bench/versus_llvmpipe).
+  bool reuse_shadow_maps = true;
 };
 
 // `illum`'s default memory budget: 80% of the smaller of the physical

@@ -206,7 +206,8 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
 
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
-  memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup);
+  memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup,
+                                  options.reuse_shadow_maps);
   const auto shadow_end = std::chrono::steady_clock::now();
   group_lights(scene, maps, frame);
 

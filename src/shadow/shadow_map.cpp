@@ -341,7 +341,7 @@ std::size_t ShadowRenderer::reused_views() const {
 }
 
 void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool& pool,
-                            std::vector<ShadowMap>& maps, SetupFrame& setup) {
+                            std::vector<ShadowMap>& maps, SetupFrame& setup, bool reuse) {
   maps.resize(camera.lights.size());
   while (memory_->tiles.size() < std::size_t(pool.size()))
     memory_->tiles.push_back(std::make_unique<TileBuffer>());
@@ -351,7 +351,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   const Scene::Bounds box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
   std::vector<CasterKey> casters;
   const bool keyed = any_shadow && caster_keys(scene, casters);
-  const bool same_casters = keyed && casters == memory_->casters;
+  const bool same_casters = reuse && keyed && casters == memory_->casters;
   memory_->casters = keyed ? std::move(casters) : std::vector<CasterKey>{};
   memory_->rendered.resize(camera.lights.size());
   memory_->reused_views = 0;

@@ -63,8 +63,10 @@ class ShadowRenderer {
   // `setup` is working memory, the main pass's own: the set-up triangles
   // are the largest buffers of a frame, and the passes run one after the
   // other, so one set serves both.
+  // With `reuse`, a light's map is kept when neither its casters, its
+  // projection nor its settings changed since the last render.
   void render(const Scene& scene, const Frame& camera_frame, ThreadPool& pool,
-              std::vector<ShadowMap>& maps, SetupFrame& setup);
+              std::vector<ShadowMap>& maps, SetupFrame& setup, bool reuse = true);
   // The views the last render kept from the one before: the same casters
   // (meshes, transforms, materials' culling and blending), projection and
   // settings make the same depths, bit for bit. Masked casters never do.
