@@ -14,7 +14,13 @@ option(ILLUM_BUILD_BENCH "Build the benchmarks in bench/ (with the tests)" ON)
 set(ILLUM_BUILD_PYTHON AUTO CACHE STRING
     "Build the Python module (python/): ON (pybind11 required), OFF, or AUTO (when found)")
 set_property(CACHE ILLUM_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
+# The library and web/ only, for WebAssembly (scripts/web.sh, under emcmake).
+option(ILLUM_WEB "Build the library and the web page with Emscripten" OFF)
+option(ILLUM_WEB_THREADS "With ILLUM_WEB: WebAssembly threads (pthreads)" ON)
 
+if(ILLUM_WEB)
+  include(cmake/web_dependencies.cmake)
+else()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
@@ -29,6 +35,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # and input (Debian libpng-dev, libopenexr-dev).
 find_package(PNG REQUIRED)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
+endif()
 
 # Tests mix int, float and double freely in expected values, so the library
 # alone is held to -Wconversion.
@@ -67,6 +74,10 @@ endif()
 
 include(GNUInstallDirs)
 add_subdirectory(src)
+if(ILLUM_WEB)
+  add_subdirectory(web)
+  return()
+endif()
 if(ILLUM_PYTHON)
   # A shared module links libillum.a: its code must be position-independent.
   # Without semantic interposition, -fPIC inlines and optimizes as the

@@ -2,6 +2,16 @@
 # adding a light type adds its file without a line here.
 file(GLOB ILLUM_LIGHT_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} light/*.cpp)
 
+# The sources of libdraco, meshoptimizer and OpenEXR's formats; the
+# WebAssembly build (ILLUM_WEB) has none of those libraries and compiles,
+# in their place, the sources that refuse those formats by name.
+set(ILLUM_GLTF_COMPRESSION_SOURCE scene/gltf_compression.cpp)
+set(ILLUM_EXR_SOURCE resolve/exr_file.cpp)
+if(ILLUM_WEB)
+  set(ILLUM_GLTF_COMPRESSION_SOURCE scene/gltf_compression_absent.cpp)
+  set(ILLUM_EXR_SOURCE resolve/exr_file_absent.cpp)
+endif()
+
 # libillum, listed by pipeline stage.
 add_library(illum
   core/math.cpp
@@ -20,7 +30,7 @@ add_library(illum
   scene/ply_stl_loader.cpp
   scene/stl_reader.cpp
   scene/gltf_loader.cpp
-  scene/gltf_compression.cpp
+  ${ILLUM_GLTF_COMPRESSION_SOURCE}
   scene/primitives.cpp
   scene/normals.cpp
   scene/tangents.cpp
@@ -45,7 +55,7 @@ add_library(illum
   resolve/encode.cpp
   resolve/png_file.cpp
   resolve/image_file.cpp
-  resolve/exr_file.cpp
+  ${ILLUM_EXR_SOURCE}
   resolve/output_file.cpp
   render/renderer.cpp
   render/memory_estimate.cpp
@@ -74,3 +84,7 @@ target_compile_definitions(illum PUBLIC ILLUM_VERSION="${PROJECT_VERSION}")
 # arms of a select may be computed, and those loops vectorize. Neither
 # option changes a result.
 target_compile_options(illum PRIVATE -fno-math-errno -fno-trapping-math)
+if(ILLUM_WEB)
+  # 16-bit PNG output is libpng's (resolve/png_file.cpp); 8-bit is stb's.
+  target_compile_definitions(illum PRIVATE ILLUM_WITHOUT_LIBPNG)
+endif()

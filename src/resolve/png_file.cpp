@@ -1,6 +1,9 @@
 // PNG: 8-bit through stb_image_write (as ever: the same bytes as before),
-// 16-bit through libpng, which stb cannot write.
+// 16-bit through libpng, which stb cannot write (not in the WebAssembly
+// build, which has no libpng: ILLUM_WITHOUT_LIBPNG).
+#ifndef ILLUM_WITHOUT_LIBPNG
 #include <png.h>
+#endif
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -22,6 +25,7 @@ std::vector<uint8_t> png_bytes(const Image8& image) {
   return bytes;
 }
 
+#ifndef ILLUM_WITHOUT_LIBPNG
 namespace {
 
 void append_png_data(png_structp png, png_bytep data, png_size_t size) {
@@ -52,12 +56,14 @@ bool write_png16(std::vector<uint8_t>& out, int width, int height,
 }
 
 }  // namespace
+#endif
 
 uint16_t quantize16(float v) {
   if (!(v > 0)) return 0;  // NaN too, as quantize()
   return uint16_t(std::floor(std::min(v, 1.0f) * 65535.0f + 0.5f));
 }
 
+#ifndef ILLUM_WITHOUT_LIBPNG
 std::vector<uint8_t> png16_bytes(const LinearImage& image, Encoding encoding) {
   // PNG's 16-bit samples are big-endian.
   std::vector<uint8_t> samples(image.pixels.size() * 6);
@@ -76,6 +82,11 @@ std::vector<uint8_t> png16_bytes(const LinearImage& image, Encoding encoding) {
     throw std::runtime_error("16-bit PNG encoding failed");
   return bytes;
 }
+#else
+std::vector<uint8_t> png16_bytes(const LinearImage&, Encoding) {
+  throw OutputError("16-bit PNG is not in this build (no wasm libpng)");
+}
+#endif
 
 void write_png(const std::filesystem::path& path, const Image8& image, OutputOptions options) {
   write_file_atomically(path, png_bytes(image), options);
