@@ -1,0 +1,122 @@
+// The WebAssembly module's interface (web/worker.js calls it): a scene as
+// JSON text in, an RGBA8 image out. The scene goes through the library's
+// own parser and renderer, so the page shows what `illum render` writes,
+// and a bad scene's message is the command line's, with its JSON path.
+//
+// Plain extern "C" functions (no embind): the worker passes the text as a
+// UTF-8 C string and reads the pixels straight out of the module's memory.
+#include <emscripten/emscripten.h>
+
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "illum/error.h"
+#include "illum/image.h"
+#include "illum/render.h"
+#include "illum/scene_loader.h"
+
+namespace {
+
+// One renderer for the module's life: its frame memory is kept from frame
+// to frame, so moving a slider allocates nothing.
+struct WebState {
+  std::unique_ptr<illum::Renderer> renderer;
+  illum::LinearImage linear;
+  std::vector<uint8_t> rgba;
+  int width = 0, height = 0;
+  double frame_ms = 0;
+  std::string error;
+};
+
+// The module's memory ends at 2 GiB (web/CMakeLists.txt): a scene asking
+// for more than this is refused by the library's budget, with a message,
+// before the module runs out of memory.
+constexpr std::uint64_t kMemoryBudget = std::uint64_t(1536) << 20;
+
+WebState& state() {
+  static WebState s;
+  return s;
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// The encoded image (the spec's image.encoding, as the PNG has it) with an
+// opaque alpha, the layout of a canvas's ImageData.
+void store_rgba(WebState& s, const illum::Image8& image) {
+  s.width = image.width;
+  s.height = image.height;
+  s.rgba.resize(std::size_t(image.width) * std::size_t(image.height) * 4);
+  for (std::size_t i = 0, n = image.rgb.size() / 3; i < n; ++i) {
+    s.rgba[4 * i] = image.rgb[3 * i];
+    s.rgba[4 * i + 1] = image.rgb[3 * i + 1];
+    s.rgba[4 * i + 2] = image.rgb[3 * i + 2];
+    s.rgba[4 * i + 3] = 255;
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+// Creates the renderer with `threads` workers (<= 0: one per core, which
+// in a threaded module are the pool's pre-started Web Workers).
+EMSCRIPTEN_KEEPALIVE int illum_web_init(int threads) {
+  state().renderer = std::make_unique<illum::Renderer>(threads);
+  return state().renderer->threads();
+}
+
+// Parses and renders the scene `json_text`; `file` names it in messages.
+// Returns 1 with the image stored, or 0 with illum_web_error() saying why
+// (an InputError's message names the file and the JSON path).
+EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* file) {
+  WebState& s = state();
+  s.error.clear();
+  try {
+    if (!s.renderer) illum_web_init(0);
+    auto start = std::chrono::steady_clock::now();
+    illum::LoadLimits limits;
+    limits.max_memory = kMemoryBudget;
+    illum::Scene scene = illum::parse_scene(json_text, file, ".", limits);
+    illum::RenderOptions options;
+    options.max_memory = kMemoryBudget;
+    s.renderer->render(scene, options, s.linear);
+    store_rgba(s, illum::encode(s.linear, scene.image.encoding));
+    s.frame_ms = ms_since(start);
+    return 1;
+  } catch (const std::exception& e) {
+    s.error = e.what();
+  } catch (...) {
+    s.error = "unknown failure";
+  }
+  return 0;
+}
+
+EMSCRIPTEN_KEEPALIVE const char* illum_web_error() {
+  return state().error.c_str();
+}
+EMSCRIPTEN_KEEPALIVE const uint8_t* illum_web_pixels() {
+  return state().rgba.data();
+}
+EMSCRIPTEN_KEEPALIVE int illum_web_width() {
+  return state().width;
+}
+EMSCRIPTEN_KEEPALIVE int illum_web_height() {
+  return state().height;
+}
+// The last frame's parse + render + encode, in milliseconds.
+EMSCRIPTEN_KEEPALIVE double illum_web_frame_ms() {
+  return state().frame_ms;
+}
+EMSCRIPTEN_KEEPALIVE const char* illum_web_demo_scene() {
+  static const std::string text(illum::demo_scene_json());
+  return text.c_str();
+}
+
+}  // extern "C"

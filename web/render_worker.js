@@ -1,0 +1,53 @@
+// The renderer's thread: the WebAssembly module (illum.js, illum.wasm) runs
+// here so that a frame never blocks the page. With WebAssembly threads the
+// module's own pthreads (illum.worker.js, pre-started) share the tiles.
+//
+// Messages in: {type: 'render', id, json, file}; {type: 'file', path,
+// bytes} puts a file into the module's file system (textures, models).
+// Messages out: {type: 'ready', threads, demo}; {type: 'frame', id, width,
+// height, pixels, ms}; {type: 'error', id, message}.
+// The page sends a request only when the last one is answered and keeps
+// only its newest one meanwhile, so no stale frame is ever rendered.
+importScripts('illum.js');
+
+let illum = null;
+const early = [];  // messages that came before the module was ready
+
+function renderScene(request) {
+  const ok = illum.ccall('illum_web_render', 'number', ['string', 'string'],
+                         [request.json, request.file || 'scene.json']);
+  if (!ok) {
+    postMessage({ type: 'error', id: request.id,
+                  message: illum.UTF8ToString(illum._illum_web_error()) });
+    return;
+  }
+  const width = illum._illum_web_width(), height = illum._illum_web_height();
+  const start = illum._illum_web_pixels();
+  // A copy out of the module's (shared, growable) memory: ImageData takes
+  // no SharedArrayBuffer, and the copy can be transferred.
+  const pixels = new Uint8ClampedArray(illum.HEAPU8.subarray(start, start + width * height * 4));
+  postMessage({ type: 'frame', id: request.id, width, height, pixels,
+                ms: illum._illum_web_frame_ms() }, [pixels.buffer]);
+}
+
+function putFile(message) {
+  const folder = message.path.substring(0, message.path.lastIndexOf('/'));
+  if (folder) illum.FS.mkdirTree(folder);
+  illum.FS.writeFile(message.path, new Uint8Array(message.bytes));
+}
+
+function handle(message) {
+  if (message.type === 'render') renderScene(message);
+  else if (message.type === 'file') putFile(message);
+}
+
+onmessage = (event) => (illum ? handle(event.data) : early.push(event.data));
+
+// The module's pthread workers load illum.js by this URL: in a worker,
+// Emscripten cannot find its own script's address (document.currentScript).
+createIllum({ mainScriptUrlOrBlob: new URL('illum.js', self.location.href).href }).then((module) => {
+  illum = module;
+  const threads = illum._illum_web_init(Math.min(navigator.hardwareConcurrency || 1, 8));
+  postMessage({ type: 'ready', threads, demo: illum.UTF8ToString(illum._illum_web_demo_scene()) });
+  early.splice(0).forEach(handle);
+}, (failure) => postMessage({ type: 'error', id: -1, message: 'the module failed to load: ' + failure }));
