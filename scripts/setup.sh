@@ -13,6 +13,7 @@ packages=(
   clang-14 libclang-rt-14-dev fonts-dejavu-core
   libsdl2-dev xvfb xdotool x11-apps
   universal-ctags strace
+  emscripten nodejs npm chromium
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pil
   python3-setuptools python3-wheel python3-pip python3-venv
   python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel

@@ -28,5 +28,7 @@ for preset in release asan tsan; do
   cmake --build --preset "$preset"
   ctest --preset "$preset" -j "$jobs"
 done
+echo "== the web page in headless Chromium (WebAssembly build, about 3 minutes on 2 cores)"
+scripts/web_test.sh
 echo "== fuzzing"
 scripts/fuzz.sh

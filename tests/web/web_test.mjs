@@ -1,0 +1,232 @@
+// The page in a real browser (issue 21): Debian's headless Chromium driven
+// by playwright-core (no browser download), against build/web served by
+// scripts/web_server.py. Run by scripts/web_test.sh:
+//   node web_test.mjs [--screenshot FILE]
+// Environment: ILLUM_ROOT (the checkout), ILLUM_BIN (the native illum,
+// build/release/illum), CHROMIUM (/usr/bin/chromium).
+import { chromium } from 'playwright-core';
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { readPng } from './png.mjs';
+
+const root = process.env.ILLUM_ROOT || path.resolve(import.meta.dirname, '../..');
+const illumBin = process.env.ILLUM_BIN || path.join(root, 'build/release/illum');
+const screenshot = process.argv.includes('--screenshot') ? process.argv[process.argv.indexOf('--screenshot') + 1] : null;
+const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'illum-web-test-'));
+let failures = 0;
+
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures += 1;
+}
+
+function startServer() {
+  const server = spawn('python3', [path.join(root, 'scripts/web_server.py'), path.join(root, 'build/web'), '0'],
+                       { stdio: ['ignore', 'pipe', 'inherit'] });
+  return new Promise((resolve, reject) => {
+    server.stdout.on('data', (data) => {
+      const port = /127\.0\.0\.1:(\d+)/.exec(String(data));
+      if (port) resolve({ server, url: `http://127.0.0.1:${port[1]}/` });
+    });
+    server.on('exit', (code) => reject(new Error(`the server exited (${code})`)));
+  });
+}
+
+async function launch() {
+  return chromium.launchPersistentContext(path.join(scratch, 'profile'), {
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    viewport: { width: 1280, height: 900 },
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+           '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+}
+
+// Waits until the page has answered past request `after` (a frame or an
+// error) and nothing is in flight; returns the page's state.
+async function settled(page, after) {
+  await page.waitForFunction((n) => {
+    const p = window.illumPage;
+    const answered = Math.max(p.lastFrame ? p.lastFrame.id : 0, p.lastError ? p.lastError.id : 0);
+    return p.ready && !p.inFlight && !p.queued && answered > n;
+  }, after, { timeout: 120000 });
+  return page.evaluate(() => ({ lastFrame: window.illumPage.lastFrame, lastError: window.illumPage.lastError,
+                                frames: window.illumPage.frames, nextId: window.illumPage.nextId,
+                                json: window.illumPage.lastRequest && window.illumPage.lastRequest.json }));
+}
+
+function canvasRgb(page) {
+  return page.evaluate(() => {
+    const c = document.getElementById('image');
+    const rgba = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const rgb = [];
+    for (let i = 0; i < rgba.length; i += 4) rgb.push(rgba[i], rgba[i + 1], rgba[i + 2]);
+    return { width: c.width, height: c.height, rgb };
+  });
+}
+
+function nativeRender(json, name) {
+  const scene = path.join(scratch, `${name}.json`), out = path.join(scratch, `${name}.png`);
+  fs.writeFileSync(scene, json);
+  execFileSync(illumBin, ['render', scene, '-o', out]);
+  return readPng(fs.readFileSync(out));
+}
+
+function differences(a, b) {
+  let largest = 0, count = 0;
+  for (let i = 0; i < a.length; ++i) {
+    const d = Math.abs(a[i] - b[i]);
+    if (d) count += 1;
+    largest = Math.max(largest, d);
+  }
+  return { largest, count };
+}
+
+async function dropFile(page, name, text) {
+  await page.evaluate(([fileName, content]) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([content], fileName, { type: 'application/json' }));
+    document.getElementById('drop-zone').dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true }));
+  }, [name, text]);
+}
+
+async function setSlider(page, id, value) {
+  await page.evaluate(([sliderId, v]) => {
+    const slider = document.getElementById(sliderId);
+    slider.value = String(v);
+    slider.dispatchEvent(new Event('input'));
+  }, [id, value]);
+}
+
+// The demo on load, against the native `illum render` of the same scene.
+async function testMatchesNative(page, url) {
+  await page.goto(`${url}index.html?size=320x180&samples=4`);
+  const state = await settled(page, 0);
+  check(state.lastFrame && !state.lastError, `the demo's first frame (${JSON.stringify(state.lastFrame)})`);
+  const shown = await canvasRgb(page), native = nativeRender(state.json, 'demo');
+  check(shown.width === native.width && shown.height === native.height, `the canvas is ${shown.width}x${shown.height}`);
+  const d = differences(shown.rgb, native.rgb);
+  console.log(`     canvas vs native illum render: ${d.count} of ${shown.rgb.length} channels differ, by at most ${d.largest}/255`);
+  // The same bytes are what we see (0 channels differ at 320x180, 4
+  // samples). 1/255 is allowed: wasm and x86-64 share IEEE float arithmetic
+  // (no FMA contraction on either), but not the C library (musl's
+  // expf/powf/sinf in wasm, glibc's natively), whose last-bit differences
+  // can move a value across a quantization step.
+  check(d.largest <= 1, 'the canvas is the native image within 1/255');
+  return state;
+}
+
+// Many changes while a frame renders: only the newest is rendered next.
+async function testDropsStaleFrames(page, before) {
+  await page.evaluate(() => {
+    const slider = document.getElementById('light-intensity');
+    for (let i = 1; i <= 10; ++i) {
+      slider.value = String(0.1 * i);
+      slider.dispatchEvent(new Event('input'));
+    }
+  });
+  const after = await settled(page, before.nextId);
+  check(after.frames === before.frames + 2 && after.lastFrame.id === after.nextId,
+        `10 changes at once render 2 frames, the first and the newest (${after.frames - before.frames})`);
+  check(JSON.parse(after.json).lights[0].intensity === 1, 'the newest frame has the last intensity, 1');
+  return after;
+}
+
+// Dragging on the canvas orbits the camera about its target.
+async function testOrbit(page, before) {
+  const box = await page.locator('#image').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 60, box.y + box.height / 2 + 10, { steps: 3 });
+  await page.mouse.up();
+  const after = await settled(page, before.nextId);
+  const camBefore = JSON.parse(before.json).camera, camAfter = JSON.parse(after.json).camera;
+  const radius = (c) => Math.hypot(...c.position.map((v, i) => v - c.target[i]));
+  check(String(camAfter.position) !== String(camBefore.position) &&
+        Math.abs(radius(camAfter) - radius(camBefore)) < 1e-9 && !after.lastError,
+        `a drag orbits the camera at the same distance (${camBefore.position} -> ${camAfter.position.map((v) => v.toFixed(2))})`);
+}
+
+const LAMBERT_SCENE = JSON.stringify({
+  format: 'illum/1',
+  image: { encoding: 'linear', background: [0, 0, 0] },
+  camera: { position: [0, 0, 5], target: [0, 0, 0], fov_y: 45 },
+  ambient: [0, 0, 0],
+  lights: [{ type: 'directional', direction: [0, 0, -1], intensity: 0.5 }],
+  materials: { white: { model: 'lambert', kd: [0.6, 0.5, 0.4] } },
+  objects: [{ primitive: 'sphere', radius: 1.5, segments: 64, rings: 32, material: 'white' }],
+});
+
+// A dropped scene; then the intensity slider doubled on a Lambert surface
+// doubles the linear colour: I = I_light k_d max(n.s, 0), linear encoding,
+// no ambient. Bytes b = round(255 x) and round(255 * 2x) differ from 2b by
+// at most 1.
+async function testLambertDoubling(page, before) {
+  await dropFile(page, 'lambert.json', LAMBERT_SCENE);
+  const half = await settled(page, before.nextId);
+  check(!half.lastError && JSON.parse(half.json).lights[0].intensity === 0.5, 'the dropped lambert.json renders');
+  const a = await canvasRgb(page);
+  await setSlider(page, 'light-intensity', 1);
+  const full = await settled(page, half.nextId);
+  const b = await canvasRgb(page);
+  let lit = 0, worst = 0;
+  for (let i = 0; i < a.rgb.length; ++i) {
+    if (a.rgb[i] > 0) lit += 1;
+    worst = Math.max(worst, Math.abs(b.rgb[i] - 2 * a.rgb[i]));
+  }
+  const centre = 3 * (Math.floor(a.height / 2) * a.width + Math.floor(a.width / 2));
+  check(JSON.parse(full.json).lights[0].intensity === 1, 'the slider set the intensity to 1');
+  check(lit > a.rgb.length / 10 && worst <= 1,
+        `intensity 0.5 -> 1 doubles every channel within 1/255 (${lit} lit channels, worst ${worst})`);
+  check(Math.abs(a.rgb[centre] - 255 * 0.5 * 0.6) <= 1.5 && Math.abs(b.rgb[centre] - 255 * 0.6) <= 1.5,
+        `the centre's red is 255 * I * k_d: ${a.rgb[centre]} ~ 76.5, ${b.rgb[centre]} ~ 153`);
+  return full;
+}
+
+// A scene the library refuses: its message, with the JSON path, in the page.
+async function testInvalidScene(page, before) {
+  const bad = JSON.stringify({ format: 'illum/1', materials: { m: { model: 'lambert' } },
+    objects: [{ primitive: 'sphere', material: 'm' }, { primitive: 'cube', material: 'nowhere' }] });
+  await dropFile(page, 'bad.json', bad);
+  const state = await settled(page, before.nextId);
+  const shown = await page.evaluate(() => !document.getElementById('error').hidden &&
+                                          document.getElementById('error').textContent);
+  const expected = 'bad.json: objects[1].material: no material named "nowhere"';
+  check(state.lastError && state.lastError.message === expected && shown === expected,
+        `the invalid scene's error is shown with its JSON path: ${shown}`);
+}
+
+async function takeScreenshot(page, url) {
+  await page.goto(`${url}index.html`);
+  await settled(page, 0);
+  await page.screenshot({ path: screenshot, fullPage: true });
+  console.log(`     screenshot: ${screenshot}`);
+}
+
+async function main() {
+  const { server, url } = await startServer();
+  const browser = await launch();
+  try {
+    const page = browser.pages()[0] || (await browser.newPage());
+    page.on('pageerror', (e) => check(false, `no error in the page: ${e.message}`));
+    const demo = await testMatchesNative(page, url);
+    const stale = await testDropsStaleFrames(page, demo);
+    await testOrbit(page, stale);
+    const lambert = await testLambertDoubling(page, await settled(page, -1));
+    await testInvalidScene(page, lambert);
+    if (screenshot) await takeScreenshot(page, url);
+  } finally {
+    await browser.close();
+    server.kill();
+    fs.rmSync(scratch, { recursive: true, force: true });
+  }
+  console.log(failures ? `${failures} web test(s) failed` : 'all web tests passed');
+  process.exit(failures ? 1 : 0);
+}
+
+main().catch((e) => {
+  console.error(e);
+  process.exit(1);
+});
