@@ -28,7 +28,8 @@ struct WebState {
   illum::LinearImage linear;
   std::vector<uint8_t> rgba;
   int width = 0, height = 0;
-  double frame_ms = 0;
+  double frame_ms = 0;   // parse + render + encode
+  double render_ms = 0;  // Renderer::render alone, as `illum bench` times it
   std::string error;
 };
 
@@ -86,7 +87,9 @@ EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* fil
     illum::Scene scene = illum::parse_scene(json_text, file, ".", limits);
     illum::RenderOptions options;
     options.max_memory = kMemoryBudget;
+    auto render_start = std::chrono::steady_clock::now();
     s.renderer->render(scene, options, s.linear);
+    s.render_ms = ms_since(render_start);
     store_rgba(s, illum::encode(s.linear, scene.image.encoding));
     s.frame_ms = ms_since(start);
     return 1;
@@ -113,6 +116,9 @@ EMSCRIPTEN_KEEPALIVE int illum_web_height() {
 // The last frame's parse + render + encode, in milliseconds.
 EMSCRIPTEN_KEEPALIVE double illum_web_frame_ms() {
   return state().frame_ms;
+}
+EMSCRIPTEN_KEEPALIVE double illum_web_render_ms() {
+  return state().render_ms;
 }
 EMSCRIPTEN_KEEPALIVE const char* illum_web_demo_scene() {
   static const std::string text(illum::demo_scene_json());

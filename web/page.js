@@ -38,9 +38,9 @@ function showFrame(m) {
   }
   canvas.getContext('2d').putImageData(new ImageData(m.pixels, m.width, m.height), 0, 0);
   page.frames += 1;
-  page.lastFrame = { id: m.id, width: m.width, height: m.height, ms: m.ms };
+  page.lastFrame = { id: m.id, width: m.width, height: m.height, ms: m.ms, renderMs: m.renderMs };
   $('frame-info').textContent = `${m.width}x${m.height}: ${m.ms.toFixed(1)} ms a frame ` +
-    `(parse + render + encode, ${page.threads} thread${page.threads > 1 ? 's' : ''})`;
+    `(render ${m.renderMs.toFixed(1)} ms + parse and encode; ${page.threads} thread${page.threads > 1 ? 's' : ''})`;
   $('error').hidden = true;
 }
 
@@ -106,6 +106,9 @@ function loadSceneText(text, file) {
   buildPanels();
   requestRender();
 }
+
+// The same scene again (for timing it).
+page.rerender = () => requestRender();
 
 function changed() {
   refreshEquation();

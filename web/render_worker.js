@@ -5,7 +5,7 @@
 // Messages in: {type: 'render', id, json, file}; {type: 'file', path,
 // bytes} puts a file into the module's file system (textures, models).
 // Messages out: {type: 'ready', threads, demo}; {type: 'frame', id, width,
-// height, pixels, ms}; {type: 'error', id, message}.
+// height, pixels, ms, renderMs}; {type: 'error', id, message}.
 // The page sends a request only when the last one is answered and keeps
 // only its newest one meanwhile, so no stale frame is ever rendered.
 importScripts('illum.js');
@@ -27,7 +27,7 @@ function renderScene(request) {
   // no SharedArrayBuffer, and the copy can be transferred.
   const pixels = new Uint8ClampedArray(illum.HEAPU8.subarray(start, start + width * height * 4));
   postMessage({ type: 'frame', id: request.id, width, height, pixels,
-                ms: illum._illum_web_frame_ms() }, [pixels.buffer]);
+                ms: illum._illum_web_frame_ms(), renderMs: illum._illum_web_render_ms() }, [pixels.buffer]);
 }
 
 function putFile(message) {

@@ -205,6 +205,23 @@ async function takeScreenshot(page, url) {
   console.log(`     screenshot: ${screenshot}`);
 }
 
+// The demo's frame time at 640x480 with its own 4 samples: the median of
+// 5 frames after one warm-up (docs/performance.md).
+async function printTiming(page, url) {
+  await page.goto(`${url}index.html?size=640x480&samples=4`);
+  let state = await settled(page, 0);
+  const times = [];
+  for (let i = 0; i < 6; ++i) {
+    await page.evaluate(() => window.illumPage.rerender());
+    state = await settled(page, state.nextId);
+    if (i > 0) times.push(state.lastFrame.renderMs);
+  }
+  times.sort((x, y) => x - y);
+  const threads = await page.evaluate(() => window.illumPage.threads);
+  console.log(`     demo 640x480, 4 samples, ${threads} threads: render median ${times[2].toFixed(1)} ms, ` +
+              `min ${times[0].toFixed(1)} ms (parse + render + encode ${state.lastFrame.ms.toFixed(1)} ms)`);
+}
+
 async function main() {
   const { server, url } = await startServer();
   const browser = await launch();
@@ -217,6 +234,7 @@ async function main() {
     const lambert = await testLambertDoubling(page, await settled(page, -1));
     await testInvalidScene(page, lambert);
     if (screenshot) await takeScreenshot(page, url);
+    if (process.argv.includes('--timing')) await printTiming(page, url);
   } finally {
     await browser.close();
     server.kill();
