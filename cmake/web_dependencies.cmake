@@ -28,11 +28,10 @@ foreach(missing draco::draco meshoptimizer::meshoptimizer PNG::PNG PkgConfig::OP
   add_library(${missing} INTERFACE IMPORTED)
 endforeach()
 
+# -pthread is given to every object below and to the threaded module's link
+# (web/CMakeLists.txt), not through Threads::Threads: the module without
+# threads links the same objects.
 add_library(Threads::Threads INTERFACE IMPORTED)
-if(ILLUM_WEB_THREADS)
-  set_target_properties(Threads::Threads PROPERTIES INTERFACE_COMPILE_OPTIONS -pthread
-                                                    INTERFACE_LINK_OPTIONS -pthread)
-endif()
 # What Emscripten 3.1.6's libc++ and headers lack (web/compat/).
 include_directories(SYSTEM ${PROJECT_SOURCE_DIR}/web/compat)
 add_compile_options(-include ${PROJECT_SOURCE_DIR}/web/compat/libcxx_compat.h)
@@ -43,6 +42,8 @@ add_link_options(-fexceptions)
 # wasm SIMD: the shading loops' lanes (-fno-math-errno lets them vectorize).
 add_compile_options(-msimd128)
 if(ILLUM_WEB_THREADS)
-  # Every object of a threaded module must be built with atomics.
+  # Every object of a threaded module must be built with atomics. A module
+  # without shared memory links them too (atomics on unshared memory are
+  # plain accesses), so one compile serves both modules.
   add_compile_options(-pthread)
 endif()

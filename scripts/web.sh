@@ -6,8 +6,9 @@
 #   scripts/web.sh --serve PORT   serve build/web/ on 127.0.0.1:PORT with the
 #                                 COOP/COEP headers that WebAssembly threads
 #                                 (SharedArrayBuffer) need
-# ILLUM_WEB_THREADS=OFF builds a module without threads (for a browser or a
-# server without cross-origin isolation).
+# Two modules from one compile: with WebAssembly threads (for a cross-origin
+# isolated page) and without (for one that is not); ILLUM_WEB_THREADS=OFF
+# builds the second alone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,8 +31,10 @@ cmake --build build/wasm -j "$jobs"
 out=build/web
 rm -rf "$out"
 mkdir -p "$out/scenes"
-cp build/wasm/web/illum.js build/wasm/web/illum.wasm "$out/"
-[ -f build/wasm/web/illum.worker.js ] && cp build/wasm/web/illum.worker.js "$out/"
+cp build/wasm/web/illum_single.js build/wasm/web/illum_single.wasm "$out/"
+if [ "${ILLUM_WEB_THREADS:-ON}" = ON ]; then
+  cp build/wasm/web/illum.js build/wasm/web/illum.wasm build/wasm/web/illum.worker.js "$out/"
+fi
 cp web/index.html web/page.js web/render_worker.js web/equation.js web/style.css "$out/"
 mkdir -p "$out/textures"
 cp bench/textures/bricks.png "$out/textures/"

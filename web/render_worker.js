@@ -8,7 +8,12 @@
 // height, pixels, ms, renderMs}; {type: 'error', id, message}.
 // The page sends a request only when the last one is answered and keeps
 // only its newest one meanwhile, so no stale frame is ever rendered.
-importScripts('illum.js');
+// WebAssembly threads need a SharedArrayBuffer, which only a cross-origin
+// isolated page has (scripts/web_server.py sends COOP/COEP); otherwise the
+// module without threads, which renders the same bytes.
+const threaded = self.crossOriginIsolated === true;
+const script = threaded ? 'illum.js' : 'illum_single.js';
+importScripts(script);
 
 let illum = null;
 const early = [];  // messages that came before the module was ready
@@ -45,9 +50,10 @@ onmessage = (event) => (illum ? handle(event.data) : early.push(event.data));
 
 // The module's pthread workers load illum.js by this URL: in a worker,
 // Emscripten cannot find its own script's address (document.currentScript).
-createIllum({ mainScriptUrlOrBlob: new URL('illum.js', self.location.href).href }).then((module) => {
+createIllum({ mainScriptUrlOrBlob: new URL(script, self.location.href).href }).then((module) => {
   illum = module;
-  const threads = illum._illum_web_init(Math.min(navigator.hardwareConcurrency || 1, 8));
+  // At most the pool's pre-started workers (web/CMakeLists.txt) and this one.
+  const threads = illum._illum_web_init(threaded ? Math.min(navigator.hardwareConcurrency || 1, 8) : 1);
   postMessage({ type: 'ready', threads, demo: illum.UTF8ToString(illum._illum_web_demo_scene()) });
   early.splice(0).forEach(handle);
 }, (failure) => postMessage({ type: 'error', id: -1, message: 'the module failed to load: ' + failure }));

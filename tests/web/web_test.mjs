@@ -22,8 +22,8 @@ function check(ok, what) {
   if (!ok) failures += 1;
 }
 
-function startServer() {
-  const server = spawn('python3', [path.join(root, 'scripts/web_server.py'), path.join(root, 'build/web'), '0'],
+function startServer(...options) {
+  const server = spawn('python3', [path.join(root, 'scripts/web_server.py'), path.join(root, 'build/web'), '0', ...options],
                        { stdio: ['ignore', 'pipe', 'inherit'] });
   return new Promise((resolve, reject) => {
     server.stdout.on('data', (data) => {
@@ -115,7 +115,23 @@ async function testMatchesNative(page, url) {
   // expf/powf/sinf in wasm, glibc's natively), whose last-bit differences
   // can move a value across a quantization step.
   check(d.largest <= 1, 'the canvas is the native image within 1/255');
-  return state;
+  return { state, shown };
+}
+
+// A server without COOP/COEP: no SharedArrayBuffer, so the module without
+// threads, which must show the same bytes as the threaded one.
+async function testWithoutIsolation(page, threadedImage) {
+  const { server, url } = await startServer('--no-isolation');
+  try {
+    await page.goto(`${url}index.html?size=320x180&samples=4`);
+    await settled(page, 0);
+    const info = await page.evaluate(() => ({ threads: window.illumPage.threads, isolated: self.crossOriginIsolated }));
+    const d = differences((await canvasRgb(page)).rgb, threadedImage.rgb);
+    check(info.threads === 1 && !info.isolated && d.largest === 0,
+          `not isolated: 1 thread, the threaded module's bytes (${d.count} channels differ)`);
+  } finally {
+    server.kill();
+  }
 }
 
 // Many changes while a frame renders: only the newest is rendered next.
@@ -228,8 +244,10 @@ async function main() {
   try {
     const page = browser.pages()[0] || (await browser.newPage());
     page.on('pageerror', (e) => check(false, `no error in the page: ${e.message}`));
-    const demo = await testMatchesNative(page, url);
-    const stale = await testDropsStaleFrames(page, demo);
+    const { shown } = await testMatchesNative(page, url);
+    await testWithoutIsolation(page, shown);
+    await page.goto(`${url}index.html?size=320x180&samples=4`);
+    const stale = await testDropsStaleFrames(page, await settled(page, 0));
     await testOrbit(page, stale);
     const lambert = await testLambertDoubling(page, await settled(page, -1));
     await testInvalidScene(page, lambert);
