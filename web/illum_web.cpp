@@ -7,6 +7,7 @@
 // UTF-8 C string and reads the pixels straight out of the module's memory.
 #include <emscripten/emscripten.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -31,6 +32,9 @@ struct WebState {
   double frame_ms = 0;   // parse + render + encode
   double render_ms = 0;  // Renderer::render alone, as `illum bench` times it
   std::string error;
+  // The last shadow_map request's faces, side by side.
+  std::vector<uint8_t> shadow_rgba;
+  int shadow_width = 0, shadow_height = 0;
 };
 
 // The module's memory ends at 2 GiB (web/CMakeLists.txt): a scene asking
@@ -60,6 +64,28 @@ void store_rgba(WebState& s, const illum::Image8& image) {
     s.rgba[4 * i + 2] = image.rgb[3 * i + 2];
     s.rgba[4 * i + 3] = 255;
   }
+}
+
+// Shadow map faces are shown at most this many texels on a side.
+constexpr int kShadowThumbnail = 256;
+
+// `faces` (one, or a cube map's six) side by side in s.shadow_rgba, each
+// sampled down to kShadowThumbnail texels on a side (nearest texel).
+void store_shadow_faces(WebState& s, const std::vector<const illum::Image8*>& faces) {
+  int side = std::min(faces[0]->width, kShadowThumbnail);
+  s.shadow_width = side * int(faces.size());
+  s.shadow_height = side;
+  s.shadow_rgba.assign(std::size_t(s.shadow_width) * std::size_t(side) * 4, 255);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        const uint8_t* texel =
+            faces[f]->at(x * faces[f]->width / side, y * faces[f]->height / side);
+        uint8_t* out = &s.shadow_rgba[(std::size_t(y) * std::size_t(s.shadow_width) +
+                                       f * std::size_t(side) + std::size_t(x)) *
+                                      4];
+        out[0] = out[1] = out[2] = texel[0];
+      }
 }
 
 }  // namespace
@@ -99,6 +125,32 @@ EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* fil
     s.error = "unknown failure";
   }
   return 0;
+}
+
+// The last frame's shadow map of light `light` (the lecture's scene as seen
+// from the light; near black, far white) into illum_web_shadow_pixels():
+// returns its faces (1, or 6 for a point light's cube map), 0 when the
+// light casts no shadow.
+EMSCRIPTEN_KEEPALIVE int illum_web_shadow_map(int light) {
+  WebState& s = state();
+  if (!s.renderer) return 0;
+  const std::vector<illum::NamedImage> images = s.renderer->shadow_map_images();
+  const std::string name = "light" + std::to_string(light);
+  std::vector<const illum::Image8*> faces;
+  for (const illum::NamedImage& image : images)
+    if (image.name == name || image.name.rfind(name + "_", 0) == 0) faces.push_back(&image.image);
+  if (faces.empty()) return 0;
+  store_shadow_faces(s, faces);
+  return int(faces.size());
+}
+EMSCRIPTEN_KEEPALIVE const uint8_t* illum_web_shadow_pixels() {
+  return state().shadow_rgba.data();
+}
+EMSCRIPTEN_KEEPALIVE int illum_web_shadow_width() {
+  return state().shadow_width;
+}
+EMSCRIPTEN_KEEPALIVE int illum_web_shadow_height() {
+  return state().shadow_height;
 }
 
 EMSCRIPTEN_KEEPALIVE const char* illum_web_error() {

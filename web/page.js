@@ -10,7 +10,7 @@ const params = new URLSearchParams(location.search);
 const page = {
   scene: null, demoText: '', file: 'demo.json', light: 0, material: '',
   nextId: 0, inFlight: false, queued: null, lastRequest: null,
-  frames: 0, lastFrame: null, lastError: null, threads: 0, ready: false,
+  frames: 0, showShadowMap: false, lastFrame: null, lastError: null, threads: 0, ready: false,
 };
 window.illumPage = page;
 const worker = new Worker('render_worker.js');
@@ -24,7 +24,8 @@ function send(request) {
 function requestRender(text) {
   if (!page.ready) return;
   const request = { type: 'render', id: ++page.nextId, file: page.file,
-                    json: text ?? JSON.stringify(page.scene) };
+                    json: text ?? JSON.stringify(page.scene),
+                    shadowLight: $('shadow-view') && $('shadow-view').checked ? page.light : -1 };
   page.lastRequest = request;
   if (page.inFlight) page.queued = request;  // a newer request replaces a waiting one
   else send(request);
@@ -42,6 +43,17 @@ function showFrame(m) {
   $('frame-info').textContent = `${m.width}x${m.height}: ${m.ms.toFixed(1)} ms a frame ` +
     `(render ${m.renderMs.toFixed(1)} ms + parse and encode; ${page.threads} thread${page.threads > 1 ? 's' : ''})`;
   $('error').hidden = true;
+  showShadowMap(m.shadow);
+}
+
+function showShadowMap(shadow) {
+  const canvas = $('shadow-canvas');
+  if (!canvas) return;
+  canvas.hidden = !shadow;
+  if (!shadow) return;
+  canvas.width = shadow.width;
+  canvas.height = shadow.height;
+  canvas.getContext('2d').putImageData(new ImageData(shadow.pixels, shadow.width, shadow.height), 0, 0);
 }
 
 function showError(message, id) {
@@ -319,6 +331,13 @@ function buildShadowPanel() {
               (v) => { light.shadow.filter = v; });
   rangeField(panel, 'shadow-kernel', 'PCF kernel', [1, 9, 2], () => shadow().kernel ?? 3,
              (v) => { light.shadow.kernel = v; });
+  checkField(panel, 'shadow-view', 'show the map from the light', () => page.showShadowMap,
+             (on) => { page.showShadowMap = on; });
+  const canvas = document.createElement('canvas');
+  canvas.id = 'shadow-canvas';
+  canvas.className = 'shadow-map';
+  canvas.hidden = true;
+  panel.append(canvas);
 }
 
 function buildPanels() {

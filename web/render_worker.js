@@ -2,7 +2,8 @@
 // here so that a frame never blocks the page. With WebAssembly threads the
 // module's own pthreads (illum.worker.js, pre-started) share the tiles.
 //
-// Messages in: {type: 'render', id, json, file}; {type: 'file', path,
+// Messages in: {type: 'render', id, json, file, shadowLight} (shadowLight
+// >= 0: that light's shadow map comes back too, as frame.shadow); {type: 'file', path,
 // bytes} puts a file into the module's file system (textures, models).
 // Messages out: {type: 'ready', threads, demo}; {type: 'frame', id, width,
 // height, pixels, ms, renderMs}; {type: 'error', id, message}.
@@ -31,8 +32,16 @@ function renderScene(request) {
   // A copy out of the module's (shared, growable) memory: ImageData takes
   // no SharedArrayBuffer, and the copy can be transferred.
   const pixels = new Uint8ClampedArray(illum.HEAPU8.subarray(start, start + width * height * 4));
-  postMessage({ type: 'frame', id: request.id, width, height, pixels,
-                ms: illum._illum_web_frame_ms(), renderMs: illum._illum_web_render_ms() }, [pixels.buffer]);
+  const frame = { type: 'frame', id: request.id, width, height, pixels,
+                  ms: illum._illum_web_frame_ms(), renderMs: illum._illum_web_render_ms() };
+  const transfer = [pixels.buffer];
+  if (request.shadowLight >= 0 && illum._illum_web_shadow_map(request.shadowLight) > 0) {
+    const at = illum._illum_web_shadow_pixels();
+    const w = illum._illum_web_shadow_width(), h = illum._illum_web_shadow_height();
+    frame.shadow = { width: w, height: h, pixels: new Uint8ClampedArray(illum.HEAPU8.subarray(at, at + w * h * 4)) };
+    transfer.push(frame.shadow.pixels.buffer);
+  }
+  postMessage(frame, transfer);
 }
 
 function putFile(message) {

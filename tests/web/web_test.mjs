@@ -150,6 +150,29 @@ async function testDropsStaleFrames(page, before) {
   return after;
 }
 
+// The shadow map from the light, and the texture toggle: each changes what
+// is shown, and the library accepts the scene.
+async function testShadowMapAndTexture(page, before) {
+  await page.evaluate(() => document.getElementById('shadow-view').click());
+  const shadowed = await settled(page, before.nextId);
+  const greys = await page.evaluate(() => {
+    const c = document.getElementById('shadow-canvas');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const seen = new Set();
+    for (let i = 0; i < d.length; i += 4) seen.add(d[i]);
+    return { hidden: c.hidden, width: c.width, height: c.height, levels: seen.size };
+  });
+  check(!shadowed.lastError && !greys.hidden && greys.width === 256 && greys.levels > 16,
+        `light 0's shadow map is shown (${greys.width}x${greys.height}, ${greys.levels} grey levels)`);
+  const plain = await canvasRgb(page);
+  await page.evaluate(() => document.getElementById('material-texture').click());
+  const textured = await settled(page, shadowed.nextId);
+  const d = differences(plain.rgb, (await canvasRgb(page)).rgb);
+  check(!textured.lastError && JSON.parse(textured.json).materials.ground.texture === 'textures/bricks.png' &&
+        d.count > plain.rgb.length / 10, `the bricks texture on the ground changes ${d.count} channels`);
+  return textured;
+}
+
 // Dragging on the canvas orbits the camera about its target.
 async function testOrbit(page, before) {
   const box = await page.locator('#image').boundingBox();
@@ -248,7 +271,7 @@ async function main() {
     await testWithoutIsolation(page, shown);
     await page.goto(`${url}index.html?size=320x180&samples=4`);
     const stale = await testDropsStaleFrames(page, await settled(page, 0));
-    await testOrbit(page, stale);
+    await testOrbit(page, await testShadowMapAndTexture(page, stale));
     const lambert = await testLambertDoubling(page, await settled(page, -1));
     await testInvalidScene(page, lambert);
     if (screenshot) await takeScreenshot(page, url);
