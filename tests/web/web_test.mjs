@@ -239,7 +239,9 @@ async function testInvalidScene(page, before) {
 
 async function takeScreenshot(page, url) {
   await page.goto(`${url}index.html`);
-  await settled(page, 0);
+  const first = await settled(page, 0);
+  await page.evaluate(() => document.getElementById('shadow-view').click());
+  await settled(page, first.nextId);
   await page.screenshot({ path: screenshot, fullPage: true });
   console.log(`     screenshot: ${screenshot}`);
 }
