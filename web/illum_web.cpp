@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <memory>
 #include <string>
@@ -32,6 +33,7 @@ struct WebState {
   double frame_ms = 0;   // parse + render + encode
   double render_ms = 0;  // Renderer::render alone, as `illum bench` times it
   std::string error;
+  std::string camera_json;  // the camera the last frame used, framed or the scene's
   // The last shadow_map request's faces, side by side.
   std::vector<uint8_t> shadow_rgba;
   int shadow_width = 0, shadow_height = 0;
@@ -64,6 +66,25 @@ void store_rgba(WebState& s, const illum::Image8& image) {
     s.rgba[4 * i + 2] = image.rgb[3 * i + 2];
     s.rgba[4 * i + 3] = 255;
   }
+}
+
+// Nine significant digits: a float read back from it is the same float.
+std::string number_json(float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", double(v));
+  return text;
+}
+
+std::string vec3_json(const illum::Vec3& v) {
+  return "[" + number_json(v.x) + "," + number_json(v.y) + "," + number_json(v.z) + "]";
+}
+
+// The spec's camera block of `camera`: the page orbits a framed camera
+// (a scene or a model without one) by adopting it.
+std::string camera_json(const illum::Camera& camera) {
+  return "{\"position\":" + vec3_json(camera.position) + ",\"target\":" + vec3_json(camera.target) +
+         ",\"up\":" + vec3_json(camera.up) + ",\"fov_y\":" + number_json(camera.fov_y) +
+         ",\"near\":" + number_json(camera.near) + ",\"far\":" + number_json(camera.far) + "}";
 }
 
 // Shadow map faces are shown at most this many texels on a side.
@@ -116,6 +137,8 @@ EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* fil
     auto render_start = std::chrono::steady_clock::now();
     s.renderer->render(scene, options, s.linear);
     s.render_ms = ms_since(render_start);
+    s.camera_json =
+        camera_json(illum::resolve_camera(scene, scene.image.width, scene.image.height));
     store_rgba(s, illum::encode(s.linear, scene.image.encoding));
     s.frame_ms = ms_since(start);
     return 1;
@@ -168,6 +191,9 @@ EMSCRIPTEN_KEEPALIVE int illum_web_height() {
 // The last frame's parse + render + encode, in milliseconds.
 EMSCRIPTEN_KEEPALIVE double illum_web_frame_ms() {
   return state().frame_ms;
+}
+EMSCRIPTEN_KEEPALIVE const char* illum_web_camera() {
+  return state().camera_json.c_str();
 }
 EMSCRIPTEN_KEEPALIVE double illum_web_render_ms() {
   return state().render_ms;

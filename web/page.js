@@ -38,6 +38,9 @@ function showFrame(m) {
     canvas.height = m.height;
   }
   canvas.getContext('2d').putImageData(new ImageData(m.pixels, m.width, m.height), 0, 0);
+  // A scene without a camera is framed by the library: the page adopts
+  // that camera, the same image, so that the mouse can move it.
+  if (page.scene && !page.scene.camera && m.camera && m.id === page.lastRequest.id) page.scene.camera = m.camera;
   page.frames += 1;
   page.lastFrame = { id: m.id, width: m.width, height: m.height, ms: m.ms, renderMs: m.renderMs };
   $('frame-info').textContent = `${m.width}x${m.height}: ${m.ms.toFixed(1)} ms a frame ` +
@@ -416,8 +419,30 @@ function setUpMouse() {
 }
 
 // ---- scenes: the lecture's (scenes/), and the user's, dropped or chosen
+const MODEL_EXTENSIONS = ['.obj', '.gltf', '.glb', '.ply', '.stl'];
+const isModel = (name) => MODEL_EXTENSIONS.some((e) => name.toLowerCase().endsWith(e));
+
 async function loadSceneFile(file) {
   loadSceneText(await file.text(), file.name);
+}
+
+// A model (with the files beside it: an OBJ's MTL and textures, a glTF's
+// buffers and images) goes into the module's file system under models/,
+// in a scene of its own: no camera (the library frames it) and no light
+// (the spec's default light), its own materials.
+async function loadModelFiles(files) {
+  for (const file of files) {
+    const bytes = await file.arrayBuffer();
+    worker.postMessage({ type: 'file', path: 'models/' + file.name, bytes }, [bytes]);
+  }
+  const model = files.find((f) => isModel(f.name));
+  const scene = { format: 'illum/1', image: { background: [0.02, 0.02, 0.035] }, objects: [{ mesh: 'models/' + model.name }] };
+  loadSceneText(JSON.stringify(scene), model.name);
+}
+
+function loadDropped(files) {
+  if (files.some((f) => isModel(f.name))) loadModelFiles(files);
+  else if (files.length) loadSceneFile(files[0]);
 }
 
 function setUpDropZone() {
@@ -427,10 +452,9 @@ function setUpDropZone() {
   zone.addEventListener('drop', (e) => {
     e.preventDefault();
     zone.classList.remove('over');
-    const file = e.dataTransfer.files[0];
-    if (file) loadSceneFile(file);
+    loadDropped([...e.dataTransfer.files]);
   });
-  $('file-input').addEventListener('change', (e) => e.target.files[0] && loadSceneFile(e.target.files[0]));
+  $('file-input').addEventListener('change', (e) => loadDropped([...e.target.files]));
 }
 
 async function setUpSceneList() {

@@ -6,7 +6,7 @@
 // >= 0: that light's shadow map comes back too, as frame.shadow); {type: 'file', path,
 // bytes} puts a file into the module's file system (textures, models).
 // Messages out: {type: 'ready', threads, demo}; {type: 'frame', id, width,
-// height, pixels, ms, renderMs}; {type: 'error', id, message}.
+// height, pixels, ms, renderMs, camera}; {type: 'error', id, message}.
 // The page sends a request only when the last one is answered and keeps
 // only its newest one meanwhile, so no stale frame is ever rendered.
 // WebAssembly threads need a SharedArrayBuffer, which only a cross-origin
@@ -33,7 +33,8 @@ function renderScene(request) {
   // no SharedArrayBuffer, and the copy can be transferred.
   const pixels = new Uint8ClampedArray(illum.HEAPU8.subarray(start, start + width * height * 4));
   const frame = { type: 'frame', id: request.id, width, height, pixels,
-                  ms: illum._illum_web_frame_ms(), renderMs: illum._illum_web_render_ms() };
+                  ms: illum._illum_web_frame_ms(), renderMs: illum._illum_web_render_ms(),
+                  camera: JSON.parse(illum.UTF8ToString(illum._illum_web_camera())) };
   const transfer = [pixels.buffer];
   if (request.shadowLight >= 0 && illum._illum_web_shadow_map(request.shadowLight) > 0) {
     const at = illum._illum_web_shadow_pixels();

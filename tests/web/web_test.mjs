@@ -237,6 +237,32 @@ async function testInvalidScene(page, before) {
         `the invalid scene's error is shown with its JSON path: ${shown}`);
 }
 
+const QUAD_OBJ = 'mtllib quad.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0.5\nusemtl red\nf 1 2 3\nf 1 3 4\n';
+const QUAD_MTL = 'newmtl red\nKd 0.9 0.1 0.1\nKa 0.9 0.1 0.1\n';
+
+// A dropped OBJ with its MTL: rendered in a scene of its own, framed by the
+// library, the native image of the same scene with the same files.
+async function testDropModel(page, before) {
+  await page.evaluate(([obj, mtl]) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([obj], 'quad.obj'));
+    transfer.items.add(new File([mtl], 'quad.mtl'));
+    document.getElementById('drop-zone').dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true }));
+  }, [QUAD_OBJ, QUAD_MTL]);
+  const state = await settled(page, before.nextId);
+  fs.mkdirSync(path.join(scratch, 'models'), { recursive: true });
+  fs.writeFileSync(path.join(scratch, 'models/quad.obj'), QUAD_OBJ);
+  fs.writeFileSync(path.join(scratch, 'models/quad.mtl'), QUAD_MTL);
+  const shown = await canvasRgb(page), native = nativeRender(state.json, 'quad');
+  let red = 0;
+  for (let i = 0; i < shown.rgb.length; i += 3) if (shown.rgb[i] > shown.rgb[i + 1] + 60) red += 1;
+  const d = differences(shown.rgb, native.rgb);
+  const adopted = await page.evaluate(() => !!window.illumPage.scene.camera);
+  check(!state.lastError && red > shown.rgb.length / 30 && d.largest <= 1 && adopted,
+        `the dropped quad.obj + quad.mtl is red (${red} pixels), the native image (${d.count} channels differ), its framed camera adopted`);
+  return state;
+}
+
 async function takeScreenshot(page, url) {
   await page.goto(`${url}index.html`);
   const first = await settled(page, 0);
@@ -275,7 +301,7 @@ async function main() {
     const stale = await testDropsStaleFrames(page, await settled(page, 0));
     await testOrbit(page, await testShadowMapAndTexture(page, stale));
     const lambert = await testLambertDoubling(page, await settled(page, -1));
-    await testInvalidScene(page, lambert);
+    await testInvalidScene(page, await testDropModel(page, lambert));
     if (screenshot) await takeScreenshot(page, url);
     if (process.argv.includes('--timing')) await printTiming(page, url);
   } finally {
