@@ -224,6 +224,49 @@ async function testLambertDoubling(page, before) {
   return full;
 }
 
+const PHONG_SCENE = JSON.stringify({
+  format: 'illum/1',
+  image: { encoding: 'linear', background: [0, 0, 0] },
+  camera: { position: [0, 0, 5], target: [0, 0, 0], fov_y: 45 },
+  ambient: [0.1, 0.1, 0.1],
+  lights: [{ type: 'point', position: [2, 2, 4], intensity: 0.6 }],
+  materials: { glossy: { model: 'phong', kd: [0.5, 0.4, 0.3], ks: [0.3, 0.3, 0.3], shininess: 20 } },
+  objects: [{ primitive: 'sphere', radius: 1.5, segments: 64, rings: 32, material: 'glossy' }],
+});
+
+// The terms alone add up to the image: ambient + diffuse + specular is the
+// final linear image (no fog, nothing clamped: at most 0.53) within the
+// three roundings, 2/255.
+async function testTermsAddUp(page, before) {
+  await dropFile(page, 'phong.json', PHONG_SCENE);
+  let state = await settled(page, before.nextId);
+  const images = { final: await canvasRgb(page) };
+  for (const term of ['ambient', 'diffuse', 'specular']) {
+    await page.evaluate((t) => {
+      const select = document.getElementById('term-select');
+      select.value = t;
+      select.dispatchEvent(new Event('change'));
+    }, term);
+    state = await settled(page, state.nextId);
+    images[term] = await canvasRgb(page);
+  }
+  let worst = 0;
+  const nonzero = { ambient: 0, diffuse: 0, specular: 0 };
+  for (let i = 0; i < images.final.rgb.length; ++i) {
+    const sum = images.ambient.rgb[i] + images.diffuse.rgb[i] + images.specular.rgb[i];
+    worst = Math.max(worst, Math.abs(images.final.rgb[i] - sum));
+    for (const t of Object.keys(nonzero)) if (images[t].rgb[i] > 0) nonzero[t] += 1;
+  }
+  check(!state.lastError && worst <= 2 && nonzero.ambient > 1000 && nonzero.diffuse > 1000 && nonzero.specular > 100,
+        `ambient + diffuse + specular = the image within ${worst}/255 (non-zero channels ${JSON.stringify(nonzero)})`);
+  await page.evaluate(() => {
+    const select = document.getElementById('term-select');
+    select.value = 'final';
+    select.dispatchEvent(new Event('change'));
+  });
+  return settled(page, state.nextId);
+}
+
 // A scene the library refuses: its message, with the JSON path, in the page.
 async function testInvalidScene(page, before) {
   const bad = JSON.stringify({ format: 'illum/1', materials: { m: { model: 'lambert' } },
@@ -301,7 +344,8 @@ async function main() {
     const stale = await testDropsStaleFrames(page, await settled(page, 0));
     await testOrbit(page, await testShadowMapAndTexture(page, stale));
     const lambert = await testLambertDoubling(page, await settled(page, -1));
-    await testInvalidScene(page, await testDropModel(page, lambert));
+    const model = await testDropModel(page, lambert);
+    await testInvalidScene(page, await testTermsAddUp(page, model));
     if (screenshot) await takeScreenshot(page, url);
     if (process.argv.includes('--timing')) await printTiming(page, url);
   } finally {
