@@ -35,7 +35,8 @@ cp build/wasm/web/illum_single.js build/wasm/web/illum_single.wasm "$out/"
 if [ "${ILLUM_WEB_THREADS:-ON}" = ON ]; then
   cp build/wasm/web/illum.js build/wasm/web/illum.wasm build/wasm/web/illum.worker.js "$out/"
 fi
-cp web/index.html web/page.js web/render_worker.js web/equation.js web/style.css "$out/"
+cp web/index.html web/page.js web/render_worker.js web/offline_worker.js web/equation.js web/style.css \
+  "$out/"
 mkdir -p "$out/textures"
 cp bench/textures/bricks.png "$out/textures/"
 # The lecture's scenes that need no file beside them: the conformance

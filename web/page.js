@@ -527,6 +527,13 @@ async function sendTexture() {
   worker.postMessage({ type: 'file', path: 'textures/bricks.png', bytes }, [bytes]);
 }
 
+// Offline once loaded (web/offline_worker.js); page.offline says when its
+// cache is filled. Service workers need a secure context (127.0.0.1 is one).
+if ('serviceWorker' in navigator) {
+  navigator.serviceWorker.register('offline_worker.js')
+    .then(() => navigator.serviceWorker.ready)
+    .then(() => { page.offline = true; }, () => {});
+}
 setUpMouse();
 setUpDropZone();
 setUpSceneList();

@@ -306,6 +306,21 @@ async function testDropModel(page, before) {
   return state;
 }
 
+// Offline once loaded: the server stopped, a reload still renders (the
+// service worker's cache), still cross-origin isolated. Stops `server`.
+async function testOffline(page, url, server) {
+  await page.goto(`${url}index.html?size=160x90&samples=1`);
+  await settled(page, 0);
+  await page.waitForFunction(() => window.illumPage.offline === true, null, { timeout: 60000 });
+  server.kill();
+  await new Promise((resolve) => server.once('exit', resolve));
+  await page.reload();
+  const state = await settled(page, 0);
+  const info = await page.evaluate(() => ({ isolated: self.crossOriginIsolated, threads: window.illumPage.threads }));
+  check(state.lastFrame && !state.lastError && state.lastFrame.width === 160,
+        `with the server stopped, a reload renders from the cache (${info.threads} threads, isolated ${info.isolated})`);
+}
+
 async function takeScreenshot(page, url) {
   await page.goto(`${url}index.html`);
   const first = await settled(page, 0);
@@ -348,6 +363,7 @@ async function main() {
     await testInvalidScene(page, await testTermsAddUp(page, model));
     if (screenshot) await takeScreenshot(page, url);
     if (process.argv.includes('--timing')) await printTiming(page, url);
+    await testOffline(page, url, server);
   } finally {
     await browser.close();
     server.kill();
