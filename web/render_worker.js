@@ -19,6 +19,21 @@ importScripts(script);
 let illum = null;
 const early = [];  // messages that came before the module was ready
 
+// The module's memory as it is now. With threads, memory grown by another
+// thread (a frame's buffers) is seen here only after the glue's next heap
+// access checks for it (Emscripten's GROWABLE_HEAP_U8), which UTF8ToString
+// makes.
+function heap() {
+  illum.UTF8ToString(illum._illum_web_error());
+  return illum.HEAPU8;
+}
+
+// A copy out of the module's (shared, growable) memory: ImageData takes no
+// SharedArrayBuffer, and the copy can be transferred.
+function copyOut(start, bytes) {
+  return new Uint8ClampedArray(heap().subarray(start, start + bytes));
+}
+
 function renderScene(request) {
   const ok = illum.ccall('illum_web_render', 'number', ['string', 'string'],
                          [request.json, request.file || 'scene.json']);
@@ -28,18 +43,14 @@ function renderScene(request) {
     return;
   }
   const width = illum._illum_web_width(), height = illum._illum_web_height();
-  const start = illum._illum_web_pixels();
-  // A copy out of the module's (shared, growable) memory: ImageData takes
-  // no SharedArrayBuffer, and the copy can be transferred.
-  const pixels = new Uint8ClampedArray(illum.HEAPU8.subarray(start, start + width * height * 4));
+  const pixels = copyOut(illum._illum_web_pixels(), width * height * 4);
   const frame = { type: 'frame', id: request.id, width, height, pixels,
                   ms: illum._illum_web_frame_ms(), renderMs: illum._illum_web_render_ms(),
                   camera: JSON.parse(illum.UTF8ToString(illum._illum_web_camera())) };
   const transfer = [pixels.buffer];
   if (request.shadowLight >= 0 && illum._illum_web_shadow_map(request.shadowLight) > 0) {
-    const at = illum._illum_web_shadow_pixels();
     const w = illum._illum_web_shadow_width(), h = illum._illum_web_shadow_height();
-    frame.shadow = { width: w, height: h, pixels: new Uint8ClampedArray(illum.HEAPU8.subarray(at, at + w * h * 4)) };
+    frame.shadow = { width: w, height: h, pixels: copyOut(illum._illum_web_shadow_pixels(), w * h * 4) };
     transfer.push(frame.shadow.pixels.buffer);
   }
   postMessage(frame, transfer);
