@@ -42,9 +42,12 @@ cp bench/textures/bricks.png "$out/textures/"
 # The lecture's scenes that need no file beside them: the conformance
 # scenes (each a figure of the lecture's models) and the demo, all parsed
 # by the module as the command line parses them.
-for scene in tests/conformance/*.json; do
-  grep -q '"\(mesh\|texture\|bump_map\|normal_map\|map\)"' "$scene" || cp "$scene" "$out/scenes/"
+for scene in tests/conformance/*.json tests/conformance/shadows/*.json; do
+  name=$(basename "$scene")
+  [ "$(basename "$(dirname "$scene")")" = shadows ] && name="shadows_$name"
+  grep -q '"\(mesh\|texture\|bump\|normal_map\|map\)"' "$scene" || cp "$scene" "$out/scenes/$name"
 done
-( cd "$out/scenes" && ls *.json | python3 -c 'import json,sys; print(json.dumps([l.strip() for l in sys.stdin]))' ) \
+scenes=$(cd "$out/scenes" && ls *.json)
+echo "$scenes" | python3 -c 'import json,sys; print(json.dumps([l.strip() for l in sys.stdin]))' \
   > "$out/scenes/index.json"
 echo "web.sh: built $out ($(du -sh "$out" | cut -f1))"

@@ -306,6 +306,22 @@ async function testDropModel(page, before) {
   return state;
 }
 
+// Every scene of the page's list (the conformance scenes) renders, none
+// refused by the module.
+async function testSceneList(page, url) {
+  await page.goto(`${url}index.html?size=160x90&samples=1`);
+  let state = await settled(page, 0);
+  const names = await page.evaluate(() => [...document.getElementById('scene-select').options].map((o) => o.value).filter(Boolean));
+  const refused = [];
+  for (const name of names) {
+    await page.selectOption('#scene-select', name);
+    state = await settled(page, state.nextId);
+    if (state.lastError && state.lastError.id === state.nextId) refused.push(`${name}: ${state.lastError.message}`);
+  }
+  check(names.length >= 10 && refused.length === 0,
+        `the ${names.length} listed scenes render (${refused.join('; ') || 'none refused'})`);
+}
+
 // Offline once loaded: the server stopped, a reload still renders (the
 // service worker's cache), still cross-origin isolated. Stops `server`.
 async function testOffline(page, url, server) {
@@ -363,6 +379,7 @@ async function main() {
     await testInvalidScene(page, await testTermsAddUp(page, model));
     if (screenshot) await takeScreenshot(page, url);
     if (process.argv.includes('--timing')) await printTiming(page, url);
+    await testSceneList(page, url);
     await testOffline(page, url, server);
   } finally {
     await browser.close();
