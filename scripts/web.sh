@@ -35,7 +35,7 @@ cp build/wasm/web/illum_single.js build/wasm/web/illum_single.wasm "$out/"
 if [ "${ILLUM_WEB_THREADS:-ON}" = ON ]; then
   cp build/wasm/web/illum.js build/wasm/web/illum.wasm build/wasm/web/illum.worker.js "$out/"
 fi
-cp web/index.html web/page.js web/render_worker.js web/offline_worker.js web/equation.js web/style.css \
+cp web/index.html web/page.js web/render_worker.js web/offline_worker.js web/equation.js web/presets.js web/style.css \
   "$out/"
 mkdir -p "$out/textures"
 cp bench/textures/bricks.png "$out/textures/"

@@ -6,7 +6,7 @@
 'use strict';
 
 const CACHE = 'illum-web';
-const FILES = ['./', 'index.html', 'style.css', 'equation.js', 'page.js', 'render_worker.js', 'illum.js',
+const FILES = ['./', 'index.html', 'style.css', 'equation.js', 'presets.js', 'page.js', 'render_worker.js', 'illum.js',
                'illum.wasm', 'illum.worker.js', 'illum_single.js', 'illum_single.wasm',
                'textures/bricks.png', 'scenes/index.json'];
 

@@ -507,6 +507,14 @@ async function setUpSceneList() {
   });
 }
 
+function setUpPlates() {
+  const select = $('plate-select');
+  for (const name of Object.keys(PLATE_PRESETS)) select.add(new Option(name, name));
+  select.addEventListener('change', () => {
+    if (select.value) loadSceneText(JSON.stringify(PLATE_PRESETS[select.value]()), `plate ${select.value}`);
+  });
+}
+
 function setUpImageSettings() {
   if (params.get('size')) {
     $('size-select').add(new Option(params.get('size')));
@@ -537,5 +545,6 @@ if ('serviceWorker' in navigator) {
 setUpMouse();
 setUpDropZone();
 setUpSceneList();
+setUpPlates();
 setUpImageSettings();
 sendTexture();

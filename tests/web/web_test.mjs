@@ -320,6 +320,15 @@ async function testSceneList(page, url) {
   }
   check(names.length >= 10 && refused.length === 0,
         `the ${names.length} listed scenes render (${refused.join('; ') || 'none refused'})`);
+  const plates = await page.evaluate(() => [...document.getElementById('plate-select').options].map((o) => o.value).filter(Boolean));
+  const platesRefused = [];
+  for (const name of plates) {
+    await page.selectOption('#plate-select', name);
+    state = await settled(page, state.nextId);
+    if (state.lastError && state.lastError.id === state.nextId) platesRefused.push(`${name}: ${state.lastError.message}`);
+  }
+  check(plates.length === 8 && platesRefused.length === 0,
+        `the ${plates.length} plate presets render (${platesRefused.join('; ') || 'none refused'})`);
 }
 
 // Offline once loaded: the server stopped, a reload still renders (the
