@@ -1,4 +1,5 @@
-// The gallery's plates (apps/gallery/plates.cpp) as one-click presets: each
+// The gallery's plates (apps/gallery/plates.cpp) as one-click presets (01-09,
+// 12 and 14; 10, 11 and 13 build their meshes or maps in C++): each
 // sets up the scene of one of a plate's panels, the same JSON, so that the
 // panels then vary what the plate shows side by side. Kept in step with
 // plates.cpp by hand: the numbers are copied from there.
@@ -28,6 +29,28 @@ function rowScene(lightExtra, extra) {
     lights: [Object.assign({ type: 'point', position: [0, 2, 4] }, lightExtra)], objects }, extra);
 }
 
+// A floor of 2 x 2 squares (8 triangles) under a point light at (lx, 0.8, lz).
+function quadScene(shading, lx, lz) {
+  return { format: 'illum/1', image: Object.assign({}, BACKGROUND), shading,
+    camera: { position: [0, 4.2, 3.2], target: [0, 0, 0], fov_y: 45 }, ambient: [0.05, 0.05, 0.05],
+    materials: { m: { model: 'blinn-phong', kd: [0.25, 0.25, 0.45], ks: [1, 1, 1], shininess: 120 } },
+    lights: [{ type: 'point', position: [lx, 0.8, lz] }],
+    objects: [{ primitive: 'plane', material: 'm', subdivisions: 2, transform: { scale: 4 } }] };
+}
+
+function shadowScene() {
+  return { format: 'illum/1', image: Object.assign({}, BACKGROUND),
+    camera: { position: [3.5, 3, 5], target: [0, 0.3, 0], fov_y: 40 }, ambient: [0.12, 0.12, 0.12],
+    materials: { floor: { model: 'lambert', kd: [0.75, 0.75, 0.7] },
+                 red: { model: 'blinn-phong', kd: [0.8, 0.2, 0.15], ks: [0.4, 0.4, 0.4], shininess: 40 },
+                 blue: { model: 'blinn-phong', kd: [0.2, 0.35, 0.8], ks: [0.4, 0.4, 0.4], shininess: 40 } },
+    lights: [{ type: 'spot', position: [-2, 4.5, 1.5], direction: [2, -4.5, -1.5], cutoff: 40,
+               shadow: { enabled: true, resolution: 1024 } }],
+    objects: [{ primitive: 'plane', material: 'floor', transform: { scale: 8 } },
+              { primitive: 'cube', material: 'red', transform: { translate: [-0.6, 0.5, 0] } },
+              { primitive: 'sphere', material: 'blue', transform: { translate: [0.9, 0.6, 0.4], scale: 0.6 } }] };
+}
+
 const PLATE_PRESETS = {
   '01 diffuse: light at 45°': () => sphereScene({ model: 'lambert', kd: [0.8, 0.55, 0.3] }, directionalFrom(45),
                                                { ambient: [0.12, 0.12, 0.12] }),
@@ -44,4 +67,9 @@ const PLATE_PRESETS = {
   '08 shading models: Gouraud, 10 x 6': () => sphereScene(
     { model: 'blinn-phong', kd: [0.3, 0.6, 0.35], ks: [0.6, 0.6, 0.6], shininess: 40 }, directionalFrom(30),
     { ambient: [0.1, 0.1, 0.1], shading: 'gouraud' }, 10, 6),
+  '09 Gouraud: the highlight inside a square vanishes': () => quadScene('gouraud', 1.19, 0.58),
+  '12 shadow buffering: shadowed spot light': shadowScene,
+  '14 Cook-Torrance: metal, roughness 0.4': () => sphereScene(
+    { model: 'cook-torrance', base_color: [0.95, 0.95, 0.95], metallic: 1, roughness: 0.4 }, directionalFrom(35),
+    { ambient: [0.05, 0.05, 0.05] }),
 };

@@ -327,7 +327,7 @@ async function testSceneList(page, url) {
     state = await settled(page, state.nextId);
     if (state.lastError && state.lastError.id === state.nextId) platesRefused.push(`${name}: ${state.lastError.message}`);
   }
-  check(plates.length === 8 && platesRefused.length === 0,
+  check(plates.length === 11 && platesRefused.length === 0,
         `the ${plates.length} plate presets render (${platesRefused.join('; ') || 'none refused'})`);
 }
 
