@@ -346,6 +346,29 @@ async function testOffline(page, url, server) {
         `with the server stopped, a reload renders from the cache (${info.threads} threads, isolated ${info.isolated})`);
 }
 
+// A dropped binary glTF with its embedded texture (assimp-testmodels'
+// BoxTextured.glb, installed by scripts/setup.sh): the native image of the
+// same scene and file.
+async function testDropGlb(page, before) {
+  const glb = '/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb';
+  const bytes = fs.readFileSync(glb).toString('base64');
+  await page.evaluate((b64) => {
+    const raw = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([raw], 'BoxTextured.glb'));
+    document.getElementById('drop-zone').dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true }));
+  }, bytes);
+  const state = await settled(page, before.nextId);
+  fs.mkdirSync(path.join(scratch, 'models'), { recursive: true });
+  fs.copyFileSync(glb, path.join(scratch, 'models/BoxTextured.glb'));
+  const shown = await canvasRgb(page), native = nativeRender(state.json, 'box');
+  const d = differences(shown.rgb, native.rgb);
+  const background = differences(shown.rgb, new Uint8Array(shown.rgb.length).fill(shown.rgb[0]));
+  check(!state.lastError && d.largest <= 1 && background.count > shown.rgb.length / 10,
+        `the dropped BoxTextured.glb is the native image (${d.count} channels differ, by at most ${d.largest}/255)`);
+  return state;
+}
+
 async function takeScreenshot(page, url) {
   await page.goto(`${url}index.html`);
   const first = await settled(page, 0);
@@ -384,7 +407,7 @@ async function main() {
     const stale = await testDropsStaleFrames(page, await settled(page, 0));
     await testOrbit(page, await testShadowMapAndTexture(page, stale));
     const lambert = await testLambertDoubling(page, await settled(page, -1));
-    const model = await testDropModel(page, lambert);
+    const model = await testDropGlb(page, await testDropModel(page, lambert));
     await testInvalidScene(page, await testTermsAddUp(page, model));
     if (screenshot) await takeScreenshot(page, url);
     if (process.argv.includes('--timing')) await printTiming(page, url);
