@@ -186,6 +186,26 @@ async function testOrbit(page, before) {
   check(String(camAfter.position) !== String(camBefore.position) &&
         Math.abs(radius(camAfter) - radius(camBefore)) < 1e-9 && !after.lastError,
         `a drag orbits the camera at the same distance (${camBefore.position} -> ${camAfter.position.map((v) => v.toFixed(2))})`);
+  // The wheel zooms: one notch out is e^0.1 times the distance.
+  await page.mouse.wheel(0, 100);
+  const zoomed = await settled(page, after.nextId);
+  const camZoomed = JSON.parse(zoomed.json).camera;
+  check(Math.abs(radius(camZoomed) / radius(camAfter) - Math.exp(0.1)) < 1e-6,
+        `a wheel notch zooms out by e^0.1 (${(radius(camZoomed) / radius(camAfter)).toFixed(6)})`);
+  // Shift-drag pans: the target moves, the camera's offset from it stays.
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + 100, box.y + 100);
+  await page.mouse.down();
+  await page.mouse.move(box.x + 140, box.y + 80, { steps: 2 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  const panned = await settled(page, zoomed.nextId);
+  const camPanned = JSON.parse(panned.json).camera;
+  const offset = (c) => c.position.map((v, i) => v - c.target[i]);
+  const offsetChange = Math.hypot(...offset(camPanned).map((v, i) => v - offset(camZoomed)[i]));
+  check(String(camPanned.target) !== String(camZoomed.target) && offsetChange < 1e-9,
+        `a shift-drag pans: the target moves (${camPanned.target.map((v) => v.toFixed(2))}), the view direction stays`);
+  return panned;
 }
 
 const LAMBERT_SCENE = JSON.stringify({
