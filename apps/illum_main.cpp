@@ -622,6 +622,22 @@ int report_parse_error(CLI::App& app, const CLI::ParseError& e) {
   return app.exit(e) == 0 ? kExitOk : kExitUsage;
 }
 
+// `illum bench` and its options.
+CLI::App* add_bench_command(CLI::App& app, BenchCommand& bench) {
+  CLI::App* cmd = app.add_subcommand("bench", "Time whole frames of a scene (no file is written)");
+  add_scene_options(cmd, bench.scene, bench.options, bench.limits, bench.threads);
+  cmd->add_option("--frames", bench.frames, "Timed frames")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  bench.options.reuse_shadow_maps = false;
+  cmd->add_flag("--reuse-shadows", bench.options.reuse_shadow_maps,
+                "Keep static lights' shadow maps from frame to frame, as render's sequences "
+                "and the viewer do (default: every frame renders them, as another renderer's "
+                "benchmark does)");
+  add_view_options(cmd, bench.view);
+  return cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -648,18 +664,7 @@ int main(int argc, char** argv) {
   add_sequence_commands(app, sequence_commands);
 
   BenchCommand bench;
-  CLI::App* bench_cmd =
-      app.add_subcommand("bench", "Time whole frames of a scene (no file is written)");
-  add_scene_options(bench_cmd, bench.scene, bench.options, bench.limits, bench.threads);
-  bench_cmd->add_option("--frames", bench.frames, "Timed frames")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  bench.options.reuse_shadow_maps = false;
-  bench_cmd->add_flag("--reuse-shadows", bench.options.reuse_shadow_maps,
-                      "Keep static lights' shadow maps from frame to frame, as render's "
-                      "sequences and the viewer do (default: every frame renders them, as "
-                      "another renderer's benchmark does)");
-  add_view_options(bench_cmd, bench.view);
+  CLI::App* bench_cmd = add_bench_command(app, bench);
 
   ViewCommand view;
   CLI::App* view_cmd = app.add_subcommand("view", "Show a scene or model in a window (SDL2)");
