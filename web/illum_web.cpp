@@ -13,9 +13,11 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "illum/aov.h"
 #include "illum/error.h"
 #include "illum/image.h"
 #include "illum/render.h"
@@ -121,9 +123,12 @@ EMSCRIPTEN_KEEPALIVE int illum_web_init(int threads) {
 }
 
 // Parses and renders the scene `json_text`; `file` names it in messages.
+// `term`: "" for the image, or an AOV's name (illum/aov.h: "ambient",
+// "diffuse", ...) for that term alone, shown as its PNG would show it.
 // Returns 1 with the image stored, or 0 with illum_web_error() saying why
 // (an InputError's message names the file and the JSON path).
-EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* file) {
+EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* file,
+                                          const char* term) {
   WebState& s = state();
   s.error.clear();
   try {
@@ -134,12 +139,27 @@ EMSCRIPTEN_KEEPALIVE int illum_web_render(const char* json_text, const char* fil
     illum::Scene scene = illum::parse_scene(json_text, file, ".", limits);
     illum::RenderOptions options;
     options.max_memory = kMemoryBudget;
+    const std::optional<illum::Aov> aov = illum::aov_from_name(term);
+    if (*term && !aov) throw illum::InputError(file, "", std::string("no term named ") + term);
+    if (aov) options.aovs = {*aov};
     auto render_start = std::chrono::steady_clock::now();
     s.renderer->render(scene, options, s.linear);
     s.render_ms = ms_since(render_start);
     s.camera_json =
         camera_json(illum::resolve_camera(scene, scene.image.width, scene.image.height));
-    store_rgba(s, illum::encode(s.linear, scene.image.encoding));
+    if (aov) {
+      // Its image, or black where the scene has no such image (visibility
+      // without a shadowed light).
+      const illum::AovImages& aovs = s.renderer->aov_images();
+      illum::LinearImage shown =
+          aovs.images.empty() ? illum::LinearImage{s.linear.width, s.linear.height,
+                                                   std::vector<illum::Rgb>(s.linear.pixels.size())}
+                              : illum::aov_for_display(aovs.images[0], aovs);
+      store_rgba(s, illum::encode(shown, illum::aov_is_light(*aov) ? scene.image.encoding
+                                                                   : illum::Encoding::linear));
+    } else {
+      store_rgba(s, illum::encode(s.linear, scene.image.encoding));
+    }
     s.frame_ms = ms_since(start);
     return 1;
   } catch (const std::exception& e) {

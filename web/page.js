@@ -24,7 +24,8 @@ function send(request) {
 function requestRender(text) {
   if (!page.ready) return;
   const request = { type: 'render', id: ++page.nextId, file: page.file,
-                    json: text ?? JSON.stringify(termScene(page.scene, page.term)),
+                    json: text ?? JSON.stringify(page.scene),
+                    term: page.term === 'final' ? '' : page.term,
                     shadowLight: $('shadow-view') && $('shadow-view').checked ? page.light : -1 };
   page.lastRequest = request;
   if (page.inFlight) page.queued = request;  // a newer request replaces a waiting one
@@ -133,42 +134,6 @@ function changed() {
 function refreshEquation() {
   $('equation').textContent = equationText(page.scene, page.light, page.material) +
     (page.term === 'final' ? '' : `\nshown: the ${page.term} term alone (before fog)`);
-}
-
-// ---- one term of the equation alone: the scene changed so that the
-// others are zero (the terms are before fog, so no fog; emission and the
-// environment light are terms of their own, so none). Cook-Torrance's
-// diffuse and specular lobes share F and cannot be parted by parameters:
-// under the diffuse or specular term its surfaces are black, as are
-// materials a model file brings (an OBJ's MTL).
-function termMaterial(m, term) {
-  if (typeof m !== 'object' || m === null) return m;
-  const out = Object.assign({}, m, { emission: [0, 0, 0] });
-  if (term === 'ambient') return out;
-  if ((m.model || 'blinn-phong') === 'cook-torrance') return { model: 'lambert', kd: [0, 0, 0] };
-  if (term === 'diffuse') out.ks = [0, 0, 0];
-  if (term === 'specular') out.kd = [0, 0, 0];
-  return out;
-}
-
-function termScene(scene, term) {
-  if (term === 'final' || !scene) return scene;
-  const s = JSON.parse(JSON.stringify(scene));
-  delete s.fog;
-  delete s.environment;
-  if (term !== 'ambient') s.ambient = [0, 0, 0];
-  // Without lights the scene has the spec's default one: kept for the
-  // diffuse and specular terms, put out (a dark light in its place) for
-  // the ambient one.
-  if (!s.lights || !s.lights.length) {
-    if (term === 'ambient') s.lights = [{ type: 'directional', direction: [0, -1, 0], intensity: 0 }];
-  } else {
-    s.lights = s.lights.map((l) =>
-      Object.assign({}, l, { intensity: (l.type === 'ambient') === (term === 'ambient') ? l.intensity ?? 1 : 0 }));
-  }
-  for (const name of Object.keys(s.materials || {})) s.materials[name] = termMaterial(s.materials[name], term);
-  for (const o of s.objects || []) o.material = termMaterial(o.material, term);
-  return s;
 }
 
 // ---- controls
@@ -338,7 +303,7 @@ function buildShadingPanel() {
   const s = page.scene;
   selectField(panel, 'shading', 'shading', ['flat', 'gouraud', 'phong'], () => s.shading || 'phong',
               (v) => { s.shading = v; });
-  selectField(panel, 'term-select', 'show', ['final', 'ambient', 'diffuse', 'specular'], () => page.term,
+  selectField(panel, 'term-select', 'show', ['final', 'ambient', 'diffuse', 'specular', 'emission', 'environment', 'albedo', 'normal', 'depth'], () => page.term,
               (v) => { page.term = v; });
   colorField(panel, 'ambient', 'ambient I_a', () => s.ambient || [0.1, 0.1, 0.1], (v) => { s.ambient = v; });
   selectField(panel, 'fog-mode', 'fog', ['none', 'linear', 'exp', 'exp2'], () => (s.fog && s.fog.mode) || 'none', (v) => {

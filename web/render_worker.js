@@ -2,7 +2,8 @@
 // here so that a frame never blocks the page. With WebAssembly threads the
 // module's own pthreads (illum.worker.js, pre-started) share the tiles.
 //
-// Messages in: {type: 'render', id, json, file, shadowLight} (shadowLight
+// Messages in: {type: 'render', id, json, file, term, shadowLight} (term: ''
+// for the image, or an AOV's name for that term alone; shadowLight
 // >= 0: that light's shadow map comes back too, as frame.shadow); {type: 'file', path,
 // bytes} puts a file into the module's file system (textures, models).
 // Messages out: {type: 'ready', threads, demo}; {type: 'frame', id, width,
@@ -35,8 +36,8 @@ function copyOut(start, bytes) {
 }
 
 function renderScene(request) {
-  const ok = illum.ccall('illum_web_render', 'number', ['string', 'string'],
-                         [request.json, request.file || 'scene.json']);
+  const ok = illum.ccall('illum_web_render', 'number', ['string', 'string', 'string'],
+                         [request.json, request.file || 'scene.json', request.term || '']);
   if (!ok) {
     postMessage({ type: 'error', id: request.id,
                   message: illum.UTF8ToString(illum._illum_web_error()) });
