@@ -14,11 +14,16 @@ packages=(
   libsdl2-dev xvfb xdotool x11-apps
   universal-ctags strace
   slurmctld slurmd slurm-client munge ffmpeg iproute2
-  emscripten nodejs npm chromium
+  emscripten nodejs chromium
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pil
   python3-setuptools python3-wheel python3-pip python3-venv
   python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel
 )
+
+# npm: these machines' Node.js (NodeSource's nodejs package) brings its
+# own, which Debian's npm package conflicts with; Debian's only where
+# there is none.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

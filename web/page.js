@@ -475,8 +475,13 @@ async function setUpSceneList() {
 function setUpPlates() {
   const select = $('plate-select');
   for (const name of Object.keys(PLATE_PRESETS)) select.add(new Option(name, name));
-  select.addEventListener('change', () => {
-    if (select.value) loadSceneText(JSON.stringify(PLATE_PRESETS[select.value]()), `plate ${select.value}`);
+  select.addEventListener('change', async () => {
+    const name = select.value;
+    if (!name) return;
+    // The worker takes messages in order: the files are there before the scene.
+    for (const { path, bytes } of PLATE_FILES[name] ? await PLATE_FILES[name]() : [])
+      worker.postMessage({ type: 'file', path, bytes }, [bytes]);
+    loadSceneText(JSON.stringify(PLATE_PRESETS[name]()), `plate ${name}`);
   });
 }
 

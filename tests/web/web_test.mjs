@@ -347,8 +347,34 @@ async function testSceneList(page, url) {
     state = await settled(page, state.nextId);
     if (state.lastError && state.lastError.id === state.nextId) platesRefused.push(`${name}: ${state.lastError.message}`);
   }
-  check(plates.length === 11 && platesRefused.length === 0,
+  check(plates.length === 15 && platesRefused.length === 0,
         `the ${plates.length} plate presets render (${platesRefused.join('; ') || 'none refused'})`);
+  await testCorrugatedPreset(page, state);
+}
+
+// Plate 11's preset, its mesh made in the page: Gouraud shading of the
+// averaged normals (all straight up) sees a flat strip, nearly one colour;
+// flat shading shows its ridges, two colours far apart.
+async function testCorrugatedPreset(page, before) {
+  await page.selectOption('#plate-select', '11 parallel normals: Gouraud sees a flat strip');
+  let state = await settled(page, before.nextId);
+  const spread = async () => {  // of red, over the middle ninth: all strip
+    const { width, height, rgb } = await canvasRgb(page);
+    let lo = 255, hi = 0;
+    for (let y = Math.floor(height / 3); y < (2 * height) / 3; ++y)
+      for (let x = Math.floor(width / 3); x < (2 * width) / 3; ++x) {
+        lo = Math.min(lo, rgb[3 * (y * width + x)]);
+        hi = Math.max(hi, rgb[3 * (y * width + x)]);
+      }
+    return hi - lo;
+  };
+  const gouraud = await spread();
+  await page.selectOption('#shading', 'flat');
+  state = await settled(page, state.nextId);
+  const flat = await spread();
+  check(!state.lastError && gouraud < 30 && flat > 60,
+        `plate 11's strip: red spread ${gouraud} under Gouraud (flat-looking), ${flat} under flat shading (ridges)`);
+  return state;
 }
 
 // Offline once loaded: the server stopped, a reload still renders (the
