@@ -313,6 +313,7 @@ struct ShadowPassMemory {
   // when its casters, projection or settings changed. Masked casters
   // (their alpha test reads textures) always render again.
   std::vector<CasterKey> casters;
+  Scene::Bounds box;                  // the scene's, for `casters`
   std::vector<RenderedMap> rendered;  // per light
   std::size_t reused_views = 0;       // in the last render
 };
@@ -345,13 +346,17 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   maps.resize(camera.lights.size());
   while (memory_->tiles.size() < std::size_t(pool.size()))
     memory_->tiles.push_back(std::make_unique<TileBuffer>());
-  // The scene's box is a pass over every vertex: only for frames with shadows.
+  // The scene's box is a pass over every vertex: only for frames with
+  // shadows, and kept while the casters' keys (every instance's mesh and
+  // transform) are the last frame's, which it depends on alone.
   const bool any_shadow = std::any_of(camera.lights.begin(), camera.lights.end(),
                                       [](const Light& l) { return l.shadow.has_value(); });
-  const Scene::Bounds box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
   std::vector<CasterKey> casters;
   const bool keyed = any_shadow && caster_keys(scene, casters);
-  const bool same_casters = reuse && keyed && casters == memory_->casters;
+  const bool unmoved = keyed && casters == memory_->casters;
+  const bool same_casters = reuse && unmoved;
+  if (!unmoved) memory_->box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
+  const Scene::Bounds box = memory_->box;
   memory_->casters = keyed ? std::move(casters) : std::vector<CasterKey>{};
   memory_->rendered.resize(camera.lights.size());
   memory_->reused_views = 0;
