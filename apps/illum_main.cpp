@@ -629,11 +629,11 @@ CLI::App* add_bench_command(CLI::App& app, BenchCommand& bench) {
   cmd->add_option("--frames", bench.frames, "Timed frames")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  bench.options.reuse_shadow_maps = false;
-  cmd->add_flag("--reuse-shadows", bench.options.reuse_shadow_maps,
-                "Keep static lights' shadow maps from frame to frame, as render's sequences "
-                "and the viewer do (default: every frame renders them, as another renderer's "
-                "benchmark does)");
+  bench.options.reuse_unchanged = false;
+  cmd->add_flag("--reuse-unchanged", bench.options.reuse_unchanged,
+                "Keep what did not change from frame to frame (static lights' shadow maps, "
+                "unmoved objects' world-space vertices), as render's sequences and the viewer "
+                "do (default: every frame does all its work, as another renderer's does)");
   add_view_options(cmd, bench.view);
   return cmd;
 }

@@ -54,7 +54,7 @@ FrameTimes render_once(illum::Renderer& renderer, const illum::Scene& scene,
                        illum::LinearImage& image) {
   RenderStats stats;
   illum::RenderOptions options;
-  options.reuse_shadow_maps = false;  // the shadow pass is part of every frame measured
+  options.reuse_unchanged = false;  // every stage's work is part of every frame measured
   renderer.render(scene, options, image, &stats);
   return {stats.frame_ms, stats.shadow_pass_ms, stats.vertex_ms, stats.setup_ms, stats.tiles_ms};
 }

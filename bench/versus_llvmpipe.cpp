@@ -680,7 +680,7 @@ int run(const Options& o) {
 
   Scene scene = load_scene_file(o.scene_path);
   RenderOptions options;
-  options.reuse_shadow_maps = false;  // llvmpipe draws its shadow maps every frame
+  options.reuse_unchanged = false;  // llvmpipe runs its vertex shader and shadow pass every frame
   options.width = o.width;
   options.height = o.height;
   const int w = o.width.value_or(scene.image.width), h = o.height.value_or(scene.image.height);

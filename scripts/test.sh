@@ -13,7 +13,10 @@
 # (The tsan test preset sets LP_NUM_THREADS=0: the tests' GL oracle, Mesa's
 # llvmpipe, then rasterizes on the calling thread. Its own worker threads
 # race in Mesa's teardown, a mutex destroyed while a worker holds it, which
-# ThreadSanitizer reported once in CI; illum's threads are all still there.)
+# ThreadSanitizer reported once in CI; illum's threads are all still there.
+# It also sets MESA_SHADER_CACHE_DISABLE: the shader cache's writer thread,
+# which OSMesa starts with each context, raced in the same teardown in a
+# later CI run, TextureConformance.MatchesMesa.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh

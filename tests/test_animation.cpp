@@ -217,7 +217,7 @@ TEST(Animation, AStaticLightsShadowMapIsKeptWhileOnlyTheCameraMoves) {
       {"target": "camera.position", "keys": [[0, [0, 1, 5]], [3, [5, 1, 0]]]},
       {"target": "objects[0].transform.translate", "keys": [[3, [0, 0.2, 0]], [5, [1, 0.2, 0]]]}]}})");
   Renderer sequence(2);
-  std::vector<std::size_t> reused;
+  std::vector<std::size_t> reused, kept;
   for (int f = 0; f < 6; ++f) {
     Scene at = scene_at_frame(scene, f);
     RenderStats stats;
@@ -225,14 +225,21 @@ TEST(Animation, AStaticLightsShadowMapIsKeptWhileOnlyTheCameraMoves) {
     sequence.render(at, {}, image, &stats);
     EXPECT_EQ(stats.shadow_views, 6u);
     reused.push_back(stats.shadow_views_reused);
+    kept.push_back(stats.vertex_blocks_kept);
     Renderer alone(1);
     EXPECT_EQ(alone.render(at).pixels, image.pixels) << "frame " << f;
   }
   // Frames 1-3: only the camera moved. 4, 5: the sphere did.
   EXPECT_EQ(reused, (std::vector<std::size_t>{0, 6, 6, 6, 0, 0}));
+  // The world-space vertices: none kept in frame 0; then the sphere's and
+  // the plane's while neither moves, the plane's alone while the sphere does.
+  EXPECT_EQ(kept[0], 0u);
+  EXPECT_GT(kept[1], kept[4]);
+  EXPECT_GT(kept[4], 0u);
+  EXPECT_EQ(kept[1], kept[2]);
   // Without reuse (benchmarks): every frame renders its maps again.
   RenderOptions fresh;
-  fresh.reuse_shadow_maps = false;
+  fresh.reuse_unchanged = false;
   for (int f = 1; f < 3; ++f) {
     RenderStats stats;
     const LinearImage image = sequence.render(scene_at_frame(scene, f), fresh, &stats);

@@ -33,12 +33,13 @@ struct RenderOptions {
   // Renderer::aov_images(). None: the render keeps nothing but its image,
   // and costs nothing more.
   std::vector<Aov> aovs;
-  // Keep a light's shadow map from the frame before while nothing casting
-  // into it moved, nor the light (docs/architecture.md, "Shadow pass").
-  // Off: every frame renders its shadow maps, as a benchmark against
-  // another renderer that draws them each frame must (`illum bench`,
-  // bench/versus_llvmpipe).
-  bool reuse_shadow_maps = true;
+  // Keep what did not change since the frame before: a light's shadow map
+  // while nothing casting into it moved, nor the light (docs/architecture.md,
+  // "Shadow pass"), and an unmoved instance's world-space vertices, which
+  // are then only projected again. The image is the same bits either way.
+  // Off: every frame does all its work, as a benchmark against another
+  // renderer that does must (`illum bench`, bench/versus_llvmpipe).
+  bool reuse_unchanged = true;
 };
 
 // `illum`'s default memory budget: 80% of the smaller of the physical
@@ -72,6 +73,9 @@ struct RenderStats {
   // Back faces culled in clusters before vertex processing, from a mesh's
   // second frame on (of the submitted; setup culls the other back faces).
   std::size_t triangles_culled_in_clusters = 0;
+  // Vertex blocks whose world-space varyings were kept from the frame
+  // before (their instance did not move): only projected again.
+  std::size_t vertex_blocks_kept = 0;
   std::size_t triangles_rasterized = 0;  // after culling and clipping
   std::size_t samples_shaded = 0;        // opaque samples and blended fragments
   // Fragments of blended surfaces composited, and those dropped beyond the

@@ -207,7 +207,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
   memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup,
-                                  options.reuse_shadow_maps);
+                                  options.reuse_unchanged);
   const auto shadow_end = std::chrono::steady_clock::now();
   group_lights(scene, maps, frame);
 
@@ -221,7 +221,8 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
   std::vector<Draw>& draws = memory_->draws;
   cull_clusters(scene, frame.eye, frame.raster.cull_back_faces, memory_->clusters, *pool_,
                 memory_->culling);
-  process_vertices(scene, frame.raster.clip_from_world, &frame, &memory_->culling, *pool_, draws);
+  process_vertices(scene, frame.raster.clip_from_world, &frame, &memory_->culling, *pool_, draws,
+                   options.reuse_unchanged);
   const auto vertex_end = std::chrono::steady_clock::now();
   SetupFrame& setup = memory_->setup;
   setup_frame(draws, frame.raster, *pool_, setup);
@@ -268,7 +269,10 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     stats->frame_ms = ms(frame_end - frame_start).count();
     for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
     stats->shadow_views_reused = memory_->shadow_renderer.reused_views();
-    for (const Draw& d : draws) stats->triangles_submitted += d.triangle_count();
+    for (const Draw& d : draws) {
+      stats->triangles_submitted += d.triangle_count();
+      stats->vertex_blocks_kept += d.kept_blocks;
+    }
     for (std::size_t d = 0; d < draws.size(); ++d)
       stats->triangles_culled_in_clusters += memory_->culling[d].culled_triangles;
     for (const SetupChunk& c : setup.chunks) stats->triangles_rasterized += c.triangles.size();

@@ -87,10 +87,11 @@ void light_vertices(const Frame& frame, const Material& material, const GouraudL
   }
 }
 
-// Vertices [begin, end) of `draw`: to clip space, and unless the pass is
-// depth-only their varyings; lit with `gouraud`'s frame under Gouraud shading.
-void process_block(const Mesh& mesh, const Mat4& clip_from_world, const Frame* gouraud, Draw& draw,
-                   std::size_t begin, std::size_t end) {
+// Vertices [begin, end) of `draw` to world space (points by the matrix,
+// normals by its inverse transpose) and to clip space; only to clip space
+// in a depth-only pass.
+void transform_vertices(const Mesh& mesh, const Mat4& clip_from_world, Draw& draw,
+                        std::size_t begin, std::size_t end) {
   const Transform& world_from_object = draw.instance->world_from_object;
   const bool positions_only = draw.surface.empty();
   for (std::size_t i = begin; i < end; ++i) {
@@ -116,6 +117,27 @@ void process_block(const Mesh& mesh, const Mat4& clip_from_world, const Frame* g
       extra.world_tangent = {world.x, world.y, world.z, world_from_object.mirrors() ? -t.w : t.w};
     }
   }
+}
+
+// One vertex block [begin, end) of `draw`: transformed, or where its
+// world-space varyings are current (Draw::world_current) only to clip
+// space, from the same points, so to the same clip positions; lit with
+// `gouraud`'s frame under Gouraud shading.
+void process_block(const Mesh& mesh, const Mat4& clip_from_world, const Frame* gouraud, Draw& draw,
+                   std::size_t begin, std::size_t end) {
+  // None without world-space varyings to keep (a depth-only pass, or
+  // keeping nothing).
+  uint8_t* current =
+      draw.world_current.empty() ? nullptr : &draw.world_current[begin / kVertexBlock];
+  if (current && *current) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 p = draw.surface[i].world_position;
+      draw.clip[i] = clip_from_world * Vec4{p.x, p.y, p.z, 1};
+    }
+  } else {
+    transform_vertices(mesh, clip_from_world, draw, begin, end);
+    if (current) *current = 1;
+  }
   if (gouraud)
     for (std::size_t b = begin; b < end; b += kBatchSize)
       light_vertices(*gouraud, *draw.material, draw.gouraud_layout, &draw.surface[b],
@@ -124,11 +146,29 @@ void process_block(const Mesh& mesh, const Mat4& clip_from_world, const Frame* g
                      int(std::min<std::size_t>(kBatchSize, end - b)));
 }
 
+// A draw's world-space varyings stay current while its instance's mesh
+// and transform are those they were made with; else, or with `never`,
+// none is.
+void keep_world_varyings_if_unmoved(const Instance& inst, bool never, std::size_t n, Draw& draw) {
+  const std::size_t blocks = (n + kVertexBlock - 1) / kVertexBlock;
+  const bool unmoved = !never && draw.world_mesh == inst.mesh &&
+                       draw.world_matrix.m == inst.world_from_object.matrix().m &&
+                       draw.world_current.size() == blocks;
+  draw.kept_blocks = 0;
+  if (unmoved) {
+    for (uint8_t c : draw.world_current) draw.kept_blocks += c;
+    return;
+  }
+  draw.world_mesh = never ? nullptr : inst.mesh;
+  draw.world_matrix = inst.world_from_object.matrix();
+  draw.world_current.assign(never ? 0 : blocks, 0);
+}
+
 }  // namespace
 
 void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Frame* shading,
                       const std::vector<DrawCulling>* culling, ThreadPool& pool,
-                      std::vector<Draw>& draws) {
+                      std::vector<Draw>& draws, bool keep_unmoved) {
   draws.resize(scene.instances.size());
   const bool depth_only = shading == nullptr;
   const bool gouraud = shading && shading->shading == ShadingModel::gouraud;
@@ -148,6 +188,7 @@ void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Fra
     const Mesh& mesh = *inst.mesh;
     const bool extras = !mesh.uvs1.empty() || !mesh.tangents.empty() || !mesh.colors.empty();
     draws[d].extra.resize(positions_only || !extras ? 0 : n);
+    keep_world_varyings_if_unmoved(inst, positions_only || !keep_unmoved, n, draws[d]);
     GouraudLayout& layout = draws[d].gouraud_layout;
     layout = GouraudLayout::make(draws[d].material->double_sided ? 2 : 1, 1 + int(shadowed_lights),
                                  draws[d].material->has_colour_maps() ? 2 : 1,

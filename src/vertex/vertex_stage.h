@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/thread_pool.h"
@@ -115,6 +117,15 @@ struct Draw {
   // null: all. The streams above hold stale values in the blocks skipped,
   // which only the triangles of culled clusters use.
   const DrawCulling* culling = nullptr;
+  // The world-space varyings (`surface`, `extra`) kept from the frame
+  // before for an instance that did not move: the mesh (held, so that no
+  // other can take its address) and transform they were made with, and per
+  // vertex block whether they are current. Only the clip positions (the
+  // camera) and Gouraud's lighting are then made again.
+  std::shared_ptr<const Mesh> world_mesh;
+  Mat4 world_matrix;
+  std::vector<uint8_t> world_current;
+  std::size_t kept_blocks = 0;  // current at the frame's start: only re-projected
 
   std::size_t triangle_count() const { return instance->mesh->triangle_count(); }
   const uint32_t* triangle(std::size_t t) const { return &instance->mesh->indices[3 * t]; }
@@ -134,9 +145,11 @@ struct Draw {
 // Vertices to clip space by `clip_from_world`; with `shading`, the main
 // pass's, also their varyings and (Gouraud) their lit colours; without, a
 // depth-only pass, positions alone. With `culling` (one per instance), only
-// the vertex blocks it marks used.
+// the vertex blocks it marks used. With `keep_unmoved`, an instance that
+// did not move since the last call keeps its world-space varyings
+// (Draw::world_current).
 void process_vertices(const Scene& scene, const Mat4& clip_from_world, const Frame* shading,
                       const std::vector<DrawCulling>* culling, ThreadPool& pool,
-                      std::vector<Draw>& draws);
+                      std::vector<Draw>& draws, bool keep_unmoved = false);
 
 }  // namespace illum
