@@ -404,6 +404,8 @@ void write_contact_sheet(const std::vector<std::pair<std::string, Image8>>& rend
     blit(renders[i].second, ox, oy);
     blit(fit(screenshot_of(renders[i].first), w, h), ox + w + 2, oy);
   }
+  // Its own folder: a test run alone comes here before any other made it.
+  fs::create_directories(test::output_dir() / "realworld");
   write_png(test::output_dir() / "realworld" / file, sheet);
 }
 
