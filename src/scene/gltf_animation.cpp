@@ -5,17 +5,7 @@
 
 namespace illum {
 
-namespace {
-
-Vec4 normalized(Vec4 q) {
-  double len =
-      std::sqrt(double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z + double(q.w) * q.w);
-  if (!(len > 0)) return {0, 0, 0, 1};
-  return {float(q.x / len), float(q.y / len), float(q.z / len), float(q.w / len)};
-}
-
-Mat4 rotation_matrix(Vec4 q) {
-  double x = q.x, y = q.y, z = q.z, w = q.w;
+Mat4 unit_quaternion_matrix(double x, double y, double z, double w) {
   Mat4 r = Mat4::identity();
   r(0, 0) = float(1 - 2 * (y * y + z * z));
   r(0, 1) = float(2 * (x * y - z * w));
@@ -27,6 +17,19 @@ Mat4 rotation_matrix(Vec4 q) {
   r(2, 1) = float(2 * (y * z + x * w));
   r(2, 2) = float(1 - 2 * (x * x + y * y));
   return r;
+}
+
+namespace {
+
+Vec4 normalized(Vec4 q) {
+  double len =
+      std::sqrt(double(q.x) * q.x + double(q.y) * q.y + double(q.z) * q.z + double(q.w) * q.w);
+  if (!(len > 0)) return {0, 0, 0, 1};
+  return {float(q.x / len), float(q.y / len), float(q.z / len), float(q.w / len)};
+}
+
+Mat4 rotation_matrix(Vec4 q) {
+  return unit_quaternion_matrix(q.x, q.y, q.z, q.w);
 }
 
 // The key segment [i, i + 1] holding t, and how far along it t is.

@@ -85,6 +85,10 @@ Vec4 slerp(Vec4 a, Vec4 b, float s);
 // A node's local matrix, T * R * S (glTF 2.0, 3.5.3).
 Mat4 local_matrix(const GltfNode& node);
 
+// The rotation of the unit quaternion (x, y, z, w) (glTF 2.0, 3.5.2), in
+// double, as the node's own matrix and its animated pose both take it.
+Mat4 unit_quaternion_matrix(double x, double y, double z, double w);
+
 // Each node's world matrix with `clip` playing at t (none: the rest pose):
 // the nodes reached from the parts' paths and the skins' joints.
 struct GltfPose {

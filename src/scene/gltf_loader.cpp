@@ -309,16 +309,7 @@ class GltfReader {
       double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
       double len = std::sqrt(x * x + y * y + z * z + w * w);
       if (!(len > 0)) fail(where, "rotation must be a non-zero quaternion");
-      x /= len, y /= len, z /= len, w /= len;
-      r(0, 0) = float(1 - 2 * (y * y + z * z));
-      r(0, 1) = float(2 * (x * y - z * w));
-      r(0, 2) = float(2 * (x * z + y * w));
-      r(1, 0) = float(2 * (x * y + z * w));
-      r(1, 1) = float(1 - 2 * (x * x + z * z));
-      r(1, 2) = float(2 * (y * z - x * w));
-      r(2, 0) = float(2 * (x * z - y * w));
-      r(2, 1) = float(2 * (y * z + x * w));
-      r(2, 2) = float(1 - 2 * (x * x + y * y));
+      r = unit_quaternion_matrix(x / len, y / len, z / len, w / len);
     }
     return t * r * s;
   }
