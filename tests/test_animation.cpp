@@ -9,6 +9,7 @@
 #include "test_support.h"
 
 using namespace illum;
+using test::error_of;
 using test::scene_from;
 
 namespace {
@@ -36,15 +37,6 @@ std::string animated(const std::string& tracks, const std::string& extra = "") {
                 {"primitive": "cube"}],
     "animation": {"frames": 40, "fps": 10, "tracks": )" +
          tracks + "}" + extra + "}";
-}
-
-std::string error_of(const std::string& json) {
-  try {
-    scene_from(json);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 }  // namespace

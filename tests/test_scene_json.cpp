@@ -7,6 +7,7 @@
 #include "test_support.h"
 
 using namespace illum;
+using test::error_of;
 using test::scene_from;
 
 namespace {
@@ -15,16 +16,6 @@ const char* kOneSphere = R"("objects": [{"primitive": "sphere"}])";
 
 std::string with(const std::string& members) {
   return "{" + members + ", " + kOneSphere + "}";
-}
-
-// The message of the InputError that parsing `json` throws.
-std::string error_of(const std::string& json) {
-  try {
-    scene_from(json);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 #define EXPECT_ERROR(json, text) EXPECT_EQ(error_of(json), std::string("test.json: ") + (text))

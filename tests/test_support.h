@@ -27,6 +27,16 @@ inline Scene scene_from(const std::string& json) {
   return parse_scene(json, "test.json", ".");
 }
 
+// The message of the InputError that parsing `json` throws.
+inline std::string error_of(const std::string& json) {
+  try {
+    scene_from(json);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 inline std::filesystem::path output_dir() {
   std::filesystem::path dir = ILLUM_TEST_OUTPUT;
   std::filesystem::create_directories(dir);
