@@ -1,9 +1,17 @@
 #include "raster/rasterizer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <type_traits>
 
 #include "core/assert.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace illum {
 
@@ -20,77 +28,262 @@ void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
 
 namespace {
 
-// A triangle's walk over the part of its sample box inside the tile: the
-// integer edge functions at the first sample and their constant steps
-// (edge functions are affine), and the affine depth plane through the three
-// snapped vertices, z = z0 + dz/dx (x - x0) + dz/dy (y - y0).
-struct TriangleWalk {
-  int x_begin, x_end, y_begin, y_end;
-  int64_t row[3], step_x[3], step_y[3];
+// The affine depth plane through the three snapped vertices, from the
+// walk's first sample: z = z_origin + dz/dx (x - x_begin) + dz/dy (y - y_begin).
+struct DepthPlane {
   double dzdx, dzdy, slope, z_origin;
-  bool empty() const { return x_begin > x_end || y_begin > y_end; }
+  // Row dy of the walk, and the clamped depth dx samples along it.
+  double row(int dy) const { return z_origin + dzdy * dy; }
+  float at_row(double z_row, int dx) const {
+    return std::clamp(float(z_row + dzdx * dx), 0.0f, 1.0f);
+  }
 };
 
-[[gnu::always_inline]] inline TriangleWalk walk_in_tile(const SetupTriangle& t,
-                                                        const TileBuffer& tile, float depth_bias,
-                                                        float depth_slope_bias) {
-  TriangleWalk w;
-  w.x_begin = std::max(t.min_x, tile.x0);
-  w.x_end = std::min(t.max_x, tile.x0 + tile.width - 1);
-  w.y_begin = std::max(t.min_y, tile.y0);
-  w.y_end = std::min(t.max_y, tile.y0 + tile.height - 1);
-  if (w.empty()) return w;
-  const int64_t px = sample_centre(w.x_begin), py = sample_centre(w.y_begin);
-  for (int i = 0; i < 3; ++i) {
-    int a = (i + 1) % 3, b = (i + 2) % 3;
-    w.row[i] = t.edge(i, px, py) + t.edge_bias[i];
-    w.step_x[i] = -int64_t(t.y[b] - t.y[a]) * kSubpixelOne;
-    w.step_y[i] = int64_t(t.x[b] - t.x[a]) * kSubpixelOne;
-  }
+// (px, py) is the fixed-point centre of the walk's first sample.
+[[gnu::always_inline]] inline DepthPlane depth_plane(const SetupTriangle& t, int64_t px, int64_t py,
+                                                     float depth_bias, float depth_slope_bias) {
+  DepthPlane p;
   const double area = double(t.area);
   const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
   const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
   const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
-  w.dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
-  w.dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
-  w.slope = std::max(std::abs(w.dzdx), std::abs(w.dzdy));
-  const double offset = depth_bias + depth_slope_bias * w.slope;
-  w.z_origin = t.z[0] + offset +
-               (w.dzdx * double(px - t.x[0]) + w.dzdy * double(py - t.y[0])) / double(kSubpixelOne);
+  p.dzdx = (dz1 * e2y - dz2 * e1y) / area * double(kSubpixelOne);
+  p.dzdy = (dz2 * e1x - dz1 * e2x) / area * double(kSubpixelOne);
+  p.slope = std::max(std::abs(p.dzdx), std::abs(p.dzdy));
+  const double offset = depth_bias + depth_slope_bias * p.slope;
+  p.z_origin = t.z[0] + offset +
+               (p.dzdx * double(px - t.x[0]) + p.dzdy * double(py - t.y[0])) / double(kSubpixelOne);
+  return p;
+}
+
+// The part of a triangle's sample box inside the tile.
+struct SampleSpan {
+  int x_begin, x_end, y_begin, y_end;
+  bool empty() const { return x_begin > x_end || y_begin > y_end; }
+  int64_t first_x() const { return sample_centre(x_begin); }
+  int64_t first_y() const { return sample_centre(y_begin); }
+};
+
+inline SampleSpan span_in_tile(const SetupTriangle& t, const TileBuffer& tile) {
+  return {std::max(t.min_x, tile.x0), std::min(t.max_x, tile.x0 + tile.width - 1),
+          std::max(t.min_y, tile.y0), std::min(t.max_y, tile.y0 + tile.height - 1)};
+}
+
+// The integer edge functions at the span's first sample and their constant
+// steps to the next sample right and down (edge functions are affine).
+struct EdgeWalk {
+  int64_t row[3], step_x[3], step_y[3];
+};
+
+inline EdgeWalk edge_walk(const SetupTriangle& t, const SampleSpan& s) {
+  EdgeWalk w;
+  for (int i = 0; i < 3; ++i) {
+    int a = (i + 1) % 3, b = (i + 2) % 3;
+    w.row[i] = t.edge(i, s.first_x(), s.first_y()) + t.edge_bias[i];
+    w.step_x[i] = -int64_t(t.y[b] - t.y[a]) * kSubpixelOne;
+    w.step_y[i] = int64_t(t.x[b] - t.x[a]) * kSubpixelOne;
+  }
   return w;
 }
 
-// Scan-converts t into the tile; `keep(sx, sy)` decides, for a sample that
-// passes the depth test, whether it is drawn (the alpha test) before any
-// write. Inlined with a constant `true` for opaque triangles: the same code
-// as without the test.
+// The three edge functions of one sample in the lanes of a vector, the
+// fourth lane 0 or more (GCC's vector extension: SSE2 on x86, simd128 in
+// WebAssembly).
+using EdgeLanes = int32_t __attribute__((vector_size(16)));
+
+struct LaneWalk {
+  EdgeLanes row, step_x, step_y;
+};
+
+// edge_walk in 32-bit lanes, when every edge is shorter than 2^14
+// subpixels (64 samples) each way; false otherwise. An edge function is
+// dx (py - y_a) - dy (px - x_a): every sample of the span is within
+// 2^14 + 2^8 of each vertex, so each term is below 2^28.1 and the edge
+// functions of the whole span below 2^30 (the same integers as edge_walk's).
+inline bool lane_walk(const SetupTriangle& t, const SampleSpan& s, LaneWalk& w) {
+  EdgeLanes x, y;  // x[0..2] and y[0..2], then the next field
+  static_assert(offsetof(SetupTriangle, y) == offsetof(SetupTriangle, x) + 12 &&
+                offsetof(SetupTriangle, area) == offsetof(SetupTriangle, y) + 12);
+  std::memcpy(&x, t.x, sizeof x);
+  std::memcpy(&y, t.y, sizeof y);
+  // Edge i runs from vertex a = i + 1 to b = i + 2; lane 3 is made 0.
+  const EdgeLanes first_three = {-1, -1, -1, 0};
+  const EdgeLanes xa = __builtin_shufflevector(x, x, 1, 2, 0, 3);
+  const EdgeLanes ya = __builtin_shufflevector(y, y, 1, 2, 0, 3);
+  const EdgeLanes dx = (__builtin_shufflevector(x, x, 2, 0, 1, 3) - xa) & first_three;
+  const EdgeLanes dy = (__builtin_shufflevector(y, y, 2, 0, 1, 3) - ya) & first_three;
+  const EdgeLanes limit = EdgeLanes{} + (1 << 14);
+  const EdgeLanes too_long = (dx >= limit) | (dx <= -limit) | (dy >= limit) | (dy <= -limit);
+  if (too_long[0] | too_long[1] | too_long[2]) return false;
+  const EdgeLanes bias = {t.edge_bias[0], t.edge_bias[1], t.edge_bias[2], 0};
+  const int32_t px = int32_t(s.first_x()), py = int32_t(s.first_y());
+  w.row = dx * (py - ya) - dy * (px - xa) + bias;
+  w.step_x = -dy * int32_t(kSubpixelOne);
+  w.step_y = dx * int32_t(kSubpixelOne);
+  return true;
+}
+
+// Bit j set where lane j is negative.
+inline unsigned negative_lanes(EdgeLanes e) {
+#if defined(__SSE2__)
+  return unsigned(_mm_movemask_ps(_mm_castsi128_ps(__m128i(e))));
+#else
+  return unsigned(e[0] < 0) | unsigned(e[1] < 0) << 1 | unsigned(e[2] < 0) << 2 |
+         unsigned(e[3] < 0) << 3;
+#endif
+}
+
+// The `keep` of opaque triangles: every sample that passes the depth test
+// is drawn, which lets a row's samples be tested four at a time.
+struct KeepAll {
+  bool operator()(int, int) const { return true; }
+};
+
+// The depth test and write of a covered sample; `keep(sx, sy)` decides, for a
+// sample that passes, whether it is drawn (the alpha test) before any write.
+template <class Keep>
+[[gnu::always_inline]] inline void draw_sample(int x, int y, float z, uint32_t id, float slope,
+                                               bool record_slope, TileBuffer& tile, Keep&& keep) {
+  const int i = (y - tile.y0) * kTileSize + x - tile.x0;
+  if constexpr (std::is_same_v<std::decay_t<Keep>, KeepAll>) {
+    // Selects rather than branches: whether a sample of a detailed mesh is
+    // in front is as hard to guess as whether it is covered.
+    const float old_depth = tile.depth[i];
+    const bool nearer = z < old_depth;
+    tile.depth[i] = nearer ? z : old_depth;
+    tile.triangle[i] = nearer ? id : tile.triangle[i];
+    if (record_slope) tile.slope[i] = nearer ? slope : tile.slope[i];
+  } else if (z < tile.depth[i] && keep(x, y)) {
+    tile.depth[i] = z;
+    tile.triangle[i] = id;
+    if (record_slope) tile.slope[i] = slope;
+  }
+}
+
+// The walk of a triangle with a lane_walk: the three edge functions step
+// together in one vector, and one sign test covers them. Most triangles of
+// a detailed mesh cover a couple of samples of a box of a few more, so the
+// depth plane (two divisions) waits until a sample is covered.
+template <class Keep>
+[[gnu::always_inline]] inline void rasterize_in_lanes(const SetupTriangle& t, const SampleSpan& s,
+                                                      LaneWalk w, uint32_t id, TileBuffer& tile,
+                                                      float depth_bias, float depth_slope_bias,
+                                                      bool record_slope, Keep&& keep) {
+  bool have_plane = false;
+  DepthPlane plane{};
+  for (int y = s.y_begin; y <= s.y_end; ++y, w.row += w.step_y) {
+    EdgeLanes e = w.row;
+    for (int x = s.x_begin; x <= s.x_end; ++x, e += w.step_x) {
+      if (negative_lanes(e)) continue;
+      if (!have_plane) {
+        plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
+        have_plane = true;
+      }
+      draw_sample(x, y, plane.at_row(plane.row(y - s.y_begin), x - s.x_begin), id,
+                  float(plane.slope), record_slope, tile, keep);
+    }
+  }
+}
+
+using FloatLanes = float __attribute__((vector_size(16)));
+using DoubleLanes = double __attribute__((vector_size(32)));
+
+// a where the mask's lane is all ones, b where it is 0 (a comparison's lanes).
+template <class V>
+inline V select(EdgeLanes mask, V a, V b) {
+  return std::bit_cast<V>((mask & std::bit_cast<EdgeLanes>(a)) |
+                          (~mask & std::bit_cast<EdgeLanes>(b)));
+}
+
+// Samples x_first..x_last of row y, all inside the triangle. The depths are
+// the scalar path's: the same double products and sums per lane, rounded
+// to float and clamped as std::clamp does; blending the old values into
+// the lanes that fail the test stores what a sample at a time leaves.
+template <class Keep>
+[[gnu::always_inline]] inline void draw_span(int x_first, int x_last, int y, const SampleSpan& s,
+                                             const DepthPlane& plane, uint32_t id,
+                                             bool record_slope, TileBuffer& tile, Keep&& keep) {
+  const double z_row = plane.row(y - s.y_begin);
+  int x = x_first;
+  if constexpr (std::is_same_v<std::decay_t<Keep>, KeepAll>) {
+    const int row_start = (y - tile.y0) * kTileSize - tile.x0;
+    const float slope = float(plane.slope);
+    const EdgeLanes ids = EdgeLanes{} + int32_t(id);
+    DoubleLanes dx = DoubleLanes{0, 1, 2, 3} + double(x - s.x_begin);
+    for (; x + 3 <= x_last; x += 4, dx += 4) {
+      FloatLanes z = __builtin_convertvector(z_row + plane.dzdx * dx, FloatLanes);
+      z = select(z < FloatLanes{}, FloatLanes{}, z);
+      z = select(FloatLanes{} + 1 < z, FloatLanes{} + 1, z);
+      float* depth = &tile.depth[row_start + x];
+      uint32_t* visible = &tile.triangle[row_start + x];
+      FloatLanes old_depth;
+      EdgeLanes old_ids;
+      std::memcpy(&old_depth, depth, sizeof old_depth);
+      std::memcpy(&old_ids, visible, sizeof old_ids);
+      const EdgeLanes nearer = z < old_depth;
+      const FloatLanes new_depth = select(nearer, z, old_depth);
+      const EdgeLanes new_ids = select(nearer, ids, old_ids);
+      std::memcpy(depth, &new_depth, sizeof new_depth);
+      std::memcpy(visible, &new_ids, sizeof new_ids);
+      if (record_slope) {
+        float* slopes = &tile.slope[row_start + x];
+        FloatLanes old_slopes;
+        std::memcpy(&old_slopes, slopes, sizeof old_slopes);
+        const FloatLanes new_slopes = select(nearer, FloatLanes{} + slope, old_slopes);
+        std::memcpy(slopes, &new_slopes, sizeof new_slopes);
+      }
+    }
+  }
+  for (; x <= x_last; ++x)
+    draw_sample(x, y, plane.at_row(z_row, x - s.x_begin), id, float(plane.slope), record_slope,
+                tile, keep);
+}
+
+// Narrows [k_first, k_last], samples of a row counted from its first, to
+// those where the edge function r + k step is not negative; exact in 64-bit
+// integers (|r| < 2^60, |step| < 2^38). A row the edge leaves whole costs
+// no division.
+inline void clip_to_edge(int64_t r, int64_t step, int& k_first, int& k_last) {
+  if (step > 0) {
+    if (r + k_first * step < 0) {
+      const int64_t first = (-r + step - 1) / step;  // ceil(-r / step), r < 0
+      k_first = int(std::min<int64_t>(first, int64_t(k_last) + 1));
+    }
+  } else if (step < 0) {
+    if (r < 0) {
+      k_last = -1;
+    } else if (r + k_last * step < 0) {
+      k_last = int(r / -step);  // floor(r / -step): both are positive
+    }
+  } else if (r < 0) {
+    k_last = -1;
+  }
+}
+
+// Scan-converts t into the tile: in lanes when its edge functions fit them;
+// otherwise, a large triangle, row by row, each row's covered samples
+// found from the three edge functions (a triangle is convex: one run per
+// row) and drawn as a span.
 template <class Keep>
 [[gnu::always_inline]] inline void rasterize_samples(const SetupTriangle& t, uint32_t id,
                                                      TileBuffer& tile, float depth_bias,
                                                      float depth_slope_bias, bool record_slope,
                                                      Keep&& keep) {
-  const TriangleWalk w = walk_in_tile(t, tile, depth_bias, depth_slope_bias);
-  if (w.empty()) return;
+  const SampleSpan s = span_in_tile(t, tile);
+  if (s.empty()) return;
+  if (LaneWalk lanes; lane_walk(t, s, lanes)) {
+    rasterize_in_lanes(t, s, lanes, id, tile, depth_bias, depth_slope_bias, record_slope, keep);
+    return;
+  }
+  const EdgeWalk w = edge_walk(t, s);
+  const DepthPlane plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
   int64_t row[3] = {w.row[0], w.row[1], w.row[2]};
-  for (int y = w.y_begin; y <= w.y_end; ++y) {
-    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-    float* depth = &tile.depth[(y - tile.y0) * kTileSize];
-    uint32_t* visible = &tile.triangle[(y - tile.y0) * kTileSize];
-    const double z_row = w.z_origin + w.dzdy * (y - w.y_begin);
-    for (int x = w.x_begin; x <= w.x_end; ++x) {
-      if ((e0 | e1 | e2) >= 0) {
-        float z = std::clamp(float(z_row + w.dzdx * (x - w.x_begin)), 0.0f, 1.0f);
-        int i = x - tile.x0;
-        if (z < depth[i] && keep(x, y)) {
-          depth[i] = z;
-          visible[i] = id;
-          if (record_slope) tile.slope[(y - tile.y0) * kTileSize + i] = float(w.slope);
-        }
-      }
-      e0 += w.step_x[0];
-      e1 += w.step_x[1];
-      e2 += w.step_x[2];
-    }
+  for (int y = s.y_begin; y <= s.y_end; ++y) {
+    int k_first = 0, k_last = s.x_end - s.x_begin;
+    for (int i = 0; i < 3 && k_first <= k_last; ++i)
+      clip_to_edge(row[i], w.step_x[i], k_first, k_last);
+    if (k_first <= k_last)
+      draw_span(s.x_begin + k_first, s.x_begin + k_last, y, s, plane, id, record_slope, tile, keep);
     for (int i = 0; i < 3; ++i) row[i] += w.step_y[i];
   }
 }
@@ -123,8 +316,7 @@ float alpha_at(const AlphaTest& test, const SetupTriangle& t, const SetupChunk& 
 
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
                float depth_slope_bias, bool record_slope) {
-  rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope,
-                    [](int, int) { return true; });
+  rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope, KeepAll{});
 }
 
 void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test,
@@ -209,16 +401,18 @@ template <class Alpha>
 
 void rasterize_layers(const SetupTriangle& t, uint32_t id, const AlphaTest& alpha,
                       const SetupChunk& chunk, const TileBuffer& tile, LayerBuffer& layers) {
-  const TriangleWalk w = walk_in_tile(t, tile, 0, 0);
-  if (w.empty()) return;
+  const SampleSpan s = span_in_tile(t, tile);
+  if (s.empty()) return;
+  const EdgeWalk w = edge_walk(t, s);
+  const DepthPlane plane = depth_plane(t, s.first_x(), s.first_y(), 0, 0);
   int64_t row[3] = {w.row[0], w.row[1], w.row[2]};
-  for (int y = w.y_begin; y <= w.y_end; ++y) {
+  for (int y = s.y_begin; y <= s.y_end; ++y) {
     int64_t e0 = row[0], e1 = row[1], e2 = row[2];
     const int row_start = (y - tile.y0) * kTileSize;
-    const double z_row = w.z_origin + w.dzdy * (y - w.y_begin);
-    for (int x = w.x_begin; x <= w.x_end; ++x) {
+    const double z_row = plane.row(y - s.y_begin);
+    for (int x = s.x_begin; x <= s.x_end; ++x) {
       if ((e0 | e1 | e2) >= 0) {
-        const float z = std::clamp(float(z_row + w.dzdx * (x - w.x_begin)), 0.0f, 1.0f);
+        const float z = plane.at_row(z_row, x - s.x_begin);
         const int i = row_start + x - tile.x0;
         // In front of the opaque surface; a tie goes to it, drawn first.
         if (z < tile.depth[i])

@@ -1,0 +1,150 @@
+// The rasterizer's walks (32-bit lanes for small triangles, row spans for
+// large ones, four depths at a time) against the definitions they compute:
+// coverage is SetupTriangle::covers at every sample centre, and depth the
+// plane through the snapped vertices.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "raster/rasterizer.h"
+
+using namespace illum;
+
+namespace {
+
+constexpr Viewport kViewport{4 * kTileSize + 17, 3 * kTileSize + 5};  // partial tiles at the edges
+const uint32_t kRefs[3] = {0, 1, 2};
+
+// A triangle with its centre in the viewport and each vertex up to `size`
+// samples from it, in clip space (w = 1, so depth is affine on screen).
+bool random_triangle(std::mt19937& rng, double size, SetupTriangle& t) {
+  std::uniform_real_distribution<double> unit(0, 1), offset(-size, size), depth(-0.99, 0.99);
+  const double cx = unit(rng) * kViewport.width, cy = unit(rng) * kViewport.height;
+  Vec4 clip[3];
+  for (Vec4& p : clip) {
+    const double x = cx + offset(rng), y = cy + offset(rng);
+    p = {float(x / kViewport.width * 2 - 1), float(1 - y / kViewport.height * 2), float(depth(rng)),
+         1};
+  }
+  return setup_triangle(clip, kRefs, /*double_sided=*/true, kViewport, t);
+}
+
+// The depth of the plane through t's snapped vertices at sample (x, y), from
+// the barycentric weights (edge functions over the area) in double.
+double plane_depth(const SetupTriangle& t, int x, int y) {
+  const int64_t px = sample_centre(x), py = sample_centre(y);
+  double z = 0;
+  for (int i = 0; i < 3; ++i) z += double(t.edge(i, px, py)) / double(t.area) * t.z[i];
+  return std::clamp(z, 0.0, 1.0);
+}
+
+struct WalkCheck {
+  int covered = 0, tiles = 0;
+};
+
+// Rasterizes t into every tile of the viewport and checks every sample.
+void expect_exact_walk(const SetupTriangle& t, TileBuffer& tile, WalkCheck& check) {
+  const TileGrid grid = TileGrid::covering(kViewport);
+  for (int ty = 0; ty < grid.tiles_y; ++ty)
+    for (int tx = 0; tx < grid.tiles_x; ++tx) {
+      tile.reset(tx, ty, kViewport);
+      rasterize(t, 7, tile, 0, 0, /*record_slope=*/true);
+      ++check.tiles;
+      for (int y = 0; y < tile.height; ++y)
+        for (int x = 0; x < tile.width; ++x) {
+          const int i = y * kTileSize + x, sx = tile.x0 + x, sy = tile.y0 + y;
+          const bool covers = t.covers(sample_centre(sx), sample_centre(sy));
+          ASSERT_EQ(tile.triangle[i] == 7, covers) << "sample " << sx << "," << sy;
+          if (!covers) {
+            ASSERT_EQ(tile.depth[i], 1.0f);
+            continue;
+          }
+          ++check.covered;
+          ASSERT_NEAR(tile.depth[i], plane_depth(t, sx, sy), 2e-6) << "sample " << sx << "," << sy;
+        }
+    }
+}
+
+}  // namespace
+
+TEST(Rasterizer, CoversExactlyTheSamplesOfTrianglesOfEverySize) {
+  std::mt19937 rng(17);
+  auto tile = std::make_unique<TileBuffer>();
+  // Smaller than a sample, a few samples, up to a tile (the lanes' walk),
+  // and larger than the viewport (the spans, vertices far outside).
+  for (double size : {0.7, 3.0, 20.0, 60.0, 200.0, 2000.0}) {
+    WalkCheck check;
+    for (int n = 0; n < 150; ++n) {
+      SetupTriangle t;
+      if (!random_triangle(rng, size, t)) continue;
+      expect_exact_walk(t, *tile, check);
+      if (HasFatalFailure()) return;
+    }
+    EXPECT_GT(check.covered, size < 1 ? 5 : size < 10 ? 200 : 1000) << "size " << size;
+  }
+}
+
+TEST(Rasterizer, TheNearerOfTwoTrianglesWinsAndATieGoesToTheFirstDrawn) {
+  auto tile = std::make_unique<TileBuffer>();
+  // A large triangle and a small one over the same samples, in both orders
+  // and at equal depth: each path's depth test decides.
+  const Vec4 large[3] = {{-3, -3, 0.2f, 1}, {3, -3, 0.2f, 1}, {0, 3, 0.2f, 1}};
+  const Vec4 small[3] = {{-0.1f, -0.1f, 0.0f, 1}, {0.1f, -0.1f, 0.0f, 1}, {0, 0.1f, 0.0f, 1}};
+  const Vec4 small_far[3] = {{-0.1f, -0.1f, 0.4f, 1}, {0.1f, -0.1f, 0.4f, 1}, {0, 0.1f, 0.4f, 1}};
+  const Vec4 small_tie[3] = {{-0.1f, -0.1f, 0.2f, 1}, {0.1f, -0.1f, 0.2f, 1}, {0, 0.1f, 0.2f, 1}};
+  SetupTriangle l, s, f, e;
+  ASSERT_TRUE(setup_triangle(large, kRefs, true, kViewport, l));
+  ASSERT_TRUE(setup_triangle(small, kRefs, true, kViewport, s));
+  ASSERT_TRUE(setup_triangle(small_far, kRefs, true, kViewport, f));
+  ASSERT_TRUE(setup_triangle(small_tie, kRefs, true, kViewport, e));
+  const int cx = kViewport.width / 2, cy = kViewport.height / 2;
+  tile->reset(cx / kTileSize, cy / kTileSize, kViewport);
+  const int centre = (cy - tile->y0) * kTileSize + (cx - tile->x0);
+  auto draw = [&](const SetupTriangle& first, const SetupTriangle& second) {
+    tile->reset(cx / kTileSize, cy / kTileSize, kViewport);
+    rasterize(first, 1, *tile);
+    rasterize(second, 2, *tile);
+    return tile->triangle[centre];
+  };
+  EXPECT_EQ(draw(l, s), 2u);  // the small one is nearer
+  EXPECT_EQ(draw(s, l), 1u);
+  EXPECT_EQ(draw(l, f), 1u);  // the small one is farther
+  EXPECT_EQ(draw(f, l), 2u);
+  EXPECT_EQ(draw(l, e), 1u);  // a tie: the first drawn keeps the sample
+  EXPECT_EQ(draw(e, l), 1u);
+}
+
+TEST(Rasterizer, RecordsTheSlopeAndAddsThePolygonOffsetOnEveryPath) {
+  auto tile = std::make_unique<TileBuffer>();
+  // A tilted large triangle (spans) and a small one (lanes) in one tile.
+  const Vec4 large[3] = {{-3, -3, -0.5f, 1}, {3, -3, 0.5f, 1}, {0, 3, 0.0f, 1}};
+  const Vec4 small[3] = {{0.3f, 0.3f, -0.9f, 1}, {0.35f, 0.3f, -0.8f, 1}, {0.3f, 0.36f, -0.9f, 1}};
+  for (const auto* clip : {&large, &small}) {
+    SetupTriangle t;
+    ASSERT_TRUE(setup_triangle(*clip, kRefs, true, kViewport, t));
+    // The plane's slopes from its depths one sample apart.
+    const double dzdx = (plane_depth(t, t.min_x + 1, t.min_y) - plane_depth(t, t.min_x, t.min_y));
+    const double dzdy = (plane_depth(t, t.min_x, t.min_y + 1) - plane_depth(t, t.min_x, t.min_y));
+    const double slope = std::max(std::abs(dzdx), std::abs(dzdy));
+    const float bias = 1e-3f, slope_bias = 2.0f;
+    int checked = 0;
+    for (int ty = t.min_y / kTileSize; ty <= t.max_y / kTileSize; ++ty)
+      for (int tx = t.min_x / kTileSize; tx <= t.max_x / kTileSize; ++tx) {
+        tile->reset(tx, ty, kViewport);
+        rasterize(t, 3, *tile, bias, slope_bias, /*record_slope=*/true);
+        for (int y = 0; y < tile->height; ++y)
+          for (int x = 0; x < tile->width; ++x) {
+            const int i = y * kTileSize + x, sx = tile->x0 + x, sy = tile->y0 + y;
+            if (tile->triangle[i] != 3) continue;
+            const double z = plane_depth(t, sx, sy) + bias + slope_bias * slope;
+            if (z >= 1) continue;  // clamped
+            ASSERT_NEAR(tile->slope[i], slope, 1e-6);
+            ASSERT_NEAR(tile->depth[i], z, 1e-5);
+            ++checked;
+          }
+      }
+    EXPECT_GT(checked, 3);
+  }
+}
