@@ -1,10 +1,10 @@
 // One scene rendered by illum and by Mesa's llvmpipe (through OSMesa) in the
 // same process, on the same cores, with the same thread count: issue 7's
 // side-by-side measure. Each renderer draws a warm-up frame and then N timed
-// frames (illum: every pass of Renderer::render; llvmpipe: the shadow pass,
-// the main pass and glFinish, with the geometry in buffer objects uploaded
-// once). The two final images are compared away from silhouettes, where a
-// pixel's colour depends on which of two surfaces a rasterizer picks.
+// frames, one frame of each in turn (illum: every pass of Renderer::render;
+// llvmpipe: the shadow pass, the main pass and glFinish, with the geometry
+// in buffer objects uploaded once). The two final images are compared away from silhouettes, where
+// a pixel's colour depends on which of two surfaces a rasterizer picks.
 //
 // llvmpipe gets the fastest of several programs for each scene, all timed
 // in the same run, frames alternating: the reference's GLSL
@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -543,18 +544,6 @@ class LlvmpipeScene {
   std::vector<std::vector<Program>> programs_;  // per choice, per instance
 };
 
-template <class DrawFrame>
-std::vector<double> time_frames(int frames, DrawFrame&& draw_frame) {
-  draw_frame();  // warm-up: first-touch allocations, shader compilation
-  std::vector<double> ms;
-  for (int i = 0; i < frames; ++i) {
-    auto start = Clock::now();
-    draw_frame();
-    ms.push_back(milliseconds(start, Clock::now()));
-  }
-  return ms;
-}
-
 struct Agreement {
   double psnr = 0;
   std::size_t compared = 0;
@@ -585,16 +574,18 @@ Agreement compare(const LinearImage& ours, const LinearImage& theirs,
   return out;
 }
 
-// Frames of every choice, alternating, so that the machine's slow spells
-// fall on all of them alike.
-std::vector<std::vector<double>> time_choices(LlvmpipeScene& gl, int frames) {
-  const std::size_t n = gl.choices().size();
-  for (std::size_t k = 0; k < n; ++k) gl.draw(k);  // warm-up
-  std::vector<std::vector<double>> ms(n);
+// Frames of every renderer in turn (illum's, then each of llvmpipe's
+// programs), after a warm-up frame of each (first-touch allocations, shader
+// compilation), so that the machine's slow spells fall on all of them
+// alike: these machines' speed changes by a third for seconds at a time.
+std::vector<std::vector<double>> time_alternating(int frames,
+                                                  const std::vector<std::function<void()>>& draws) {
+  for (const auto& draw : draws) draw();
+  std::vector<std::vector<double>> ms(draws.size());
   for (int i = 0; i < frames; ++i)
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < draws.size(); ++k) {
       auto start = Clock::now();
-      gl.draw(k);
+      draws[k]();
       ms[k].push_back(milliseconds(start, Clock::now()));
     }
   return ms;
@@ -687,8 +678,12 @@ int run(const Options& o) {
 
   Renderer renderer(o.threads);
   LinearImage ours;
-  std::vector<double> illum_ms =
-      time_frames(o.frames, [&] { renderer.render(scene, options, ours); });
+  LlvmpipeScene gl(scene, w, h);
+  std::vector<std::function<void()>> draws = {[&] { renderer.render(scene, options, ours); }};
+  for (std::size_t k = 0; k < gl.choices().size(); ++k) draws.push_back([&gl, k] { gl.draw(k); });
+  std::vector<std::vector<double>> ms = time_alternating(o.frames, draws);
+  const std::vector<double> illum_ms = ms.front();
+  ms.erase(ms.begin());
 
   // Issue 7: the images agree to 40 dB, 30 dB where shadow edges may fall
   // on other pixels.
@@ -697,8 +692,7 @@ int run(const Options& o) {
     shadows |= bool(l.shadow);
   const double required = shadows ? 30 : 40;
 
-  LlvmpipeScene gl(scene, w, h);
-  const Outcome c = choose(gl, time_choices(gl, o.frames), ours, scene.image.encoding, required);
+  const Outcome c = choose(gl, ms, ours, scene.image.encoding, required);
   const Agreement& a = c.agreement[c.winner];
   gl.draw(c.winner);
   const LinearImage theirs = gl.read_back();
