@@ -161,24 +161,20 @@ template <class Keep>
 }
 
 // The walk of a triangle with a lane_walk: the three edge functions step
-// together in one vector, and one sign test covers them. Most triangles of
-// a detailed mesh cover a couple of samples of a box of a few more, so the
-// depth plane (two divisions) waits until a sample is covered.
+// together in one vector, and one sign test covers them. (The depth plane
+// is computed first even for a triangle that covers no sample of the
+// tile: waiting for the first covered sample saved instructions but put
+// its divisions in the walk's chain, and took longer.)
 template <class Keep>
 [[gnu::always_inline]] inline void rasterize_in_lanes(const SetupTriangle& t, const SampleSpan& s,
                                                       LaneWalk w, uint32_t id, TileBuffer& tile,
                                                       float depth_bias, float depth_slope_bias,
                                                       bool record_slope, Keep&& keep) {
-  bool have_plane = false;
-  DepthPlane plane{};
+  const DepthPlane plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
   for (int y = s.y_begin; y <= s.y_end; ++y, w.row += w.step_y) {
     EdgeLanes e = w.row;
     for (int x = s.x_begin; x <= s.x_end; ++x, e += w.step_x) {
       if (negative_lanes(e)) continue;
-      if (!have_plane) {
-        plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
-        have_plane = true;
-      }
       draw_sample(x, y, plane.at_row(plane.row(y - s.y_begin), x - s.x_begin), id,
                   float(plane.slope), record_slope, tile, keep);
     }
