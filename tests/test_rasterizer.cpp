@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "raster/rasterizer.h"
 
@@ -44,13 +45,21 @@ struct WalkCheck {
   int covered = 0, tiles = 0;
 };
 
+// Every walk this processor runs: the baseline's, and AVX-512's where it has it.
+std::vector<RasterLanes> every_lanes() {
+  std::vector<RasterLanes> lanes = {RasterLanes::baseline};
+  if (best_raster_lanes() != RasterLanes::baseline) lanes.push_back(best_raster_lanes());
+  return lanes;
+}
+
 // Rasterizes t into every tile of the viewport and checks every sample.
-void expect_exact_walk(const SetupTriangle& t, TileBuffer& tile, WalkCheck& check) {
+void expect_exact_walk(const SetupTriangle& t, RasterLanes lanes, TileBuffer& tile,
+                       WalkCheck& check) {
   const TileGrid grid = TileGrid::covering(kViewport);
   for (int ty = 0; ty < grid.tiles_y; ++ty)
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
       tile.reset(tx, ty, kViewport);
-      rasterize(t, 7, tile, 0, 0, /*record_slope=*/true);
+      rasterize(t, 7, tile, 0, 0, /*record_slope=*/true, lanes);
       ++check.tiles;
       for (int y = 0; y < tile.height; ++y)
         for (int x = 0; x < tile.width; ++x) {
@@ -79,8 +88,11 @@ TEST(Rasterizer, CoversExactlyTheSamplesOfTrianglesOfEverySize) {
     for (int n = 0; n < 150; ++n) {
       SetupTriangle t;
       if (!random_triangle(rng, size, t)) continue;
-      expect_exact_walk(t, *tile, check);
-      if (HasFatalFailure()) return;
+      for (RasterLanes lanes : every_lanes()) {
+        SCOPED_TRACE(lanes == RasterLanes::baseline ? "baseline" : "avx512");
+        expect_exact_walk(t, lanes, *tile, check);
+        if (HasFatalFailure()) return;
+      }
     }
     EXPECT_GT(check.covered, size < 1 ? 5 : size < 10 ? 200 : 1000) << "size " << size;
   }
@@ -102,18 +114,20 @@ TEST(Rasterizer, TheNearerOfTwoTrianglesWinsAndATieGoesToTheFirstDrawn) {
   const int cx = kViewport.width / 2, cy = kViewport.height / 2;
   tile->reset(cx / kTileSize, cy / kTileSize, kViewport);
   const int centre = (cy - tile->y0) * kTileSize + (cx - tile->x0);
-  auto draw = [&](const SetupTriangle& first, const SetupTriangle& second) {
-    tile->reset(cx / kTileSize, cy / kTileSize, kViewport);
-    rasterize(first, 1, *tile);
-    rasterize(second, 2, *tile);
-    return tile->triangle[centre];
-  };
-  EXPECT_EQ(draw(l, s), 2u);  // the small one is nearer
-  EXPECT_EQ(draw(s, l), 1u);
-  EXPECT_EQ(draw(l, f), 1u);  // the small one is farther
-  EXPECT_EQ(draw(f, l), 2u);
-  EXPECT_EQ(draw(l, e), 1u);  // a tie: the first drawn keeps the sample
-  EXPECT_EQ(draw(e, l), 1u);
+  for (RasterLanes lanes : every_lanes()) {
+    auto draw = [&](const SetupTriangle& first, const SetupTriangle& second) {
+      tile->reset(cx / kTileSize, cy / kTileSize, kViewport);
+      rasterize(first, 1, *tile, 0, 0, false, lanes);
+      rasterize(second, 2, *tile, 0, 0, false, lanes);
+      return tile->triangle[centre];
+    };
+    EXPECT_EQ(draw(l, s), 2u);  // the small one is nearer
+    EXPECT_EQ(draw(s, l), 1u);
+    EXPECT_EQ(draw(l, f), 1u);  // the small one is farther
+    EXPECT_EQ(draw(f, l), 2u);
+    EXPECT_EQ(draw(l, e), 1u);  // a tie: the first drawn keeps the sample
+    EXPECT_EQ(draw(e, l), 1u);
+  }
 }
 
 TEST(Rasterizer, RecordsTheSlopeAndAddsThePolygonOffsetOnEveryPath) {
@@ -124,16 +138,18 @@ TEST(Rasterizer, RecordsTheSlopeAndAddsThePolygonOffsetOnEveryPath) {
   for (const auto* clip : {&large, &small}) {
     SetupTriangle t;
     ASSERT_TRUE(setup_triangle(*clip, kRefs, true, kViewport, t));
+    const SetupTriangle& box = t;
     // The plane's slopes from its depths one sample apart.
-    const double dzdx = (plane_depth(t, t.min_x + 1, t.min_y) - plane_depth(t, t.min_x, t.min_y));
-    const double dzdy = (plane_depth(t, t.min_x, t.min_y + 1) - plane_depth(t, t.min_x, t.min_y));
+    const int x0 = box.min_x, y0 = box.min_y;
+    const double dzdx = plane_depth(t, x0 + 1, y0) - plane_depth(t, x0, y0);
+    const double dzdy = plane_depth(t, x0, y0 + 1) - plane_depth(t, x0, y0);
     const double slope = std::max(std::abs(dzdx), std::abs(dzdy));
     const float bias = 1e-3f, slope_bias = 2.0f;
     int checked = 0;
-    for (int ty = t.min_y / kTileSize; ty <= t.max_y / kTileSize; ++ty)
-      for (int tx = t.min_x / kTileSize; tx <= t.max_x / kTileSize; ++tx) {
+    for (int ty = box.min_y / kTileSize; ty <= box.max_y / kTileSize; ++ty)
+      for (int tx = box.min_x / kTileSize; tx <= box.max_x / kTileSize; ++tx) {
         tile->reset(tx, ty, kViewport);
-        rasterize(t, 3, *tile, bias, slope_bias, /*record_slope=*/true);
+        rasterize(t, 3, *tile, bias, slope_bias, /*record_slope=*/true, best_raster_lanes());
         for (int y = 0; y < tile->height; ++y)
           for (int x = 0; x < tile->width; ++x) {
             const int i = y * kTileSize + x, sx = tile->x0 + x, sy = tile->y0 + y;

@@ -13,6 +13,15 @@
 #include <emmintrin.h>
 #endif
 
+// The AVX-512 walk of small triangles, chosen at run time (GCC on x86-64;
+// not under ThreadSanitizer, like the lighting's clones).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
+#define ILLUM_RASTER_AVX512 1
+#include <immintrin.h>
+#else
+#define ILLUM_RASTER_AVX512 0
+#endif
+
 namespace illum {
 
 void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
@@ -181,6 +190,50 @@ template <class Keep>
   }
 }
 
+#if ILLUM_RASTER_AVX512
+#define ILLUM_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512vl")))
+
+// The walk of a triangle with a lane_walk in blocks of 4 x 4 samples, one
+// AVX-512 vector of 16 lanes an edge (lane 4 r + c for the sample c right
+// and r down of the block's first): the coverage of a block is three ors
+// and one compare, without a branch. Most triangles of a detailed mesh are
+// one block; the sample-at-a-time walk guesses wrong about once a sample.
+template <class Keep>
+[[gnu::always_inline]] ILLUM_AVX512 inline void rasterize_in_blocks(
+    const SetupTriangle& t, const SampleSpan& s, const LaneWalk& w, uint32_t id, TileBuffer& tile,
+    float depth_bias, float depth_slope_bias, bool record_slope, Keep&& keep) {
+  const __m512i column = _mm512_set_epi32(3, 2, 1, 0, 3, 2, 1, 0, 3, 2, 1, 0, 3, 2, 1, 0);
+  const __m512i row = _mm512_set_epi32(3, 3, 3, 3, 2, 2, 2, 2, 1, 1, 1, 1, 0, 0, 0, 0);
+  __m512i first[3], block_x[3], block_y[3];
+  for (int i = 0; i < 3; ++i) {
+    const __m512i step_x = _mm512_set1_epi32(w.step_x[i]), step_y = _mm512_set1_epi32(w.step_y[i]);
+    first[i] = _mm512_add_epi32(
+        _mm512_set1_epi32(w.row[i]),
+        _mm512_add_epi32(_mm512_mullo_epi32(step_x, column), _mm512_mullo_epi32(step_y, row)));
+    block_x[i] = _mm512_set1_epi32(4 * w.step_x[i]);
+    block_y[i] = _mm512_set1_epi32(4 * w.step_y[i]);
+  }
+  const DepthPlane plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
+  for (int by = s.y_begin; by <= s.y_end; by += 4) {
+    const unsigned rows = s.y_end - by >= 3 ? 0xffffu : (1u << (4 * (s.y_end - by + 1))) - 1;
+    __m512i e[3] = {first[0], first[1], first[2]};
+    for (int bx = s.x_begin; bx <= s.x_end; bx += 4) {
+      const unsigned columns = s.x_end - bx >= 3 ? 15u : (1u << (s.x_end - bx + 1)) - 1;
+      const __m512i any = _mm512_or_si512(_mm512_or_si512(e[0], e[1]), e[2]);
+      unsigned covered = unsigned(_mm512_movepi32_mask(any)) ^ 0xffffu;
+      covered &= rows & (columns * 0x1111u);
+      for (; covered; covered &= covered - 1) {
+        const int bit = __builtin_ctz(covered), x = bx + (bit & 3), y = by + (bit >> 2);
+        draw_sample(x, y, plane.at_row(plane.row(y - s.y_begin), x - s.x_begin), id,
+                    float(plane.slope), record_slope, tile, keep);
+      }
+      for (int i = 0; i < 3; ++i) e[i] = _mm512_add_epi32(e[i], block_x[i]);
+    }
+    for (int i = 0; i < 3; ++i) first[i] = _mm512_add_epi32(first[i], block_y[i]);
+  }
+}
+#endif
+
 using FloatLanes = float __attribute__((vector_size(16)));
 using DoubleLanes = double __attribute__((vector_size(32)));
 
@@ -308,10 +361,42 @@ float alpha_at(const AlphaTest& test, const SetupTriangle& t, const SetupChunk& 
   return test.opacity * sample_alpha(test, uv);
 }
 
+#if ILLUM_RASTER_AVX512
+// rasterize_samples with the small triangles' walk in blocks.
+ILLUM_AVX512 void rasterize_avx512(const SetupTriangle& t, uint32_t id, TileBuffer& tile,
+                                   float depth_bias, float depth_slope_bias, bool record_slope) {
+  const SampleSpan s = span_in_tile(t, tile);
+  if (s.empty()) return;
+  if (LaneWalk lanes; lane_walk(t, s, lanes))
+    rasterize_in_blocks(t, s, lanes, id, tile, depth_bias, depth_slope_bias, record_slope,
+                        KeepAll{});
+  else
+    rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope, KeepAll{});
+}
+#endif
+
 }  // namespace
 
+RasterLanes best_raster_lanes() {
+#if ILLUM_RASTER_AVX512
+  static const bool avx512 =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  return avx512 ? RasterLanes::avx512 : RasterLanes::baseline;
+#else
+  return RasterLanes::baseline;
+#endif
+}
+
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
-               float depth_slope_bias, bool record_slope) {
+               float depth_slope_bias, bool record_slope, RasterLanes lanes) {
+#if ILLUM_RASTER_AVX512
+  if (lanes == RasterLanes::avx512) {
+    rasterize_avx512(t, id, tile, depth_bias, depth_slope_bias, record_slope);
+    return;
+  }
+#endif
+  (void)lanes;
   rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope, KeepAll{});
 }
 
@@ -331,6 +416,7 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
   tile.triangles.clear();
   const int t = tile_y * setup.grid.tiles_x + tile_x;
   const std::vector<SetupChunk>& chunks = setup.chunks;
+  const RasterLanes lanes = best_raster_lanes();
   // The tile's list in each chunk, and the triangles it names, are cache
   // misses in a chain (start -> list -> triangle), met once per chunk and
   // tile. Fetched ahead in a pipeline: the start of the list two chunks on,
@@ -365,7 +451,7 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
                          setup.depth_bias, setup.depth_slope_bias, setup.record_slopes);
       else
         rasterize(triangle, uint32_t(tile.triangles.size()), tile, setup.depth_bias,
-                  setup.depth_slope_bias, setup.record_slopes);
+                  setup.depth_slope_bias, setup.record_slopes, lanes);
       tile.triangles.push_back({&triangle, &chunk});
     }
   }

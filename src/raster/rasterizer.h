@@ -36,10 +36,17 @@ struct TileBuffer {
   void reset(int tile_x, int tile_y, Viewport viewport);
 };
 
+// The vector instructions the walk of small triangles runs in: SSE2, the
+// baseline, or AVX-512 (16 lanes, a block of 4 x 4 samples per vector) where
+// the processor has it. Both give the same samples and depths.
+enum class RasterLanes { baseline, avx512 };
+RasterLanes best_raster_lanes();  // this processor's widest
+
 // `depth_bias` + `depth_slope_bias` * (the largest of |dz/dx|, |dz/dy|) is
 // added to every depth of the triangle (glPolygonOffset's units and factor).
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias = 0,
-               float depth_slope_bias = 0, bool record_slope = false);
+               float depth_slope_bias = 0, bool record_slope = false,
+               RasterLanes lanes = best_raster_lanes());
 
 // rasterize() with the alpha test of t's masked draw: a covered sample
 // whose alpha is below the cutoff is discarded, its depth left as it was.
