@@ -167,8 +167,8 @@ TEST(FillRule, BackFacesAreCulledUnlessDoubleSided) {
   const Vec4 ccw[3] = {a, b, c}, cw[3] = {a, c, b};
   SetupTriangle t;
   EXPECT_TRUE(setup_triangle(ccw, kRefs, false, kViewport, t));
-  EXPECT_FALSE(t.back_facing);
+  EXPECT_FALSE(t.back_facing());
   EXPECT_FALSE(setup_triangle(cw, kRefs, false, kViewport, t));
   EXPECT_TRUE(setup_triangle(cw, kRefs, true, kViewport, t));
-  EXPECT_TRUE(t.back_facing);
+  EXPECT_TRUE(t.back_facing());
 }

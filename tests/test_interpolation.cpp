@@ -40,7 +40,8 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
           uint32_t local = tile->triangle[y * kTileSize + x];
           if (local == kNoTriangle) continue;
           const SetupTriangle& t = *tile->triangles[local].triangle;
-          const TriangleVertices vertices{draws[t.draw], *tile->triangles[local].chunk};
+          const TriangleVertices vertices{draws[tile->triangles[local].chunk->draw],
+                                          *tile->triangles[local].chunk};
           int sx = tile->x0 + x, sy = tile->y0 + y;
           Weights w = perspective_weights(t, sx, sy);
           Vec3 p{};
@@ -48,7 +49,7 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
           // The same weights without the 1/w correction: screen-linear.
           Vec3 affine{};
           for (int k = 0; k < 3; ++k) {
-            double e = double(t.edge(k, sample_centre(sx), sample_centre(sy))) / double(t.area);
+            double e = double(t.edge(k, sample_centre(sx), sample_centre(sy))) / double(t.area());
             affine += vertices.surface(t.vertex[k]).world_position * float(e);
           }
           // The view ray through the sample centre.

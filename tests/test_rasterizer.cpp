@@ -37,7 +37,7 @@ bool random_triangle(std::mt19937& rng, double size, SetupTriangle& t) {
 double plane_depth(const SetupTriangle& t, int x, int y) {
   const int64_t px = sample_centre(x), py = sample_centre(y);
   double z = 0;
-  for (int i = 0; i < 3; ++i) z += double(t.edge(i, px, py)) / double(t.area) * t.z[i];
+  for (int i = 0; i < 3; ++i) z += double(t.edge(i, px, py)) / double(t.area()) * t.z[i];
   return std::clamp(z, 0.0, 1.0);
 }
 
@@ -137,8 +137,8 @@ TEST(Rasterizer, RecordsTheSlopeAndAddsThePolygonOffsetOnEveryPath) {
   const Vec4 small[3] = {{0.3f, 0.3f, -0.9f, 1}, {0.35f, 0.3f, -0.8f, 1}, {0.3f, 0.36f, -0.9f, 1}};
   for (const auto* clip : {&large, &small}) {
     SetupTriangle t;
-    ASSERT_TRUE(setup_triangle(*clip, kRefs, true, kViewport, t));
-    const SetupTriangle& box = t;
+    SampleBox box;
+    ASSERT_TRUE(setup_triangle(*clip, kRefs, true, kViewport, t, box));
     // The plane's slopes from its depths one sample apart.
     const int x0 = box.min_x, y0 = box.min_y;
     const double dzdx = plane_depth(t, x0 + 1, y0) - plane_depth(t, x0, y0);

@@ -52,7 +52,7 @@ struct DepthPlane {
 [[gnu::always_inline]] inline DepthPlane depth_plane(const SetupTriangle& t, int64_t px, int64_t py,
                                                      float depth_bias, float depth_slope_bias) {
   DepthPlane p;
-  const double area = double(t.area);
+  const double area = double(t.area());
   const double e1x = double(t.x[1] - t.x[0]), e1y = double(t.y[1] - t.y[0]);
   const double e2x = double(t.x[2] - t.x[0]), e2y = double(t.y[2] - t.y[0]);
   const double dz1 = double(t.z[1]) - t.z[0], dz2 = double(t.z[2]) - t.z[0];
@@ -74,8 +74,10 @@ struct SampleSpan {
 };
 
 inline SampleSpan span_in_tile(const SetupTriangle& t, const TileBuffer& tile) {
-  return {std::max(t.min_x, tile.x0), std::min(t.max_x, tile.x0 + tile.width - 1),
-          std::max(t.min_y, tile.y0), std::min(t.max_y, tile.y0 + tile.height - 1)};
+  // The tile is inside the viewport: clamping to it clamps to both.
+  const SampleBox box = t.box();
+  return {std::max(box.min_x, tile.x0), std::min(box.max_x, tile.x0 + tile.width - 1),
+          std::max(box.min_y, tile.y0), std::min(box.max_y, tile.y0 + tile.height - 1)};
 }
 
 // The integer edge functions at the span's first sample and their constant
@@ -88,7 +90,7 @@ inline EdgeWalk edge_walk(const SetupTriangle& t, const SampleSpan& s) {
   EdgeWalk w;
   for (int i = 0; i < 3; ++i) {
     int a = (i + 1) % 3, b = (i + 2) % 3;
-    w.row[i] = t.edge(i, s.first_x(), s.first_y()) + t.edge_bias[i];
+    w.row[i] = t.edge(i, s.first_x(), s.first_y()) + t.edge_bias(i);
     w.step_x[i] = -int64_t(t.y[b] - t.y[a]) * kSubpixelOne;
     w.step_y[i] = int64_t(t.x[b] - t.x[a]) * kSubpixelOne;
   }
@@ -112,7 +114,7 @@ struct LaneWalk {
 inline bool lane_walk(const SetupTriangle& t, const SampleSpan& s, LaneWalk& w) {
   EdgeLanes x, y;  // x[0..2] and y[0..2], then the next field
   static_assert(offsetof(SetupTriangle, y) == offsetof(SetupTriangle, x) + 12 &&
-                offsetof(SetupTriangle, area) == offsetof(SetupTriangle, y) + 12);
+                offsetof(SetupTriangle, z) == offsetof(SetupTriangle, y) + 12);
   std::memcpy(&x, t.x, sizeof x);
   std::memcpy(&y, t.y, sizeof y);
   // Edge i runs from vertex a = i + 1 to b = i + 2; lane 3 is made 0.
@@ -124,7 +126,10 @@ inline bool lane_walk(const SetupTriangle& t, const SampleSpan& s, LaneWalk& w) 
   const EdgeLanes limit = EdgeLanes{} + (1 << 14);
   const EdgeLanes too_long = (dx >= limit) | (dx <= -limit) | (dy >= limit) | (dy <= -limit);
   if (too_long[0] | too_long[1] | too_long[2]) return false;
-  const EdgeLanes bias = {t.edge_bias[0], t.edge_bias[1], t.edge_bias[2], 0};
+  // SetupTriangle::edge_bias in lanes: 0 for a top or left edge, else -1.
+  const EdgeLanes zero{};
+  const EdgeLanes top_left = (dy < zero) | ((dy == zero) & (dx > zero));
+  const EdgeLanes bias = ~top_left & first_three;
   const int32_t px = int32_t(s.first_x()), py = int32_t(s.first_y());
   w.row = dx * (py - ya) - dy * (px - xa) + bias;
   w.step_x = -dy * int32_t(kSubpixelOne);
@@ -422,10 +427,8 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
   // tile. Fetched ahead in a pipeline: the start of the list two chunks on,
   // the head of the next chunk's list, the triangles a few places on.
   constexpr uint32_t kTrianglesAhead = 8;
-  auto prefetch_triangle = [](const SetupTriangle& triangle) {
-    __builtin_prefetch(&triangle);
-    __builtin_prefetch(reinterpret_cast<const char*>(&triangle) + sizeof(SetupTriangle) - 1);
-  };
+  // A triangle is one aligned cache line.
+  auto prefetch_triangle = [](const SetupTriangle& triangle) { __builtin_prefetch(&triangle); };
   for (std::size_t c = 0; c < chunks.size(); ++c) {
     if (c + 2 < chunks.size()) __builtin_prefetch(&chunks[c + 2].tile_start[t]);
     if (c + 1 < chunks.size()) {

@@ -29,18 +29,22 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   auto& binned = chunk.binned;
   auto emit = [&](const auto& vertices, const uint32_t(&refs)[3], uint32_t face) {
     SetupTriangle t;
-    if (!setup_triangle(vertices, refs, double_sided, viewport, t)) return;
-    t.draw = draw_index;
-    t.face = face;
+    SampleBox box;
+    if (!setup_triangle(vertices, refs, double_sided, viewport, t, box)) return;
+    t.face_and_side |= face;
     // The tile indices below count tile_start[], sized for the grid.
-    ILLUM_ASSERT(t.min_x >= 0 && t.min_y >= 0 && t.max_x < viewport.width &&
-                     t.max_y < viewport.height && t.min_x <= t.max_x && t.min_y <= t.max_y,
-                 "setup_triangle keeps the sample box inside the viewport");
+    ILLUM_ASSERT(box.min_x >= 0 && box.min_y >= 0 && box.max_x < viewport.width &&
+                     box.max_y < viewport.height && !box.empty() &&
+                     face < SetupTriangle::kBackFacing,
+                 "setup_triangle keeps the sample box inside the viewport; a mesh has fewer "
+                 "than 2^31 faces");
     uint32_t id = uint32_t(chunk.triangles.size());
     chunk.triangles.push_back(t);
     // The box is inside the viewport: unsigned division is a shift.
-    const unsigned tx_begin = unsigned(t.min_x) / kTileSize, tx_end = unsigned(t.max_x) / kTileSize;
-    const unsigned ty_begin = unsigned(t.min_y) / kTileSize, ty_end = unsigned(t.max_y) / kTileSize;
+    const unsigned tx_begin = unsigned(box.min_x) / kTileSize,
+                   tx_end = unsigned(box.max_x) / kTileSize;
+    const unsigned ty_begin = unsigned(box.min_y) / kTileSize,
+                   ty_end = unsigned(box.max_y) / kTileSize;
     for (unsigned ty = ty_begin; ty <= ty_end; ++ty)
       for (unsigned tx = tx_begin; tx <= tx_end; ++tx)
         binned.push_back({ty * unsigned(grid.tiles_x) + tx, id});

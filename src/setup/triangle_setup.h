@@ -29,22 +29,52 @@ constexpr int64_t sample_centre(int i) {
   return int64_t(i) * kSubpixelOne + kSubpixelHalf;
 }
 
-struct SetupTriangle {
+// The samples to visit, inclusive: the sample centres inside a triangle's
+// bounding box.
+struct SampleBox {
+  int32_t min_x, min_y, max_x, max_y;
+  bool empty() const { return min_x > max_x || min_y > max_y; }
+};
+
+// Division by kSubpixelOne rounding down and up: C++20's >> of a negative
+// number is arithmetic, a floor.
+constexpr int64_t floor_div_subpixel(int64_t a) {
+  return a >> kSubpixelBits;
+}
+constexpr int64_t ceil_div_subpixel(int64_t a) {
+  return -((-a) >> kSubpixelBits);
+}
+
+// The smaller and larger of two coordinates without a branch (std::min
+// branched here, on comparisons as hard to guess as a coin: 0.5
+// mispredictions a triangle). Coordinates are within +-2^28 (the guard
+// band), so their difference fits 32 bits.
+constexpr int32_t min_of(int32_t a, int32_t b) {
+  const int32_t d = a - b;
+  return b + (d & (d >> 31));
+}
+constexpr int32_t max_of(int32_t a, int32_t b) {
+  const int32_t d = a - b;
+  return a - (d & (d >> 31));
+}
+
+// One cache line: setup writes every triangle and every tile it touches
+// reads it, so its bytes are the geometry's memory traffic (41 MB a frame
+// at 1M triangles as 96 bytes). What is cheap to compute from the
+// vertices (the area, the sample box, the fill rule's biases) is not kept.
+struct alignas(64) SetupTriangle {
   // Vertices on the sample grid, x right and y down, in 1/256 sample units,
-  // ordered so that `area` > 0 (clockwise on screen).
-  // (Fields ordered by size: setup writes and every tile reads each
-  // triangle, so its bytes are the geometry's memory traffic.)
+  // ordered so that the area is positive (clockwise on screen).
   int32_t x[3], y[3];
-  int64_t area;                        // twice the triangle's area
-  float z[3];                          // window depth in [0, 1]
-  float inv_w[3];                      // 1 / w_clip, for perspective-correct interpolation
-  int32_t min_x, min_y, max_x, max_y;  // samples to visit, inclusive, inside the viewport
+  float z[3];      // window depth in [0, 1]
+  float inv_w[3];  // 1 / w_clip, for perspective-correct interpolation
   // The draw's vertex index, or kClippedVertex | index into the chunk's clipped_vertices.
   uint32_t vertex[3];
-  uint32_t draw;        // index into the frame's draws
-  uint32_t face;        // triangle index within the draw's mesh
-  int8_t edge_bias[3];  // 0 for a top or left edge, -1 otherwise (top-left rule)
-  bool back_facing;     // a double-sided material's back face
+  uint32_t face_and_side;  // the triangle's index in its mesh; bit 31: a back face
+
+  static constexpr uint32_t kBackFacing = 1u << 31;
+  uint32_t face() const { return face_and_side & ~kBackFacing; }
+  bool back_facing() const { return face_and_side & kBackFacing; }  // of a double-sided material
 
   // Edge function of the edge opposite vertex i at fixed-point (px, py):
   // positive inside; vertex i's barycentric weight is edge(i) / area.
@@ -52,13 +82,34 @@ struct SetupTriangle {
     int a = (i + 1) % 3, b = (i + 2) % 3;
     return int64_t(x[b] - x[a]) * (py - y[a]) - int64_t(y[b] - y[a]) * (px - x[a]);
   }
+  // Twice the triangle's area, positive.
+  int64_t area() const { return edge(0, x[0], y[0]); }
+  // The top-left rule's bias of the edge opposite vertex i: 0 for a top or
+  // left edge, -1 otherwise. Clockwise on a y-down screen, left edges go up
+  // and top edges go right. (Bitwise, not branches: an edge's direction is
+  // as hard to guess as a coin.)
+  int edge_bias(int i) const {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    const int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+    return -int(!((dy < 0) | ((dy == 0) & (dx > 0))));
+  }
   // Whether the sample centre (px, py) is covered, by the top-left rule.
   bool covers(int64_t px, int64_t py) const {
-    return edge(0, px, py) + edge_bias[0] >= 0 && edge(1, px, py) + edge_bias[1] >= 0 &&
-           edge(2, px, py) + edge_bias[2] >= 0;
+    return edge(0, px, py) + edge_bias(0) >= 0 && edge(1, px, py) + edge_bias(1) >= 0 &&
+           edge(2, px, py) + edge_bias(2) >= 0;
+  }
+  // The sample centres in the bounding box of the vertices (sample i's
+  // centre is at i + 1/2), before any clamping to the viewport.
+  SampleBox box() const {
+    const int64_t lo_x = min_of(x[0], min_of(x[1], x[2])), hi_x = max_of(x[0], max_of(x[1], x[2]));
+    const int64_t lo_y = min_of(y[0], min_of(y[1], y[2])), hi_y = max_of(y[0], max_of(y[1], y[2]));
+    return {int32_t(ceil_div_subpixel(lo_x - kSubpixelHalf)),
+            int32_t(ceil_div_subpixel(lo_y - kSubpixelHalf)),
+            int32_t(floor_div_subpixel(hi_x - kSubpixelHalf)),
+            int32_t(floor_div_subpixel(hi_y - kSubpixelHalf))};
   }
 };
-static_assert(sizeof(SetupTriangle) == 96);
+static_assert(sizeof(SetupTriangle) == 64);
 
 struct Viewport {
   int width, height;  // in samples
@@ -102,14 +153,17 @@ inline bool culled_by_area(int64_t twice_area, bool double_sided) {
   return twice_area == 0 || (twice_area > 0 && !double_sided);
 }
 
-// Sets up a triangle from its snapped vertices, as below.
+// Sets up a triangle from its snapped vertices, as below; `box` is its
+// sample box clamped to the viewport.
 bool setup_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3], bool double_sided,
-                    Viewport viewport, SetupTriangle& out);
+                    Viewport viewport, SetupTriangle& out, SampleBox& box);
 
 // Sets up the (already clipped) triangle with clip-space positions clip[0..2]
 // and vertex references refs[0..2], counter-clockwise when front-facing.
 // Returns false when it is culled, degenerate after snapping, or covers no
 // sample centre of the viewport.
+bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool double_sided,
+                    Viewport viewport, SetupTriangle& out, SampleBox& box);
 bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool double_sided,
                     Viewport viewport, SetupTriangle& out);
 

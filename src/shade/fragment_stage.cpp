@@ -19,7 +19,7 @@ namespace {
 // shadow test to scale. Returns the (possibly flipped) geometric normal.
 Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriangle& t,
                          ShadingScratch& scratch) {
-  const uint32_t* idx = draw.triangle(t.face);
+  const uint32_t* idx = draw.triangle(t.face());
   Vec3 p0 = draw.surface[idx[0]].world_position;
   Vec3 p1 = draw.surface[idx[1]].world_position;
   Vec3 p2 = draw.surface[idx[2]].world_position;
@@ -27,7 +27,7 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
   surface.count = 1;
   surface.position[0] = (p0 + p1 + p2) / 3.0f;
   Vec3 n = face_normal(p0, p1, p2);
-  surface.normal[0] = t.back_facing ? -n : n;
+  surface.normal[0] = t.back_facing() ? -n : n;
   surface.to_viewer[0] = normalize(frame.eye - surface.position[0]);
   const std::size_t groups = 1 + frame.groups.shadowed.size();
   scratch.flat_diffuse.resize(groups);
@@ -55,7 +55,7 @@ struct TangentFrame {
 };
 
 TangentFrame tangent_frame(const Draw& draw, const SetupTriangle& t) {
-  const uint32_t* idx = draw.triangle(t.face);
+  const uint32_t* idx = draw.triangle(t.face());
   const SurfaceVaryings& a = draw.surface[idx[0]];
   const SurfaceVaryings& b = draw.surface[idx[1]];
   const SurfaceVaryings& c = draw.surface[idx[2]];
@@ -260,7 +260,7 @@ void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragme
   } else if (plan.needs_normal) {
     for (int i = 0; i < b.count; ++i) {
       Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
-      b.normal[i] = fragments[i].triangle->back_facing ? -n : n;
+      b.normal[i] = fragments[i].triangle->back_facing() ? -n : n;
     }
   }
   for (int i = 0; i < b.count; ++i) {
@@ -340,7 +340,7 @@ void perturb_normals(const Draw& draw, const Fragment* fragments,
     if (!frame_uv.valid) continue;
     // Bump and normal maps act on the front side's normal, then the side
     // being lit is chosen again.
-    Vec3 n = t.back_facing ? -b.normal[i] : b.normal[i];
+    Vec3 n = t.back_facing() ? -b.normal[i] : b.normal[i];
     if (material.normal_map) {
       const Vec4 tangent = has_vertex_tangents ? b.corners.at(i, &ExtraVaryings::world_tangent)
                                                : triangle_tangent(frame_uv, n);
@@ -349,7 +349,7 @@ void perturb_normals(const Draw& draw, const Fragment* fragments,
     if (material.bump)
       n = bump_normal(n, frame_uv, material.bump, material.bump_scale,
                       {bump_uv.u[i], bump_uv.v[i]});
-    b.normal[i] = t.back_facing ? -n : n;
+    b.normal[i] = t.back_facing() ? -n : n;
   }
 }
 
@@ -429,7 +429,7 @@ struct GouraudCorners {
   const TriangleVertices vertices{draw, *f.chunk};
   return {
       {vertices.gouraud(t.vertex[0]), vertices.gouraud(t.vertex[1]), vertices.gouraud(t.vertex[2])},
-      t.back_facing ? 1 : 0};
+      t.back_facing() ? 1 : 0};
 }
 
 // The terms that combine_gouraud's colour at fragment i adds up: the vertex
@@ -644,8 +644,8 @@ void prepare_visibility(const Frame& frame, ShadingScratch& scratch) {
 
 // Appends a fragment to its draw's list, noting the draws met.
 inline void gather(const TileTriangle& tt, const Fragment& f, ShadingScratch& scratch) {
-  std::vector<Fragment>& list = scratch.fragments_by_draw[tt.triangle->draw];
-  if (list.empty()) scratch.draws_in_tile.push_back(tt.triangle->draw);
+  std::vector<Fragment>& list = scratch.fragments_by_draw[tt.chunk->draw];
+  if (list.empty()) scratch.draws_in_tile.push_back(tt.chunk->draw);
   list.push_back(f);
 }
 
