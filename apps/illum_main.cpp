@@ -174,7 +174,9 @@ int run_bench(const BenchCommand& cmd) {
   // Each stage's own median: they need not add up to the frame's.
   std::printf("stages      shadows %.2f, vertex %.2f, setup %.2f, tiles %.2f ms (medians)\n",
               median_of(shadow_ms), median_of(vertex_ms), median_of(setup_ms), median_of(tiles_ms));
-  if (stats.shadow_views) std::printf("shadow maps %zu\n", stats.shadow_views);
+  if (stats.shadow_views)
+    std::printf("shadow maps %zu, %zu triangles culled in clusters\n", stats.shadow_views,
+                stats.shadow_triangles_culled_in_clusters);
   if (stats.blended_fragments)
     std::printf("blended     %zu layers composited, %zu beyond the budget dropped\n",
                 stats.blended_fragments, stats.blended_fragments_dropped);

@@ -169,5 +169,82 @@ TEST(ClusterCull, EveryConformanceSceneAndModelDrawsTheSameSecondFrame) {
   EXPECT_GT(culled, 0u);
 }
 
+// The shadow pass culls too, each view against its frustum and, but for
+// double-sided materials, the back faces seen from the light: its second
+// frame (clusters built) makes the depth maps of its first, and the same
+// picture. Each frame renders the maps again (reuse_unchanged off).
+struct ShadowFrames {
+  std::vector<NamedLinearImage> first_maps, second_maps;
+  TwoFrames frames;
+};
+
+ShadowFrames render_shadows_twice(const Scene& scene) {
+  Renderer renderer(2);
+  RenderOptions options;
+  options.reuse_unchanged = false;
+  ShadowFrames f;
+  renderer.render(scene, options, f.frames.first, &f.frames.first_stats);
+  f.first_maps = renderer.shadow_map_depth_images();
+  renderer.render(scene, options, f.frames.second, &f.frames.second_stats);
+  f.second_maps = renderer.shadow_map_depth_images();
+  return f;
+}
+
+std::string shadowed_torus(const std::string& light, const std::string& material_extra = "") {
+  return R"({"image": {"width": 160, "height": 120}, "shading": "phong",
+    "camera": {"position": [0, 1.5, 3.5], "target": [0, -0.3, 0], "fov_y": 45},
+    "lights": [)" +
+         light + R"(],
+    "materials": {"m": {"kd": [0.8, 0.5, 0.3], "ks": [0.5, 0.5, 0.5], "shininess": 40)" +
+         material_extra + R"(}},
+    "objects": [{"primitive": "torus", "radius": 1, "tube": 0.4, "segments": 200, "rings": 100,
+                 "material": "m"},
+                {"primitive": "plane", "size": 20, "material": "m",
+                 "transform": {"translate": [0, -1.5, 0]}}]})";
+}
+
+// The culled triangles of the second frame's shadow pass, after checking
+// that it drew what the first drew.
+std::size_t shadow_culled_and_same(const std::string& light, const std::string& material_extra,
+                                   const std::string& what) {
+  const ShadowFrames f =
+      render_shadows_twice(test::scene_from(shadowed_torus(light, material_extra)));
+  EXPECT_EQ(f.frames.first_stats.shadow_triangles_culled_in_clusters, 0u) << what;
+  EXPECT_EQ(f.first_maps.size(), f.second_maps.size()) << what;
+  for (std::size_t m = 0; m < std::min(f.first_maps.size(), f.second_maps.size()); ++m)
+    expect_same_pixels(f.first_maps[m].image, f.second_maps[m].image,
+                       what + " " + f.first_maps[m].name);
+  expect_same_pixels(f.frames.first, f.frames.second, what);
+  return f.frames.second_stats.shadow_triangles_culled_in_clusters;
+}
+
+const char* kShadowLights[3] = {
+    R"({"type": "directional", "direction": [-1, -1, -1], "shadow": {"resolution": 512}})",
+    R"({"type": "spot", "position": [0, 3, 2], "direction": [0, -1, -0.6], "cutoff": 40,
+        "shadow": {"resolution": 512}})",
+    R"({"type": "point", "position": [2, 2, 2], "shadow": {"resolution": 256}})"};
+
+TEST(ClusterCull, TheShadowPassCullsAndDrawsTheSameMaps) {
+  const std::size_t torus = 2 * 200 * 100;
+  // From the light, about half of the torus faces away.
+  const std::size_t directional = shadow_culled_and_same(kShadowLights[0], "", "directional");
+  EXPECT_GT(directional, torus / 4);
+  EXPECT_LT(directional, torus * 3 / 5);
+  const std::size_t spot = shadow_culled_and_same(kShadowLights[1], "", "spot");
+  EXPECT_GT(spot, torus / 4);
+  // Six views, each culling the back faces and what lies outside its face.
+  const std::size_t point = shadow_culled_and_same(kShadowLights[2], "", "point");
+  EXPECT_GT(point, 6 * torus * 3 / 5);
+}
+
+TEST(ClusterCull, DoubleSidedShadowCastersAreCulledByTheFrustumAlone) {
+  const std::string two_sided = R"(, "double_sided": true)";
+  // The directional map holds the whole torus: nothing to cull.
+  EXPECT_EQ(shadow_culled_and_same(kShadowLights[0], two_sided, "double-sided directional"), 0u);
+  // A cube face sees a part of it: the other faces' clusters go.
+  EXPECT_GT(shadow_culled_and_same(kShadowLights[2], two_sided, "double-sided point"),
+            4 * 2 * 200 * 100);
+}
+
 }  // namespace
 }  // namespace illum

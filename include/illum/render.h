@@ -73,6 +73,9 @@ struct RenderStats {
   // Back faces culled in clusters before vertex processing, from a mesh's
   // second frame on (of the submitted; setup culls the other back faces).
   std::size_t triangles_culled_in_clusters = 0;
+  // The same in the shadow pass, summed over the views it rendered: back
+  // faces from the light and clusters outside a view's frustum.
+  std::size_t shadow_triangles_culled_in_clusters = 0;
   // Vertex blocks whose world-space varyings were kept from the frame
   // before (their instance did not move): only projected again.
   std::size_t vertex_blocks_kept = 0;

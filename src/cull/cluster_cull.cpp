@@ -14,16 +14,32 @@ constexpr float kWidestCone = 0.1f;
 // The bounds of triangles [first, first + count) of `mesh`.
 ClusterBounds cluster_bounds(const Mesh& mesh, std::size_t first, std::size_t count) {
   ClusterBounds b;
+  // The sphere first: the frustum test needs it whatever the cone.
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t i = 3 * first; i < 3 * (first + count); ++i) {
+    const Vec3 p = mesh.positions[mesh.indices[i]];
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  b.centre = (lo + hi) * 0.5f;
+  float radius_squared = 0;
+  for (std::size_t i = 3 * first; i < 3 * (first + count); ++i) {
+    const Vec3 d = mesh.positions[mesh.indices[i]] - b.centre;
+    radius_squared = std::max(radius_squared, dot(d, d));
+  }
+  b.radius = std::sqrt(radius_squared);
+  // Not finite: never culled.
+  if (!std::isfinite(b.radius) || !std::isfinite(b.centre.x) || !std::isfinite(b.centre.y) ||
+      !std::isfinite(b.centre.z)) {
+    b.centre = {};
+    b.radius = INFINITY;
+    return b;
+  }
   Vec3 normals[kClusterTriangles];
   Vec3 sum{};
   for (std::size_t t = 0; t < count; ++t) {
     const uint32_t* idx = &mesh.indices[3 * (first + t)];
     const Vec3 a = mesh.positions[idx[0]], p1 = mesh.positions[idx[1]], p2 = mesh.positions[idx[2]];
-    for (const Vec3& p : {a, p1, p2}) {
-      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-    }
     // The right-handed normal of the winding: toward the eye on a front face.
     const Vec3 n = cross(p1 - a, p2 - a);
     const float length_squared = dot(n, n);
@@ -38,13 +54,6 @@ ClusterBounds cluster_bounds(const Mesh& mesh, std::size_t first, std::size_t co
   float min_cos = 1;
   for (std::size_t t = 0; t < count; ++t) min_cos = std::min(min_cos, dot(normals[t], axis));
   if (!(min_cos > kWidestCone)) return b;
-  b.centre = (lo + hi) * 0.5f;
-  float radius_squared = 0;
-  for (std::size_t i = 3 * first; i < 3 * (first + count); ++i) {
-    const Vec3 d = mesh.positions[mesh.indices[i]] - b.centre;
-    radius_squared = std::max(radius_squared, dot(d, d));
-  }
-  b.radius = std::sqrt(radius_squared);
   b.axis = axis;
   b.cone_sine = std::sqrt(std::max(0.0f, 1 - min_cos * min_cos));
   return b;
@@ -117,6 +126,34 @@ bool faces_away(const ClusterBounds& cluster, Vec3 eye) {
   return along - double(cluster.radius) > (double(cluster.cone_sine) + kMargin) * reach;
 }
 
+bool faces_away_along(const ClusterBounds& cluster, Vec3 rays) {
+  if (!(cluster.cone_sine <= 1)) return false;
+  // faces_away() with the eye at infinity: every ray runs along `rays`, and
+  // every normal of the cone is at less than 90 degrees from it when the
+  // axis is within 90 degrees minus the half-angle, cos > sin(half-angle).
+  // The same margin.
+  constexpr double kMargin = 1e-3;
+  const double along = double(rays.x) * cluster.axis.x + double(rays.y) * cluster.axis.y +
+                       double(rays.z) * cluster.axis.z;
+  return along > double(cluster.cone_sine) + kMargin;
+}
+
+bool outside_plane(const ClusterBounds& cluster, Vec4 plane) {
+  if (!std::isfinite(cluster.radius)) return false;
+  // The centre's signed distance, scaled by |n|, below -radius |n|; with a
+  // margin of a thousandth of the terms' size, far above the float
+  // rounding of the clip positions setup sees (about 1e-7 of it).
+  const double nx = plane.x, ny = plane.y, nz = plane.z, d = plane.w;
+  const Vec3 c = cluster.centre;
+  const double n = std::sqrt(nx * nx + ny * ny + nz * nz);
+  const double distance = nx * c.x + ny * c.y + nz * c.z + d;
+  const double scale = n * (std::abs(double(c.x)) + std::abs(double(c.y)) + std::abs(double(c.z)) +
+                            double(cluster.radius)) +
+                       std::abs(d);
+  constexpr double kMargin = 1e-3;
+  return distance + n * double(cluster.radius) < -kMargin * scale;
+}
+
 void ClusterCache::begin_frame() {
   ++frame_;
   std::erase_if(entries_, [](const auto& entry) { return entry.second.mesh.expired(); });
@@ -138,9 +175,44 @@ const MeshClusters* ClusterCache::of(const std::shared_ptr<const Mesh>& mesh, Th
   return &entry.clusters;
 }
 
+namespace {
+
+// The eye of `view` in `instance`'s object space: a point, or with
+// `parallel` a unit vector.
+Vec3 object_space_eye(const Transform& world_from_object, Vec3 eye, bool parallel) {
+  // The inverse of an affine matrix is the transpose of its normal matrix
+  // (the inverse transpose).
+  const Mat4 object_from_world = transpose(world_from_object.normal_matrix());
+  const Vec3 e = (object_from_world * Vec4{eye.x, eye.y, eye.z, parallel ? 0.0f : 1.0f}).xyz();
+  return parallel ? normalize(e) : e;
+}
+
+// How many triangles cluster c of `mesh` holds.
+std::size_t cluster_triangles(const Mesh& mesh, std::size_t c) {
+  return std::min(kClusterTriangles, mesh.triangle_count() - c * kClusterTriangles);
+}
+
+// Fills culling.drawn and culling.used from `culled` (per cluster).
+template <typename Culled>
+void mark_clusters(const Mesh& mesh, const MeshClusters& clusters, Culled culled,
+                   DrawCulling& culling) {
+  const std::size_t count = clusters.bounds.size();
+  culling.drawn.resize(count);
+  culling.used.assign((mesh.positions.size() + kVertexBlock - 1) / kVertexBlock, 0);
+  for (std::size_t c = 0; c < count; ++c) {
+    const bool drawn = !culled(clusters.bounds[c]);
+    culling.drawn[c] = drawn;
+    if (!drawn) culling.culled_triangles += cluster_triangles(mesh, c);
+    if (drawn)
+      for (uint32_t k = clusters.first_block[c]; k < clusters.first_block[c + 1]; ++k)
+        culling.used[clusters.blocks[k]] = 1;
+  }
+}
+
+}  // namespace
+
 void cull_clusters(const Scene& scene, Vec3 eye, bool cull_back_faces, ClusterCache& cache,
                    ThreadPool& pool, std::vector<DrawCulling>& out) {
-  cache.begin_frame();
   out.resize(scene.instances.size());
   for (std::size_t d = 0; d < scene.instances.size(); ++d) {
     const Instance& instance = scene.instances[d];
@@ -153,24 +225,59 @@ void cull_clusters(const Scene& scene, Vec3 eye, bool cull_back_faces, ClusterCa
     const MeshClusters* built = culling.active ? cache.of(instance.mesh, pool) : nullptr;
     culling.active = built != nullptr;
     if (!culling.active) continue;
-    const MeshClusters& clusters = *built;
-    // The eye in object space: the inverse of an affine matrix is the
-    // transpose of its normal matrix (the inverse transpose).
-    const Mat4 object_from_world = transpose(world_from_object.normal_matrix());
-    const Vec3 object_eye = (object_from_world * Vec4{eye.x, eye.y, eye.z, 1}).xyz();
-    const std::size_t count = clusters.bounds.size();
-    culling.drawn.resize(count);
-    culling.used.assign((instance.mesh->positions.size() + kVertexBlock - 1) / kVertexBlock, 0);
-    for (std::size_t c = 0; c < count; ++c) {
-      const bool drawn = !faces_away(clusters.bounds[c], object_eye);
-      culling.drawn[c] = drawn;
-      if (!drawn)
-        culling.culled_triangles +=
-            std::min(kClusterTriangles, instance.mesh->triangle_count() - c * kClusterTriangles);
-      if (drawn)
-        for (uint32_t k = clusters.first_block[c]; k < clusters.first_block[c + 1]; ++k)
-          culling.used[clusters.blocks[k]] = 1;
+    const Vec3 object_eye = object_space_eye(world_from_object, eye, false);
+    mark_clusters(
+        *instance.mesh, *built, [&](const ClusterBounds& b) { return faces_away(b, object_eye); },
+        culling);
+  }
+}
+
+void cull_clusters(const Scene& scene, const DepthView& view, ClusterCache& cache, ThreadPool& pool,
+                   std::vector<DrawCulling>& out) {
+  // The frustum's side planes (Gribb and Hartmann, "Fast extraction of
+  // viewing frustum planes from the world-view-projection matrix", 2001):
+  // w + x, w - x, w + y, w - y >= 0 inside, as rows of clip_from_world.
+  // Not the near and far planes: shadow_map.cpp fits them to hold the
+  // whole scene, so nothing lies beyond them.
+  const Mat4& m = view.clip_from_world;
+  auto row = [&](int r) { return Vec4{m(r, 0), m(r, 1), m(r, 2), m(r, 3)}; };
+  const Vec4 w = row(3), x = row(0), y = row(1);
+  const Vec4 world_planes[4] = {w + x, w - x, w + y, w - y};
+  out.resize(scene.instances.size());
+  for (std::size_t d = 0; d < scene.instances.size(); ++d) {
+    const Instance& instance = scene.instances[d];
+    const Material& material = scene.materials[instance.material];
+    DrawCulling& culling = out[d];
+    const Transform& world_from_object = instance.world_from_object;
+    culling.active = material.alpha_mode != AlphaMode::blend && world_from_object.invertible() &&
+                     instance.mesh->triangle_count() > 0;
+    culling.culled_triangles = 0;
+    const MeshClusters* built = culling.active ? cache.of(instance.mesh, pool) : nullptr;
+    culling.active = built != nullptr;
+    if (!culling.active) continue;
+    // A plane p of world space is p M in object space (p . M q = (p M) . q).
+    const Mat4 world = world_from_object.matrix();
+    auto column = [&](const Vec4& p, int c) {
+      return p.x * world(0, c) + p.y * world(1, c) + p.z * world(2, c) + p.w * world(3, c);
+    };
+    Vec4 planes[4];
+    for (int k = 0; k < 4; ++k) {
+      const Vec4& p = world_planes[k];
+      planes[k] = {column(p, 0), column(p, 1), column(p, 2), column(p, 3)};
     }
+    const bool back_faces = !material.double_sided && !world_from_object.mirrors();
+    const Vec3 object_eye = object_space_eye(world_from_object, view.eye, view.parallel);
+    mark_clusters(
+        *instance.mesh, *built,
+        [&](const ClusterBounds& b) {
+          if (back_faces &&
+              (view.parallel ? faces_away_along(b, object_eye) : faces_away(b, object_eye)))
+            return true;
+          for (const Vec4& plane : planes)
+            if (outside_plane(b, plane)) return true;
+          return false;
+        },
+        culling);
   }
 }
 

@@ -33,6 +33,8 @@ inline constexpr std::size_t kVertexBlock = 64;
 
 // A cluster's bounds, in the mesh's object space.
 struct ClusterBounds {
+  // The sphere, whatever the cone; radius infinite for a cluster with a
+  // position that is not finite.
   Vec3 centre;
   float radius = 0;
   Vec3 axis;  // the normals' mean direction
@@ -55,6 +57,12 @@ MeshClusters build_clusters(const Mesh& mesh, ThreadPool& pool);
 // `eye` (object space): the cone of normals, widened by the sphere, lies
 // within the half-space of directions seen from behind.
 bool faces_away(const ClusterBounds& cluster, Vec3 eye);
+// The same for an eye at infinity, seeing along the unit vector `rays`
+// (object space): an orthographic view, a directional light's.
+bool faces_away_along(const ClusterBounds& cluster, Vec3 rays);
+// Whether the cluster's sphere lies wholly outside `plane` (object space,
+// a.x + b.y + c.z + d >= 0 inside), by a margin for the float transforms.
+bool outside_plane(const ClusterBounds& cluster, Vec4 plane);
 
 // What of one draw this frame's main pass processes. Inactive: everything.
 struct DrawCulling {
@@ -74,7 +82,8 @@ struct DrawCulling {
 // a mesh gets its clusters in the second frame that draws it.
 class ClusterCache {
  public:
-  // Forgets the meshes that died; counts the frame.
+  // Forgets the meshes that died; counts the frame. Once a frame, before
+  // its first pass asks (the shadow pass and the main pass share a cache).
   void begin_frame();
   // The mesh's clusters, or null in the first frame that draws it.
   const MeshClusters* of(const std::shared_ptr<const Mesh>& mesh, ThreadPool& pool);
@@ -94,5 +103,20 @@ class ClusterCache {
 // all inactive for a pass that does not cull back faces.
 void cull_clusters(const Scene& scene, Vec3 eye, bool cull_back_faces, ClusterCache& cache,
                    ThreadPool& pool, std::vector<DrawCulling>& out);
+
+// A depth-only view (a shadow map's): the clusters outside its frustum,
+// and those facing away from its eye but of double-sided materials and
+// mirroring transforms. What is culled is what the clipper (wholly outside
+// one of the frustum's planes: no sample) or setup's back-face test would
+// reject, so the depths are the same, bit for bit.
+struct DepthView {
+  Mat4 clip_from_world;
+  bool parallel = false;  // an orthographic view: its rays run along `eye`
+  Vec3 eye;               // the eye's position, or the rays' direction (parallel)
+};
+// One DrawCulling per instance of `scene` for `view`; blended instances
+// (not drawn in a depth-only pass) stay inactive.
+void cull_clusters(const Scene& scene, const DepthView& view, ClusterCache& cache, ThreadPool& pool,
+                   std::vector<DrawCulling>& out);
 
 }  // namespace illum

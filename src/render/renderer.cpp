@@ -206,7 +206,10 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
 
   // Shadow pass: every shadowed light's depth map, before the main pass.
   std::vector<ShadowMap>& maps = memory_->shadow_maps;
-  memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup,
+  // One frame of the cluster cache for both passes: a mesh's clusters are
+  // built in the second frame that draws it, whichever pass asks first.
+  memory_->clusters.begin_frame();
+  memory_->shadow_renderer.render(scene, frame, *pool_, maps, memory_->setup, &memory_->clusters,
                                   options.reuse_unchanged);
   const auto shadow_end = std::chrono::steady_clock::now();
   group_lights(scene, maps, frame);
@@ -269,6 +272,7 @@ void Renderer::render(const Scene& scene, const RenderOptions& options, LinearIm
     stats->frame_ms = ms(frame_end - frame_start).count();
     for (const ShadowMap& m : maps) stats->shadow_views += m.views.size();
     stats->shadow_views_reused = memory_->shadow_renderer.reused_views();
+    stats->shadow_triangles_culled_in_clusters = memory_->shadow_renderer.culled_triangles();
     for (const Draw& d : draws) {
       stats->triangles_submitted += d.triangle_count();
       stats->vertex_blocks_kept += d.kept_blocks;

@@ -5,6 +5,7 @@
 
 #include "core/assert.h"
 #include "core/overloaded.h"
+#include "cull/cluster_cull.h"
 #include "raster/rasterizer.h"
 #include "setup/setup_stage.h"
 #include "vertex/vertex_stage.h"
@@ -307,7 +308,9 @@ struct RenderedMap {
 };
 
 struct ShadowPassMemory {
-  std::vector<Draw> draws;  // positions only: the main pass's keep their varyings
+  std::vector<Draw> draws;           // positions only: the main pass's keep their varyings
+  std::vector<DrawCulling> culling;  // the view's being rendered
+  std::size_t culled_triangles = 0;  // in the last render
   std::vector<std::unique_ptr<TileBuffer>> tiles;
   // For reusing a map from frame to frame: a view is rendered again only
   // when its casters, projection or settings changed. Masked casters
@@ -341,8 +344,13 @@ std::size_t ShadowRenderer::reused_views() const {
   return memory_->reused_views;
 }
 
+std::size_t ShadowRenderer::culled_triangles() const {
+  return memory_->culled_triangles;
+}
+
 void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool& pool,
-                            std::vector<ShadowMap>& maps, SetupFrame& setup, bool reuse) {
+                            std::vector<ShadowMap>& maps, SetupFrame& setup, ClusterCache* clusters,
+                            bool reuse) {
   maps.resize(camera.lights.size());
   while (memory_->tiles.size() < std::size_t(pool.size()))
     memory_->tiles.push_back(std::make_unique<TileBuffer>());
@@ -360,6 +368,7 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   memory_->casters = keyed ? std::move(casters) : std::vector<CasterKey>{};
   memory_->rendered.resize(camera.lights.size());
   memory_->reused_views = 0;
+  memory_->culled_triangles = 0;
   for (std::size_t l = 0; l < camera.lights.size(); ++l) {
     const Light& light = camera.lights[l];
     ShadowMap& map = maps[l];
@@ -407,7 +416,19 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       view.texel_world_size = texel_sizes[v];
       view.perspective = !std::holds_alternative<ParallelRays>(coverage);
       pass.clip_from_world = projections[v];
-      process_vertices(scene, pass.clip_from_world, nullptr, nullptr, pool, memory_->draws);
+      const std::vector<DrawCulling>* culling = nullptr;
+      if (clusters) {
+        // A directional light's rays all run one way; the others start at
+        // the light (a cube's faces too).
+        const auto* rays = std::get_if<ParallelRays>(&coverage);
+        const DepthView depth_view{projections[v], rays != nullptr,
+                                   rays ? rays->direction : map.light_position};
+        cull_clusters(scene, depth_view, *clusters, pool, memory_->culling);
+        for (const DrawCulling& c : memory_->culling)
+          memory_->culled_triangles += c.culled_triangles;
+        culling = &memory_->culling;
+      }
+      process_vertices(scene, pass.clip_from_world, nullptr, culling, pool, memory_->draws);
       setup_frame(memory_->draws, pass, pool, setup);
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));

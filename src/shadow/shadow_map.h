@@ -53,6 +53,7 @@ int shadow_view_count(const Light& light);
 
 struct ShadowPassMemory;
 struct SetupFrame;
+class ClusterCache;
 
 // Renders the maps of every light that has a shadow block. maps[i] belongs
 // to frame.lights[i]; lights without shadows get an empty map.
@@ -63,14 +64,20 @@ class ShadowRenderer {
   // `setup` is working memory, the main pass's own: the set-up triangles
   // are the largest buffers of a frame, and the passes run one after the
   // other, so one set serves both.
+  // With `clusters` (the main pass's cache, its frame begun), each view
+  // culls the clusters outside its frustum or facing away from the light
+  // before vertex processing (cull/cluster_cull.h); null: none.
   // With `reuse`, a light's map is kept when neither its casters, its
   // projection nor its settings changed since the last render.
   void render(const Scene& scene, const Frame& camera_frame, ThreadPool& pool,
-              std::vector<ShadowMap>& maps, SetupFrame& setup, bool reuse = true);
+              std::vector<ShadowMap>& maps, SetupFrame& setup, ClusterCache* clusters,
+              bool reuse = true);
   // The views the last render kept from the one before: the same casters
   // (meshes, transforms, materials' culling and blending), projection and
   // settings make the same depths, bit for bit. Masked casters never do.
   std::size_t reused_views() const;
+  // The triangles the last render culled in clusters, summed over its views.
+  std::size_t culled_triangles() const;
 
  private:
   std::unique_ptr<ShadowPassMemory> memory_;
