@@ -69,16 +69,23 @@ struct InstanceBox {
   Vec3 plane_normal, plane_point;
 };
 
-std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& to_light) {
+Scene::Bounds mesh_box(const Mesh& mesh) {
+  Scene::Bounds object;
+  for (Vec3 p : mesh.positions) {
+    object.lo = min(object.lo, p);
+    object.hi = max(object.hi, p);
+  }
+  return object;
+}
+
+std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& to_light,
+                                           const std::vector<Scene::Bounds>& object_boxes) {
   std::vector<InstanceBox> out;
-  for (const Instance& inst : scene.instances) {
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& inst = scene.instances[i];
     // Blended surfaces cast no shadow (spec, "Additions: transparency").
     if (scene.materials[inst.material].alpha_mode == AlphaMode::blend) continue;
-    Scene::Bounds object;
-    for (Vec3 p : inst.mesh->positions) {
-      object.lo = min(object.lo, p);
-      object.hi = max(object.hi, p);
-    }
+    const Scene::Bounds& object = object_boxes[i];
     if (object.empty()) continue;
     InstanceBox b;
     Vec3 size = object.hi - object.lo;
@@ -104,8 +111,9 @@ std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& 
 // The light-space x-y box of everything that can cast a shadow onto
 // something: an instance that is not flat (it may shadow itself), or a flat
 // one with part of another instance on its far side from the light, under it.
-Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Vec3 to_light_dir) {
-  std::vector<InstanceBox> boxes = light_space_boxes(scene, to_light);
+Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Vec3 to_light_dir,
+                               const std::vector<Scene::Bounds>& object_boxes) {
+  std::vector<InstanceBox> boxes = light_space_boxes(scene, to_light, object_boxes);
   Scene::Bounds out;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const InstanceBox& a = boxes[i];
@@ -131,8 +139,8 @@ Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Ve
 // Parallel rays: an orthographic view along them, fitted across the rays to
 // the casters' footprint within the part of the scene the camera sees.
 void append_orthographic(Vec3 direction, const Scene& scene, const Scene::Bounds& box,
-                         const Frame& camera, int resolution, std::vector<Mat4>& out,
-                         std::vector<float>* texel_sizes) {
+                         const std::vector<Scene::Bounds>& object_boxes, const Frame& camera,
+                         int resolution, std::vector<Mat4>& out, std::vector<float>* texel_sizes) {
   // Light space: looking along the rays from the origin.
   Mat4 light_from_world = look_at({}, direction, any_perpendicular_up(direction));
   Transform to_light(light_from_world);
@@ -144,7 +152,7 @@ void append_orthographic(Vec3 direction, const Scene& scene, const Scene::Bounds
   }
   // A receiver can only be shadowed where a caster lies over it along
   // the rays, so the map need only cover the casters' footprint.
-  Scene::Bounds casters = caster_footprint(scene, to_light, -direction);
+  Scene::Bounds casters = caster_footprint(scene, to_light, -direction, object_boxes);
   if (!casters.empty()) {
     scene_lo.x = std::max(scene_lo.x, casters.lo.x);
     scene_lo.y = std::max(scene_lo.y, casters.lo.y);
@@ -199,13 +207,15 @@ void append_cone(const ConeOfRays& cone, const Scene::Bounds& box, int resolutio
 
 std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
                                      const Scene::Bounds& box, const Frame& camera,
-                                     std::vector<float>* texel_sizes) {
+                                     std::vector<float>* texel_sizes,
+                                     const std::vector<Scene::Bounds>* boxes) {
   std::vector<Mat4> out;
   const int resolution = light.shadow->resolution;
   std::visit(
       Overloaded{
           [&](const ParallelRays& rays) {
-            append_orthographic(rays.direction, scene, box, camera, resolution, out, texel_sizes);
+            append_orthographic(rays.direction, scene, box, boxes ? *boxes : object_boxes(scene),
+                                camera, resolution, out, texel_sizes);
           },
           [&](const ConeOfRays& cone) { append_cone(cone, box, resolution, out, texel_sizes); },
           [&](const RaysFromPoint& rays) {
@@ -213,6 +223,13 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
           },
       },
       light.shadow_coverage());
+  return out;
+}
+
+std::vector<Scene::Bounds> object_boxes(const Scene& scene) {
+  std::vector<Scene::Bounds> out;
+  out.reserve(scene.instances.size());
+  for (const Instance& inst : scene.instances) out.push_back(mesh_box(*inst.mesh));
   return out;
 }
 
@@ -316,9 +333,10 @@ struct ShadowPassMemory {
   // when its casters, projection or settings changed. Masked casters
   // (their alpha test reads textures) always render again.
   std::vector<CasterKey> casters;
-  Scene::Bounds box;                  // the scene's, for `casters`
-  std::vector<RenderedMap> rendered;  // per light
-  std::size_t reused_views = 0;       // in the last render
+  Scene::Bounds box;                        // the scene's, for `casters`
+  std::vector<Scene::Bounds> object_boxes;  // each instance's mesh's, for `casters`
+  std::vector<RenderedMap> rendered;        // per light
+  std::size_t reused_views = 0;             // in the last render
 };
 
 namespace {
@@ -333,6 +351,21 @@ bool caster_keys(const Scene& scene, std::vector<CasterKey>& out) {
     out.push_back({inst.mesh, inst.world_from_object.matrix(), m.double_sided, m.alpha_mode});
   }
   return true;
+}
+
+// The clusters that the view `projection` of a light with `coverage` culls
+// (cull/cluster_cull.h), counted in memory.culled_triangles.
+const std::vector<DrawCulling>* cull_view(const Scene& scene, const ShadowCoverage& coverage,
+                                          Vec3 light_position, const Mat4& projection,
+                                          ClusterCache& clusters, ThreadPool& pool,
+                                          ShadowPassMemory& memory) {
+  // A directional light's rays all run one way; the others start at the
+  // light (a cube's faces too).
+  const auto* rays = std::get_if<ParallelRays>(&coverage);
+  const DepthView view{projection, rays != nullptr, rays ? rays->direction : light_position};
+  cull_clusters(scene, view, clusters, pool, memory.culling);
+  for (const DrawCulling& c : memory.culling) memory.culled_triangles += c.culled_triangles;
+  return &memory.culling;
 }
 
 }  // namespace
@@ -363,7 +396,12 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   const bool keyed = any_shadow && caster_keys(scene, casters);
   const bool unmoved = keyed && casters == memory_->casters;
   const bool same_casters = reuse && unmoved;
-  if (!unmoved) memory_->box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
+  // So are the meshes' boxes that fit a directional light's map to its
+  // casters, another pass over every vertex.
+  if (!unmoved) {
+    memory_->box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
+    memory_->object_boxes = any_shadow ? object_boxes(scene) : std::vector<Scene::Bounds>{};
+  }
   const Scene::Bounds box = memory_->box;
   memory_->casters = keyed ? std::move(casters) : std::vector<CasterKey>{};
   memory_->rendered.resize(camera.lights.size());
@@ -387,7 +425,8 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
                               [](const RaysFromPoint& rays) { return rays.position; }},
                    coverage);
     std::vector<float> texel_sizes;
-    std::vector<Mat4> projections = shadow_projections(light, scene, box, camera, &texel_sizes);
+    std::vector<Mat4> projections =
+        shadow_projections(light, scene, box, camera, &texel_sizes, &memory_->object_boxes);
     // The same casters seen the same way: the depths would be these again.
     if (same_casters && map.views.size() == projections.size() &&
         rendered.same(projections, *light.shadow)) {
@@ -416,18 +455,10 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       view.texel_world_size = texel_sizes[v];
       view.perspective = !std::holds_alternative<ParallelRays>(coverage);
       pass.clip_from_world = projections[v];
-      const std::vector<DrawCulling>* culling = nullptr;
-      if (clusters) {
-        // A directional light's rays all run one way; the others start at
-        // the light (a cube's faces too).
-        const auto* rays = std::get_if<ParallelRays>(&coverage);
-        const DepthView depth_view{projections[v], rays != nullptr,
-                                   rays ? rays->direction : map.light_position};
-        cull_clusters(scene, depth_view, *clusters, pool, memory_->culling);
-        for (const DrawCulling& c : memory_->culling)
-          memory_->culled_triangles += c.culled_triangles;
-        culling = &memory_->culling;
-      }
+      const std::vector<DrawCulling>* culling =
+          clusters ? cull_view(scene, coverage, map.light_position, projections[v], *clusters, pool,
+                               *memory_)
+                   : nullptr;
       process_vertices(scene, pass.clip_from_world, nullptr, culling, pool, memory_->draws);
       setup_frame(memory_->draws, pass, pool, setup);
       const int res = map.resolution;

@@ -42,10 +42,16 @@ struct ShadowMap {
 
 // The projection of each view of `light`'s map, fitted to the scene's
 // bounding box `box`; for directional lights, across the rays, to the casters'
-// footprint within the part of the scene the camera sees.
+// footprint within the part of the scene the camera sees. `object_boxes`,
+// if given, holds each instance's mesh's object-space box (object_boxes());
+// else they are found, a pass over every vertex.
 std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
                                      const Scene::Bounds& box, const Frame& camera_frame,
-                                     std::vector<float>* texel_sizes);
+                                     std::vector<float>* texel_sizes,
+                                     const std::vector<Scene::Bounds>* object_boxes = nullptr);
+
+// Each instance's mesh's bounding box, in its object space.
+std::vector<Scene::Bounds> object_boxes(const Scene& scene);
 
 // How many depth views the light's shadow takes: 1, or 6 for a cube (a
 // point light, a spot light wider than one view reaches).
