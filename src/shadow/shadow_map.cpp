@@ -226,6 +226,30 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
   return out;
 }
 
+namespace {
+
+// ShadowMap::lit_fraction's compares for a kernel of radius R whose taps
+// all lie inside the map, `depth` and `slope` at its centre texel, rows
+// `stride` apart: the same arithmetic as the clamped loop, term for term.
+template <int R>
+int lit_taps_inside(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                    float receiver_slope) {
+  int lit = 0;
+  for (int dj = -R; dj <= R; ++dj) {
+    const float* depth_row = depth + dj * stride;
+    const float* slope_row = slope + dj * stride;
+    for (int di = -R; di <= R; ++di) {
+      const float reach =
+          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, slope_row[di]);
+      // Lecture: "if depth is equal: point is not in shadow".
+      lit += z <= depth_row[di] + reach;
+    }
+  }
+  return lit;
+}
+
+}  // namespace
+
 std::vector<Scene::Bounds> object_boxes(const Scene& scene) {
   std::vector<Scene::Bounds> out;
   out.reserve(scene.instances.size());
@@ -269,6 +293,15 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
   const float receiver_slope =
       view.slope[std::size_t(j) * std::size_t(resolution) + std::size_t(i)];
   const int radius = settings.filter == ShadowSettings::Filter::none ? 0 : settings.kernel / 2;
+  const int taps = (2 * radius + 1) * (2 * radius + 1);
+  // Most lookups' kernels lie inside the map: no clamps, and for the
+  // default 3 x 3 kernel the taps unrolled (the same compares).
+  if (radius == 1 && i >= 1 && j >= 1 && i + 1 < resolution && j + 1 < resolution) {
+    const std::size_t texel = std::size_t(j) * std::size_t(resolution) + std::size_t(i);
+    return float(lit_taps_inside<1>(&view.depth[texel], &view.slope[texel],
+                                    std::ptrdiff_t(resolution), z, receiver_slope)) /
+           float(taps);
+  }
   int lit = 0;
   for (int dj = -radius; dj <= radius; ++dj)
     for (int di = -radius; di <= radius; ++di) {
@@ -279,7 +312,6 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
       // Lecture: "if depth is equal: point is not in shadow".
       lit += z <= view.depth[texel] + reach;
     }
-  int taps = (2 * radius + 1) * (2 * radius + 1);
   return float(lit) / float(taps);
 }
 
