@@ -3,11 +3,15 @@
 // that float away from their caster's base.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
 #include <set>
 
 #include "core/overloaded.h"
 #include "ray_tracer.h"
 #include "render/frame.h"
+#include "shadow/shadow_map.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -275,4 +279,56 @@ TEST(Shadows, OnlyTheSidesAMaterialShowsCastShadows) {
   EXPECT_LT(floor_under_card(true, false), 0.01f);   // front toward the light: a shadow
   EXPECT_GT(floor_under_card(false, false), 0.99f);  // back toward it: culled, no shadow
   EXPECT_LT(floor_under_card(false, true), 0.01f);   // double-sided: a shadow either way
+}
+
+// ShadowMap::lit_fraction reads the kernel inside the map without clamps
+// (in lanes where it can): the fractions must be the clamped loop's, bit
+// for bit, at the edges and inside, with flat, steep, infinite and NaN
+// slopes and uncovered texels.
+TEST(Shadows, TheKernelInsideTheMapCountsAsTheClampedLoop) {
+  const int res = 16;
+  ShadowMap map;
+  map.resolution = res;
+  map.views.resize(1);
+  ShadowView& view = map.views[0];
+  view.clip_from_world = Mat4::identity();
+  view.depth.resize(res * res);
+  view.slope.resize(res * res);
+  std::mt19937 random(17);
+  std::uniform_real_distribution<float> unit(0, 1);
+  for (std::size_t t = 0; t < view.depth.size(); ++t) {
+    view.depth[t] = t % 7 == 0 ? 1.0f : unit(random);
+    const float kind = unit(random);
+    view.slope[t] = kind < 0.05f   ? std::numeric_limits<float>::infinity()
+                    : kind < 0.08f ? std::numeric_limits<float>::quiet_NaN()
+                    : kind < 0.3f  ? 0.0f
+                                   : 0.05f * unit(random);
+  }
+  auto clamped = [&](Vec3 p, int radius) {
+    // The loop as it was, on the same texel and depth as lit_fraction's.
+    const float x = p.x, y = p.y, z = p.z * 0.5f + 0.5f;
+    const float u = (x * 0.5f + 0.5f) * float(res), v = (0.5f - y * 0.5f) * float(res);
+    const int i = int(u), j = int(v);
+    const float receiver = view.slope[std::size_t(j * res + i)];
+    int lit = 0;
+    for (int dj = -radius; dj <= radius; ++dj)
+      for (int di = -radius; di <= radius; ++di) {
+        const int ti = std::clamp(i + di, 0, res - 1), tj = std::clamp(j + dj, 0, res - 1);
+        const std::size_t texel = std::size_t(tj * res + ti);
+        const float reach =
+            float(std::abs(di) + std::abs(dj)) * std::max(receiver, view.slope[texel]);
+        lit += z <= view.depth[texel] + reach;
+      }
+    return float(lit) / float((2 * radius + 1) * (2 * radius + 1));
+  };
+  std::uniform_real_distribution<float> inside(-0.999f, 0.999f);
+  for (int kernel : {3, 5}) {
+    map.settings.kernel = kernel;
+    for (int n = 0; n < 20000; ++n) {
+      const Vec3 p{inside(random), inside(random), inside(random)};
+      const float got = map.lit_fraction(p, {0, 0, 1});
+      const float want = clamped(p, kernel / 2);
+      ASSERT_EQ(got, want) << "kernel " << kernel << " at " << p.x << ", " << p.y << ", " << p.z;
+    }
+  }
 }

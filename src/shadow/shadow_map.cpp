@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/assert.h"
 #include "core/overloaded.h"
 #include "cull/cluster_cull.h"
@@ -248,6 +252,30 @@ int lit_taps_inside(const float* depth, const float* slope, std::ptrdiff_t strid
   return lit;
 }
 
+#if defined(__SSE2__)
+// The 3 x 3 kernel's taps a row at a time in SSE2's four lanes, the
+// fourth (texel i + 2, read, never counted) masked off: max, multiply,
+// add and compare are IEEE's in a lane as in a scalar, and _mm_max_ps(s,
+// r) is (s > r ? s : r), std::max(r, s) operand for operand (NaN and
+// signed zeros alike), so the count is the scalar loop's.
+int lit_taps_3x3_lanes(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                       float receiver_slope) {
+  // How many of the low three bits are set.
+  static constexpr int kCount[8] = {0, 1, 1, 2, 1, 2, 2, 3};
+  const __m128 zs = _mm_set1_ps(z), receiver = _mm_set1_ps(receiver_slope);
+  // float(|di| + |dj|) for di = -1, 0, 1 (and the unused lane).
+  const __m128 outer = _mm_setr_ps(2, 1, 2, 0), middle = _mm_setr_ps(1, 0, 1, 0);
+  int lit = 0;
+  for (int dj = -1; dj <= 1; ++dj) {
+    const __m128 d = _mm_loadu_ps(depth + dj * stride - 1);
+    const __m128 s = _mm_loadu_ps(slope + dj * stride - 1);
+    const __m128 reach = _mm_mul_ps(dj == 0 ? middle : outer, _mm_max_ps(s, receiver));
+    lit += kCount[_mm_movemask_ps(_mm_cmple_ps(zs, _mm_add_ps(d, reach))) & 7];
+  }
+  return lit;
+}
+#endif
+
 }  // namespace
 
 std::vector<Scene::Bounds> object_boxes(const Scene& scene) {
@@ -298,9 +326,15 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
   // default 3 x 3 kernel the taps unrolled (the same compares).
   if (radius == 1 && i >= 1 && j >= 1 && i + 1 < resolution && j + 1 < resolution) {
     const std::size_t texel = std::size_t(j) * std::size_t(resolution) + std::size_t(i);
-    return float(lit_taps_inside<1>(&view.depth[texel], &view.slope[texel],
-                                    std::ptrdiff_t(resolution), z, receiver_slope)) /
-           float(taps);
+    const float* depth = &view.depth[texel];
+    const float* slope = &view.slope[texel];
+    const auto stride = std::ptrdiff_t(resolution);
+#if defined(__SSE2__)
+    // The lanes read a texel past the kernel's right column: inside the row.
+    if (i + 2 < resolution)
+      return float(lit_taps_3x3_lanes(depth, slope, stride, z, receiver_slope)) / float(taps);
+#endif
+    return float(lit_taps_inside<1>(depth, slope, stride, z, receiver_slope)) / float(taps);
   }
   int lit = 0;
   for (int dj = -radius; dj <= radius; ++dj)
