@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/assert.h"
 #include "core/overloaded.h"
+#include "cull/cluster_cull.h"
 #include "raster/rasterizer.h"
 #include "setup/setup_stage.h"
 #include "vertex/vertex_stage.h"
@@ -68,16 +73,23 @@ struct InstanceBox {
   Vec3 plane_normal, plane_point;
 };
 
-std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& to_light) {
+Scene::Bounds mesh_box(const Mesh& mesh) {
+  Scene::Bounds object;
+  for (Vec3 p : mesh.positions) {
+    object.lo = min(object.lo, p);
+    object.hi = max(object.hi, p);
+  }
+  return object;
+}
+
+std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& to_light,
+                                           const std::vector<Scene::Bounds>& object_boxes) {
   std::vector<InstanceBox> out;
-  for (const Instance& inst : scene.instances) {
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& inst = scene.instances[i];
     // Blended surfaces cast no shadow (spec, "Additions: transparency").
     if (scene.materials[inst.material].alpha_mode == AlphaMode::blend) continue;
-    Scene::Bounds object;
-    for (Vec3 p : inst.mesh->positions) {
-      object.lo = min(object.lo, p);
-      object.hi = max(object.hi, p);
-    }
+    const Scene::Bounds& object = object_boxes[i];
     if (object.empty()) continue;
     InstanceBox b;
     Vec3 size = object.hi - object.lo;
@@ -103,8 +115,9 @@ std::vector<InstanceBox> light_space_boxes(const Scene& scene, const Transform& 
 // The light-space x-y box of everything that can cast a shadow onto
 // something: an instance that is not flat (it may shadow itself), or a flat
 // one with part of another instance on its far side from the light, under it.
-Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Vec3 to_light_dir) {
-  std::vector<InstanceBox> boxes = light_space_boxes(scene, to_light);
+Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Vec3 to_light_dir,
+                               const std::vector<Scene::Bounds>& object_boxes) {
+  std::vector<InstanceBox> boxes = light_space_boxes(scene, to_light, object_boxes);
   Scene::Bounds out;
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const InstanceBox& a = boxes[i];
@@ -130,8 +143,8 @@ Scene::Bounds caster_footprint(const Scene& scene, const Transform& to_light, Ve
 // Parallel rays: an orthographic view along them, fitted across the rays to
 // the casters' footprint within the part of the scene the camera sees.
 void append_orthographic(Vec3 direction, const Scene& scene, const Scene::Bounds& box,
-                         const Frame& camera, int resolution, std::vector<Mat4>& out,
-                         std::vector<float>* texel_sizes) {
+                         const std::vector<Scene::Bounds>& object_boxes, const Frame& camera,
+                         int resolution, std::vector<Mat4>& out, std::vector<float>* texel_sizes) {
   // Light space: looking along the rays from the origin.
   Mat4 light_from_world = look_at({}, direction, any_perpendicular_up(direction));
   Transform to_light(light_from_world);
@@ -143,7 +156,7 @@ void append_orthographic(Vec3 direction, const Scene& scene, const Scene::Bounds
   }
   // A receiver can only be shadowed where a caster lies over it along
   // the rays, so the map need only cover the casters' footprint.
-  Scene::Bounds casters = caster_footprint(scene, to_light, -direction);
+  Scene::Bounds casters = caster_footprint(scene, to_light, -direction, object_boxes);
   if (!casters.empty()) {
     scene_lo.x = std::max(scene_lo.x, casters.lo.x);
     scene_lo.y = std::max(scene_lo.y, casters.lo.y);
@@ -198,13 +211,15 @@ void append_cone(const ConeOfRays& cone, const Scene::Bounds& box, int resolutio
 
 std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
                                      const Scene::Bounds& box, const Frame& camera,
-                                     std::vector<float>* texel_sizes) {
+                                     std::vector<float>* texel_sizes,
+                                     const std::vector<Scene::Bounds>* boxes) {
   std::vector<Mat4> out;
   const int resolution = light.shadow->resolution;
   std::visit(
       Overloaded{
           [&](const ParallelRays& rays) {
-            append_orthographic(rays.direction, scene, box, camera, resolution, out, texel_sizes);
+            append_orthographic(rays.direction, scene, box, boxes ? *boxes : object_boxes(scene),
+                                camera, resolution, out, texel_sizes);
           },
           [&](const ConeOfRays& cone) { append_cone(cone, box, resolution, out, texel_sizes); },
           [&](const RaysFromPoint& rays) {
@@ -212,6 +227,61 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
           },
       },
       light.shadow_coverage());
+  return out;
+}
+
+namespace {
+
+// ShadowMap::lit_fraction's compares for a kernel of radius R whose taps
+// all lie inside the map, `depth` and `slope` at its centre texel, rows
+// `stride` apart: the same arithmetic as the clamped loop, term for term.
+template <int R>
+int lit_taps_inside(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                    float receiver_slope) {
+  int lit = 0;
+  for (int dj = -R; dj <= R; ++dj) {
+    const float* depth_row = depth + dj * stride;
+    const float* slope_row = slope + dj * stride;
+    for (int di = -R; di <= R; ++di) {
+      const float reach =
+          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, slope_row[di]);
+      // Lecture: "if depth is equal: point is not in shadow".
+      lit += z <= depth_row[di] + reach;
+    }
+  }
+  return lit;
+}
+
+#if defined(__SSE2__)
+// The 3 x 3 kernel's taps a row at a time in SSE2's four lanes, the
+// fourth (texel i + 2, read, never counted) masked off: max, multiply,
+// add and compare are IEEE's in a lane as in a scalar, and _mm_max_ps(s,
+// r) is (s > r ? s : r), std::max(r, s) operand for operand (NaN and
+// signed zeros alike), so the count is the scalar loop's.
+int lit_taps_3x3_lanes(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                       float receiver_slope) {
+  // How many of the low three bits are set.
+  static constexpr int kCount[8] = {0, 1, 1, 2, 1, 2, 2, 3};
+  const __m128 zs = _mm_set1_ps(z), receiver = _mm_set1_ps(receiver_slope);
+  // float(|di| + |dj|) for di = -1, 0, 1 (and the unused lane).
+  const __m128 outer = _mm_setr_ps(2, 1, 2, 0), middle = _mm_setr_ps(1, 0, 1, 0);
+  int lit = 0;
+  for (int dj = -1; dj <= 1; ++dj) {
+    const __m128 d = _mm_loadu_ps(depth + dj * stride - 1);
+    const __m128 s = _mm_loadu_ps(slope + dj * stride - 1);
+    const __m128 reach = _mm_mul_ps(dj == 0 ? middle : outer, _mm_max_ps(s, receiver));
+    lit += kCount[_mm_movemask_ps(_mm_cmple_ps(zs, _mm_add_ps(d, reach))) & 7];
+  }
+  return lit;
+}
+#endif
+
+}  // namespace
+
+std::vector<Scene::Bounds> object_boxes(const Scene& scene) {
+  std::vector<Scene::Bounds> out;
+  out.reserve(scene.instances.size());
+  for (const Instance& inst : scene.instances) out.push_back(mesh_box(*inst.mesh));
   return out;
 }
 
@@ -251,6 +321,21 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
   const float receiver_slope =
       view.slope[std::size_t(j) * std::size_t(resolution) + std::size_t(i)];
   const int radius = settings.filter == ShadowSettings::Filter::none ? 0 : settings.kernel / 2;
+  const int taps = (2 * radius + 1) * (2 * radius + 1);
+  // Most lookups' kernels lie inside the map: no clamps, and for the
+  // default 3 x 3 kernel the taps unrolled (the same compares).
+  if (radius == 1 && i >= 1 && j >= 1 && i + 1 < resolution && j + 1 < resolution) {
+    const std::size_t texel = std::size_t(j) * std::size_t(resolution) + std::size_t(i);
+    const float* depth = &view.depth[texel];
+    const float* slope = &view.slope[texel];
+    const auto stride = std::ptrdiff_t(resolution);
+#if defined(__SSE2__)
+    // The lanes read a texel past the kernel's right column: inside the row.
+    if (i + 2 < resolution)
+      return float(lit_taps_3x3_lanes(depth, slope, stride, z, receiver_slope)) / float(taps);
+#endif
+    return float(lit_taps_inside<1>(depth, slope, stride, z, receiver_slope)) / float(taps);
+  }
   int lit = 0;
   for (int dj = -radius; dj <= radius; ++dj)
     for (int di = -radius; di <= radius; ++di) {
@@ -261,7 +346,6 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
       // Lecture: "if depth is equal: point is not in shadow".
       lit += z <= view.depth[texel] + reach;
     }
-  int taps = (2 * radius + 1) * (2 * radius + 1);
   return float(lit) / float(taps);
 }
 
@@ -307,15 +391,18 @@ struct RenderedMap {
 };
 
 struct ShadowPassMemory {
-  std::vector<Draw> draws;  // positions only: the main pass's keep their varyings
+  std::vector<Draw> draws;           // positions only: the main pass's keep their varyings
+  std::vector<DrawCulling> culling;  // the view's being rendered
+  std::size_t culled_triangles = 0;  // in the last render
   std::vector<std::unique_ptr<TileBuffer>> tiles;
   // For reusing a map from frame to frame: a view is rendered again only
   // when its casters, projection or settings changed. Masked casters
   // (their alpha test reads textures) always render again.
   std::vector<CasterKey> casters;
-  Scene::Bounds box;                  // the scene's, for `casters`
-  std::vector<RenderedMap> rendered;  // per light
-  std::size_t reused_views = 0;       // in the last render
+  Scene::Bounds box;                        // the scene's, for `casters`
+  std::vector<Scene::Bounds> object_boxes;  // each instance's mesh's, for `casters`
+  std::vector<RenderedMap> rendered;        // per light
+  std::size_t reused_views = 0;             // in the last render
 };
 
 namespace {
@@ -332,6 +419,21 @@ bool caster_keys(const Scene& scene, std::vector<CasterKey>& out) {
   return true;
 }
 
+// The clusters that the view `projection` of a light with `coverage` culls
+// (cull/cluster_cull.h), counted in memory.culled_triangles.
+const std::vector<DrawCulling>* cull_view(const Scene& scene, const ShadowCoverage& coverage,
+                                          Vec3 light_position, const Mat4& projection,
+                                          ClusterCache& clusters, ThreadPool& pool,
+                                          ShadowPassMemory& memory) {
+  // A directional light's rays all run one way; the others start at the
+  // light (a cube's faces too).
+  const auto* rays = std::get_if<ParallelRays>(&coverage);
+  const DepthView view{projection, rays != nullptr, rays ? rays->direction : light_position};
+  cull_clusters(scene, view, clusters, pool, memory.culling);
+  for (const DrawCulling& c : memory.culling) memory.culled_triangles += c.culled_triangles;
+  return &memory.culling;
+}
+
 }  // namespace
 
 ShadowRenderer::ShadowRenderer() : memory_(std::make_unique<ShadowPassMemory>()) {}
@@ -341,8 +443,13 @@ std::size_t ShadowRenderer::reused_views() const {
   return memory_->reused_views;
 }
 
+std::size_t ShadowRenderer::culled_triangles() const {
+  return memory_->culled_triangles;
+}
+
 void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool& pool,
-                            std::vector<ShadowMap>& maps, SetupFrame& setup, bool reuse) {
+                            std::vector<ShadowMap>& maps, SetupFrame& setup, ClusterCache* clusters,
+                            bool reuse) {
   maps.resize(camera.lights.size());
   while (memory_->tiles.size() < std::size_t(pool.size()))
     memory_->tiles.push_back(std::make_unique<TileBuffer>());
@@ -355,11 +462,17 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
   const bool keyed = any_shadow && caster_keys(scene, casters);
   const bool unmoved = keyed && casters == memory_->casters;
   const bool same_casters = reuse && unmoved;
-  if (!unmoved) memory_->box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
+  // So are the meshes' boxes that fit a directional light's map to its
+  // casters, another pass over every vertex.
+  if (!unmoved) {
+    memory_->box = any_shadow ? scene.world_bounds() : Scene::Bounds{};
+    memory_->object_boxes = any_shadow ? object_boxes(scene) : std::vector<Scene::Bounds>{};
+  }
   const Scene::Bounds box = memory_->box;
   memory_->casters = keyed ? std::move(casters) : std::vector<CasterKey>{};
   memory_->rendered.resize(camera.lights.size());
   memory_->reused_views = 0;
+  memory_->culled_triangles = 0;
   for (std::size_t l = 0; l < camera.lights.size(); ++l) {
     const Light& light = camera.lights[l];
     ShadowMap& map = maps[l];
@@ -378,7 +491,8 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
                               [](const RaysFromPoint& rays) { return rays.position; }},
                    coverage);
     std::vector<float> texel_sizes;
-    std::vector<Mat4> projections = shadow_projections(light, scene, box, camera, &texel_sizes);
+    std::vector<Mat4> projections =
+        shadow_projections(light, scene, box, camera, &texel_sizes, &memory_->object_boxes);
     // The same casters seen the same way: the depths would be these again.
     if (same_casters && map.views.size() == projections.size() &&
         rendered.same(projections, *light.shadow)) {
@@ -407,7 +521,11 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       view.texel_world_size = texel_sizes[v];
       view.perspective = !std::holds_alternative<ParallelRays>(coverage);
       pass.clip_from_world = projections[v];
-      process_vertices(scene, pass.clip_from_world, nullptr, nullptr, pool, memory_->draws);
+      const std::vector<DrawCulling>* culling =
+          clusters ? cull_view(scene, coverage, map.light_position, projections[v], *clusters, pool,
+                               *memory_)
+                   : nullptr;
+      process_vertices(scene, pass.clip_from_world, nullptr, culling, pool, memory_->draws);
       setup_frame(memory_->draws, pass, pool, setup);
       const int res = map.resolution;
       view.depth.resize(std::size_t(res) * std::size_t(res));
