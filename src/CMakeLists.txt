@@ -50,6 +50,7 @@ add_library(illum
   raster/rasterizer.cpp
   shade/illumination.cpp
   shade/fragment_stage.cpp
+  shade/weight_lanes.cpp
   shade/environment_shading.cpp
   shadow/shadow_map.cpp
   texture/texture.cpp

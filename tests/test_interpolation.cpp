@@ -3,8 +3,13 @@
 // meets the plane.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <random>
+#include <vector>
+
 #include "raster/rasterizer.h"
 #include "render/frame.h"
+#include "shade/weight_lanes.h"
 #include "test_support.h"
 
 using namespace illum;
@@ -69,4 +74,60 @@ TEST(Interpolation, WorldPositionMatchesRayPlaneIntersection) {
   EXPECT_LT(worst, 2e-3);
   // Affine interpolation would be visibly wrong on this plane.
   EXPECT_GT(worst_affine, 0.1);
+}
+
+// The fragment stage's weights in lanes (src/shade/weight_lanes.h) are the
+// scalar perspective_weights(_and_neighbours), bit for bit: on small
+// triangles (the lanes), on triangles with an axis-aligned edge (products of
+// zero, whose sign the integers do not have) and on triangles across the
+// guard band (products beyond 2^52, which take the scalar path).
+TEST(Interpolation, WeightLanesAreTheScalarWeightsBitForBit) {
+  std::mt19937 rng(17);
+  std::vector<SetupTriangle> triangles(192);
+  std::vector<Fragment> fragments;
+  for (std::size_t n = 0; n < triangles.size(); ++n) {
+    SetupTriangle& t = triangles[n];
+    const int sx = int(rng() % 7680), sy = int(rng() % 4320);
+    // The last few (a batch of their own): across the guard band.
+    const bool huge = n >= triangles.size() - 8;
+    const int32_t span = huge ? (1 << 28) - 1 : 256 * 6;
+    std::uniform_int_distribution<int32_t> offset(-span, span);
+    std::uniform_real_distribution<float> inv_w(0.01f, 10.0f);
+    for (int k = 0; k < 3; ++k) {
+      t.x[k] = huge ? offset(rng) : int32_t(sample_centre(sx)) + offset(rng);
+      t.y[k] = huge ? offset(rng) : int32_t(sample_centre(sy)) + offset(rng);
+      t.inv_w[k] = inv_w(rng);
+    }
+    // An edge through sample centres: both products 0 there.
+    if (n % 3 == 1) t.x[0] = t.x[1] = int32_t(sample_centre(sx));
+    if (n % 5 == 2) t.y[2] = t.y[1];
+    for (int s = 0; s < 3; ++s)
+      fragments.push_back({int(fragments.size()), sx + s % 2, sy + s / 2, &t, nullptr});
+  }
+  auto same = [](float a, float b) {
+    return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
+  };
+  int compared = 0;
+  // Batches of 64 and of 13 (a tail beyond the lanes of four).
+  for (std::size_t begin = 0, batch = 0; begin < fragments.size(); ++batch) {
+    const int count =
+        int(std::min<std::size_t>(batch % 2 ? 13 : kBatchSize, fragments.size() - begin));
+    const Fragment* f = &fragments[begin];
+    WeightLanes here, right, down, alone;
+    neighbour_weight_lanes(f, count, here, right, down);
+    perspective_weight_lanes(f, count, alone);
+    for (int i = 0; i < count; ++i) {
+      const NeighbourWeights w =
+          perspective_weights_and_neighbours(*f[i].triangle, f[i].sx, f[i].sy);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_TRUE(same(alone.b[k][i], w.here.b[k])) << begin + std::size_t(i) << " " << k;
+        EXPECT_TRUE(same(here.b[k][i], w.here.b[k])) << begin + std::size_t(i) << " " << k;
+        EXPECT_TRUE(same(right.b[k][i], w.right.b[k])) << begin + std::size_t(i) << " " << k;
+        EXPECT_TRUE(same(down.b[k][i], w.down.b[k])) << begin + std::size_t(i) << " " << k;
+      }
+      ++compared;
+    }
+    begin += std::size_t(count);
+  }
+  EXPECT_EQ(compared, int(fragments.size()));
 }

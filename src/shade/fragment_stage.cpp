@@ -5,6 +5,7 @@
 #include "core/assert.h"
 #include "scene/normals.h"
 #include "shade/illumination.h"
+#include "shade/weight_lanes.h"
 #include "shadow/shadow_map.h"
 #include "texture/texture_lanes.h"
 
@@ -239,11 +240,15 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
     for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = &vertices.surface(t.vertex[k]);
     if (plan.reads_extra)
       for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = &vertices.extra(t.vertex[k]);
-    if (plan.samples_maps)
-      b.corners.weights[i] =
-          perspective_weights_and_neighbours(t, fragments[i].sx, fragments[i].sy);
-    else
-      b.corners.weights[i].here = perspective_weights(t, fragments[i].sx, fragments[i].sy);
+  }
+  WeightLanes here;
+  if (plan.samples_maps) {
+    WeightLanes right, down;
+    neighbour_weight_lanes(fragments, b.count, here, right, down);
+    for (int i = 0; i < b.count; ++i) b.corners.weights[i] = {here[i], right[i], down[i]};
+  } else {
+    perspective_weight_lanes(fragments, b.count, here);
+    for (int i = 0; i < b.count; ++i) b.corners.weights[i].here = here[i];
   }
 }
 
@@ -490,9 +495,11 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
 // general steps: the most common case of the big meshes.
 void shade_plain_gouraud(const Draw& draw, const Fragment* fragments, int count, Rgb* colors) {
   const GouraudLayout& layout = draw.gouraud_layout;
+  WeightLanes weights;
+  perspective_weight_lanes(fragments, count, weights);
   for (int i = 0; i < count; ++i) {
     const GouraudCorners g = gouraud_corners(draw, fragments[i]);
-    const Weights w = perspective_weights(*fragments[i].triangle, fragments[i].sx, fragments[i].sy);
+    const Weights w = weights[i];
     Rgb color = g.at(layout.at(g.side, 0, 0), w);
     if (layout.parts == 2) color = color + g.at(layout.at(g.side, 0, 1), w);
     colors[fragments[i].index] = color;

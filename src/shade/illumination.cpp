@@ -7,20 +7,9 @@
 #include <variant>
 
 #include "core/assert.h"
+#include "core/simd_clones.h"
 #include "light/incident_lanes.h"
 #include "shade/environment_shading.h"
-
-// Function multi-versioning below (GCC, x86-64): what runs inside the
-// cloned function must be inlined into it to be built for each target.
-// Not under ThreadSanitizer, whose runtime is not up yet when the clones'
-// resolver runs (the program faults before main).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
-#define ILLUM_SIMD_CLONES 1
-#define ILLUM_INLINE __attribute__((always_inline))
-#else
-#define ILLUM_SIMD_CLONES 0
-#define ILLUM_INLINE
-#endif
 
 namespace illum {
 
@@ -128,12 +117,9 @@ ILLUM_INLINE inline void sum_per_point(const Model& model, std::span<const Light
 // SSE2 and for AVX2, and the processor's is chosen when the program starts
 // (function multi-versioning). Neither uses FMA: each lane computes the same
 // operations either way, so images do not depend on the processor.
-#if ILLUM_SIMD_CLONES
-__attribute__((target_clones("avx2", "default")))
-#endif
-void sum_lights(std::span<const Light> lights, const Brdf& brdf, const SurfaceBatch& surface,
-                LightSums& out, std::span<const float* const> visibility,
-                const SurfaceTexels* texels) {
+ILLUM_LANES void sum_lights(std::span<const Light> lights, const Brdf& brdf,
+                            const SurfaceBatch& surface, LightSums& out,
+                            std::span<const float* const> visibility, const SurfaceTexels* texels) {
   ILLUM_ASSERT(visibility.empty() || visibility.size() == lights.size(),
                "lit fractions, when given, are given per light");
   ILLUM_ASSERT(surface.count >= 0 && surface.count <= kBatchSize, "a batch fits its lanes");

@@ -1,0 +1,173 @@
+#include "shade/weight_lanes.h"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "core/simd_clones.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace illum {
+
+namespace {
+
+// The batch's triangle corners and sample centres, one lane a fragment:
+// gathered once, so that the arithmetic below runs in vector lanes.
+// Coordinates are within +-2^28 (kMaxScreenCoordinate in 1/256 units), so
+// every difference below fits in 32 bits, as SetupTriangle::edge has them.
+struct CornerLanes {
+  int32_t x[3][kBatchSize], y[3][kBatchSize];
+  int32_t px[kBatchSize], py[kBatchSize];
+  float inv_w[3][kBatchSize];
+};
+
+#if defined(__SSE2__)
+// The rows a triangle's corners start at (x0 x1 x2 y0, y1 y2 and the area,
+// inv_w0 inv_w1 inv_w2 and min_x), read as four lanes each.
+static_assert(offsetof(SetupTriangle, y) == offsetof(SetupTriangle, x) + 12);
+static_assert(offsetof(SetupTriangle, y) + 20 <= sizeof(SetupTriangle));
+static_assert(offsetof(SetupTriangle, inv_w) + 16 <= sizeof(SetupTriangle));
+static_assert(offsetof(Fragment, sy) == offsetof(Fragment, sx) + 4 &&
+              offsetof(Fragment, sx) == offsetof(Fragment, index) + 4);
+
+inline __m128 row(const void* at) {
+  return _mm_castsi128_ps(_mm_loadu_si128(static_cast<const __m128i*>(at)));
+}
+inline void store_row(int32_t* to, __m128 v) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(to), _mm_castps_si128(v));
+}
+
+// Four fragments at a time, their triangles' rows transposed into lanes
+// (SSE2): a third of the loads and stores of the fragments one by one,
+// which cost more than the arithmetic.
+ILLUM_INLINE inline void gather_four(const Fragment* f, int i, CornerLanes& c) {
+  const SetupTriangle* t[4] = {f[0].triangle, f[1].triangle, f[2].triangle, f[3].triangle};
+  __m128 x0 = row(t[0]->x), x1 = row(t[1]->x), x2 = row(t[2]->x), x3 = row(t[3]->x);
+  _MM_TRANSPOSE4_PS(x0, x1, x2, x3);
+  store_row(&c.x[0][i], x0);
+  store_row(&c.x[1][i], x1);
+  store_row(&c.x[2][i], x2);
+  store_row(&c.y[0][i], x3);
+  const __m128 y01 = _mm_unpacklo_ps(row(&t[0]->y[1]), row(&t[1]->y[1]));
+  const __m128 y23 = _mm_unpacklo_ps(row(&t[2]->y[1]), row(&t[3]->y[1]));
+  store_row(&c.y[1][i], _mm_movelh_ps(y01, y23));
+  store_row(&c.y[2][i], _mm_movehl_ps(y23, y01));
+  __m128 w0 = _mm_loadu_ps(t[0]->inv_w), w1 = _mm_loadu_ps(t[1]->inv_w);
+  __m128 w2 = _mm_loadu_ps(t[2]->inv_w), w3 = _mm_loadu_ps(t[3]->inv_w);
+  _MM_TRANSPOSE4_PS(w0, w1, w2, w3);
+  _mm_storeu_ps(&c.inv_w[0][i], w0);
+  _mm_storeu_ps(&c.inv_w[1][i], w1);
+  _mm_storeu_ps(&c.inv_w[2][i], w2);
+  __m128 s0 = row(&f[0].index), s1 = row(&f[1].index), s2 = row(&f[2].index), s3 = row(&f[3].index);
+  _MM_TRANSPOSE4_PS(s0, s1, s2, s3);
+  // sample_centre: i * kSubpixelOne + kSubpixelHalf.
+  const __m128i half = _mm_set1_epi32(int32_t(kSubpixelHalf));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&c.px[i]),
+                   _mm_add_epi32(_mm_slli_epi32(_mm_castps_si128(s1), kSubpixelBits), half));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&c.py[i]),
+                   _mm_add_epi32(_mm_slli_epi32(_mm_castps_si128(s2), kSubpixelBits), half));
+}
+
+#endif
+
+ILLUM_INLINE inline void gather_corners(const Fragment* fragments, int count, CornerLanes& c) {
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 4 <= count; i += 4) gather_four(fragments + i, i, c);
+#endif
+  for (; i < count; ++i) {
+    const SetupTriangle& t = *fragments[i].triangle;
+    for (int k = 0; k < 3; ++k) {
+      c.x[k][i] = t.x[k];
+      c.y[k][i] = t.y[k];
+      c.inv_w[k][i] = t.inv_w[k];
+    }
+    c.px[i] = int32_t(sample_centre(fragments[i].sx));
+    c.py[i] = int32_t(sample_centre(fragments[i].sy));
+  }
+}
+
+// The edge function as doubles: each product of two 32-bit integers is
+// exact below 2^52, and so is then their difference (below 2^53), which is
+// therefore the double that converting SetupTriangle::edge's int64 gives;
+// so is an exact step added to it (IEEE 754 rounds the exact sum once, as
+// the conversion does). Larger products (triangles hundreds of thousands of
+// samples across) set `inexact`, and the caller takes the scalar path.
+inline constexpr double kExactBelow = 0x1p52;
+
+// q_i / sum_j q_j with q_i = e_i inv_w_i: normalized_weights' operations.
+ILLUM_INLINE inline void store_weights(const double (&e)[3], const CornerLanes& c, int i,
+                                       WeightLanes& out) {
+  double q[3];
+  for (int k = 0; k < 3; ++k) q[k] = e[k] * double(c.inv_w[k][i]);
+  const double inv_sum = 1 / (q[0] + q[1] + q[2]);
+  for (int k = 0; k < 3; ++k) out.b[k][i] = float(q[k] * inv_sum);
+}
+
+// The weights at each fragment, and with `right` and `down` at its
+// neighbours; false where an edge product may be inexact.
+template <bool kNeighbours>
+ILLUM_INLINE inline bool weigh(const CornerLanes& c, int count, WeightLanes& here,
+                               WeightLanes* right, WeightLanes* down) {
+  int inexact = 0;
+  for (int i = 0; i < count; ++i) {
+    double e[3], step_x[3], step_y[3];
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const double dx = double(c.x[b][i] - c.x[a][i]), dy = double(c.y[b][i] - c.y[a][i]);
+      const double p = dx * double(c.py[i] - c.y[a][i]);
+      const double r = dy * double(c.px[i] - c.x[a][i]);
+      inexact |= int(std::abs(p) >= kExactBelow) | int(std::abs(r) >= kExactBelow);
+      // + 0 makes a zero edge +0, as the integer's conversion gives, where
+      // p - r would be -0 (p = -0, r = +0).
+      e[k] = (p - r) + 0.0;
+      // The edge function's steps to the next sample right and down (rasterize's).
+      step_x[k] = -dy * double(kSubpixelOne);
+      step_y[k] = dx * double(kSubpixelOne);
+    }
+    store_weights(e, c, i, here);
+    if constexpr (kNeighbours) {
+      double er[3], ed[3];
+      for (int k = 0; k < 3; ++k) {
+        er[k] = e[k] + step_x[k];
+        ed[k] = e[k] + step_y[k];
+      }
+      store_weights(er, c, i, *right);
+      store_weights(ed, c, i, *down);
+    }
+  }
+  return inexact == 0;
+}
+
+}  // namespace
+
+ILLUM_LANES void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes& here) {
+  CornerLanes corners;
+  gather_corners(fragments, count, corners);
+  if (weigh<false>(corners, count, here, nullptr, nullptr)) return;
+  for (int i = 0; i < count; ++i) {
+    const Weights w = perspective_weights(*fragments[i].triangle, fragments[i].sx, fragments[i].sy);
+    for (int k = 0; k < 3; ++k) here.b[k][i] = w.b[k];
+  }
+}
+
+ILLUM_LANES void neighbour_weight_lanes(const Fragment* fragments, int count, WeightLanes& here,
+                                        WeightLanes& right, WeightLanes& down) {
+  CornerLanes corners;
+  gather_corners(fragments, count, corners);
+  if (weigh<true>(corners, count, here, &right, &down)) return;
+  for (int i = 0; i < count; ++i) {
+    const NeighbourWeights w = perspective_weights_and_neighbours(*fragments[i].triangle,
+                                                                  fragments[i].sx, fragments[i].sy);
+    for (int k = 0; k < 3; ++k) {
+      here.b[k][i] = w.here.b[k];
+      right.b[k][i] = w.right.b[k];
+      down.b[k][i] = w.down.b[k];
+    }
+  }
+}
+
+}  // namespace illum

@@ -1,0 +1,26 @@
+// Perspective-correct weights for a batch of fragments at once, in lanes:
+// the same floats as perspective_weights and
+// perspective_weights_and_neighbours (src/raster/rasterizer.h), which the
+// fragment stage called for every sample (about 90 instructions of the 150
+// a plain Gouraud sample took, docs/performance.md).
+#pragma once
+
+#include "core/batch.h"
+#include "shade/fragment_stage.h"
+
+namespace illum {
+
+// Weight k of fragment i at b[k][i] (structure of arrays).
+struct WeightLanes {
+  float b[3][kBatchSize];
+  Weights operator[](int i) const { return {{b[0][i], b[1][i], b[2][i]}}; }
+};
+
+// perspective_weights(*f.triangle, f.sx, f.sy) for each of `count` fragments.
+void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes& here);
+
+// perspective_weights_and_neighbours for each of `count` fragments.
+void neighbour_weight_lanes(const Fragment* fragments, int count, WeightLanes& here,
+                            WeightLanes& right, WeightLanes& down);
+
+}  // namespace illum
