@@ -131,3 +131,45 @@ TEST(Interpolation, WeightLanesAreTheScalarWeightsBitForBit) {
   }
   EXPECT_EQ(compared, int(fragments.size()));
 }
+
+// The surface in lanes is Vec3's interpolation and normalize(), bit for bit,
+// including a normal that interpolates to zero.
+TEST(Interpolation, SurfaceLanesAreTheScalarSurfaceBitForBit) {
+  std::mt19937 rng(18);
+  std::uniform_real_distribution<float> value(-100.0f, 100.0f), weight(0.0f, 1.0f);
+  std::vector<SurfaceVaryings> vertices(3 * kBatchSize);
+  for (SurfaceVaryings& v : vertices) {
+    v.world_position = {value(rng), value(rng), value(rng)};
+    v.world_normal = {value(rng), value(rng), value(rng)};
+  }
+  vertices[3].world_normal = vertices[4].world_normal = vertices[5].world_normal = {};
+  for (int count : {kBatchSize, 13, 3}) {
+    const SurfaceVaryings* corners[3][kBatchSize];
+    WeightLanes w;
+    for (int i = 0; i < count; ++i)
+      for (int k = 0; k < 3; ++k) {
+        corners[k][i] = &vertices[std::size_t(3 * i + k)];
+        w.b[k][i] = weight(rng);
+      }
+    const Vec3 eye{value(rng), value(rng), value(rng)};
+    SurfaceLanes lanes;
+    interpolate_surface_lanes(corners, w, count, &eye, lanes);
+    auto same = [](float a, float b) {
+      return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
+    };
+    for (int i = 0; i < count; ++i) {
+      auto at = [&](Vec3 SurfaceVaryings::*m) {
+        return corners[0][i]->*m * w.b[0][i] + corners[1][i]->*m * w.b[1][i] +
+               corners[2][i]->*m * w.b[2][i];
+      };
+      const Vec3 p = at(&SurfaceVaryings::world_position);
+      const Vec3 n = normalize(at(&SurfaceVaryings::world_normal));
+      const Vec3 v = normalize(eye - p);
+      for (int d = 0; d < 3; ++d) {
+        EXPECT_TRUE(same(lanes.position[d][i], p[d])) << count << " " << i << " " << d;
+        EXPECT_TRUE(same(lanes.normal[d][i], n[d])) << count << " " << i << " " << d;
+        EXPECT_TRUE(same(lanes.to_viewer[d][i], v[d])) << count << " " << i << " " << d;
+      }
+    }
+  }
+}

@@ -113,6 +113,7 @@ struct BatchCorners {
   const SurfaceVaryings* surface[3][kBatchSize];
   const ExtraVaryings* extra[3][kBatchSize];  // only where the batch reads them
   NeighbourWeights weights[kBatchSize];       // .right and .down only where maps are sampled
+  WeightLanes here;                           // weights[i].here, as lanes
 
   template <class C>
   const C& vertex(int k, int i) const {
@@ -223,6 +224,7 @@ struct BatchSurface {
   BatchCorners corners;
   BatchArray<Vec3> position;
   BatchArray<Vec3> normal;         // facing the side being lit
+  BatchArray<Vec3> to_viewer;      // unit, toward the eye: under Phong shading only
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
   BatchArray<Rgb> emission_texel;  // multiplies the emission, where it has a map
@@ -241,7 +243,7 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
     if (plan.reads_extra)
       for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = &vertices.extra(t.vertex[k]);
   }
-  WeightLanes here;
+  WeightLanes& here = b.corners.here;
   if (plan.samples_maps) {
     WeightLanes right, down;
     neighbour_weight_lanes(fragments, b.count, here, right, down);
@@ -258,14 +260,30 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
 void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragment* fragments,
                          Vec3 flat_normal, BatchSurface& b) {
   const BatchCorners& c = b.corners;
-  if (plan.needs_position)
-    for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);
-  if (frame.shading == ShadingModel::flat) {
-    for (int i = 0; i < b.count; ++i) b.normal[i] = flat_normal;
-  } else if (plan.needs_normal) {
+  if (plan.needs_normal && frame.shading != ShadingModel::flat) {
+    // In lanes, the same floats as the scalar loops below; with Phong's
+    // direction to the viewer.
+    const bool phong = frame.shading == ShadingModel::phong;
+    SurfaceLanes lanes;
+    interpolate_surface_lanes(c.surface, c.here, b.count, phong ? &frame.eye : nullptr, lanes);
     for (int i = 0; i < b.count; ++i) {
-      Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
+      b.position[i] = {lanes.position[0][i], lanes.position[1][i], lanes.position[2][i]};
+      const Vec3 n{lanes.normal[0][i], lanes.normal[1][i], lanes.normal[2][i]};
       b.normal[i] = fragments[i].triangle->back_facing ? -n : n;
+    }
+    if (phong)
+      for (int i = 0; i < b.count; ++i)
+        b.to_viewer[i] = {lanes.to_viewer[0][i], lanes.to_viewer[1][i], lanes.to_viewer[2][i]};
+  } else {
+    if (plan.needs_position)
+      for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);
+    if (frame.shading == ShadingModel::flat) {
+      for (int i = 0; i < b.count; ++i) b.normal[i] = flat_normal;
+    } else if (plan.needs_normal) {
+      for (int i = 0; i < b.count; ++i) {
+        Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
+        b.normal[i] = fragments[i].triangle->back_facing ? -n : n;
+      }
     }
   }
   for (int i = 0; i < b.count; ++i) {
@@ -395,7 +413,7 @@ void combine_phong(const Frame& frame, const BatchPlan& plan, const Material& ma
   for (int i = 0; i < b.count; ++i) {
     surface.position[i] = b.position[i];
     surface.normal[i] = b.normal[i];
-    surface.to_viewer[i] = normalize(frame.eye - b.position[i]);
+    surface.to_viewer[i] = b.to_viewer[i];
   }
   BatchArray<Rgb> diffuse, specular;
   const bool shadowed = !frame.groups.maps.empty();

@@ -25,6 +25,9 @@ struct CornerLanes {
 };
 
 #if defined(__SSE2__)
+// A vertex's varyings as two rows of four: (px py pz nx), (ny nz u v).
+static_assert(sizeof(SurfaceVaryings) == 32 && offsetof(SurfaceVaryings, world_normal) == 12);
+
 // The rows a triangle's corners start at (x0 x1 x2 y0, y1 y2 and the area,
 // inv_w0 inv_w1 inv_w2 and min_x), read as four lanes each.
 static_assert(offsetof(SetupTriangle, y) == offsetof(SetupTriangle, x) + 12);
@@ -142,7 +145,74 @@ ILLUM_INLINE inline bool weigh(const CornerLanes& c, int count, WeightLanes& her
   return inexact == 0;
 }
 
+// The corners' positions and normals, one lane a fragment.
+struct VaryingLanes {
+  float p[3][3][kBatchSize], n[3][3][kBatchSize];  // [corner][component][fragment]
+};
+
+ILLUM_INLINE inline void gather_varyings(const SurfaceVaryings* const (&corners)[3][kBatchSize],
+                                         int count, VaryingLanes& v) {
+  int i = 0;
+#if defined(__SSE2__)
+  for (; i + 4 <= count; i += 4)
+    for (int k = 0; k < 3; ++k) {
+      const SurfaceVaryings* const* c = &corners[k][i];
+      __m128 a0 = row(c[0]), a1 = row(c[1]), a2 = row(c[2]), a3 = row(c[3]);
+      _MM_TRANSPOSE4_PS(a0, a1, a2, a3);
+      _mm_storeu_ps(&v.p[k][0][i], a0);
+      _mm_storeu_ps(&v.p[k][1][i], a1);
+      _mm_storeu_ps(&v.p[k][2][i], a2);
+      _mm_storeu_ps(&v.n[k][0][i], a3);
+      const __m128 n01 = _mm_unpacklo_ps(row(&c[0]->world_normal.y), row(&c[1]->world_normal.y));
+      const __m128 n23 = _mm_unpacklo_ps(row(&c[2]->world_normal.y), row(&c[3]->world_normal.y));
+      _mm_storeu_ps(&v.n[k][1][i], _mm_movelh_ps(n01, n23));
+      _mm_storeu_ps(&v.n[k][2][i], _mm_movehl_ps(n23, n01));
+    }
+#endif
+  for (; i < count; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const SurfaceVaryings& c = *corners[k][i];
+      for (int d = 0; d < 3; ++d) {
+        v.p[k][d][i] = c.world_position[d];
+        v.n[k][d][i] = c.world_normal[d];
+      }
+    }
+}
+
+// (a0 w0 + a1 w1) + a2 w2, as BatchCorners::at adds Vec3s.
+ILLUM_INLINE inline float weighted(const float (&a)[3][3][kBatchSize], int d, int i,
+                                   const WeightLanes& w) {
+  return a[0][d][i] * w.b[0][i] + a[1][d][i] * w.b[1][i] + a[2][d][i] * w.b[2][i];
+}
+
+// normalize(): len2 = (x x + y y) + z z, then v * (1 / sqrt(len2)), or 0.
+ILLUM_INLINE inline void normalize_lane(float x, float y, float z, float (&out)[3][kBatchSize],
+                                        int i) {
+  const float len2 = x * x + y * y + z * z;
+  const float s = 1.0f / std::sqrt(len2);
+  out[0][i] = len2 > 0 ? x * s : 0.0f;
+  out[1][i] = len2 > 0 ? y * s : 0.0f;
+  out[2][i] = len2 > 0 ? z * s : 0.0f;
+}
+
 }  // namespace
+
+ILLUM_LANES void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatchSize],
+                                           const WeightLanes& weights, int count, const Vec3* eye,
+                                           SurfaceLanes& out) {
+  VaryingLanes v;
+  gather_varyings(corners, count, v);
+  for (int i = 0; i < count; ++i) {
+    for (int d = 0; d < 3; ++d) out.position[d][i] = weighted(v.p, d, i, weights);
+    normalize_lane(weighted(v.n, 0, i, weights), weighted(v.n, 1, i, weights),
+                   weighted(v.n, 2, i, weights), out.normal, i);
+  }
+  if (!eye) return;
+  const Vec3 e = *eye;
+  for (int i = 0; i < count; ++i)
+    normalize_lane(e.x - out.position[0][i], e.y - out.position[1][i], e.z - out.position[2][i],
+                   out.to_viewer, i);
+}
 
 ILLUM_LANES void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes& here) {
   CornerLanes corners;

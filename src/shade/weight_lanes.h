@@ -1,4 +1,5 @@
-// Perspective-correct weights for a batch of fragments at once, in lanes:
+// Perspective-correct weights for a batch of fragments at once, and the
+// surface they interpolate, in lanes. The weights are
 // the same floats as perspective_weights and
 // perspective_weights_and_neighbours (src/raster/rasterizer.h), which the
 // fragment stage called for every sample (about 90 instructions of the 150
@@ -22,5 +23,20 @@ void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes&
 // perspective_weights_and_neighbours for each of `count` fragments.
 void neighbour_weight_lanes(const Fragment* fragments, int count, WeightLanes& here,
                             WeightLanes& right, WeightLanes& down);
+
+// A batch's interpolated surface, component c of fragment i at [c][i].
+struct SurfaceLanes {
+  float position[3][kBatchSize];
+  float normal[3][kBatchSize];     // normalize()d, not yet turned to the lit side
+  float to_viewer[3][kBatchSize];  // normalize(eye - position), where asked for
+};
+
+// Each fragment's world position and normal, its corners' varyings under
+// the weights, with the operations of Vec3's corners.at(...) and
+// normalize() in the same order (the same floats); with `eye`, also the
+// unit vector toward it.
+void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatchSize],
+                               const WeightLanes& weights, int count, const Vec3* eye,
+                               SurfaceLanes& out);
 
 }  // namespace illum
