@@ -515,12 +515,28 @@ void shade_plain_gouraud(const Draw& draw, const Fragment* fragments, int count,
   const GouraudLayout& layout = draw.gouraud_layout;
   WeightLanes weights;
   perspective_weight_lanes(fragments, count, weights);
+  // TriangleVertices::gouraud with the draw's block and stride read once:
+  // the stores to `colors` may alias them for the compiler, which reloaded
+  // both for every corner (9 instructions of a sample's 74).
+  const Rgb* const blocks = draw.gouraud.data();
+  const std::size_t stride = std::size_t(layout.stride());
+  const int first[2] = {layout.at(0, 0, 0), layout.at(1, 0, 0)};  // by side
+  const bool specular = layout.parts == 2;
   for (int i = 0; i < count; ++i) {
-    const GouraudCorners g = gouraud_corners(draw, fragments[i]);
+    const Fragment& f = fragments[i];
+    const SetupTriangle& t = *f.triangle;
+    GouraudCorners g;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t ref = t.vertex[k];
+      g.block[k] = ref & kClippedVertex ? f.chunk->clipped_vertices[ref & ~kClippedVertex].gouraud
+                                        : blocks + std::size_t(ref) * stride;
+    }
+    g.side = t.back_facing ? 1 : 0;
     const Weights w = weights[i];
-    Rgb color = g.at(layout.at(g.side, 0, 0), w);
-    if (layout.parts == 2) color = color + g.at(layout.at(g.side, 0, 1), w);
-    colors[fragments[i].index] = color;
+    // layout.at(side, 0, 0) and, with specular, at(side, 0, 1) just after.
+    Rgb color = g.at(first[g.side], w);
+    if (specular) color = color + g.at(first[g.side] + 1, w);
+    colors[f.index] = color;
   }
 }
 
