@@ -112,8 +112,8 @@ Vec4 triangle_tangent(const TangentFrame& f, Vec3 n) {
 struct BatchCorners {
   const SurfaceVaryings* surface[3][kBatchSize];
   const ExtraVaryings* extra[3][kBatchSize];  // only where the batch reads them
-  NeighbourWeights weights[kBatchSize];       // .right and .down only where maps are sampled
-  WeightLanes here;                           // weights[i].here, as lanes
+  WeightLanes here;                           // the weights at each fragment's sample
+  NeighbourWeights weights[kBatchSize];       // only where maps are sampled
 
   template <class C>
   const C& vertex(int k, int i) const {
@@ -125,7 +125,7 @@ struct BatchCorners {
   // A varying at fragment i, with weights w (by default the sample's own).
   template <class T, class C>
   T at(int i, T C::*member) const {
-    return at(i, member, weights[i].here);
+    return at(i, member, here[i]);
   }
   template <class T, class C>
   T at(int i, T C::*member, const Weights& w) const {
@@ -250,7 +250,6 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
     for (int i = 0; i < b.count; ++i) b.corners.weights[i] = {here[i], right[i], down[i]};
   } else {
     perspective_weight_lanes(fragments, b.count, here);
-    for (int i = 0; i < b.count; ++i) b.corners.weights[i].here = here[i];
   }
 }
 
@@ -346,8 +345,10 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
 }
 
 // Bump and normal maps turn the interpolated normal (Phong shading).
-void perturb_normals(const Draw& draw, const Fragment* fragments,
-                     const BatchArray<Rgb>& normal_texels, BatchSurface& b) {
+// Out of line: inlined into shade_batch, it pushed interpolate_surface out,
+// and textured.json took 20M instructions more (3 frames).
+[[gnu::noinline]] void perturb_normals(const Draw& draw, const Fragment* fragments,
+                                       const BatchArray<Rgb>& normal_texels, BatchSurface& b) {
   const Material& material = *draw.material;
   const bool has_vertex_tangents = !draw.instance->mesh->tangents.empty();
   const UvLanes& bump_uv = b.uv_sets[material.bump.uv_set == 1 ? 1 : 0];
@@ -492,7 +493,7 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
   const bool clamps = shadowed > 0 || draw.material->has_colour_maps();
   for (int i = 0; i < b.count; ++i) {
     const GouraudCorners g = gouraud_corners(draw, fragments[i]);
-    const Weights& w = b.corners.weights[i].here;
+    const Weights w = b.corners.here[i];
     auto term = [&](int k) {
       Rgb d = g.at(layout.at(g.side, k, 0), w);
       return layout.parts == 2
