@@ -152,8 +152,8 @@ TEST(Interpolation, SurfaceLanesAreTheScalarSurfaceBitForBit) {
         w.b[k][i] = weight(rng);
       }
     const Vec3 eye{value(rng), value(rng), value(rng)};
-    SurfaceLanes lanes;
-    interpolate_surface_lanes(corners, w, count, &eye, lanes);
+    Vec3 position[kBatchSize], normal[kBatchSize], to_viewer[kBatchSize];
+    interpolate_surface_lanes(corners, w, count, &eye, position, normal, to_viewer);
     auto same = [](float a, float b) {
       return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
     };
@@ -166,9 +166,9 @@ TEST(Interpolation, SurfaceLanesAreTheScalarSurfaceBitForBit) {
       const Vec3 n = normalize(at(&SurfaceVaryings::world_normal));
       const Vec3 v = normalize(eye - p);
       for (int d = 0; d < 3; ++d) {
-        EXPECT_TRUE(same(lanes.position[d][i], p[d])) << count << " " << i << " " << d;
-        EXPECT_TRUE(same(lanes.normal[d][i], n[d])) << count << " " << i << " " << d;
-        EXPECT_TRUE(same(lanes.to_viewer[d][i], v[d])) << count << " " << i << " " << d;
+        EXPECT_TRUE(same(position[i][d], p[d])) << count << " " << i << " " << d;
+        EXPECT_TRUE(same(normal[i][d], n[d])) << count << " " << i << " " << d;
+        EXPECT_TRUE(same(to_viewer[i][d], v[d])) << count << " " << i << " " << d;
       }
     }
   }

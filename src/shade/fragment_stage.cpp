@@ -263,16 +263,10 @@ void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragme
     // In lanes, the same floats as the scalar loops below; with Phong's
     // direction to the viewer.
     const bool phong = frame.shading == ShadingModel::phong;
-    SurfaceLanes lanes;
-    interpolate_surface_lanes(c.surface, c.here, b.count, phong ? &frame.eye : nullptr, lanes);
-    for (int i = 0; i < b.count; ++i) {
-      b.position[i] = {lanes.position[0][i], lanes.position[1][i], lanes.position[2][i]};
-      const Vec3 n{lanes.normal[0][i], lanes.normal[1][i], lanes.normal[2][i]};
-      b.normal[i] = fragments[i].triangle->back_facing ? -n : n;
-    }
-    if (phong)
-      for (int i = 0; i < b.count; ++i)
-        b.to_viewer[i] = {lanes.to_viewer[0][i], lanes.to_viewer[1][i], lanes.to_viewer[2][i]};
+    interpolate_surface_lanes(c.surface, c.here, b.count, phong ? &frame.eye : nullptr, b.position,
+                              b.normal, b.to_viewer);
+    for (int i = 0; i < b.count; ++i)
+      if (fragments[i].triangle->back_facing) b.normal[i] = -b.normal[i];
   } else {
     if (plan.needs_position)
       for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);

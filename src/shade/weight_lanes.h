@@ -24,19 +24,13 @@ void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes&
 void neighbour_weight_lanes(const Fragment* fragments, int count, WeightLanes& here,
                             WeightLanes& right, WeightLanes& down);
 
-// A batch's interpolated surface, component c of fragment i at [c][i].
-struct SurfaceLanes {
-  float position[3][kBatchSize];
-  float normal[3][kBatchSize];     // normalize()d, not yet turned to the lit side
-  float to_viewer[3][kBatchSize];  // normalize(eye - position), where asked for
-};
-
 // Each fragment's world position and normal, its corners' varyings under
 // the weights, with the operations of Vec3's corners.at(...) and
-// normalize() in the same order (the same floats); with `eye`, also the
-// unit vector toward it.
+// normalize() in the same order (the same floats), into position[i] and
+// normal[i] (not yet turned to the side being lit); with `eye`, also the
+// unit vector toward it into to_viewer[i].
 void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatchSize],
                                const WeightLanes& weights, int count, const Vec3* eye,
-                               SurfaceLanes& out);
+                               Vec3* position, Vec3* normal, Vec3* to_viewer);
 
 }  // namespace illum
