@@ -5,6 +5,7 @@
 #include "core/assert.h"
 #include "scene/normals.h"
 #include "shade/illumination.h"
+#include "shade/weight_lanes.h"
 #include "shadow/shadow_map.h"
 #include "texture/texture_lanes.h"
 
@@ -111,7 +112,8 @@ Vec4 triangle_tangent(const TangentFrame& f, Vec3 n) {
 struct BatchCorners {
   const SurfaceVaryings* surface[3][kBatchSize];
   const ExtraVaryings* extra[3][kBatchSize];  // only where the batch reads them
-  NeighbourWeights weights[kBatchSize];       // .right and .down only where maps are sampled
+  WeightLanes here;                           // the weights at each fragment's sample
+  NeighbourWeights weights[kBatchSize];       // only where maps are sampled
 
   template <class C>
   const C& vertex(int k, int i) const {
@@ -123,7 +125,7 @@ struct BatchCorners {
   // A varying at fragment i, with weights w (by default the sample's own).
   template <class T, class C>
   T at(int i, T C::*member) const {
-    return at(i, member, weights[i].here);
+    return at(i, member, here[i]);
   }
   template <class T, class C>
   T at(int i, T C::*member, const Weights& w) const {
@@ -222,6 +224,7 @@ struct BatchSurface {
   BatchCorners corners;
   BatchArray<Vec3> position;
   BatchArray<Vec3> normal;         // facing the side being lit
+  BatchArray<Vec3> to_viewer;      // unit, toward the eye: under Phong shading only
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
   BatchArray<Rgb> emission_texel;  // multiplies the emission, where it has a map
@@ -239,11 +242,14 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
     for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = &vertices.surface(t.vertex[k]);
     if (plan.reads_extra)
       for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = &vertices.extra(t.vertex[k]);
-    if (plan.samples_maps)
-      b.corners.weights[i] =
-          perspective_weights_and_neighbours(t, fragments[i].sx, fragments[i].sy);
-    else
-      b.corners.weights[i].here = perspective_weights(t, fragments[i].sx, fragments[i].sy);
+  }
+  WeightLanes& here = b.corners.here;
+  if (plan.samples_maps) {
+    WeightLanes right, down;
+    neighbour_weight_lanes(fragments, b.count, here, right, down);
+    for (int i = 0; i < b.count; ++i) b.corners.weights[i] = {here[i], right[i], down[i]};
+  } else {
+    perspective_weight_lanes(fragments, b.count, here);
   }
 }
 
@@ -253,14 +259,24 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
 void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragment* fragments,
                          Vec3 flat_normal, BatchSurface& b) {
   const BatchCorners& c = b.corners;
-  if (plan.needs_position)
-    for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);
-  if (frame.shading == ShadingModel::flat) {
-    for (int i = 0; i < b.count; ++i) b.normal[i] = flat_normal;
-  } else if (plan.needs_normal) {
-    for (int i = 0; i < b.count; ++i) {
-      Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
-      b.normal[i] = fragments[i].triangle->back_facing() ? -n : n;
+  if (plan.needs_normal && frame.shading != ShadingModel::flat) {
+    // In lanes, the same floats as the scalar loops below; with Phong's
+    // direction to the viewer.
+    const bool phong = frame.shading == ShadingModel::phong;
+    interpolate_surface_lanes(c.surface, c.here, b.count, phong ? &frame.eye : nullptr, b.position,
+                              b.normal, b.to_viewer);
+    for (int i = 0; i < b.count; ++i)
+      if (fragments[i].triangle->back_facing()) b.normal[i] = -b.normal[i];
+  } else {
+    if (plan.needs_position)
+      for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);
+    if (frame.shading == ShadingModel::flat) {
+      for (int i = 0; i < b.count; ++i) b.normal[i] = flat_normal;
+    } else if (plan.needs_normal) {
+      for (int i = 0; i < b.count; ++i) {
+        Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
+        b.normal[i] = fragments[i].triangle->back_facing() ? -n : n;
+      }
     }
   }
   for (int i = 0; i < b.count; ++i) {
@@ -323,8 +339,10 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
 }
 
 // Bump and normal maps turn the interpolated normal (Phong shading).
-void perturb_normals(const Draw& draw, const Fragment* fragments,
-                     const BatchArray<Rgb>& normal_texels, BatchSurface& b) {
+// Out of line: inlined into shade_batch, it pushed interpolate_surface out,
+// and textured.json took 20M instructions more (3 frames).
+[[gnu::noinline]] void perturb_normals(const Draw& draw, const Fragment* fragments,
+                                       const BatchArray<Rgb>& normal_texels, BatchSurface& b) {
   const Material& material = *draw.material;
   const bool has_vertex_tangents = !draw.instance->mesh->tangents.empty();
   const UvLanes& bump_uv = b.uv_sets[material.bump.uv_set == 1 ? 1 : 0];
@@ -390,7 +408,7 @@ void combine_phong(const Frame& frame, const BatchPlan& plan, const Material& ma
   for (int i = 0; i < b.count; ++i) {
     surface.position[i] = b.position[i];
     surface.normal[i] = b.normal[i];
-    surface.to_viewer[i] = normalize(frame.eye - b.position[i]);
+    surface.to_viewer[i] = b.to_viewer[i];
   }
   BatchArray<Rgb> diffuse, specular;
   const bool shadowed = !frame.groups.maps.empty();
@@ -469,7 +487,7 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
   const bool clamps = shadowed > 0 || draw.material->has_colour_maps();
   for (int i = 0; i < b.count; ++i) {
     const GouraudCorners g = gouraud_corners(draw, fragments[i]);
-    const Weights& w = b.corners.weights[i].here;
+    const Weights w = b.corners.here[i];
     auto term = [&](int k) {
       Rgb d = g.at(layout.at(g.side, k, 0), w);
       return layout.parts == 2
@@ -490,12 +508,30 @@ void combine_gouraud(const Frame& frame, const Draw& draw, const Fragment* fragm
 // general steps: the most common case of the big meshes.
 void shade_plain_gouraud(const Draw& draw, const Fragment* fragments, int count, Rgb* colors) {
   const GouraudLayout& layout = draw.gouraud_layout;
+  WeightLanes weights;
+  perspective_weight_lanes(fragments, count, weights);
+  // TriangleVertices::gouraud with the draw's block and stride read once:
+  // the stores to `colors` may alias them for the compiler, which reloaded
+  // both for every corner (9 instructions of a sample's 74).
+  const Rgb* const blocks = draw.gouraud.data();
+  const std::size_t stride = std::size_t(layout.stride());
+  const int first[2] = {layout.at(0, 0, 0), layout.at(1, 0, 0)};  // by side
+  const bool specular = layout.parts == 2;
   for (int i = 0; i < count; ++i) {
-    const GouraudCorners g = gouraud_corners(draw, fragments[i]);
-    const Weights w = perspective_weights(*fragments[i].triangle, fragments[i].sx, fragments[i].sy);
-    Rgb color = g.at(layout.at(g.side, 0, 0), w);
-    if (layout.parts == 2) color = color + g.at(layout.at(g.side, 0, 1), w);
-    colors[fragments[i].index] = color;
+    const Fragment& f = fragments[i];
+    const SetupTriangle& t = *f.triangle;
+    GouraudCorners g;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t ref = t.vertex[k];
+      g.block[k] = ref & kClippedVertex ? f.chunk->clipped_vertices[ref & ~kClippedVertex].gouraud
+                                        : blocks + std::size_t(ref) * stride;
+    }
+    g.side = t.back_facing() ? 1 : 0;
+    const Weights w = weights[i];
+    // layout.at(side, 0, 0) and, with specular, at(side, 0, 1) just after.
+    Rgb color = g.at(first[g.side], w);
+    if (specular) color = color + g.at(first[g.side] + 1, w);
+    colors[f.index] = color;
   }
 }
 
