@@ -50,6 +50,10 @@ target_compile_options(illum_warnings INTERFACE -Wconversion -Wno-sign-conversio
 if(ILLUM_NATIVE)
   add_compile_options(-march=native)
 endif()
+# The same floats on every path: no multiply and add fused into one FMA
+# where a function built for AVX-512 (the rasterizer's blocks), or
+# -march=native, has the instruction and the baseline's SSE2 has not.
+add_compile_options(-ffp-contract=off)
 
 # The Python module is for Debian's interpreter, the one Debian's pybind11
 # and numpy are for, ahead of any other on PATH (a pyenv's, say).

@@ -4,6 +4,8 @@
 // plane through the snapped vertices.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -163,4 +165,37 @@ TEST(Rasterizer, RecordsTheSlopeAndAddsThePolygonOffsetOnEveryPath) {
       }
     EXPECT_GT(checked, 3);
   }
+}
+
+TEST(Rasterizer, EveryPathGivesTheSameDepthsBitForBit) {
+  const std::vector<RasterLanes> lanes = every_lanes();
+  if (lanes.size() < 2) GTEST_SKIP() << "this processor runs the baseline's walk only";
+  std::mt19937 rng(5);
+  auto baseline = std::make_unique<TileBuffer>(), wide = std::make_unique<TileBuffer>();
+  int compared = 0;
+  for (double size : {0.7, 3.0, 20.0, 60.0}) {
+    for (int n = 0; n < 200; ++n) {
+      SetupTriangle t;
+      if (!random_triangle(rng, size, t)) continue;
+      const SampleBox box = t.box();
+      const int tx = std::clamp(box.min_x, 0, kViewport.width - 1) / kTileSize;
+      const int ty = std::clamp(box.min_y, 0, kViewport.height - 1) / kTileSize;
+      baseline->reset(tx, ty, kViewport);
+      wide->reset(tx, ty, kViewport);
+      // A depth bias and slope factor, as a shadow pass draws.
+      rasterize(t, 1, *baseline, 1e-4f, 1.5f, true, lanes[0]);
+      rasterize(t, 1, *wide, 1e-4f, 1.5f, true, lanes[1]);
+      for (int i = 0; i < kTileSize * kTileSize; ++i) {
+        ASSERT_EQ(baseline->triangle[i], wide->triangle[i]);
+        if (baseline->triangle[i] == kNoTriangle) continue;
+        ASSERT_EQ(std::bit_cast<uint32_t>(baseline->depth[i]),
+                  std::bit_cast<uint32_t>(wide->depth[i]))
+            << "size " << size << ", sample " << i;
+        ASSERT_EQ(std::bit_cast<uint32_t>(baseline->slope[i]),
+                  std::bit_cast<uint32_t>(wide->slope[i]));
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
 }
