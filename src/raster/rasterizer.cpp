@@ -24,13 +24,13 @@
 
 namespace illum {
 
-void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport) {
+void TileBuffer::reset(int tile_x, int tile_y, Viewport viewport, bool with_ids) {
   x0 = tile_x * kTileSize;
   y0 = tile_y * kTileSize;
   width = std::min(kTileSize, viewport.width - x0);
   height = std::min(kTileSize, viewport.height - y0);
   std::fill(std::begin(depth), std::end(depth), 1.0f);  // glClearDepth(1)
-  std::fill(std::begin(triangle), std::end(triangle), kNoTriangle);
+  if (with_ids) std::fill(std::begin(triangle), std::end(triangle), kNoTriangle);
   // `slope` needs no clearing: where no triangle is drawn the depth is 1, and
   // no compare against it can fail whatever slope it is given.
 }
@@ -417,7 +417,8 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
   ILLUM_ASSERT(
       tile_x >= 0 && tile_x < setup.grid.tiles_x && tile_y >= 0 && tile_y < setup.grid.tiles_y,
       "a tile of the frame's grid: t indexes every chunk's tile_start");
-  tile.reset(tile_x, tile_y, setup.viewport);
+  const bool depth_only = setup.record_slopes;
+  tile.reset(tile_x, tile_y, setup.viewport, !depth_only);
   tile.triangles.clear();
   const int t = tile_y * setup.grid.tiles_x + tile_x;
   const std::vector<SetupChunk>& chunks = setup.chunks;
@@ -455,7 +456,7 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
       else
         rasterize(triangle, uint32_t(tile.triangles.size()), tile, setup.depth_bias,
                   setup.depth_slope_bias, setup.record_slopes, lanes);
-      tile.triangles.push_back({&triangle, &chunk});
+      if (!depth_only) tile.triangles.push_back({&triangle, &chunk});
     }
   }
 }

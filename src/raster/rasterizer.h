@@ -33,7 +33,9 @@ struct TileBuffer {
   // sample), written only when the frame records slopes (shadow passes).
   float slope[kTileSize * kTileSize];
 
-  void reset(int tile_x, int tile_y, Viewport viewport);
+  // Depth 1 everywhere, and no triangle, unless `with_ids` is false (a
+  // depth-only pass, which reads only the depths and slopes).
+  void reset(int tile_x, int tile_y, Viewport viewport, bool with_ids = true);
 };
 
 // The vector instructions the walk of small triangles runs in: SSE2, the
@@ -55,7 +57,9 @@ void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test
                       float depth_slope_bias = 0, bool record_slope = false);
 
 // Rasterizes every triangle binned to tile (tile_x, tile_y) but the blended
-// ones, each masked draw's with its alpha test.
+// ones, each masked draw's with its alpha test. A depth-only pass (setup's
+// record_slopes) leaves `triangle` and `triangles` as they were: its tiles
+// are read for their depths and slopes alone.
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);
 
 // Order-independent transparency (spec, "Additions: transparency"): each
