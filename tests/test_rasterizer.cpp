@@ -1,7 +1,8 @@
-// The rasterizer's walks (32-bit lanes for small triangles, row spans for
-// large ones, four depths at a time) against the definitions they compute:
-// coverage is SetupTriangle::covers at every sample centre, and depth the
-// plane through the snapped vertices.
+// The rasterizer's walks (32-bit lanes for small triangles, AVX-512 blocks
+// of them where the processor has it, row spans for large ones, four depths
+// at a time) against the definitions they compute: coverage is
+// SetupTriangle::covers at every sample centre, and depth the plane through
+// the snapped vertices.
 #include <gtest/gtest.h>
 
 #include <algorithm>
