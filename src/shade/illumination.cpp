@@ -113,9 +113,10 @@ ILLUM_INLINE inline void sum_per_point(const Model& model, std::span<const Light
 }  // namespace
 
 // The lighting loops vectorize. With GCC on x86-64 the whole of sum_lights,
-// every model and light inlined into it, is built twice, for the baseline's
-// SSE2 and for AVX2, and the processor's is chosen when the program starts
-// (function multi-versioning). Neither uses FMA: each lane computes the same
+// every model and light inlined into it, is built three times, for the
+// baseline's SSE2, for AVX2 and for AVX-512, and the processor's is chosen
+// when the program starts (function multi-versioning, src/core/simd_clones.h).
+// None fuses a multiply-add (-ffp-contract=off): each lane computes the same
 // operations either way, so images do not depend on the processor.
 ILLUM_LANES void sum_lights(std::span<const Light> lights, const Brdf& brdf,
                             const SurfaceBatch& surface, LightSums& out,
