@@ -1,6 +1,7 @@
 #include "shade/fragment_stage.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "core/assert.h"
 #include "scene/normals.h"
@@ -678,6 +679,13 @@ void prepare_visibility(const Frame& frame, ShadingScratch& scratch) {
     if (frame.shadows[l]) scratch.light_visibility[l] = &scratch.visibility[j++ * kBatchSize];
 }
 
+// Empty lists by draw, one for each of the frame's draws.
+void start_lists(const std::vector<Draw>& draws, ShadingScratch& scratch) {
+  if (scratch.fragments_by_draw.size() < draws.size())
+    scratch.fragments_by_draw.resize(draws.size());
+  scratch.draws_in_tile.clear();
+}
+
 // Appends a fragment to its draw's list, noting the draws met.
 inline void gather(const TileTriangle& tt, const Fragment& f, ShadingScratch& scratch) {
   std::vector<Fragment>& list = scratch.fragments_by_draw[tt.chunk->draw];
@@ -685,36 +693,90 @@ inline void gather(const TileTriangle& tt, const Fragment& f, ShadingScratch& sc
   list.push_back(f);
 }
 
-// Shades the gathered lists, each draw's in batches; fragment f's colour
-// goes to colors[f.index]. Empties the lists.
+// Shades `count` fragments of draw d in batches; fragment f's colour goes
+// to colors[f.index]. Under flat shading the fragments are reordered.
+void shade_fragments(const Frame& frame, const Draw& draw, Fragment* fragments, std::size_t count,
+                     ShadingScratch& scratch, Rgb* colors) {
+  const BatchPlan plan = plan_batches(frame, draw);
+  if (frame.shading != ShadingModel::flat) {
+    for (std::size_t b = 0; b < count; b += kBatchSize)
+      shade_batch(frame, draw, plan, fragments + b,
+                  int(std::min<std::size_t>(kBatchSize, count - b)), {}, scratch, colors);
+    return;
+  }
+  // Flat shading lights each triangle once: its fragments together.
+  std::stable_sort(fragments, fragments + count,
+                   [](const Fragment& p, const Fragment& q) { return p.triangle < q.triangle; });
+  for (std::size_t begin = 0; begin < count;) {
+    std::size_t end = begin;
+    while (end < count && fragments[end].triangle == fragments[begin].triangle) ++end;
+    Vec3 flat_normal = light_flat_triangle(frame, draw, *fragments[begin].triangle, scratch);
+    for (std::size_t b = begin; b < end; b += kBatchSize)
+      shade_batch(frame, draw, plan, fragments + b, int(std::min<std::size_t>(kBatchSize, end - b)),
+                  flat_normal, scratch, colors);
+    begin = end;
+  }
+}
+
+// Shades the gathered lists, each draw's in batches. Empties the lists.
 void shade_gathered(const Frame& frame, const std::vector<Draw>& draws, ShadingScratch& scratch,
                     Rgb* colors) {
   for (uint32_t d : scratch.draws_in_tile) {
     std::vector<Fragment>& list = scratch.fragments_by_draw[d];
-    const Draw& draw = draws[d];
-    const BatchPlan plan = plan_batches(frame, draw);
-    if (frame.shading == ShadingModel::flat) {
-      // Flat shading lights each triangle once: its fragments together.
-      std::stable_sort(list.begin(), list.end(), [](const Fragment& p, const Fragment& q) {
-        return p.triangle < q.triangle;
-      });
-      for (std::size_t begin = 0; begin < list.size();) {
-        std::size_t end = begin;
-        while (end < list.size() && list[end].triangle == list[begin].triangle) ++end;
-        Vec3 flat_normal = light_flat_triangle(frame, draw, *list[begin].triangle, scratch);
-        for (std::size_t b = begin; b < end; b += kBatchSize)
-          shade_batch(frame, draw, plan, &list[b], int(std::min<std::size_t>(kBatchSize, end - b)),
-                      flat_normal, scratch, colors);
-        begin = end;
-      }
-    } else {
-      for (std::size_t b = 0; b < list.size(); b += kBatchSize)
-        shade_batch(frame, draw, plan, &list[b],
-                    int(std::min<std::size_t>(kBatchSize, list.size() - b)), {}, scratch, colors);
-    }
+    shade_fragments(frame, draws[d], list.data(), list.size(), scratch, colors);
     list.clear();
   }
   scratch.draws_in_tile.clear();
+}
+
+// The one draw all of the tile's triangles belong to, if they do (most
+// tiles of a scene): its fragments need no lists by draw.
+std::optional<uint32_t> single_draw(const TileBuffer& tile) {
+  if (tile.triangles.empty()) return std::nullopt;
+  const uint32_t draw = tile.triangles.front().chunk->draw;
+  for (const TileTriangle& tt : tile.triangles)
+    if (tt.chunk->draw != draw) return std::nullopt;
+  return draw;
+}
+
+// The visible samples of a tile of one draw, in scan order, into
+// scratch.tile_fragments, written through a pointer (push_back reloaded the
+// list's end from memory at every sample); the background elsewhere.
+// Returns how many there are.
+std::size_t gather_single_draw(const Frame& frame, const TileBuffer& tile, ShadingScratch& scratch,
+                               Rgb* colors) {
+  scratch.tile_fragments.resize(std::size_t(kTileSize) * kTileSize);
+  Fragment* const first = scratch.tile_fragments.data();
+  Fragment* out = first;
+  const TileTriangle* triangles = tile.triangles.data();
+  for (int y = 0; y < tile.height; ++y)
+    for (int x = 0; x < tile.width; ++x) {
+      const int i = y * kTileSize + x;
+      const uint32_t id = tile.triangle[i];
+      if (id == kNoTriangle) {
+        colors[i] = frame.background;
+        continue;
+      }
+      *out++ = {i, tile.x0 + x, tile.y0 + y, triangles[id].triangle, triangles[id].chunk};
+    }
+  return std::size_t(out - first);
+}
+
+// The visible samples, in scan order, in the lists of their draws; the
+// background elsewhere.
+void gather_by_draw(const Frame& frame, const std::vector<Draw>& draws, const TileBuffer& tile,
+                    ShadingScratch& scratch, Rgb* colors) {
+  start_lists(draws, scratch);
+  for (int y = 0; y < tile.height; ++y)
+    for (int x = 0; x < tile.width; ++x) {
+      const int i = y * kTileSize + x;
+      if (tile.triangle[i] == kNoTriangle) {
+        colors[i] = frame.background;
+        continue;
+      }
+      const TileTriangle& tt = tile.triangles[tile.triangle[i]];
+      gather(tt, {i, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk}, scratch);
+    }
 }
 
 // The equation's terms of a sample's blended layers over its own, as
@@ -745,19 +807,12 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
   if (frame.keeps_aovs) scratch.aovs.prepare(frame.groups.maps.size());
   scratch.aov_target = &scratch.aovs;
   // The visible samples, in scan order, grouped by draw (one material each).
-  if (scratch.fragments_by_draw.size() < draws.size())
-    scratch.fragments_by_draw.resize(draws.size());
-  scratch.draws_in_tile.clear();
-  for (int y = 0; y < tile.height; ++y)
-    for (int x = 0; x < tile.width; ++x) {
-      const int i = y * kTileSize + x;
-      if (tile.triangle[i] == kNoTriangle) {
-        colors[i] = frame.background;
-        continue;
-      }
-      const TileTriangle& tt = tile.triangles[tile.triangle[i]];
-      gather(tt, {i, tile.x0 + x, tile.y0 + y, tt.triangle, tt.chunk}, scratch);
-    }
+  const std::optional<uint32_t> only_draw = single_draw(tile);
+  std::size_t single_draw_count = 0;
+  if (only_draw)
+    single_draw_count = gather_single_draw(frame, tile, scratch, colors);
+  else
+    gather_by_draw(frame, draws, tile, scratch, colors);
   // Apart, so that the loop above stays as it was without an environment
   // (a select in it cost 1% of a Gouraud frame).
   if (const EnvironmentLight* seen = visible_environment(frame))
@@ -766,7 +821,11 @@ void shade_tile(const Frame& frame, const std::vector<Draw>& draws, const TileBu
         if (tile.triangle[y * kTileSize + x] == kNoTriangle)
           colors[y * kTileSize + x] =
               seen->radiance(normalize(frame.rays.through(tile.x0 + x, tile.y0 + y)));
-  shade_gathered(frame, draws, scratch, colors);
+  if (only_draw)
+    shade_fragments(frame, draws[*only_draw], scratch.tile_fragments.data(), single_draw_count,
+                    scratch, colors);
+  else
+    shade_gathered(frame, draws, scratch, colors);
   if (frame.keeps_aovs)
     for (int y = 0; y < tile.height; ++y)
       for (int x = 0; x < tile.width; ++x)
@@ -781,7 +840,7 @@ void shade_layers(const Frame& frame, const std::vector<Draw>& draws, const Tile
   // Every kept layer, shaded as the opaque samples are (the same batches
   // and code paths), its colour to layer_colors[sample * kMaxLayers + l].
   scratch.layer_colors.resize(layers.layers.size());
-  scratch.draws_in_tile.clear();
+  start_lists(draws, scratch);
   for (int y = 0; y < tile.height; ++y)
     for (int x = 0; x < tile.width; ++x) {
       const int i = y * kTileSize + x;

@@ -29,6 +29,7 @@ struct ShadingScratch {
   // The tile's visible samples by draw, and the draws that have any.
   std::vector<std::vector<Fragment>> fragments_by_draw;
   std::vector<uint32_t> draws_in_tile;
+  std::vector<Fragment> tile_fragments;        // a tile of one draw's visible samples
   std::vector<float> visibility;               // [shadowed light][sample of the batch]
   std::vector<const float*> light_visibility;  // per light: its row of `visibility`, or null
   // Flat shading's colour at the centroid, split for texturing: [0] ambient
