@@ -2,6 +2,11 @@
 // hand from the spec and the lecture.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <random>
+#include <vector>
+
 #include "light/incident_lanes.h"
 #include "shade/illumination.h"
 
@@ -181,6 +186,64 @@ TEST(Lights, SpotCutoffAndExponent) {
   incident_lanes(spot, VectorLanes::of(p, 2), 2, in);
   expect_rgb(in.arriving(0), 1);
   expect_rgb(in.arriving(1), 0);
+}
+
+namespace {
+
+// The same float, NaN included (a NaN's payload aside).
+bool same_float(float a, float b) {
+  return (std::isnan(a) && std::isnan(b)) ||
+         std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
+}
+
+// Points around a light: random ones near and far, the light's own
+// position (d = 0), and points at infinite or NaN distance.
+std::vector<Vec3> points_around(Vec3 light) {
+  std::mt19937 random(17);
+  std::uniform_real_distribution<float> near(-3, 3), scale(-30, 30);
+  std::vector<Vec3> points = {light, {INFINITY, 0, 0}, {NAN, 1, 2}, {3e19f, 0, 0}, {1e-30f, 0, 0}};
+  for (int i = 0; i < 2000; ++i) {
+    const float s = std::exp2(scale(random) / 10);
+    points.push_back(light + Vec3{near(random), near(random), near(random)} * s);
+  }
+  return points;
+}
+
+}  // namespace
+
+// The lighting loops take at<true>() where simple() holds: it must be at()
+// to the bit, or images would depend on the lights' defaults.
+TEST(Lights, SimpleFormsGiveTheGeneralFormsFloats) {
+  for (float constant : {1.0f, 0.25f, 3.0f}) {
+    PointLight point{{0.5f, 2, -1}, {1, 1, 1}, {constant, 0, 0}};
+    ASSERT_TRUE(point.simple());
+    SpotLight spot;
+    spot.position = point.position;
+    spot.axis = normalize(Vec3{0.2f, -1, 0.1f});
+    spot.attenuation = point.attenuation;
+    spot.cos_cutoff = std::cos(radians(40));
+    ASSERT_TRUE(spot.simple());
+    for (Vec3 p : points_around(point.position)) {
+      const Incident a = point.at(p), b = point.at<true>(p);
+      EXPECT_TRUE(same_float(a.falloff, b.falloff)) << p.x << " " << p.y << " " << p.z;
+      const Incident c = spot.at(p), d = spot.at<true>(p);
+      EXPECT_TRUE(same_float(c.falloff, d.falloff)) << p.x << " " << p.y << " " << p.z;
+      EXPECT_TRUE(same_float(c.to_light.x, d.to_light.x));
+    }
+  }
+  // Any attenuation, range, exponent or smooth edge takes the general form.
+  EXPECT_FALSE((PointLight{{}, {1, 1, 1}, {1, 0.1f, 0}}.simple()));
+  EXPECT_FALSE((PointLight{{}, {1, 1, 1}, {1, 0, 0.1f}}.simple()));
+  EXPECT_FALSE((PointLight{{}, {1, 1, 1}, {1, 0, 0, 5}}.simple()));
+  EXPECT_FALSE((PointLight{{}, {1, 1, 1}, {0, 0, 0}}.simple()));
+  SpotLight spot;
+  spot.cos_cutoff = 0.5f;
+  EXPECT_TRUE(spot.simple());
+  spot.exponent = 2;
+  EXPECT_FALSE(spot.simple());
+  spot.exponent = 0;
+  spot.cos_inner_cutoff = 0.9f;
+  EXPECT_FALSE(spot.simple());
 }
 
 TEST(Fog, LinearExpAndExp2) {

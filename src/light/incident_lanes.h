@@ -17,17 +17,35 @@ struct IncidentBatch {
   Rgb arriving(int i) const { return radiance * falloff[i]; }
 };
 
-template <LightType L>
-[[gnu::always_inline]] inline void incident_lanes(const L& light, const VectorLanes& points,
-                                                  int count, IncidentBatch& out) {
-  out.radiance = light.radiance;
+// The loop over the batch with one form of the light's at(): the simple
+// one where the type has it and its parameters allow (light/common.h).
+template <bool kSimple, LightType L>
+[[gnu::always_inline]] inline void incident_loop(const L& light, const VectorLanes& points,
+                                                 int count, IncidentBatch& out) {
   for (int i = 0; i < count; ++i) {
-    const Incident s = light.at(points[i]);
+    Incident s;
+    if constexpr (kSimple)
+      s = light.template at<true>(points[i]);
+    else
+      s = light.at(points[i]);
     out.to_light.x[i] = s.to_light.x;
     out.to_light.y[i] = s.to_light.y;
     out.to_light.z[i] = s.to_light.z;
     out.falloff[i] = s.falloff;
   }
+}
+
+template <LightType L>
+[[gnu::always_inline]] inline void incident_lanes(const L& light, const VectorLanes& points,
+                                                  int count, IncidentBatch& out) {
+  out.radiance = light.radiance;
+  if constexpr (requires { light.simple(); }) {
+    if (light.simple()) {
+      incident_loop<true>(light, points, count, out);
+      return;
+    }
+  }
+  incident_loop<false>(light, points, count, out);
 }
 
 }  // namespace illum

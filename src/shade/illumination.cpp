@@ -37,8 +37,8 @@ ILLUM_INLINE inline void visit_directly(const Variant& v, F&& f) {
 ILLUM_INLINE inline void light_up(const Light& light, std::span<const float* const> visibility,
                                   std::size_t l, const VectorLanes& position, int n,
                                   IncidentBatch& incident) {
-  visit_directly(light.kind,
-                 [&](const auto& kind) { incident_lanes(kind, position, n, incident); });
+  visit_directly(light.kind, [&](const auto& kind)
+                                 ILLUM_INLINE { incident_lanes(kind, position, n, incident); });
   if (l < visibility.size() && visibility[l])
     for (int i = 0; i < n; ++i) incident.falloff[i] *= visibility[l][i];
 }

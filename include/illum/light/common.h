@@ -4,6 +4,9 @@
 //   kType                the scene file's `type`,
 //   radiance             I_light, the light's colour times its intensity,
 //   at(p)                the Incident light at world point p,
+// and, optionally, simple() and at<true>(p): where simple() holds for its
+// parameters, at<true>() gives at()'s floats with less arithmetic, and the
+// lighting loops use it for the whole batch;
 //   shadow_coverage()    what its shadow map must cover,
 //   opengl()             its OpenGL 1.x glLight parameters, if it has them,
 //   move(point, dir)     itself carried along by a motion of the world;
@@ -38,12 +41,21 @@ struct Attenuation {
   // Lecture: f_att ~ 1/d; spec: f_att = 1 / (k_c + k_l d + k_q d^2); with a
   // range, times KHR_lights_punctual's window clamp(1 - (d / range)^4, 0, 1).
   // Branch-free, so that the lights' loops vectorize.
+  //
+  // With kConstant, where is_constant() holds (the default, no attenuation),
+  // the same float without the divisions: the denominator k_c + 0 d + 0 d d
+  // is k_c where d is finite and NaN where it is not, as 1/k_c + 0 d is.
+  template <bool kConstant = false>
   [[gnu::always_inline]] float factor(float d) const {
+    if constexpr (kConstant) return 1.0f / constant + 0.0f * d;
     const float f = 1.0f / (constant + linear * d + quadratic * d * d);
     const float r = d / (range > 0 ? range : 1.0f), r2 = r * r;
     const float window = std::clamp(1 - r2 * r2, 0.0f, 1.0f);
     return range > 0 ? f * window : f;
   }
+  // Whether factor<true>() is factor(): k_l = k_q = 0, no range, and k_c > 0
+  // (so that k_c + 0 is k_c whatever the zeros' signs).
+  bool is_constant() const { return constant > 0 && linear == 0 && quadratic == 0 && !(range > 0); }
 };
 
 // The unit direction from p toward `position` and the distance: s and d of

@@ -15,10 +15,12 @@ struct PointLight {
   Rgb radiance;  // I_light
   Attenuation attenuation;
 
+  template <bool kSimple = false>
   [[gnu::always_inline]] Incident at(Vec3 p) const {
     const Toward s = toward(position, p);
-    return {s.direction, attenuation.factor(s.distance)};
+    return {s.direction, attenuation.factor<kSimple>(s.distance)};
   }
+  bool simple() const { return attenuation.is_constant(); }
 
   ShadowCoverage shadow_coverage() const { return RaysFromPoint{position}; }
 

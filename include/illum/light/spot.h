@@ -26,7 +26,12 @@ struct SpotLight {
   float cos_inner_cutoff = -1;  // -1: no smooth edge
 
   // Branch-free, so that the lights' loops vectorize.
+  //
+  // With kPlain, where plain_cone() holds (no exponent, no smooth edge), the
+  // same float without the power: 0 outside the cone, else 1.
+  template <bool kPlain = false>
   [[gnu::always_inline]] float falloff(float c) const {
+    if constexpr (kPlain) return c < cos_cutoff ? 0.0f : 1.0f;
     const float power = fast::pow(std::max(c, 0.0f), exponent);
     const float f = exponent == 0 ? 1.0f : power;  // 0^0 = 1
     const bool smooth = cos_inner_cutoff > cos_cutoff;
@@ -35,12 +40,16 @@ struct SpotLight {
     return c < cos_cutoff ? 0.0f : (smooth ? f * t * t : f);
   }
 
+  bool plain_cone() const { return exponent == 0 && !(cos_inner_cutoff > cos_cutoff); }
+
+  template <bool kSimple = false>
   [[gnu::always_inline]] Incident at(Vec3 p) const {
     const Toward s = toward(position, p);
     const Vec3 d = s.direction;
-    return {
-        d, attenuation.factor(s.distance) * falloff(-(d.x * axis.x + d.y * axis.y + d.z * axis.z))};
+    return {d, attenuation.factor<kSimple>(s.distance) *
+                   falloff<kSimple>(-(d.x * axis.x + d.y * axis.y + d.z * axis.z))};
   }
+  bool simple() const { return attenuation.is_constant() && plain_cone(); }
 
   ShadowCoverage shadow_coverage() const { return ConeOfRays{position, axis, cos_cutoff}; }
 
