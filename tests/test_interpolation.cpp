@@ -153,7 +153,7 @@ TEST(Interpolation, SurfaceLanesAreTheScalarSurfaceBitForBit) {
         w.b[k][i] = weight(rng);
       }
     const Vec3 eye{value(rng), value(rng), value(rng)};
-    Vec3 position[kBatchSize], normal[kBatchSize], to_viewer[kBatchSize];
+    VectorLanes position, normal, to_viewer;
     interpolate_surface_lanes(corners, w, count, &eye, position, normal, to_viewer);
     auto same = [](float a, float b) {
       return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);

@@ -278,9 +278,9 @@ TEST(Illumination, AmbientOnceAndEveryLightSummed) {
                                {PointLight{{0, 2, 0}, {4, 4, 4}, {1, 0, 0}}, std::nullopt}};
   SurfaceBatch surface;
   surface.count = 1;
-  surface.position[0] = {0, 0, 0};
-  surface.normal[0] = kUp;
-  surface.to_viewer[0] = kUp;
+  surface.position.set(0, {0, 0, 0});
+  surface.normal.set(0, kUp);
+  surface.to_viewer.set(0, kUp);
   Rgb out;
   illuminate(lights, Rgb{0.2f, 0.2f, 0.2f}, m, surface, &out);
   // I = I_a k_a + 0.8 (1 * 1 + 0.5 * cos 60 + 4 * 1) - with three lights the
@@ -303,18 +303,18 @@ TEST(Illumination, BatchDispatchMatchesOnePointAtATime) {
   SurfaceBatch all;
   all.count = kBatchSize;
   for (int i = 0; i < kBatchSize; ++i) {
-    all.position[i] = {std::sin(i * 0.37f) * 2, 0, std::cos(i * 0.21f) * 2};
-    all.normal[i] = normalize(Vec3{std::sin(i * 0.1f) * 0.3f, 1, 0});
-    all.to_viewer[i] = normalize(Vec3{0, 1, 1});
+    all.position.set(i, {std::sin(i * 0.37f) * 2, 0, std::cos(i * 0.21f) * 2});
+    all.normal.set(i, normalize(Vec3{std::sin(i * 0.1f) * 0.3f, 1, 0}));
+    all.to_viewer.set(i, normalize(Vec3{0, 1, 1}));
   }
   Rgb batch[kBatchSize];
   illuminate(lights, Rgb{0.3f, 0.3f, 0.3f}, m, all, batch);
   for (int i = 0; i < kBatchSize; ++i) {
     SurfaceBatch one;
     one.count = 1;
-    one.position[0] = all.position[i];
-    one.normal[0] = all.normal[i];
-    one.to_viewer[0] = all.to_viewer[i];
+    one.position.set(0, all.position[i]);
+    one.normal.set(0, all.normal[i]);
+    one.to_viewer.set(0, all.to_viewer[i]);
     Rgb single;
     illuminate(lights, Rgb{0.3f, 0.3f, 0.3f}, m, one, &single);
     EXPECT_EQ(single, batch[i]) << i;

@@ -27,10 +27,11 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
   Vec3 p2 = draw.surface[idx[2]].world_position;
   SurfaceBatch surface;
   surface.count = 1;
-  surface.position[0] = (p0 + p1 + p2) / 3.0f;
+  const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
+  surface.position.set(0, centroid);
   Vec3 n = face_normal(p0, p1, p2);
-  surface.normal[0] = t.back_facing() ? -n : n;
-  surface.to_viewer[0] = normalize(frame.eye - surface.position[0]);
+  surface.normal.set(0, t.back_facing() ? -n : n);
+  surface.to_viewer.set(0, normalize(frame.eye - centroid));
   const std::size_t groups = 1 + frame.groups.shadowed.size();
   scratch.flat_diffuse.resize(groups);
   scratch.flat_specular.resize(groups);
@@ -220,12 +221,11 @@ BatchPlan plan_batches(const Frame& frame, const Draw& draw) {
 
 // A batch's surface: the fragments on their triangles, the interpolated
 // point and normal, and the texels that scale the equation's parts.
-struct BatchSurface {
-  int count = 0;
+// The SurfaceBatch part (position, normal facing the side being lit, and,
+// under Phong shading only, the unit vector toward the eye) is what the
+// lighting reads, in its lanes.
+struct BatchSurface : SurfaceBatch {
   BatchCorners corners;
-  BatchArray<Vec3> position;
-  BatchArray<Vec3> normal;         // facing the side being lit
-  BatchArray<Vec3> to_viewer;      // unit, toward the eye: under Phong shading only
   BatchArray<Rgb> texel;           // multiplies the diffuse part (k_d, k_a)
   BatchArray<Rgb> specular_texel;  // multiplies the specular part (k_s)
   BatchArray<Rgb> emission_texel;  // multiplies the emission, where it has a map
@@ -267,16 +267,17 @@ void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragme
     interpolate_surface_lanes(c.surface, c.here, b.count, phong ? &frame.eye : nullptr, b.position,
                               b.normal, b.to_viewer);
     for (int i = 0; i < b.count; ++i)
-      if (fragments[i].triangle->back_facing()) b.normal[i] = -b.normal[i];
+      if (fragments[i].triangle->back_facing()) b.normal.set(i, -b.normal[i]);
   } else {
     if (plan.needs_position)
-      for (int i = 0; i < b.count; ++i) b.position[i] = c.at(i, &SurfaceVaryings::world_position);
+      for (int i = 0; i < b.count; ++i)
+        b.position.set(i, c.at(i, &SurfaceVaryings::world_position));
     if (frame.shading == ShadingModel::flat) {
-      for (int i = 0; i < b.count; ++i) b.normal[i] = flat_normal;
+      for (int i = 0; i < b.count; ++i) b.normal.set(i, flat_normal);
     } else if (plan.needs_normal) {
       for (int i = 0; i < b.count; ++i) {
         Vec3 n = normalize(c.at(i, &SurfaceVaryings::world_normal));
-        b.normal[i] = fragments[i].triangle->back_facing() ? -n : n;
+        b.normal.set(i, fragments[i].triangle->back_facing() ? -n : n);
       }
     }
   }
@@ -368,7 +369,7 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
     if (material.bump)
       n = bump_normal(n, frame_uv, material.bump, material.bump_scale,
                       {bump_uv.u[i], bump_uv.v[i]});
-    b.normal[i] = t.back_facing() ? -n : n;
+    b.normal.set(i, t.back_facing() ? -n : n);
   }
 }
 
@@ -404,13 +405,7 @@ void add_shadowed_terms(EquationTerms& t, const EquationTerms& light, float lit)
 void combine_phong(const Frame& frame, const BatchPlan& plan, const Material& material,
                    const BatchSurface& b, const SurfaceTexels* brdf_texels,
                    const ShadingScratch& scratch, BatchArray<Rgb>& lit, EquationTerms* terms) {
-  SurfaceBatch surface;
-  surface.count = b.count;
-  for (int i = 0; i < b.count; ++i) {
-    surface.position[i] = b.position[i];
-    surface.normal[i] = b.normal[i];
-    surface.to_viewer[i] = b.to_viewer[i];
-  }
+  const SurfaceBatch& surface = b;
   BatchArray<Rgb> diffuse, specular;
   const bool shadowed = !frame.groups.maps.empty();
   IndirectLight indirect = indirect_light(frame);

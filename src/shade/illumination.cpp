@@ -47,19 +47,17 @@ ILLUM_INLINE inline void light_up(const Light& light, std::span<const float* con
 // factors, every loop in lanes.
 template <FactoredModel Model>
 ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light> lights,
-                                      const SurfaceBatch& surface, const VectorLanes& position,
-                                      LightSums& out, std::span<const float* const> visibility) {
+                                      const SurfaceBatch& surface, LightSums& out,
+                                      std::span<const float* const> visibility) {
   const int n = surface.count;
-  VectorLanes normal, to_viewer;
-  normal.set(surface.normal, n);
-  to_viewer.set(surface.to_viewer, n);
+  const VectorLanes &normal = surface.normal, &to_viewer = surface.to_viewer;
   SumLanes sum;
   for (int i = 0; i < n; ++i)
     sum.d[0][i] = sum.d[1][i] = sum.d[2][i] = sum.s[0][i] = sum.s[1][i] = sum.s[2][i] = 0;
   const Reflectance tint = model.tints();
   IncidentBatch incident;
   for (std::size_t l = 0; l < lights.size(); ++l) {
-    light_up(lights[l], visibility, l, position, n, incident);
+    light_up(lights[l], visibility, l, surface.position, n, incident);
     const VectorLanes& s = incident.to_light;
     const Rgb d = incident.radiance * tint.diffuse, sp = incident.radiance * tint.specular;
     for (int i = 0; i < n; ++i) {
@@ -84,14 +82,14 @@ ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light>
 // where the model takes them.
 template <class Model>
 ILLUM_INLINE inline void sum_per_point(const Model& model, std::span<const Light> lights,
-                                       const SurfaceBatch& surface, const VectorLanes& position,
-                                       LightSums& out, std::span<const float* const> visibility,
+                                       const SurfaceBatch& surface, LightSums& out,
+                                       std::span<const float* const> visibility,
                                        const SurfaceTexels* texels) {
   const int n = surface.count;
   for (int i = 0; i < n; ++i) out.diffuse[i] = out.specular[i] = {};
   IncidentBatch incident;
   for (std::size_t l = 0; l < lights.size(); ++l) {
-    light_up(lights[l], visibility, l, position, n, incident);
+    light_up(lights[l], visibility, l, surface.position, n, incident);
     auto add = [&](const auto& at_point, int i) {
       Reflectance r =
           at_point.reflect(surface.normal[i], incident.to_light[i], surface.to_viewer[i]);
@@ -124,13 +122,11 @@ ILLUM_LANES void sum_lights(std::span<const Light> lights, const Brdf& brdf,
   ILLUM_ASSERT(visibility.empty() || visibility.size() == lights.size(),
                "lit fractions, when given, are given per light");
   ILLUM_ASSERT(surface.count >= 0 && surface.count <= kBatchSize, "a batch fits its lanes");
-  VectorLanes position;
-  position.set(surface.position, surface.count);
   visit_directly(brdf, [&](const auto& model) ILLUM_INLINE {
     if constexpr (FactoredModel<std::decay_t<decltype(model)>>)
-      sum_factored(model, lights, surface, position, out, visibility);
+      sum_factored(model, lights, surface, out, visibility);
     else
-      sum_per_point(model, lights, surface, position, out, visibility, texels);
+      sum_per_point(model, lights, surface, out, visibility, texels);
   });
 }
 

@@ -15,11 +15,13 @@
 
 namespace illum {
 
+// Structure of arrays, the lighting loops' layout: surface.normal[i] reads
+// point i's normal, surface.normal.set(i, n) writes it.
 struct SurfaceBatch {
   int count = 0;
-  BatchArray<Vec3> position;
-  BatchArray<Vec3> normal;     // unit, facing the side being lit
-  BatchArray<Vec3> to_viewer;  // v, unit
+  VectorLanes position;
+  VectorLanes normal;     // unit, facing the side being lit
+  VectorLanes to_viewer;  // v, unit
 };
 
 // The sums over the lights, kept apart for OpenGL's separate specular colour.

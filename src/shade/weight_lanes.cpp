@@ -145,35 +145,6 @@ ILLUM_INLINE inline bool weigh(const CornerLanes& c, int count, WeightLanes& her
   return inexact == 0;
 }
 
-// A batch's interpolated surface, component c of fragment i at [c][i].
-struct SurfaceLanes {
-  float position[3][kBatchSize];
-  float normal[3][kBatchSize];
-  float to_viewer[3][kBatchSize];
-};
-
-// Lanes back into Vec3s: x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3, four
-// fragments in three stores (SSE2) where a Vec3 a fragment took ten
-// instructions.
-static_assert(sizeof(Vec3) == 12);
-ILLUM_INLINE inline void store_vec3s(const float (&lanes)[3][kBatchSize], int count, Vec3* out) {
-  int i = 0;
-#if defined(__SSE2__)
-  for (; i + 4 <= count; i += 4) {
-    const __m128 x = _mm_loadu_ps(&lanes[0][i]), y = _mm_loadu_ps(&lanes[1][i]),
-                 z = _mm_loadu_ps(&lanes[2][i]);
-    const __m128 xy = _mm_unpacklo_ps(x, y), xy_high = _mm_unpackhi_ps(x, y);  // x0 y0 x1 y1
-    const __m128 yz = _mm_unpacklo_ps(y, z), yz_high = _mm_unpackhi_ps(y, z);  // y0 z0 y1 z1
-    const __m128 zx = _mm_unpacklo_ps(z, x), zx_high = _mm_unpackhi_ps(z, x);  // z0 x0 z1 x1
-    float* to = &out[i].x;
-    _mm_storeu_ps(to, _mm_shuffle_ps(xy, zx, _MM_SHUFFLE(3, 0, 1, 0)));
-    _mm_storeu_ps(to + 4, _mm_shuffle_ps(yz, xy_high, _MM_SHUFFLE(1, 0, 3, 2)));
-    _mm_storeu_ps(to + 8, _mm_shuffle_ps(zx_high, yz_high, _MM_SHUFFLE(3, 2, 3, 0)));
-  }
-#endif
-  for (; i < count; ++i) out[i] = {lanes[0][i], lanes[1][i], lanes[2][i]};
-}
-
 // The corners' positions and normals, one lane a fragment.
 struct VaryingLanes {
   float p[3][3][kBatchSize], n[3][3][kBatchSize];  // [corner][component][fragment]
@@ -215,36 +186,33 @@ ILLUM_INLINE inline float weighted(const float (&a)[3][3][kBatchSize], int d, in
 }
 
 // normalize(): len2 = (x x + y y) + z z, then v * (1 / sqrt(len2)), or 0.
-ILLUM_INLINE inline void normalize_lane(float x, float y, float z, float (&out)[3][kBatchSize],
-                                        int i) {
+ILLUM_INLINE inline void normalize_lane(float x, float y, float z, VectorLanes& out, int i) {
   const float len2 = x * x + y * y + z * z;
   const float s = 1.0f / std::sqrt(len2);
-  out[0][i] = len2 > 0 ? x * s : 0.0f;
-  out[1][i] = len2 > 0 ? y * s : 0.0f;
-  out[2][i] = len2 > 0 ? z * s : 0.0f;
+  out.x[i] = len2 > 0 ? x * s : 0.0f;
+  out.y[i] = len2 > 0 ? y * s : 0.0f;
+  out.z[i] = len2 > 0 ? z * s : 0.0f;
 }
 
 }  // namespace
 
 ILLUM_LANES void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatchSize],
                                            const WeightLanes& weights, int count, const Vec3* eye,
-                                           Vec3* position, Vec3* normal, Vec3* to_viewer) {
+                                           VectorLanes& position, VectorLanes& normal,
+                                           VectorLanes& to_viewer) {
   VaryingLanes v;
   gather_varyings(corners, count, v);
-  SurfaceLanes out;
   for (int i = 0; i < count; ++i) {
-    for (int d = 0; d < 3; ++d) out.position[d][i] = weighted(v.p, d, i, weights);
+    position.x[i] = weighted(v.p, 0, i, weights);
+    position.y[i] = weighted(v.p, 1, i, weights);
+    position.z[i] = weighted(v.p, 2, i, weights);
     normalize_lane(weighted(v.n, 0, i, weights), weighted(v.n, 1, i, weights),
-                   weighted(v.n, 2, i, weights), out.normal, i);
+                   weighted(v.n, 2, i, weights), normal, i);
   }
-  store_vec3s(out.position, count, position);
-  store_vec3s(out.normal, count, normal);
   if (!eye) return;
   const Vec3 e = *eye;
   for (int i = 0; i < count; ++i)
-    normalize_lane(e.x - out.position[0][i], e.y - out.position[1][i], e.z - out.position[2][i],
-                   out.to_viewer, i);
-  store_vec3s(out.to_viewer, count, to_viewer);
+    normalize_lane(e.x - position.x[i], e.y - position.y[i], e.z - position.z[i], to_viewer, i);
 }
 
 ILLUM_LANES void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes& here) {

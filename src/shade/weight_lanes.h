@@ -31,6 +31,6 @@ void neighbour_weight_lanes(const Fragment* fragments, int count, WeightLanes& h
 // unit vector toward it into to_viewer[i].
 void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatchSize],
                                const WeightLanes& weights, int count, const Vec3* eye,
-                               Vec3* position, Vec3* normal, Vec3* to_viewer);
+                               VectorLanes& position, VectorLanes& normal, VectorLanes& to_viewer);
 
 }  // namespace illum

@@ -51,14 +51,14 @@ void light_vertices(const Frame& frame, const Material& material, const GouraudL
   SurfaceBatch surface;
   surface.count = count;
   for (int i = 0; i < count; ++i) {
-    surface.position[i] = v[i].world_position;
-    surface.normal[i] = v[i].world_normal;
-    surface.to_viewer[i] = normalize(frame.eye - surface.position[i]);
+    surface.position.set(i, v[i].world_position);
+    surface.normal.set(i, v[i].world_normal);
+    surface.to_viewer.set(i, normalize(frame.eye - v[i].world_position));
   }
   for (int side = 0; side < layout.sides; ++side) {
     // Two-sided lighting: the back face is lit with the flipped normal.
     if (side == 1)
-      for (int i = 0; i < count; ++i) surface.normal[i] = -surface.normal[i];
+      for (int i = 0; i < count; ++i) surface.normal.set(i, -surface.normal[i]);
     // Spec, Gouraud: the vertex colours are clamped to [0,1], then
     // interpolated; with a texture, the diffuse and specular parts apart.
     const bool textured = layout.parts == 2;
