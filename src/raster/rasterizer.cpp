@@ -198,6 +198,57 @@ template <class Keep>
 #if ILLUM_RASTER_AVX512
 #define ILLUM_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512vl")))
 
+// From this many covered samples of a block on, draw_block tests them.
+constexpr int kBlockLanesFrom = 4;
+
+// The covered samples of the block at (bx, by), bit 4 r + c for the
+// sample c right and r down, depth-tested and drawn in lanes: each lane's
+// depth is draw_sample's (the same double products and sums, rounded to
+// float and clamped as std::clamp does), and masked loads and stores
+// touch only the covered samples, which are inside the tile.
+// One row of draw_block: the samples of `lanes` at index i on.
+ILLUM_AVX512 inline void draw_block_row(__mmask8 lanes, int i, __m128 z, uint32_t id, float slope,
+                                        bool record_slope, TileBuffer& tile) {
+  if (!lanes) return;
+  const __m128 old_depth = _mm_maskz_loadu_ps(lanes, &tile.depth[i]);
+  const __mmask8 nearer = _mm_mask_cmp_ps_mask(lanes, z, old_depth, _CMP_LT_OQ);
+  _mm_mask_storeu_ps(&tile.depth[i], nearer, z);
+  _mm_mask_storeu_epi32(&tile.triangle[i], nearer, _mm_set1_epi32(int(id)));
+  if (record_slope) _mm_mask_storeu_ps(&tile.slope[i], nearer, _mm_set1_ps(slope));
+}
+
+// The depths of rows dy and dy + 1 of a block, 4 samples each, as
+// draw_sample has them (the masked forms of the intrinsics: GCC 12 warns
+// of the others' undefined lanes).
+ILLUM_AVX512 inline __m256 block_depths(const DepthPlane& plane, int dy, __m512d dx) {
+  const __m512d z_row =
+      _mm512_mask_blend_pd(0xf0, _mm512_set1_pd(plane.row(dy)), _mm512_set1_pd(plane.row(dy + 1)));
+  __m256 z = _mm512_maskz_cvtpd_ps(
+      0xff, _mm512_add_pd(z_row, _mm512_mul_pd(_mm512_set1_pd(plane.dzdx), dx)));
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1);
+  z = _mm256_mask_blend_ps(_mm256_cmp_ps_mask(z, zero, _CMP_LT_OQ), z, zero);
+  return _mm256_mask_blend_ps(_mm256_cmp_ps_mask(one, z, _CMP_LT_OQ), z, one);
+}
+
+ILLUM_AVX512 inline void draw_block(int bx, int by, unsigned covered, const SampleSpan& s,
+                                    const DepthPlane& plane, uint32_t id, bool record_slope,
+                                    TileBuffer& tile) {
+  const __m512d dx =
+      _mm512_add_pd(_mm512_set_pd(3, 2, 1, 0, 3, 2, 1, 0), _mm512_set1_pd(double(bx - s.x_begin)));
+  const int dy = by - s.y_begin;
+  const __m256 upper = block_depths(plane, dy, dx), lower = block_depths(plane, dy + 2, dx);
+  const float slope = float(plane.slope);
+  const int i = (by - tile.y0) * kTileSize + bx - tile.x0;
+  draw_block_row(__mmask8(covered & 15u), i, _mm256_castps256_ps128(upper), id, slope, record_slope,
+                 tile);
+  draw_block_row(__mmask8((covered >> 4) & 15u), i + kTileSize, _mm256_extractf128_ps(upper, 1), id,
+                 slope, record_slope, tile);
+  draw_block_row(__mmask8((covered >> 8) & 15u), i + 2 * kTileSize, _mm256_castps256_ps128(lower),
+                 id, slope, record_slope, tile);
+  draw_block_row(__mmask8((covered >> 12) & 15u), i + 3 * kTileSize,
+                 _mm256_extractf128_ps(lower, 1), id, slope, record_slope, tile);
+}
+
 // The walk of a triangle with a lane_walk in blocks of 4 x 4 samples, one
 // AVX-512 vector of 16 lanes an edge (lane 4 r + c for the sample c right
 // and r down of the block's first): the coverage of a block is three ors
@@ -227,6 +278,15 @@ template <class Keep>
       const __m512i any = _mm512_or_si512(_mm512_or_si512(e[0], e[1]), e[2]);
       unsigned covered = unsigned(_mm512_movepi32_mask(any)) ^ 0xffffu;
       covered &= rows & (columns * 0x1111u);
+      if constexpr (std::is_same_v<std::decay_t<Keep>, KeepAll>) {
+        // A block of many covered samples (a triangle of a coarse mesh)
+        // is depth-tested in lanes; a tiny triangle's one or two a sample
+        // at a time, where the lanes would cost more than they save.
+        if (__builtin_popcount(covered) >= kBlockLanesFrom) {
+          draw_block(bx, by, covered, s, plane, id, record_slope, tile);
+          covered = 0;
+        }
+      }
       for (; covered; covered &= covered - 1) {
         const int bit = __builtin_ctz(covered), x = bx + (bit & 3), y = by + (bit >> 2);
         draw_sample(x, y, plane.at_row(plane.row(y - s.y_begin), x - s.x_begin), id,
