@@ -1,6 +1,7 @@
 #include "shade/fragment_stage.h"
 
 #include <algorithm>
+#include <bit>
 #include <optional>
 
 #include "core/assert.h"
@@ -115,6 +116,7 @@ struct BatchCorners {
   const SurfaceVaryings* surface[3][kBatchSize];
   const ExtraVaryings* extra[3][kBatchSize];  // only where the batch reads them
   WeightLanes here;                           // the weights at each fragment's sample
+  int32_t back_facing[kBatchSize];            // -1 on a back face, else 0
   NeighbourWeights weights[kBatchSize];       // only where maps are sampled
 
   template <class C>
@@ -241,6 +243,7 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
     const SetupTriangle& t = *fragments[i].triangle;
     const TriangleVertices vertices{draw, *fragments[i].chunk};
     for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = &vertices.surface(t.vertex[k]);
+    b.corners.back_facing[i] = -int32_t(t.back_facing());
     if (plan.reads_extra)
       for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = &vertices.extra(t.vertex[k]);
   }
@@ -251,6 +254,17 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
     for (int i = 0; i < b.count; ++i) b.corners.weights[i] = {here[i], right[i], down[i]};
   } else {
     perspective_weight_lanes(fragments, b.count, here);
+  }
+}
+
+// The normals of back faces turned to the side being lit, in lanes: the
+// sign bit flipped where the face is a back face, as -n does.
+void flip_back_faces(const BatchCorners& c, int count, VectorLanes& normal) {
+  for (int i = 0; i < count; ++i) {
+    const uint32_t sign = uint32_t(c.back_facing[i]) & 0x80000000u;
+    normal.x[i] = std::bit_cast<float>(std::bit_cast<uint32_t>(normal.x[i]) ^ sign);
+    normal.y[i] = std::bit_cast<float>(std::bit_cast<uint32_t>(normal.y[i]) ^ sign);
+    normal.z[i] = std::bit_cast<float>(std::bit_cast<uint32_t>(normal.z[i]) ^ sign);
   }
 }
 
@@ -266,8 +280,7 @@ void interpolate_surface(const BatchPlan& plan, const Frame& frame, const Fragme
     const bool phong = frame.shading == ShadingModel::phong;
     interpolate_surface_lanes(c.surface, c.here, b.count, phong ? &frame.eye : nullptr, b.position,
                               b.normal, b.to_viewer);
-    for (int i = 0; i < b.count; ++i)
-      if (fragments[i].triangle->back_facing()) b.normal.set(i, -b.normal[i]);
+    flip_back_faces(c, b.count, b.normal);
   } else {
     if (plan.needs_position)
       for (int i = 0; i < b.count; ++i)
