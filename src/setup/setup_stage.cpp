@@ -27,10 +27,8 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
   chunk.draw = draw_index;
   chunk.blended = draw.material->alpha_mode == AlphaMode::blend;
   auto& binned = chunk.binned;
-  auto emit = [&](const auto& vertices, const uint32_t(&refs)[3], uint32_t face) {
-    SetupTriangle t;
-    SampleBox box;
-    if (!setup_triangle(vertices, refs, double_sided, viewport, t, box)) return;
+  // Keeps a set-up triangle and bins it to the tiles its box touches.
+  auto keep = [&](SetupTriangle& t, const SampleBox& box, uint32_t face) {
     t.face_and_side |= face;
     // The tile indices below count tile_start[], sized for the grid.
     ILLUM_ASSERT(box.min_x >= 0 && box.min_y >= 0 && box.max_x < viewport.width &&
@@ -49,6 +47,11 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
       for (unsigned tx = tx_begin; tx <= tx_end; ++tx)
         binned.push_back({ty * unsigned(grid.tiles_x) + tx, id});
   };
+  auto emit = [&](const auto& vertices, const uint32_t(&refs)[3], uint32_t face) {
+    SetupTriangle t;
+    SampleBox box;
+    if (setup_triangle(vertices, refs, double_sided, viewport, t, box)) keep(t, box, face);
+  };
   for (std::size_t f = range.begin; f < range.end; ++f) {
     // Clusters culled before vertex processing, whole (cull/cluster_cull.h).
     if (f % kClusterTriangles == 0 && draw.culling &&
@@ -63,14 +66,15 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
     if ((ca | cb | cc) == 0) {
       // Most triangles of a closed mesh that are culled face away: tested
       // before anything is copied.
-      if (culled_by_area(twice_signed_area(screen.vertices[idx[0]], screen.vertices[idx[1]],
-                                           screen.vertices[idx[2]]),
-                         double_sided))
-        continue;
+      const int64_t area = twice_signed_area(screen.vertices[idx[0]], screen.vertices[idx[1]],
+                                             screen.vertices[idx[2]]);
+      if (culled_by_area(area, double_sided)) continue;
       const uint32_t refs[3] = {idx[0], idx[1], idx[2]};
       const ScreenVertex v[3] = {screen.vertices[idx[0]], screen.vertices[idx[1]],
                                  screen.vertices[idx[2]]};
-      emit(v, refs, uint32_t(f));
+      SetupTriangle t;
+      SampleBox box;
+      if (setup_unculled_triangle(v, refs, area, viewport, t, box)) keep(t, box, uint32_t(f));
       continue;
     }
     ClipVertex polygon[kMaxClippedVertices];

@@ -23,7 +23,13 @@ bool setup_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3], bool 
   const int64_t area = twice_signed_area(v[0], v[1], v[2]);
   // Culled before anything else is computed.
   if (culled_by_area(area, double_sided)) return false;
-  const bool back_facing = area > 0;
+  return setup_unculled_triangle(v, refs, area, viewport, t, box);
+}
+
+bool setup_unculled_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3],
+                             int64_t twice_area, Viewport viewport, SetupTriangle& t,
+                             SampleBox& box) {
+  const bool back_facing = twice_area > 0;
   // Clockwise on screen: a front face swaps its last two vertices.
   const int order[3] = {0, back_facing ? 1 : 2, back_facing ? 2 : 1};
   for (int i = 0; i < 3; ++i) {

@@ -157,6 +157,11 @@ inline bool culled_by_area(int64_t twice_area, bool double_sided) {
 // sample box clamped to the viewport.
 bool setup_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3], bool double_sided,
                     Viewport viewport, SetupTriangle& out, SampleBox& box);
+// The same, for a triangle that is not culled_by_area(twice_signed_area(v...)),
+// which the caller has found.
+bool setup_unculled_triangle(const ScreenVertex (&v)[3], const uint32_t (&refs)[3],
+                             int64_t twice_area, Viewport viewport, SetupTriangle& out,
+                             SampleBox& box);
 
 // Sets up the (already clipped) triangle with clip-space positions clip[0..2]
 // and vertex references refs[0..2], counter-clockwise when front-facing.
