@@ -52,6 +52,7 @@ add_library(illum
   shade/fragment_stage.cpp
   shade/weight_lanes.cpp
   shade/environment_shading.cpp
+  shadow/shadow_lookup.cpp
   shadow/shadow_map.cpp
   texture/texture.cpp
   resolve/resolve.cpp

@@ -3,10 +3,15 @@
 // that float away from their caster's base.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/overloaded.h"
 #include "ray_tracer.h"
@@ -330,5 +335,131 @@ TEST(Shadows, TheKernelInsideTheMapCountsAsTheClampedLoop) {
       const float want = clamped(p, kernel / 2);
       ASSERT_EQ(got, want) << "kernel " << kernel << " at " << p.x << ", " << p.y << ", " << p.z;
     }
+  }
+}
+
+namespace {
+
+// A map with the given views over random depths and slopes: flat, steep,
+// infinite and NaN slopes, and uncovered texels (depth 1).
+ShadowMap random_map(const std::vector<Mat4>& projections, bool perspective, int res,
+                     std::mt19937& random) {
+  std::uniform_real_distribution<float> unit(0, 1);
+  ShadowMap map;
+  map.resolution = res;
+  map.views.resize(projections.size());
+  for (std::size_t f = 0; f < projections.size(); ++f) {
+    ShadowView& view = map.views[f];
+    view.clip_from_world = projections[f];
+    view.perspective = perspective;
+    view.texel_world_size = 0.01f + 0.1f * unit(random);
+    view.depth.resize(std::size_t(res * res));
+    view.slope.resize(view.depth.size());
+    for (std::size_t t = 0; t < view.depth.size(); ++t) {
+      view.depth[t] = t % 7 == 0 ? 1.0f : unit(random);
+      const float kind = unit(random);
+      view.slope[t] = kind < 0.05f   ? std::numeric_limits<float>::infinity()
+                      : kind < 0.08f ? std::numeric_limits<float>::quiet_NaN()
+                      : kind < 0.3f  ? 0.0f
+                                     : 0.05f * unit(random);
+    }
+  }
+  return map;
+}
+
+// Points around a map, one per normal: anywhere in a box about the light
+// (behind it too), and just inside, on and just outside the edges of its
+// views and of their texels, found through each view's inverse (and moved
+// back along the normal by the map's normal offset, which brings them
+// there again); a few NaN and infinite ones.
+std::vector<Vec3> points_about(const ShadowMap& map, const std::vector<Vec3>& normals,
+                               std::mt19937& random) {
+  const int count = int(normals.size());
+  std::uniform_real_distribution<float> wide(-6, 6), unit(0, 1);
+  std::uniform_int_distribution<int> texel(0, map.resolution);
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<Vec3> out;
+  while (int(out.size()) < count) {
+    const float kind = unit(random);
+    if (kind < 0.3f) {
+      out.push_back(map.light_position + Vec3{wide(random), wide(random), wide(random)});
+    } else if (kind < 0.98f) {
+      // A texel's edge, nudged by a few ulps either way, at any depth.
+      Mat4 world_from_clip;
+      const std::size_t f = std::size_t(unit(random) * float(map.views.size())) % map.views.size();
+      invert(map.views[f].clip_from_world, world_from_clip);
+      auto edge = [&] {
+        float s = float(texel(random)) / float(map.resolution) * 2 - 1;
+        for (int n = int(unit(random) * 7) - 3; n != 0; n += n > 0 ? -1 : 1)
+          s = std::nextafter(s, n > 0 ? inf : -inf);
+        return unit(random) < 0.2f ? s * 1.1f : s;
+      };
+      const float x = edge(), y = edge(), z = unit(random) * 2.2f - 1.1f;
+      const Vec4 c = world_from_clip * Vec4{x, y, z, 1};
+      const Vec3 q = c.xyz() / c.w;
+      const ShadowView& view = map.views[f];
+      const float w = (view.clip_from_world * Vec4{q.x, q.y, q.z, 1}).w;
+      const float size = view.texel_world_size * (view.perspective ? w : 1.0f);
+      out.push_back(q - normals[out.size()] * (map.settings.normal_offset * size));
+    } else {
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      const float special[] = {nan, inf, -inf, 0.5f};
+      out.push_back({special[texel(random) % 4], special[texel(random) % 4], 0.25f});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// ShadowMap::lit_fractions projects a batch in lanes: every fraction must be
+// lit_fraction's, bit for bit, for each kind of light's map, every filter
+// and with a normal offset or without.
+TEST(Shadows, ABatchsLookupsAreEachLookupsBitForBit) {
+  std::mt19937 random(49);
+  const int res = 64;
+  const Vec3 light{0.5f, 2, -1};
+  std::vector<std::pair<std::string, std::vector<Mat4>>> lights;
+  lights.push_back({"directional",
+                    {orthographic(-3, 3, -2, 4, 0.5f, 9) * look_at({}, {-1, -1, -1}, {0, 1, 0})}});
+  lights.push_back({"spot", {perspective(70, 1, 0.1f, 12) * look_at(light, {0, 0, 0}, {0, 1, 0})}});
+  const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const Vec3 ups[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+  std::vector<Mat4> cube;
+  for (int f = 0; f < 6; ++f)
+    cube.push_back(perspective(92, 1, 0.05f, 15) * look_at(light, light + axes[f], ups[f]));
+  lights.push_back({"point", cube});
+  std::uniform_real_distribution<float> unit(-1, 1);
+  for (const auto& [name, projections] : lights) {
+    ShadowMap map = random_map(projections, name != "directional", res, random);
+    map.light_position = name == "directional" ? Vec3{} : light;
+    std::vector<Vec3> normals(4000);
+    for (Vec3& n : normals) n = normalize(Vec3{unit(random), unit(random), unit(random)});
+    for (auto filter : {ShadowSettings::Filter::none, ShadowSettings::Filter::pcf})
+      for (int kernel : {3, 5})
+        for (float offset : {0.0f, 1.5f}) {
+          map.settings.filter = filter;
+          map.settings.kernel = kernel;
+          map.settings.normal_offset = offset;
+          const std::vector<Vec3> points = points_about(map, normals, random);
+          std::vector<float> got(points.size());
+          // Batches of every length, across the lanes' chunks of kBatchSize.
+          for (std::size_t start = 0, n = 1; start < points.size(); start += n, n = n % 150 + 1) {
+            n = std::min(n, points.size() - start);
+            map.lit_fractions(&points[start], &normals[start], int(n), &got[start]);
+          }
+          int lit = 0, shadowed = 0;
+          for (std::size_t k = 0; k < points.size(); ++k) {
+            const float want = map.lit_fraction(points[k], normals[k]);
+            lit += want == 1;
+            shadowed += want < 1;
+            ASSERT_EQ(std::bit_cast<uint32_t>(got[k]), std::bit_cast<uint32_t>(want))
+                << name << ", kernel " << kernel << ", offset " << offset << ", point " << k
+                << " at " << points[k].x << ", " << points[k].y << ", " << points[k].z;
+          }
+          // Both kinds of answer are tried.
+          EXPECT_GT(lit, 200) << name;
+          EXPECT_GT(shadowed, 200) << name;
+        }
   }
 }

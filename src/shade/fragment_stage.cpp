@@ -372,12 +372,12 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
 }
 
 // The shadow test, per pixel in every shading model: each shadowed light's
-// lit fraction at each fragment, into scratch.visibility's rows.
+// lit fraction at each fragment, into scratch.visibility's rows, the whole
+// batch at once (its projections in lanes).
 void test_shadows(const Frame& frame, const BatchSurface& b, ShadingScratch& scratch) {
   for (std::size_t j = 0; j < frame.groups.maps.size(); ++j)
-    for (int i = 0; i < b.count; ++i)
-      scratch.visibility[j * kBatchSize + std::size_t(i)] =
-          frame.groups.maps[j]->lit_fraction(b.position[i], b.normal[i]);
+    frame.groups.maps[j]->lit_fractions(b.position, b.normal, b.count,
+                                        &scratch.visibility[j * kBatchSize]);
 }
 
 // The three evaluation points of the one equation (style note 3): each

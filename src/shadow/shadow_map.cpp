@@ -3,11 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
-#include "core/assert.h"
 #include "core/overloaded.h"
 #include "cull/cluster_cull.h"
 #include "raster/rasterizer.h"
@@ -230,123 +225,11 @@ std::vector<Mat4> shadow_projections(const Light& light, const Scene& scene,
   return out;
 }
 
-namespace {
-
-// ShadowMap::lit_fraction's compares for a kernel of radius R whose taps
-// all lie inside the map, `depth` and `slope` at its centre texel, rows
-// `stride` apart: the same arithmetic as the clamped loop, term for term.
-template <int R>
-int lit_taps_inside(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
-                    float receiver_slope) {
-  int lit = 0;
-  for (int dj = -R; dj <= R; ++dj) {
-    const float* depth_row = depth + dj * stride;
-    const float* slope_row = slope + dj * stride;
-    for (int di = -R; di <= R; ++di) {
-      const float reach =
-          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, slope_row[di]);
-      // Lecture: "if depth is equal: point is not in shadow".
-      lit += z <= depth_row[di] + reach;
-    }
-  }
-  return lit;
-}
-
-#if defined(__SSE2__)
-// The 3 x 3 kernel's taps a row at a time in SSE2's four lanes, the
-// fourth (texel i + 2, read, never counted) masked off: max, multiply,
-// add and compare are IEEE's in a lane as in a scalar, and _mm_max_ps(s,
-// r) is (s > r ? s : r), std::max(r, s) operand for operand (NaN and
-// signed zeros alike), so the count is the scalar loop's.
-int lit_taps_3x3_lanes(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
-                       float receiver_slope) {
-  // How many of the low three bits are set.
-  static constexpr int kCount[8] = {0, 1, 1, 2, 1, 2, 2, 3};
-  const __m128 zs = _mm_set1_ps(z), receiver = _mm_set1_ps(receiver_slope);
-  // float(|di| + |dj|) for di = -1, 0, 1 (and the unused lane).
-  const __m128 outer = _mm_setr_ps(2, 1, 2, 0), middle = _mm_setr_ps(1, 0, 1, 0);
-  int lit = 0;
-  for (int dj = -1; dj <= 1; ++dj) {
-    const __m128 d = _mm_loadu_ps(depth + dj * stride - 1);
-    const __m128 s = _mm_loadu_ps(slope + dj * stride - 1);
-    const __m128 reach = _mm_mul_ps(dj == 0 ? middle : outer, _mm_max_ps(s, receiver));
-    lit += kCount[_mm_movemask_ps(_mm_cmple_ps(zs, _mm_add_ps(d, reach))) & 7];
-  }
-  return lit;
-}
-#endif
-
-}  // namespace
-
 std::vector<Scene::Bounds> object_boxes(const Scene& scene) {
   std::vector<Scene::Bounds> out;
   out.reserve(scene.instances.size());
   for (const Instance& inst : scene.instances) out.push_back(mesh_box(*inst.mesh));
   return out;
-}
-
-float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
-  ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
-  std::size_t face = 0;
-  if (views.size() == 6) {
-    // The cube face of the major axis of the direction from the light.
-    Vec3 d = p - light_position;
-    Vec3 a{std::abs(d.x), std::abs(d.y), std::abs(d.z)};
-    if (a.x >= a.y && a.x >= a.z)
-      face = d.x >= 0 ? 0 : 1;
-    else if (a.y >= a.z)
-      face = d.y >= 0 ? 2 : 3;
-    else
-      face = d.z >= 0 ? 4 : 5;
-  }
-  const ShadowView& view = views[face];
-  if (settings.normal_offset > 0) {
-    float texel = view.texel_world_size;
-    if (view.perspective) {
-      // A perspective texel grows with the distance along the view axis.
-      Vec4 c = view.clip_from_world * Vec4{p.x, p.y, p.z, 1};
-      texel *= c.w;
-    }
-    p += normal * (settings.normal_offset * texel);
-  }
-  Vec4 c = view.clip_from_world * Vec4{p.x, p.y, p.z, 1};
-  if (c.w <= 0) return 1;
-  float x = c.x / c.w, y = c.y / c.w, z = c.z / c.w * 0.5f + 0.5f;
-  if (z > 1) return 1;
-  // Map coordinates as the rasterizer drew them: row 0 at the top.
-  float u = (x * 0.5f + 0.5f) * float(resolution), v = (0.5f - y * 0.5f) * float(resolution);
-  if (u < 0 || v < 0 || u >= float(resolution) || v >= float(resolution)) return 1;
-  const int i = int(u), j = int(v);
-  // The receiver's own surface, as drawn into the texel it falls in.
-  const float receiver_slope =
-      view.slope[std::size_t(j) * std::size_t(resolution) + std::size_t(i)];
-  const int radius = settings.filter == ShadowSettings::Filter::none ? 0 : settings.kernel / 2;
-  const int taps = (2 * radius + 1) * (2 * radius + 1);
-  // Most lookups' kernels lie inside the map: no clamps, and for the
-  // default 3 x 3 kernel the taps unrolled (the same compares).
-  if (radius == 1 && i >= 1 && j >= 1 && i + 1 < resolution && j + 1 < resolution) {
-    const std::size_t texel = std::size_t(j) * std::size_t(resolution) + std::size_t(i);
-    const float* depth = &view.depth[texel];
-    const float* slope = &view.slope[texel];
-    const auto stride = std::ptrdiff_t(resolution);
-#if defined(__SSE2__)
-    // The lanes read a texel past the kernel's right column: inside the row.
-    if (i + 2 < resolution)
-      return float(lit_taps_3x3_lanes(depth, slope, stride, z, receiver_slope)) / float(taps);
-#endif
-    return float(lit_taps_inside<1>(depth, slope, stride, z, receiver_slope)) / float(taps);
-  }
-  int lit = 0;
-  for (int dj = -radius; dj <= radius; ++dj)
-    for (int di = -radius; di <= radius; ++di) {
-      int ti = std::clamp(i + di, 0, resolution - 1), tj = std::clamp(j + dj, 0, resolution - 1);
-      std::size_t texel = std::size_t(tj) * std::size_t(resolution) + std::size_t(ti);
-      float reach =
-          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, view.slope[texel]);
-      // Lecture: "if depth is equal: point is not in shadow".
-      lit += z <= view.depth[texel] + reach;
-    }
-  return float(lit) / float(taps);
 }
 
 int shadow_view_count(const Light& light) {

@@ -1,0 +1,245 @@
+// The shadow map's reader: where a surface point falls in the light's view,
+// and the percentage-closer filter's compares around it (Reeves, Salesin and
+// Cook 1987, "Rendering antialiased shadows with depth maps"). A batch's
+// projections run in vector lanes; the compares stay per point.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "core/assert.h"
+#include "core/batch.h"
+#include "core/simd_clones.h"
+#include "shadow/shadow_map.h"
+
+namespace illum {
+
+namespace {
+
+// ShadowMap::lit_fraction's compares for a kernel of radius R whose taps
+// all lie inside the map, `depth` and `slope` at its centre texel, rows
+// `stride` apart: the same arithmetic as the clamped loop, term for term.
+template <int R>
+int lit_taps_inside(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                    float receiver_slope) {
+  int lit = 0;
+  for (int dj = -R; dj <= R; ++dj) {
+    const float* depth_row = depth + dj * stride;
+    const float* slope_row = slope + dj * stride;
+    for (int di = -R; di <= R; ++di) {
+      const float reach =
+          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, slope_row[di]);
+      // Lecture: "if depth is equal: point is not in shadow".
+      lit += z <= depth_row[di] + reach;
+    }
+  }
+  return lit;
+}
+
+#if defined(__SSE2__)
+// The 3 x 3 kernel's taps a row at a time in SSE2's four lanes, the
+// fourth (texel i + 2, read, never counted) masked off: max, multiply,
+// add and compare are IEEE's in a lane as in a scalar, and _mm_max_ps(s,
+// r) is (s > r ? s : r), std::max(r, s) operand for operand (NaN and
+// signed zeros alike), so the count is the scalar loop's.
+int lit_taps_3x3_lanes(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                       float receiver_slope) {
+  // How many of the low three bits are set.
+  static constexpr int kCount[8] = {0, 1, 1, 2, 1, 2, 2, 3};
+  const __m128 zs = _mm_set1_ps(z), receiver = _mm_set1_ps(receiver_slope);
+  // float(|di| + |dj|) for di = -1, 0, 1 (and the unused lane).
+  const __m128 outer = _mm_setr_ps(2, 1, 2, 0), middle = _mm_setr_ps(1, 0, 1, 0);
+  int lit = 0;
+  for (int dj = -1; dj <= 1; ++dj) {
+    const __m128 d = _mm_loadu_ps(depth + dj * stride - 1);
+    const __m128 s = _mm_loadu_ps(slope + dj * stride - 1);
+    const __m128 reach = _mm_mul_ps(dj == 0 ? middle : outer, _mm_max_ps(s, receiver));
+    lit += kCount[_mm_movemask_ps(_mm_cmple_ps(zs, _mm_add_ps(d, reach))) & 7];
+  }
+  return lit;
+}
+#endif
+
+// The kernel's lit fraction around texel (i, j) of `view`, inside the map,
+// for a receiver at window depth z.
+float filtered(const ShadowMap& map, const ShadowView& view, int i, int j, float z) {
+  const int resolution = map.resolution;
+  // The receiver's own surface, as drawn into the texel it falls in.
+  const float receiver_slope =
+      view.slope[std::size_t(j) * std::size_t(resolution) + std::size_t(i)];
+  const int radius =
+      map.settings.filter == ShadowSettings::Filter::none ? 0 : map.settings.kernel / 2;
+  const int taps = (2 * radius + 1) * (2 * radius + 1);
+  // Most lookups' kernels lie inside the map: no clamps, and for the
+  // default 3 x 3 kernel the taps unrolled (the same compares).
+  if (radius == 1 && i >= 1 && j >= 1 && i + 1 < resolution && j + 1 < resolution) {
+    const std::size_t texel = std::size_t(j) * std::size_t(resolution) + std::size_t(i);
+    const float* depth = &view.depth[texel];
+    const float* slope = &view.slope[texel];
+    const auto stride = std::ptrdiff_t(resolution);
+#if defined(__SSE2__)
+    // The lanes read a texel past the kernel's right column: inside the row.
+    if (i + 2 < resolution)
+      return float(lit_taps_3x3_lanes(depth, slope, stride, z, receiver_slope)) / float(taps);
+#endif
+    return float(lit_taps_inside<1>(depth, slope, stride, z, receiver_slope)) / float(taps);
+  }
+  int lit = 0;
+  for (int dj = -radius; dj <= radius; ++dj)
+    for (int di = -radius; di <= radius; ++di) {
+      int ti = std::clamp(i + di, 0, resolution - 1), tj = std::clamp(j + dj, 0, resolution - 1);
+      std::size_t texel = std::size_t(tj) * std::size_t(resolution) + std::size_t(ti);
+      float reach =
+          float(std::abs(di) + std::abs(dj)) * std::max(receiver_slope, view.slope[texel]);
+      // Lecture: "if depth is equal: point is not in shadow".
+      lit += z <= view.depth[texel] + reach;
+    }
+  return float(lit) / float(taps);
+}
+
+// The cube face of the major axis of d, the direction from the light
+// (GL 4.6, 8.13 "Cube Map Texture Selection"; ties as lit_fraction breaks them).
+ILLUM_INLINE inline int cube_face(float dx, float dy, float dz) {
+  const float ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
+  if (ax >= ay && ax >= az) return dx >= 0 ? 0 : 1;
+  if (ay >= az) return dy >= 0 ? 2 : 3;
+  return dz >= 0 ? 4 : 5;
+}
+
+// What a batch's projections read of the map, as arrays a lane can index by
+// its face: each view's clip_from_world row-major, m[face][4 * row + col].
+struct ViewTable {
+  float m[6][16];
+  float texel_world_size[6];
+  int32_t perspective[6];
+  float normal_offset = 0;
+  Vec3 light_position;
+  float resolution = 0;
+};
+
+// A batch's lookups where they fall: lane k is in the map (else it is
+// lit) at texel (i, j) of view `face`, at window depth z.
+struct ProjectedLanes {
+  int32_t inside[kBatchSize], i[kBatchSize], j[kBatchSize], face[kBatchSize];
+  float z[kBatchSize];
+};
+
+// lit_fraction's projection in each lane, operation for operation: the
+// same floats. kCube: six views, each lane's chosen by its direction;
+// kOffset: normal_offset > 0.
+template <bool kCube, bool kOffset>
+ILLUM_INLINE inline void project(const ViewTable& table, const Vec3* positions, const Vec3* normals,
+                                 int count, ProjectedLanes& out) {
+  for (int k = 0; k < count; ++k) {
+    float px = positions[k].x, py = positions[k].y, pz = positions[k].z;
+    const int face = kCube ? cube_face(px - table.light_position.x, py - table.light_position.y,
+                                       pz - table.light_position.z)
+                           : 0;
+    const float* m = table.m[face];
+    // Mat4 * Vec4{p, 1}: each row's products summed left to right; the
+    // last, m(r, 3) * 1, is m(r, 3) exactly.
+    if (kOffset) {
+      // A perspective texel grows with the distance along the view axis;
+      // times 1 an orthographic one is unchanged, bit for bit.
+      const float w = m[12] * px + m[13] * py + m[14] * pz + m[15];
+      const float texel = table.texel_world_size[face] * (table.perspective[face] ? w : 1.0f);
+      const float s = table.normal_offset * texel;
+      px += normals[k].x * s;
+      py += normals[k].y * s;
+      pz += normals[k].z * s;
+    }
+    const float cx = m[0] * px + m[1] * py + m[2] * pz + m[3];
+    const float cy = m[4] * px + m[5] * py + m[6] * pz + m[7];
+    const float cz = m[8] * px + m[9] * py + m[10] * pz + m[11];
+    const float cw = m[12] * px + m[13] * py + m[14] * pz + m[15];
+    const float x = cx / cw, y = cy / cw, z = cz / cw * 0.5f + 0.5f;
+    // Map coordinates as the rasterizer drew them: row 0 at the top.
+    const float u = (x * 0.5f + 0.5f) * table.resolution;
+    const float v = (0.5f - y * 0.5f) * table.resolution;
+    // Behind the light, past the far plane, outside the map, or NaN: lit.
+    const bool inside =
+        cw > 0 && !(z > 1) && u >= 0 && v >= 0 && u < table.resolution && v < table.resolution;
+    out.inside[k] = inside;
+    // Converted only in range (else 0), which no lane's int() exceeds.
+    out.i[k] = int32_t(inside ? u : 0.0f);
+    out.j[k] = int32_t(inside ? v : 0.0f);
+    out.z[k] = z;
+    out.face[k] = face;
+  }
+}
+
+// Built for each of the processor's vector widths (core/simd_clones.h).
+ILLUM_LANES void project_lanes(const ViewTable& table, bool cube, const Vec3* positions,
+                               const Vec3* normals, int count, ProjectedLanes& out) {
+  const bool offset = table.normal_offset > 0;
+  if (cube)
+    offset ? project<true, true>(table, positions, normals, count, out)
+           : project<true, false>(table, positions, normals, count, out);
+  else
+    offset ? project<false, true>(table, positions, normals, count, out)
+           : project<false, false>(table, positions, normals, count, out);
+}
+
+ViewTable view_table(const ShadowMap& map) {
+  ViewTable t;
+  for (std::size_t f = 0; f < map.views.size(); ++f) {
+    const ShadowView& view = map.views[f];
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) t.m[f][4 * r + c] = view.clip_from_world(r, c);
+    t.texel_world_size[f] = view.texel_world_size;
+    t.perspective[f] = view.perspective;
+  }
+  t.normal_offset = map.settings.normal_offset;
+  t.light_position = map.light_position;
+  t.resolution = float(map.resolution);
+  return t;
+}
+
+}  // namespace
+
+float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
+  ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
+  const std::size_t face =
+      views.size() == 6 ? std::size_t(cube_face(p.x - light_position.x, p.y - light_position.y,
+                                                p.z - light_position.z))
+                        : 0;
+  const ShadowView& view = views[face];
+  if (settings.normal_offset > 0) {
+    float texel = view.texel_world_size;
+    if (view.perspective) {
+      // A perspective texel grows with the distance along the view axis.
+      Vec4 c = view.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+      texel *= c.w;
+    }
+    p += normal * (settings.normal_offset * texel);
+  }
+  Vec4 c = view.clip_from_world * Vec4{p.x, p.y, p.z, 1};
+  if (c.w <= 0) return 1;
+  float x = c.x / c.w, y = c.y / c.w, z = c.z / c.w * 0.5f + 0.5f;
+  if (z > 1) return 1;
+  // Map coordinates as the rasterizer drew them: row 0 at the top.
+  float u = (x * 0.5f + 0.5f) * float(resolution), v = (0.5f - y * 0.5f) * float(resolution);
+  // Outside the map, or NaN: lit.
+  if (!(u >= 0 && v >= 0 && u < float(resolution) && v < float(resolution))) return 1;
+  return filtered(*this, view, int(u), int(v), z);
+}
+
+void ShadowMap::lit_fractions(const Vec3* positions, const Vec3* normals, int count,
+                              float* out) const {
+  ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
+  const ViewTable table = view_table(*this);
+  ProjectedLanes lanes;
+  for (int start = 0; start < count; start += kBatchSize) {
+    const int n = std::min(kBatchSize, count - start);
+    project_lanes(table, views.size() == 6, positions + start, normals + start, n, lanes);
+    for (int k = 0; k < n; ++k)
+      out[start + k] = lanes.inside[k] ? filtered(*this, views[std::size_t(lanes.face[k])],
+                                                  lanes.i[k], lanes.j[k], lanes.z[k])
+                                       : 1.0f;
+  }
+}
+
+}  // namespace illum
