@@ -3,6 +3,7 @@
 // Cook 1987, "Rendering antialiased shadows with depth maps"). A batch's
 // projections run in vector lanes; the compares stay per point.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -63,6 +64,25 @@ int lit_taps_3x3_lanes(const float* depth, const float* slope, std::ptrdiff_t st
 }
 #endif
 
+// The 3 x 3 kernel's compares at a texel whose kernel, and the texel past
+// its right column, lie inside the map.
+inline int lit_taps_3x3(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
+                        float receiver_slope) {
+#if defined(__SSE2__)
+  return lit_taps_3x3_lanes(depth, slope, stride, z, receiver_slope);
+#else
+  return lit_taps_inside<1>(depth, slope, stride, z, receiver_slope);
+#endif
+}
+
+// float(lit) / float(9) for each count of a 3 x 3 kernel, as filtered
+// divides (a division rounds the same at compile time as at run time).
+constexpr std::array<float, 10> kNinths = [] {
+  std::array<float, 10> f{};
+  for (int lit = 0; lit <= 9; ++lit) f[std::size_t(lit)] = float(lit) / float(9);
+  return f;
+}();
+
 // The kernel's lit fraction around texel (i, j) of `view`, inside the map,
 // for a receiver at window depth z.
 float filtered(const ShadowMap& map, const ShadowView& view, int i, int j, float z) {
@@ -121,9 +141,12 @@ struct ViewTable {
 };
 
 // A batch's lookups where they fall: lane k is in the map (else it is
-// lit) at texel (i, j) of view `face`, at window depth z.
+// lit) at texel (i, j) of view `face`, at window depth z; `kernel_inside`
+// where a 3 x 3 kernel's rows can be read four texels at a time
+// (lit_taps_3x3, i - 1 to i + 2) without leaving the map.
 struct ProjectedLanes {
-  int32_t inside[kBatchSize], i[kBatchSize], j[kBatchSize], face[kBatchSize];
+  int32_t inside[kBatchSize], kernel_inside[kBatchSize];
+  int32_t i[kBatchSize], j[kBatchSize], face[kBatchSize];
   float z[kBatchSize];
 };
 
@@ -163,9 +186,13 @@ ILLUM_INLINE inline void project(const ViewTable& table, const Vec3* positions, 
     const bool inside =
         cw > 0 && !(z > 1) && u >= 0 && v >= 0 && u < table.resolution && v < table.resolution;
     out.inside[k] = inside;
+    // i = int(u) >= 1 and i + 2 < resolution, as u >= 1 and u < resolution - 2 (u >= 0).
+    out.kernel_inside[k] =
+        inside & (u >= 1) & (v >= 1) & (u < table.resolution - 2) & (v < table.resolution - 1);
     // Converted only in range (else 0), which no lane's int() exceeds.
-    out.i[k] = int32_t(inside ? u : 0.0f);
-    out.j[k] = int32_t(inside ? v : 0.0f);
+    const int32_t i = int32_t(inside ? u : 0.0f), j = int32_t(inside ? v : 0.0f);
+    out.i[k] = i;
+    out.j[k] = j;
     out.z[k] = z;
     out.face[k] = face;
   }
@@ -231,14 +258,34 @@ void ShadowMap::lit_fractions(const Vec3* positions, const Vec3* normals, int co
                               float* out) const {
   ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
   const ViewTable table = view_table(*this);
+  // The default 3 x 3 kernel, inside the map, is filtered's fast path
+  // inline: what it finds per lookup (the view's arrays, the kernel's
+  // size, its bounds) found once, or in the lanes.
+  const bool kernel_3x3 =
+      settings.filter != ShadowSettings::Filter::none && settings.kernel / 2 == 1;
+  const float* depths[6] = {};
+  const float* slopes[6] = {};
+  for (std::size_t f = 0; f < views.size(); ++f) {
+    depths[f] = views[f].depth.data();
+    slopes[f] = views[f].slope.data();
+  }
+  const auto stride = std::ptrdiff_t(resolution);
   ProjectedLanes lanes;
   for (int start = 0; start < count; start += kBatchSize) {
     const int n = std::min(kBatchSize, count - start);
     project_lanes(table, views.size() == 6, positions + start, normals + start, n, lanes);
-    for (int k = 0; k < n; ++k)
-      out[start + k] = lanes.inside[k] ? filtered(*this, views[std::size_t(lanes.face[k])],
-                                                  lanes.i[k], lanes.j[k], lanes.z[k])
-                                       : 1.0f;
+    for (int k = 0; k < n; ++k) {
+      const auto face = std::size_t(lanes.face[k]);
+      float lit = 1;
+      if (kernel_3x3 && lanes.kernel_inside[k]) {
+        const std::ptrdiff_t texel = lanes.j[k] * stride + lanes.i[k];
+        lit = kNinths[std::size_t(lit_taps_3x3(depths[face] + texel, slopes[face] + texel, stride,
+                                               lanes.z[k], slopes[face][texel]))];
+      } else if (lanes.inside[k]) {
+        lit = filtered(*this, views[face], lanes.i[k], lanes.j[k], lanes.z[k]);
+      }
+      out[start + k] = lit;
+    }
   }
 }
 
