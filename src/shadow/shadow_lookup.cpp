@@ -7,13 +7,17 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/simd_clones.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if ILLUM_SIMD_CLONES
+#include <immintrin.h>
 #endif
 
 #include "core/assert.h"
 #include "core/batch.h"
-#include "core/simd_clones.h"
 #include "shadow/shadow_map.h"
 
 namespace illum {
@@ -63,17 +67,6 @@ int lit_taps_3x3_lanes(const float* depth, const float* slope, std::ptrdiff_t st
   return lit;
 }
 #endif
-
-// The 3 x 3 kernel's compares at a texel whose kernel, and the texel past
-// its right column, lie inside the map.
-inline int lit_taps_3x3(const float* depth, const float* slope, std::ptrdiff_t stride, float z,
-                        float receiver_slope) {
-#if defined(__SSE2__)
-  return lit_taps_3x3_lanes(depth, slope, stride, z, receiver_slope);
-#else
-  return lit_taps_inside<1>(depth, slope, stride, z, receiver_slope);
-#endif
-}
 
 // float(lit) / float(9) for each count of a 3 x 3 kernel, as filtered
 // divides (a division rounds the same at compile time as at run time).
@@ -225,6 +218,89 @@ ViewTable view_table(const ShadowMap& map) {
   return t;
 }
 
+// What a batch's filter reads of the map, found once: each view's arrays.
+struct FilterArrays {
+  const float* depth[6] = {};
+  const float* slope[6] = {};
+  std::ptrdiff_t stride = 0;
+};
+
+// A lookup's fraction where its 3 x 3 kernel is not wholly inside the map
+// (or the kernel is another): 1 outside it, else filtered's.
+inline float lit_elsewhere(const ShadowMap& map, const ProjectedLanes& lanes, int k) {
+  if (!lanes.inside[k]) return 1;
+  return filtered(map, map.views[std::size_t(lanes.face[k])], lanes.i[k], lanes.j[k], lanes.z[k]);
+}
+
+// Each projected lookup's fraction for the 3 x 3 kernel: where it lies
+// inside the map, filtered's fast path inline (its arrays and bounds found
+// once a batch or in the lanes).
+void filter_3x3_sse2(const ShadowMap& map, const FilterArrays& a, const ProjectedLanes& lanes,
+                     int count, float* out) {
+  for (int k = 0; k < count; ++k) {
+    if (!lanes.kernel_inside[k]) {
+      out[k] = lit_elsewhere(map, lanes, k);
+      continue;
+    }
+    const auto face = std::size_t(lanes.face[k]);
+    const std::ptrdiff_t texel = lanes.j[k] * a.stride + lanes.i[k];
+    const float* depth = a.depth[face] + texel;
+    const float* slope = a.slope[face] + texel;
+#if defined(__SSE2__)
+    const int lit = lit_taps_3x3_lanes(depth, slope, a.stride, lanes.z[k], *slope);
+#else
+    const int lit = lit_taps_inside<1>(depth, slope, a.stride, lanes.z[k], *slope);
+#endif
+    out[k] = kNinths[std::size_t(lit)];
+  }
+}
+
+#if ILLUM_SIMD_CLONES
+#define ILLUM_SHADOW_AVX2 __attribute__((target("avx2,popcnt")))
+
+// lit_taps_3x3_lanes with the kernel's outer rows (dj = -1 and 1: the same
+// weights |di| + 1) in one AVX2 register of 8 lanes, the middle row in 4:
+// the same max (_mm256_max_ps is _mm_max_ps in each lane), multiply, add
+// and compare (_CMP_LE_OS is cmpleps) per tap, the nine compares' bits
+// counted at once.
+ILLUM_SHADOW_AVX2 ILLUM_INLINE inline int lit_taps_3x3_avx2(const float* depth, const float* slope,
+                                                            std::ptrdiff_t stride, float z,
+                                                            float receiver_slope) {
+  // float(|di| + |dj|) for di = -1, 0, 1; the fourth lane (texel i + 2) is not counted.
+  const __m256 outer = _mm256_setr_ps(2, 1, 2, 0, 2, 1, 2, 0);
+  const __m128 middle = _mm_setr_ps(1, 0, 1, 0);
+  const __m256 zs = _mm256_set1_ps(z), receiver = _mm256_set1_ps(receiver_slope);
+  const __m256 d = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(depth - stride - 1)),
+                                        _mm_loadu_ps(depth + stride - 1), 1);
+  const __m256 s = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(slope - stride - 1)),
+                                        _mm_loadu_ps(slope + stride - 1), 1);
+  const __m256 reach = _mm256_mul_ps(outer, _mm256_max_ps(s, receiver));
+  const int outer_lit = _mm256_movemask_ps(_mm256_cmp_ps(zs, _mm256_add_ps(d, reach), _CMP_LE_OS));
+  const __m128 middle_reach =
+      _mm_mul_ps(middle, _mm_max_ps(_mm_loadu_ps(slope - 1), _mm256_castps256_ps128(receiver)));
+  const int middle_lit = _mm_movemask_ps(
+      _mm_cmple_ps(_mm256_castps256_ps128(zs), _mm_add_ps(_mm_loadu_ps(depth - 1), middle_reach)));
+  return _mm_popcnt_u32(unsigned(outer_lit & 0x77) | unsigned(middle_lit & 7) << 8);
+}
+
+// filter_3x3_sse2 with the AVX2 taps, for processors that have them
+// (every AVX-512 one too). The loop is written again: GCC cannot inline an
+// AVX2 function into one built for the baseline, a shared template's.
+ILLUM_SHADOW_AVX2 void filter_3x3_avx2(const ShadowMap& map, const FilterArrays& a,
+                                       const ProjectedLanes& lanes, int count, float* out) {
+  for (int k = 0; k < count; ++k) {
+    if (!lanes.kernel_inside[k]) {
+      out[k] = lit_elsewhere(map, lanes, k);
+      continue;
+    }
+    const auto face = std::size_t(lanes.face[k]);
+    const std::ptrdiff_t texel = lanes.j[k] * a.stride + lanes.i[k];
+    out[k] = kNinths[std::size_t(lit_taps_3x3_avx2(a.depth[face] + texel, a.slope[face] + texel,
+                                                   a.stride, lanes.z[k], a.slope[face][texel]))];
+  }
+}
+#endif
+
 }  // namespace
 
 float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
@@ -258,34 +334,32 @@ void ShadowMap::lit_fractions(const Vec3* positions, const Vec3* normals, int co
                               float* out) const {
   ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
   const ViewTable table = view_table(*this);
-  // The default 3 x 3 kernel, inside the map, is filtered's fast path
-  // inline: what it finds per lookup (the view's arrays, the kernel's
-  // size, its bounds) found once, or in the lanes.
   const bool kernel_3x3 =
       settings.filter != ShadowSettings::Filter::none && settings.kernel / 2 == 1;
-  const float* depths[6] = {};
-  const float* slopes[6] = {};
+  FilterArrays arrays;
   for (std::size_t f = 0; f < views.size(); ++f) {
-    depths[f] = views[f].depth.data();
-    slopes[f] = views[f].slope.data();
+    arrays.depth[f] = views[f].depth.data();
+    arrays.slope[f] = views[f].slope.data();
   }
-  const auto stride = std::ptrdiff_t(resolution);
+  arrays.stride = std::ptrdiff_t(resolution);
+#if ILLUM_SIMD_CLONES
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
+#endif
   ProjectedLanes lanes;
   for (int start = 0; start < count; start += kBatchSize) {
     const int n = std::min(kBatchSize, count - start);
     project_lanes(table, views.size() == 6, positions + start, normals + start, n, lanes);
-    for (int k = 0; k < n; ++k) {
-      const auto face = std::size_t(lanes.face[k]);
-      float lit = 1;
-      if (kernel_3x3 && lanes.kernel_inside[k]) {
-        const std::ptrdiff_t texel = lanes.j[k] * stride + lanes.i[k];
-        lit = kNinths[std::size_t(lit_taps_3x3(depths[face] + texel, slopes[face] + texel, stride,
-                                               lanes.z[k], slopes[face][texel]))];
-      } else if (lanes.inside[k]) {
-        lit = filtered(*this, views[face], lanes.i[k], lanes.j[k], lanes.z[k]);
-      }
-      out[start + k] = lit;
+    if (!kernel_3x3) {
+      for (int k = 0; k < n; ++k) out[start + k] = lit_elsewhere(*this, lanes, k);
+      continue;
     }
+#if ILLUM_SIMD_CLONES
+    if (avx2) {
+      filter_3x3_avx2(*this, arrays, lanes, n, out + start);
+      continue;
+    }
+#endif
+    filter_3x3_sse2(*this, arrays, lanes, n, out + start);
   }
 }
 
