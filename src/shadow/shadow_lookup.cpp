@@ -114,7 +114,8 @@ float filtered(const ShadowMap& map, const ShadowView& view, int i, int j, float
 }
 
 // The cube face of the major axis of d, the direction from the light
-// (GL 4.6, 8.13 "Cube Map Texture Selection"; ties as lit_fraction breaks them).
+// (GL 4.6, 8.13 "Cube Map Texture Selection"; ties go to x, then y, as
+// lit_fraction always broke them).
 ILLUM_INLINE inline int cube_face(float dx, float dy, float dz) {
   const float ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
   if (ax >= ay && ax >= az) return dx >= 0 ? 0 : 1;
@@ -136,7 +137,7 @@ struct ViewTable {
 // A batch's lookups where they fall: lane k is in the map (else it is
 // lit) at texel (i, j) of view `face`, at window depth z; `kernel_inside`
 // where a 3 x 3 kernel's rows can be read four texels at a time
-// (lit_taps_3x3, i - 1 to i + 2) without leaving the map.
+// (lit_taps_3x3_lanes and _avx2, i - 1 to i + 2) without leaving the map.
 struct ProjectedLanes {
   int32_t inside[kBatchSize], kernel_inside[kBatchSize];
   int32_t i[kBatchSize], j[kBatchSize], face[kBatchSize];
