@@ -118,9 +118,11 @@ float filtered(const ShadowMap& map, const ShadowView& view, int i, int j, float
 // lit_fraction always broke them).
 ILLUM_INLINE inline int cube_face(float dx, float dy, float dz) {
   const float ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
-  if (ax >= ay && ax >= az) return dx >= 0 ? 0 : 1;
-  if (ay >= az) return dy >= 0 ? 2 : 3;
-  return dz >= 0 ? 4 : 5;
+  // Selects without branches (& for &&), so that a loop of them vectorizes.
+  const bool x_major = (ax >= ay) & (ax >= az), y_major = ay >= az;
+  const int x_face = dx >= 0 ? 0 : 1, y_face = dy >= 0 ? 2 : 3, z_face = dz >= 0 ? 4 : 5;
+  const int yz_face = y_major ? y_face : z_face;
+  return x_major ? x_face : yz_face;
 }
 
 // What a batch's projections read of the map, as arrays a lane can index by
@@ -145,24 +147,20 @@ struct ProjectedLanes {
 };
 
 // lit_fraction's projection in each lane, operation for operation: the
-// same floats. kCube: six views, each lane's chosen by its direction;
-// kOffset: normal_offset > 0.
-template <bool kCube, bool kOffset>
-ILLUM_INLINE inline void project(const ViewTable& table, const Vec3* positions, const Vec3* normals,
-                                 int count, ProjectedLanes& out) {
+// same floats, every lane through view `view`. kOffset: normal_offset > 0.
+template <bool kOffset>
+ILLUM_INLINE inline void project(const ViewTable& table, int view, const Vec3* positions,
+                                 const Vec3* normals, int count, ProjectedLanes& out, int at = 0) {
+  const float* m = table.m[view];
   for (int k = 0; k < count; ++k) {
     float px = positions[k].x, py = positions[k].y, pz = positions[k].z;
-    const int face = kCube ? cube_face(px - table.light_position.x, py - table.light_position.y,
-                                       pz - table.light_position.z)
-                           : 0;
-    const float* m = table.m[face];
     // Mat4 * Vec4{p, 1}: each row's products summed left to right; the
     // last, m(r, 3) * 1, is m(r, 3) exactly.
     if (kOffset) {
       // A perspective texel grows with the distance along the view axis;
       // times 1 an orthographic one is unchanged, bit for bit.
       const float w = m[12] * px + m[13] * py + m[14] * pz + m[15];
-      const float texel = table.texel_world_size[face] * (table.perspective[face] ? w : 1.0f);
+      const float texel = table.texel_world_size[view] * (table.perspective[view] ? w : 1.0f);
       const float s = table.normal_offset * texel;
       px += normals[k].x * s;
       py += normals[k].y * s;
@@ -179,16 +177,59 @@ ILLUM_INLINE inline void project(const ViewTable& table, const Vec3* positions, 
     // Behind the light, past the far plane, outside the map, or NaN: lit.
     const bool inside =
         cw > 0 && !(z > 1) && u >= 0 && v >= 0 && u < table.resolution && v < table.resolution;
-    out.inside[k] = inside;
+    out.inside[at + k] = inside;
     // i = int(u) >= 1 and i + 2 < resolution, as u >= 1 and u < resolution - 2 (u >= 0).
-    out.kernel_inside[k] =
+    out.kernel_inside[at + k] =
         inside & (u >= 1) & (v >= 1) & (u < table.resolution - 2) & (v < table.resolution - 1);
     // Converted only in range (else 0), which no lane's int() exceeds.
     const int32_t i = int32_t(inside ? u : 0.0f), j = int32_t(inside ? v : 0.0f);
-    out.i[k] = i;
-    out.j[k] = j;
-    out.z[k] = z;
-    out.face[k] = face;
+    out.i[at + k] = i;
+    out.j[at + k] = j;
+    out.z[at + k] = z;
+    out.face[at + k] = view;
+  }
+}
+
+// A cube's lookups: each lane's face from its direction, then the lanes
+// of each face together through project, its matrix the same for all of
+// them (picking a matrix per lane is a gather, which GCC does not
+// vectorize), and back into their places.
+ILLUM_INLINE inline void project_cube(const ViewTable& table, bool offset, const Vec3* positions,
+                                      const Vec3* normals, int count, ProjectedLanes& out) {
+  int32_t faces[kBatchSize];
+  for (int k = 0; k < count; ++k)
+    faces[k] =
+        cube_face(positions[k].x - table.light_position.x, positions[k].y - table.light_position.y,
+                  positions[k].z - table.light_position.z);
+  // A counting sort by face: face f's lanes at start[f] to start[f + 1].
+  int start[7] = {};
+  for (int k = 0; k < count; ++k) ++start[faces[k] + 1];
+  for (int f = 0; f < 6; ++f) start[f + 1] += start[f];
+  int next[6];
+  std::copy_n(start, 6, next);
+  Vec3 p[kBatchSize], n[kBatchSize];
+  int index[kBatchSize];
+  for (int k = 0; k < count; ++k) {
+    const int q = next[faces[k]]++;
+    index[q] = k;
+    p[q] = positions[k];
+    n[q] = normals[k];
+  }
+  ProjectedLanes sorted;
+  for (int f = 0; f < 6; ++f) {
+    const int first = start[f], m = start[f + 1] - first;
+    if (m == 0) continue;
+    offset ? project<true>(table, f, p + first, n + first, m, sorted, first)
+           : project<false>(table, f, p + first, n + first, m, sorted, first);
+  }
+  for (int q = 0; q < count; ++q) {
+    const int k = index[q];
+    out.inside[k] = sorted.inside[q];
+    out.kernel_inside[k] = sorted.kernel_inside[q];
+    out.i[k] = sorted.i[q];
+    out.j[k] = sorted.j[q];
+    out.z[k] = sorted.z[q];
+    out.face[k] = sorted.face[q];
   }
 }
 
@@ -197,11 +238,10 @@ ILLUM_LANES void project_lanes(const ViewTable& table, bool cube, const Vec3* po
                                const Vec3* normals, int count, ProjectedLanes& out) {
   const bool offset = table.normal_offset > 0;
   if (cube)
-    offset ? project<true, true>(table, positions, normals, count, out)
-           : project<true, false>(table, positions, normals, count, out);
+    project_cube(table, offset, positions, normals, count, out);
   else
-    offset ? project<false, true>(table, positions, normals, count, out)
-           : project<false, false>(table, positions, normals, count, out);
+    offset ? project<true>(table, 0, positions, normals, count, out)
+           : project<false>(table, 0, positions, normals, count, out);
 }
 
 ViewTable view_table(const ShadowMap& map) {
