@@ -446,7 +446,11 @@ TEST(Shadows, ABatchsLookupsAreEachLookupsBitForBit) {
           // Batches of every length, across the lanes' chunks of kBatchSize.
           for (std::size_t start = 0, n = 1; start < points.size(); start += n, n = n % 150 + 1) {
             n = std::min(n, points.size() - start);
-            map.lit_fractions(&points[start], &normals[start], int(n), &got[start]);
+            for (std::size_t part = start; part < start + n; part += kBatchSize) {
+              const int m = int(std::min<std::size_t>(kBatchSize, start + n - part));
+              map.lit_fractions(VectorLanes::of(&points[part], m),
+                                VectorLanes::of(&normals[part], m), m, &got[part]);
+            }
           }
           int lit = 0, shadowed = 0;
           for (std::size_t k = 0; k < points.size(); ++k) {

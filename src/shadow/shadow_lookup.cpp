@@ -148,12 +148,14 @@ struct ProjectedLanes {
 
 // lit_fraction's projection in each lane, operation for operation: the
 // same floats, every lane through view `view`. kOffset: normal_offset > 0.
+// Lanes begin to end.
 template <bool kOffset>
-ILLUM_INLINE inline void project(const ViewTable& table, int view, const Vec3* positions,
-                                 const Vec3* normals, int count, ProjectedLanes& out, int at = 0) {
+ILLUM_INLINE inline void project(const ViewTable& table, int view, const VectorLanes& positions,
+                                 const VectorLanes& normals, int begin, int end,
+                                 ProjectedLanes& out) {
   const float* m = table.m[view];
-  for (int k = 0; k < count; ++k) {
-    float px = positions[k].x, py = positions[k].y, pz = positions[k].z;
+  for (int k = begin; k < end; ++k) {
+    float px = positions.x[k], py = positions.y[k], pz = positions.z[k];
     // Mat4 * Vec4{p, 1}: each row's products summed left to right; the
     // last, m(r, 3) * 1, is m(r, 3) exactly.
     if (kOffset) {
@@ -162,9 +164,9 @@ ILLUM_INLINE inline void project(const ViewTable& table, int view, const Vec3* p
       const float w = m[12] * px + m[13] * py + m[14] * pz + m[15];
       const float texel = table.texel_world_size[view] * (table.perspective[view] ? w : 1.0f);
       const float s = table.normal_offset * texel;
-      px += normals[k].x * s;
-      py += normals[k].y * s;
-      pz += normals[k].z * s;
+      px += normals.x[k] * s;
+      py += normals.y[k] * s;
+      pz += normals.z[k] * s;
     }
     const float cx = m[0] * px + m[1] * py + m[2] * pz + m[3];
     const float cy = m[4] * px + m[5] * py + m[6] * pz + m[7];
@@ -177,16 +179,16 @@ ILLUM_INLINE inline void project(const ViewTable& table, int view, const Vec3* p
     // Behind the light, past the far plane, outside the map, or NaN: lit.
     const bool inside =
         cw > 0 && !(z > 1) && u >= 0 && v >= 0 && u < table.resolution && v < table.resolution;
-    out.inside[at + k] = inside;
+    out.inside[k] = inside;
     // i = int(u) >= 1 and i + 2 < resolution, as u >= 1 and u < resolution - 2 (u >= 0).
-    out.kernel_inside[at + k] =
+    out.kernel_inside[k] =
         inside & (u >= 1) & (v >= 1) & (u < table.resolution - 2) & (v < table.resolution - 1);
     // Converted only in range (else 0), which no lane's int() exceeds.
     const int32_t i = int32_t(inside ? u : 0.0f), j = int32_t(inside ? v : 0.0f);
-    out.i[at + k] = i;
-    out.j[at + k] = j;
-    out.z[at + k] = z;
-    out.face[at + k] = view;
+    out.i[k] = i;
+    out.j[k] = j;
+    out.z[k] = z;
+    out.face[k] = view;
   }
 }
 
@@ -194,33 +196,34 @@ ILLUM_INLINE inline void project(const ViewTable& table, int view, const Vec3* p
 // of each face together through project, its matrix the same for all of
 // them (picking a matrix per lane is a gather, which GCC does not
 // vectorize), and back into their places.
-ILLUM_INLINE inline void project_cube(const ViewTable& table, bool offset, const Vec3* positions,
-                                      const Vec3* normals, int count, ProjectedLanes& out) {
+ILLUM_INLINE inline void project_cube(const ViewTable& table, bool offset,
+                                      const VectorLanes& positions, const VectorLanes& normals,
+                                      int count, ProjectedLanes& out) {
   int32_t faces[kBatchSize];
   for (int k = 0; k < count; ++k)
     faces[k] =
-        cube_face(positions[k].x - table.light_position.x, positions[k].y - table.light_position.y,
-                  positions[k].z - table.light_position.z);
+        cube_face(positions.x[k] - table.light_position.x, positions.y[k] - table.light_position.y,
+                  positions.z[k] - table.light_position.z);
   // A counting sort by face: face f's lanes at start[f] to start[f + 1].
   int start[7] = {};
   for (int k = 0; k < count; ++k) ++start[faces[k] + 1];
   for (int f = 0; f < 6; ++f) start[f + 1] += start[f];
   int next[6];
   std::copy_n(start, 6, next);
-  Vec3 p[kBatchSize], n[kBatchSize];
+  VectorLanes p, n;
   int index[kBatchSize];
   for (int k = 0; k < count; ++k) {
     const int q = next[faces[k]]++;
     index[q] = k;
-    p[q] = positions[k];
-    n[q] = normals[k];
+    p.set(q, positions[k]);
+    n.set(q, normals[k]);
   }
   ProjectedLanes sorted;
   for (int f = 0; f < 6; ++f) {
-    const int first = start[f], m = start[f + 1] - first;
-    if (m == 0) continue;
-    offset ? project<true>(table, f, p + first, n + first, m, sorted, first)
-           : project<false>(table, f, p + first, n + first, m, sorted, first);
+    const int first = start[f], end = start[f + 1];
+    if (first == end) continue;
+    offset ? project<true>(table, f, p, n, first, end, sorted)
+           : project<false>(table, f, p, n, first, end, sorted);
   }
   for (int q = 0; q < count; ++q) {
     const int k = index[q];
@@ -234,14 +237,14 @@ ILLUM_INLINE inline void project_cube(const ViewTable& table, bool offset, const
 }
 
 // Built for each of the processor's vector widths (core/simd_clones.h).
-ILLUM_LANES void project_lanes(const ViewTable& table, bool cube, const Vec3* positions,
-                               const Vec3* normals, int count, ProjectedLanes& out) {
+ILLUM_LANES void project_lanes(const ViewTable& table, bool cube, const VectorLanes& positions,
+                               const VectorLanes& normals, int count, ProjectedLanes& out) {
   const bool offset = table.normal_offset > 0;
   if (cube)
     project_cube(table, offset, positions, normals, count, out);
   else
-    offset ? project<true>(table, 0, positions, normals, count, out)
-           : project<false>(table, 0, positions, normals, count, out);
+    offset ? project<true>(table, 0, positions, normals, 0, count, out)
+           : project<false>(table, 0, positions, normals, 0, count, out);
 }
 
 ViewTable view_table(const ShadowMap& map) {
@@ -371,9 +374,10 @@ float ShadowMap::lit_fraction(Vec3 p, Vec3 normal) const {
   return filtered(*this, view, int(u), int(v), z);
 }
 
-void ShadowMap::lit_fractions(const Vec3* positions, const Vec3* normals, int count,
+void ShadowMap::lit_fractions(const VectorLanes& positions, const VectorLanes& normals, int count,
                               float* out) const {
   ILLUM_ASSERT(views.size() == 1 || views.size() == 6, "a map has one view or a cube's six");
+  ILLUM_ASSERT(count >= 0 && count <= kBatchSize, "a batch fits its lanes");
   const ViewTable table = view_table(*this);
   const bool kernel_3x3 =
       settings.filter != ShadowSettings::Filter::none && settings.kernel / 2 == 1;
@@ -387,21 +391,18 @@ void ShadowMap::lit_fractions(const Vec3* positions, const Vec3* normals, int co
   static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
 #endif
   ProjectedLanes lanes;
-  for (int start = 0; start < count; start += kBatchSize) {
-    const int n = std::min(kBatchSize, count - start);
-    project_lanes(table, views.size() == 6, positions + start, normals + start, n, lanes);
-    if (!kernel_3x3) {
-      for (int k = 0; k < n; ++k) out[start + k] = lit_elsewhere(*this, lanes, k);
-      continue;
-    }
-#if ILLUM_SIMD_CLONES
-    if (avx2) {
-      filter_3x3_avx2(*this, arrays, lanes, n, out + start);
-      continue;
-    }
-#endif
-    filter_3x3_sse2(*this, arrays, lanes, n, out + start);
+  project_lanes(table, views.size() == 6, positions, normals, count, lanes);
+  if (!kernel_3x3) {
+    for (int k = 0; k < count; ++k) out[k] = lit_elsewhere(*this, lanes, k);
+    return;
   }
+#if ILLUM_SIMD_CLONES
+  if (avx2) {
+    filter_3x3_avx2(*this, arrays, lanes, count, out);
+    return;
+  }
+#endif
+  filter_3x3_sse2(*this, arrays, lanes, count, out);
 }
 
 }  // namespace illum

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "core/batch.h"
 #include "core/thread_pool.h"
 #include "render/frame.h"
 
@@ -38,10 +39,11 @@ struct ShadowMap {
   // The fraction of the kernel's depth compares that find p lit, in [0, 1];
   // 1 outside the map. `normal` offsets p (the normal_offset option).
   float lit_fraction(Vec3 p, Vec3 normal) const;
-  // lit_fraction(positions[k], normals[k]) for each k < count, into out[k],
-  // the same floats: the batch's projections run in vector lanes
-  // (shadow_lookup.cpp).
-  void lit_fractions(const Vec3* positions, const Vec3* normals, int count, float* out) const;
+  // lit_fraction(positions[k], normals[k]) for each k < count <= kBatchSize,
+  // into out[k], the same floats: the batch's projections run in vector
+  // lanes (shadow_lookup.cpp).
+  void lit_fractions(const VectorLanes& positions, const VectorLanes& normals, int count,
+                     float* out) const;
 };
 
 // The projection of each view of `light`'s map, fitted to the scene's
