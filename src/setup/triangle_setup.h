@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #include "vertex/vertex_stage.h"
 
@@ -44,6 +43,19 @@ constexpr int64_t floor_div_subpixel(int64_t a) {
 }
 constexpr int64_t ceil_div_subpixel(int64_t a) {
   return -((-a) >> kSubpixelBits);
+}
+
+// The smaller and larger of two coordinates without a branch (std::min
+// branched here, on comparisons as hard to guess as a coin: 0.5
+// mispredictions a triangle). Coordinates are within +-2^28 (the guard
+// band), so their difference fits 32 bits.
+constexpr int32_t min_of(int32_t a, int32_t b) {
+  const int32_t d = a - b;
+  return b + (d & (d >> 31));
+}
+constexpr int32_t max_of(int32_t a, int32_t b) {
+  const int32_t d = a - b;
+  return a - (d & (d >> 31));
 }
 
 // One cache line: setup writes every triangle and every tile it touches
@@ -88,34 +100,13 @@ struct alignas(64) SetupTriangle {
   }
   // The sample centres in the bounding box of the vertices (sample i's
   // centre is at i + 1/2), before any clamping to the viewport.
-  // In the four lanes of a vector at once (GCC's vector extension: SSE2
-  // on x86, simd128 in WebAssembly): the minimum over the vertices of
-  // (x, y, -x, -y) is (min x, min y, -max x, -max y), and each lane's
-  // rounding is ceil_div_subpixel(lo - 1/2) or floor_div_subpixel(hi - 1/2),
-  // exact in 32 bits within the guard band (|coordinate| < 2^28).
   SampleBox box() const {
-    using Lanes = int32_t __attribute__((vector_size(16)));
-    Lanes xs, ys;  // x[0..2] then y[0]; y[0..2] then z[0]'s bits
-    std::memcpy(&xs, x, sizeof xs);
-    std::memcpy(&ys, y, sizeof ys);
-    // (x_k, y_k, -x_k, -y_k) for each vertex k.
-    const Lanes first_two = __builtin_shufflevector(xs, ys, 0, 4, 1, 5);  // x0 y0 x1 y1
-    const Lanes third = __builtin_shufflevector(xs, ys, 2, 6, 2, 6);      // x2 y2 x2 y2
-    const Lanes v0 = __builtin_shufflevector(first_two, -first_two, 0, 1, 4, 5);
-    const Lanes v1 = __builtin_shufflevector(first_two, -first_two, 2, 3, 6, 7);
-    const Lanes v2 = __builtin_shufflevector(third, -third, 0, 1, 4, 5);
-    // The smaller in each lane, by masks (a comparison's lanes are all ones
-    // or zero) as clang's vector extension wants.
-    auto smaller = [](Lanes a, Lanes b) {
-      const Lanes a_less = a < b;
-      return (a & a_less) | (b & ~a_less);
-    };
-    const Lanes m = smaller(smaller(v0, v1), v2);
-    const Lanes half = {int32_t(kSubpixelHalf), int32_t(kSubpixelHalf), -int32_t(kSubpixelHalf),
-                        -int32_t(kSubpixelHalf)};
-    // Lanes 0, 1: -((1/2 - lo) >> 8), a ceiling; lanes 2, 3: (-(-hi) - 1/2) >> 8, a floor.
-    const Lanes rounded = (half - m) >> kSubpixelBits;
-    return {-rounded[0], -rounded[1], rounded[2], rounded[3]};
+    const int64_t lo_x = min_of(x[0], min_of(x[1], x[2])), hi_x = max_of(x[0], max_of(x[1], x[2]));
+    const int64_t lo_y = min_of(y[0], min_of(y[1], y[2])), hi_y = max_of(y[0], max_of(y[1], y[2]));
+    return {int32_t(ceil_div_subpixel(lo_x - kSubpixelHalf)),
+            int32_t(ceil_div_subpixel(lo_y - kSubpixelHalf)),
+            int32_t(floor_div_subpixel(hi_x - kSubpixelHalf)),
+            int32_t(floor_div_subpixel(hi_y - kSubpixelHalf))};
   }
 };
 static_assert(sizeof(SetupTriangle) == 64);
