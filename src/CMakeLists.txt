@@ -51,6 +51,7 @@ add_library(illum
   shade/illumination.cpp
   shade/fragment_stage.cpp
   shade/weight_lanes.cpp
+  shade/normal_lanes.cpp
   shade/environment_shading.cpp
   shadow/shadow_map.cpp
   texture/texture.cpp

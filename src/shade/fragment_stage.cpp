@@ -5,6 +5,7 @@
 #include "core/assert.h"
 #include "scene/normals.h"
 #include "shade/illumination.h"
+#include "shade/normal_lanes.h"
 #include "shade/weight_lanes.h"
 #include "shadow/shadow_map.h"
 #include "texture/texture_lanes.h"
@@ -47,63 +48,16 @@ Vec3 light_flat_triangle(const Frame& frame, const Draw& draw, const SetupTriang
   return surface.normal[0];
 }
 
-// The surface's derivatives along the texture coordinates, dP/du and dP/dv,
-// from the whole (unclipped) triangle: the tangent frame of bump and normal
-// mapping. Zero where the triangle's uv are degenerate.
-struct TangentFrame {
-  Vec3 dp_du, dp_dv;
-  bool valid = false;
-};
-
-TangentFrame tangent_frame(const Draw& draw, const SetupTriangle& t) {
-  const uint32_t* idx = draw.triangle(t.face());
-  const SurfaceVaryings& a = draw.surface[idx[0]];
-  const SurfaceVaryings& b = draw.surface[idx[1]];
-  const SurfaceVaryings& c = draw.surface[idx[2]];
-  Vec3 e1 = b.world_position - a.world_position, e2 = c.world_position - a.world_position;
-  float du1 = b.uv.x - a.uv.x, dv1 = b.uv.y - a.uv.y, du2 = c.uv.x - a.uv.x, dv2 = c.uv.y - a.uv.y;
-  float det = du1 * dv2 - du2 * dv1;
-  if (std::abs(det) < 1e-20f) return {};
-  float r = 1 / det;
-  return {(e1 * dv2 - e2 * dv1) * r, (e2 * du1 - e1 * du2) * r, true};
-}
-
-// Blinn 1978: the surface displaced by h(u, v) along its normal n has the
-// normal P'_u x P'_v = P_u x P_v + h_u (n x P_v) + h_v (P_u x n), with h's
-// derivatives taken by central differences of the height map.
-Vec3 bump_normal(Vec3 n, const TangentFrame& f, const TextureMap& map, float scale, Vec2 uv) {
+// Blinn 1978's height derivatives h_u, h_v (the bumped normal in
+// src/shade/normal_lanes.cpp), by central differences of the height map a
+// texel apart.
+BumpSlopes bump_slopes(const TextureMap& map, float scale, Vec2 uv) {
   const Texture& heights = *map.image;
   const Sampler bilinear{map.sampler.wrap_u, map.sampler.wrap_v, TextureFilter::bilinear};
   float du = 1.0f / float(heights.width()), dv = 1.0f / float(heights.height());
   auto h = [&](float u, float v) { return heights.sample({u, v}, 0, bilinear).x * scale; };
-  float h_u = (h(uv.x + du, uv.y) - h(uv.x - du, uv.y)) / (2 * du);
-  float h_v = (h(uv.x, uv.y + dv) - h(uv.x, uv.y - dv)) / (2 * dv);
-  // Blinn's normal is P_u x P_v. Where the texture is mirrored on the
-  // surface (a negative scale, u running backwards) that points against n,
-  // and the height's terms turn with it: else a bump becomes a dent.
-  const Vec3 uv_normal = cross(f.dp_du, f.dp_dv);
-  const float handedness = dot(uv_normal, n) < 0 ? -1.0f : 1.0f;
-  Vec3 base = n * length(uv_normal);
-  return normalize(base + cross(n, f.dp_dv) * (h_u * handedness) +
-                   cross(f.dp_du, n) * (h_v * handedness));
-}
-
-// A tangent-space normal map (glTF 2.0, 3.9.3: +x along the tangent, +y
-// along cross(n, tangent) * handedness - up the image -, +z the surface
-// normal), the interpolated tangent made orthogonal to the shading normal n
-// (Gram-Schmidt), as MikkTSpace's per-pixel reconstruction does.
-Vec3 mapped_normal(Vec3 n, Vec4 tangent, Rgb texel) {
-  Vec3 t_axis = normalize(tangent.xyz() - n * dot(n, tangent.xyz()));
-  Vec3 b_axis = cross(n, t_axis) * tangent.w;
-  Vec3 t = texel * 2.0f - Rgb{1, 1, 1};
-  return normalize(t_axis * t.x + b_axis * t.y + n * t.z);
-}
-
-// For a mesh without tangents, the tangent at a pixel is the triangle's
-// dP/du, with its handedness.
-Vec4 triangle_tangent(const TangentFrame& f, Vec3 n) {
-  float handedness = dot(cross(n, f.dp_du), f.dp_dv) < 0 ? -1.0f : 1.0f;
-  return {f.dp_du.x, f.dp_du.y, f.dp_du.z, handedness};
+  return {(h(uv.x + du, uv.y) - h(uv.x - du, uv.y)) / (2 * du),
+          (h(uv.x, uv.y + dv) - h(uv.x, uv.y - dv)) / (2 * dv)};
 }
 
 // Each fragment of a batch on its triangle: the triangle's three vertices
@@ -338,37 +292,62 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
   }
 }
 
-// Bump and normal maps turn the interpolated normal (Phong shading).
-// Out of line: inlined into shade_batch, it pushed interpolate_surface out,
-// and textured.json took 20M instructions more (3 frames).
+// Bump and normal maps turn the interpolated normal (Phong shading), in
+// lanes (src/shade/normal_lanes.h). Out of line: inlined into shade_batch,
+// it pushed interpolate_surface out, and textured.json took 20M
+// instructions more (3 frames).
 [[gnu::noinline]] void perturb_normals(const Draw& draw, const Fragment* fragments,
                                        const BatchArray<Rgb>& normal_texels, BatchSurface& b) {
   const Material& material = *draw.material;
-  const bool has_vertex_tangents = !draw.instance->mesh->tangents.empty();
-  const UvLanes& bump_uv = b.uv_sets[material.bump.uv_set == 1 ? 1 : 0];
-  // Neighbouring fragments mostly share their triangle: its frame is kept.
-  TangentFrame frame_uv;
-  const SetupTriangle* frame_triangle = nullptr;
-  for (int i = 0; i < b.count; ++i) {
+  const NormalMapping mapping{bool(material.normal_map), !draw.instance->mesh->tangents.empty(),
+                              bool(material.bump)};
+  // Neighbouring fragments mostly share their triangle: its frame is made
+  // once, from the whole triangle's corners (not the clipped one's).
+  // Along vertex tangents, only whether the triangle's uv are degenerate.
+  const bool derivatives = mapping.reads_derivatives();
+  FaceLanes faces;
+  int face[kBatchSize];
+  int32_t back_facing[kBatchSize];
+  const SetupTriangle* last = nullptr;
+  const int count = b.count;
+  int lane = -1;  // kept in a register, not in faces.count
+  for (int i = 0; i < count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
-    if (&t != frame_triangle) {
-      frame_uv = tangent_frame(draw, t);
-      frame_triangle = &t;
+    if (&t != last) {
+      const uint32_t* idx = draw.triangle(t.face());
+      ++lane;
+      for (int k = 0; k < 3; ++k) {
+        const SurfaceVaryings& v = draw.surface[idx[k]];
+        if (derivatives)
+          for (int d = 0; d < 3; ++d) faces.p[k][d][lane] = v.world_position[d];
+        faces.uv[k][0][lane] = v.uv.x;
+        faces.uv[k][1][lane] = v.uv.y;
+      }
+      last = &t;
     }
-    if (!frame_uv.valid) continue;
-    // Bump and normal maps act on the front side's normal, then the side
-    // being lit is chosen again.
-    Vec3 n = t.back_facing() ? -b.normal[i] : b.normal[i];
-    if (material.normal_map) {
-      const Vec4 tangent = has_vertex_tangents ? b.corners.at(i, &ExtraVaryings::world_tangent)
-                                               : triangle_tangent(frame_uv, n);
-      n = mapped_normal(n, tangent, normal_texels[i]);
-    }
-    if (material.bump)
-      n = bump_normal(n, frame_uv, material.bump, material.bump_scale,
-                      {bump_uv.u[i], bump_uv.v[i]});
-    b.normal[i] = t.back_facing() ? -n : n;
+    face[i] = lane;
+    back_facing[i] = t.back_facing();
   }
+  faces.count = lane + 1;
+  FrameLanes frames;
+  tangent_frame_lanes(faces, derivatives, frames);
+  BatchArray<BumpSlopes> slopes;
+  if (mapping.bump) {
+    const UvLanes& uv = b.uv_sets[material.bump.uv_set == 1 ? 1 : 0];
+    for (int i = 0; i < count; ++i)
+      slopes[i] = frames.valid[face[i]]
+                      ? bump_slopes(material.bump, material.bump_scale, {uv.u[i], uv.v[i]})
+                      : BumpSlopes{};
+  }
+  NormalInputs in;
+  in.count = count;
+  in.face = face;
+  in.back_facing = back_facing;
+  in.tangent_corners = &b.corners.extra;
+  in.weights = &b.corners.here;
+  in.texel = normal_texels;
+  in.slopes = slopes;
+  perturb_normal_lanes(mapping, frames, in, b.normal);
 }
 
 // The shadow test, per pixel in every shading model: each shadowed light's
