@@ -18,6 +18,7 @@
 
 #include "core/assert.h"
 #include "core/read_file.h"
+#include "core/simd_clones.h"
 #include "illum/error.h"
 #include "illum/image.h"
 
@@ -45,7 +46,7 @@ int wrap_index(int i, int n, WrapMode mode) {
 // is defined: that far out a float has no fraction left, so which texel a
 // coordinate from beyond finds says nothing either way, but it must be a
 // texel, with finite weights. (A max, then a min: one instruction each.)
-float held(float x) {
+ILLUM_INLINE inline float held(float x) {
   constexpr float kLimit = float(1 << 30);
   x = x > -kLimit ? x : -kLimit;
   return x < kLimit ? x : kLimit;
@@ -54,7 +55,7 @@ float held(float x) {
 // Whether |u| and |v| are under `reach` in every lane, a NaN never: on the
 // floats' bits (sign cleared, an order-keeping integer), a loop the compiler
 // vectorizes.
-bool within(const UvLanes& uv, float reach) {
+ILLUM_INLINE inline bool within(const UvLanes& uv, float reach) {
   const int32_t limit = std::bit_cast<int32_t>(reach);
   int32_t outside = 0;
   for (int i = 0; i < uv.count; ++i)
@@ -65,7 +66,7 @@ bool within(const UvLanes& uv, float reach) {
 
 // floor(x) as an int, for |x| <= 2^30: a truncation corrected below zero,
 // without the baseline build's many-instruction floorf.
-int floor_to_int(float x) {
+ILLUM_INLINE inline int floor_to_int(float x) {
   const int i = int(x);
   return i - (x < float(i) ? 1 : 0);
 }
@@ -433,12 +434,16 @@ Rgb Texture::gather(const TexelFootprint& f) const {
   return out;
 }
 
-void lods(const Texture& texture, const UvLanes& uv, float* out) {
+// Cloned (ILLUM_LANES): eight lanes where AVX2 has them, four in SSE2.
+ILLUM_LANES void lods(const Texture& texture, const UvLanes& uv, float* out) {
   const float w = float(texture.width()), h = float(texture.height());
   for (int i = 0; i < uv.count; ++i)
     out[i] = level_of_detail(w, h, uv.du_dx[i], uv.dv_dx[i], uv.du_dy[i], uv.dv_dy[i]);
 }
 
+// Not cloned for AVX2 as lods is: its clone took 880M instructions of
+// textured.json's 3 frames where the SSE2 build takes 513M (the per-lane
+// level shapes become emulated gathers).
 void footprints(const Texture& texture, const UvLanes& uv, const float* lod, const Sampler& sampler,
                 FootprintLanes& out) {
   const std::vector<Texture::Level>& levels = texture.levels();
