@@ -5,6 +5,8 @@
 
 #include "illum/texture.h"
 
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #if defined(__SSE2__)
@@ -45,6 +47,16 @@ template <TexelFormat F>
         reinterpret_cast<const __m128i*>(texture.packed_texels() + 6 * std::size_t(index)));
     return _mm_div_ps(_mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128())),
                       _mm_set1_ps(65535.0f));
+  } else if constexpr (F == TexelFormat::unorm8) {
+    // One 4-byte read (the padding again), widened to 4 x 32 bits and
+    // divided by 255: unorm_table's float(v) / 255.0f, the same division,
+    // in five instructions where the table took three loads of bytes, three
+    // of floats and the shuffles joining them.
+    int32_t bytes;
+    std::memcpy(&bytes, texture.packed_texels() + 3 * std::size_t(index), sizeof bytes);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i v = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), zero), zero);
+    return _mm_div_ps(_mm_cvtepi32_ps(v), _mm_set1_ps(255.0f));
   } else {
     const unsigned char* p = texture.packed_texels() + 3 * std::size_t(index);
     const float* table = texture.decode_table();
