@@ -478,7 +478,10 @@ void footprints(const Texture& texture, const UvLanes& uv, const float* lod, con
   const int top_level = int(levels.size()) - 1;
   auto bilinear = [&](int i, int level, float weight, int tap) {
     const LevelShape l = shape[level];
-    const float x = uv.u[i] * float(l.width) - 0.5f, y = (1 - uv.v[i]) * float(l.height) - 0.5f;
+    // Through int32_t: the same float (a side is below 2^31), in one
+    // conversion a lane where SSE2 has none from unsigned (seven instructions).
+    const float x = uv.u[i] * float(int32_t(l.width)) - 0.5f,
+                y = (1 - uv.v[i]) * float(int32_t(l.height)) - 0.5f;
     const int i0 = floor_to_int(x), j0 = floor_to_int(y);
     const float a = x - float(i0), b = y - float(j0);
     // wrap_index's mask, and the next texel wrapped.
