@@ -71,10 +71,23 @@ template <TexelFormat F, class TexelOf, class WeightOf>
 [[gnu::always_inline]] inline Rgb weighted_sum_in(const Texture& texture, int taps, TexelOf texel,
                                                   WeightOf weight) {
 #if defined(__SSE2__)
-  // The scalar loop's sums, the three channels in one register.
+  // The scalar loop's sums, the three channels in one register, in the
+  // same order. Bilinear (4 taps) and trilinear (8) footprints unrolled,
+  // without the loop's counter and branch: 28M instructions of
+  // textured.json's 3 frames (docs/performance.md, step 48).
   __m128 sum = _mm_setzero_ps();
-  for (int k = 0; k < taps; ++k)
+  auto add_tap = [&](int k) __attribute__((always_inline)) {
     sum = _mm_add_ps(sum, _mm_mul_ps(load_texel<F>(texture, texel(k)), _mm_set1_ps(weight(k))));
+  };
+  if (taps == 8) {
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; ++k) add_tap(k);
+  } else if (taps == 4) {
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) add_tap(k);
+  } else {
+    for (int k = 0; k < taps; ++k) add_tap(k);
+  }
   alignas(16) float out[4];
   _mm_store_ps(out, sum);
   return {out[0], out[1], out[2]};
