@@ -65,16 +65,16 @@ template <TexelFormat F>
 }
 #endif
 
-// The sum over k < taps of texel(k)'s linear colour * weight(k), for a
-// texture in format F (one branch a run of samples, not one a tap).
-template <TexelFormat F, class TexelOf, class WeightOf>
-[[gnu::always_inline]] inline Rgb weighted_sum_in(const Texture& texture, int taps, TexelOf texel,
-                                                  WeightOf weight) {
 #if defined(__SSE2__)
-  // The scalar loop's sums, the three channels in one register, in the
-  // same order. Bilinear (4 taps) and trilinear (8) footprints unrolled,
-  // without the loop's counter and branch: 28M instructions of
-  // textured.json's 3 frames (docs/performance.md, step 48).
+// The sum over k < taps of texel(k)'s linear colour * weight(k), for a
+// texture in format F, the three channels in one register (the fourth is
+// not a channel): the scalar loop's sums in the same order. Bilinear (4
+// taps) and trilinear (8) footprints unrolled, without the loop's counter
+// and branch: 28M instructions of textured.json's 3 frames
+// (docs/performance.md, step 48).
+template <TexelFormat F, class TexelOf, class WeightOf>
+[[gnu::always_inline]] inline __m128 weighted_sum_register(const Texture& texture, int taps,
+                                                           TexelOf texel, WeightOf weight) {
   __m128 sum = _mm_setzero_ps();
   auto add_tap = [&](int k) __attribute__((always_inline)) {
     sum = _mm_add_ps(sum, _mm_mul_ps(load_texel<F>(texture, texel(k)), _mm_set1_ps(weight(k))));
@@ -88,9 +88,27 @@ template <TexelFormat F, class TexelOf, class WeightOf>
   } else {
     for (int k = 0; k < taps; ++k) add_tap(k);
   }
-  alignas(16) float out[4];
-  _mm_store_ps(out, sum);
-  return {out[0], out[1], out[2]};
+  return sum;
+}
+
+// The register's three channels into an Rgb: 8 bytes and 4, where a
+// 16-byte store to the stack and its reloads took seven instructions.
+[[gnu::always_inline]] inline void store_rgb(__m128 v, Rgb& out) {
+  static_assert(sizeof(Rgb) == 12);
+  _mm_storel_pi(reinterpret_cast<__m64*>(&out.x), v);
+  _mm_store_ss(&out.z, _mm_movehl_ps(v, v));
+}
+#endif
+
+// The sum over k < taps of texel(k)'s linear colour * weight(k), for a
+// texture in format F (one branch a run of samples, not one a tap).
+template <TexelFormat F, class TexelOf, class WeightOf>
+[[gnu::always_inline]] inline Rgb weighted_sum_in(const Texture& texture, int taps, TexelOf texel,
+                                                  WeightOf weight) {
+#if defined(__SSE2__)
+  Rgb out;
+  store_rgb(weighted_sum_register<F>(texture, taps, texel, weight), out);
+  return out;
 #else
   Rgb sum{};
   for (int k = 0; k < taps; ++k) sum += texture.texel(texel(k)) * weight(k);
@@ -116,10 +134,16 @@ template <class Body>
 // Texture::gather for samples [0, count) of a run, into out.
 inline void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out) {
   with_format(texture, [&](auto format) {
-    for (int i = 0; i < count; ++i)
-      out[i] = weighted_sum_in<decltype(format)::value>(
-          texture, f.taps[i], [&](int k) { return f.texel[k][i]; },
-          [&](int k) { return f.weight[k][i]; });
+    for (int i = 0; i < count; ++i) {
+      auto texel = [&](int k) { return f.texel[k][i]; };
+      auto weight = [&](int k) { return f.weight[k][i]; };
+#if defined(__SSE2__)
+      store_rgb(weighted_sum_register<decltype(format)::value>(texture, f.taps[i], texel, weight),
+                out[i]);
+#else
+      out[i] = weighted_sum_in<decltype(format)::value>(texture, f.taps[i], texel, weight);
+#endif
+    }
   });
 }
 
