@@ -434,6 +434,21 @@ Rgb Texture::gather(const TexelFootprint& f) const {
   return out;
 }
 
+ILLUM_LANES void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out) {
+  with_format(texture, [&](auto format) ILLUM_INLINE {
+    for (int i = 0; i < count; ++i) {
+      auto texel = [&](int k) ILLUM_INLINE { return f.texel[k][i]; };
+      auto weight = [&](int k) ILLUM_INLINE { return f.weight[k][i]; };
+#if defined(__SSE2__)
+      store_rgb(weighted_sum_register<decltype(format)::value>(texture, f.taps[i], texel, weight),
+                out[i]);
+#else
+      out[i] = weighted_sum_in<decltype(format)::value>(texture, f.taps[i], texel, weight);
+#endif
+    }
+  });
+}
+
 // Cloned (ILLUM_LANES): eight lanes where AVX2 has them, four in SSE2.
 ILLUM_LANES void lods(const Texture& texture, const UvLanes& uv, float* out) {
   const float w = float(texture.width()), h = float(texture.height());

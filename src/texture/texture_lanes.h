@@ -131,21 +131,10 @@ template <class Body>
   }
 }
 
-// Texture::gather for samples [0, count) of a run, into out.
-inline void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out) {
-  with_format(texture, [&](auto format) {
-    for (int i = 0; i < count; ++i) {
-      auto texel = [&](int k) { return f.texel[k][i]; };
-      auto weight = [&](int k) { return f.weight[k][i]; };
-#if defined(__SSE2__)
-      store_rgb(weighted_sum_register<decltype(format)::value>(texture, f.taps[i], texel, weight),
-                out[i]);
-#else
-      out[i] = weighted_sum_in<decltype(format)::value>(texture, f.taps[i], texel, weight);
-#endif
-    }
-  });
-}
+// Texture::gather for samples [0, count) of a run, into out. Out of line,
+// cloned (ILLUM_LANES): AVX2 broadcasts a weight from memory, widens bytes
+// and inserts floats in one instruction each (texture.cpp).
+void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out);
 
 // Texture::gather for sample i of a run.
 inline Rgb gather(const Texture& texture, const FootprintLanes& f, int i) {
