@@ -311,13 +311,17 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
   const SetupTriangle* last = nullptr;
   const int count = b.count;
   int lane = -1;  // kept in a register, not in faces.count
+  // draw.triangle()'s and draw.surface's arrays read once, not at every
+  // triangle (the stores below might change them for the compiler).
+  const uint32_t* const indices = draw.triangle(0);
+  const SurfaceVaryings* const surface = draw.surface.data();
   for (int i = 0; i < count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
     if (&t != last) {
-      const uint32_t* idx = draw.triangle(t.face());
+      const uint32_t* idx = indices + 3 * std::size_t(t.face());
       ++lane;
       for (int k = 0; k < 3; ++k) {
-        const SurfaceVaryings& v = draw.surface[idx[k]];
+        const SurfaceVaryings& v = surface[idx[k]];
         if (derivatives)
           for (int d = 0; d < 3; ++d) faces.p[k][d][lane] = v.world_position[d];
         faces.uv[k][0][lane] = v.uv.x;
