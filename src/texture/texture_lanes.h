@@ -5,6 +5,8 @@
 
 #include "illum/texture.h"
 
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #if defined(__SSE2__)
@@ -45,11 +47,56 @@ template <TexelFormat F>
         reinterpret_cast<const __m128i*>(texture.packed_texels() + 6 * std::size_t(index)));
     return _mm_div_ps(_mm_cvtepi32_ps(_mm_unpacklo_epi16(v, _mm_setzero_si128())),
                       _mm_set1_ps(65535.0f));
+  } else if constexpr (F == TexelFormat::unorm8) {
+    // One 4-byte read (the padding again), widened to 4 x 32 bits and
+    // divided by 255: unorm_table's float(v) / 255.0f, the same division,
+    // in five instructions where the table took three loads of bytes, three
+    // of floats and the shuffles joining them.
+    int32_t bytes;
+    std::memcpy(&bytes, texture.packed_texels() + 3 * std::size_t(index), sizeof bytes);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i v = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), zero), zero);
+    return _mm_div_ps(_mm_cvtepi32_ps(v), _mm_set1_ps(255.0f));
   } else {
     const unsigned char* p = texture.packed_texels() + 3 * std::size_t(index);
     const float* table = texture.decode_table();
     return _mm_setr_ps(table[p[0]], table[p[1]], table[p[2]], 0.0f);
   }
+}
+#endif
+
+#if defined(__SSE2__)
+// The sum over k < taps of texel(k)'s linear colour * weight(k), for a
+// texture in format F, the three channels in one register (the fourth is
+// not a channel): the scalar loop's sums in the same order. Bilinear (4
+// taps) and trilinear (8) footprints unrolled, without the loop's counter
+// and branch: 28M instructions of textured.json's 3 frames
+// (docs/performance.md, step 48).
+template <TexelFormat F, class TexelOf, class WeightOf>
+[[gnu::always_inline]] inline __m128 weighted_sum_register(const Texture& texture, int taps,
+                                                           TexelOf texel, WeightOf weight) {
+  __m128 sum = _mm_setzero_ps();
+  auto add_tap = [&](int k) __attribute__((always_inline)) {
+    sum = _mm_add_ps(sum, _mm_mul_ps(load_texel<F>(texture, texel(k)), _mm_set1_ps(weight(k))));
+  };
+  if (taps == 8) {
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; ++k) add_tap(k);
+  } else if (taps == 4) {
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) add_tap(k);
+  } else {
+    for (int k = 0; k < taps; ++k) add_tap(k);
+  }
+  return sum;
+}
+
+// The register's three channels into an Rgb: 8 bytes and 4, where a
+// 16-byte store to the stack and its reloads took seven instructions.
+[[gnu::always_inline]] inline void store_rgb(__m128 v, Rgb& out) {
+  static_assert(sizeof(Rgb) == 12);
+  _mm_storel_pi(reinterpret_cast<__m64*>(&out.x), v);
+  _mm_store_ss(&out.z, _mm_movehl_ps(v, v));
 }
 #endif
 
@@ -59,13 +106,9 @@ template <TexelFormat F, class TexelOf, class WeightOf>
 [[gnu::always_inline]] inline Rgb weighted_sum_in(const Texture& texture, int taps, TexelOf texel,
                                                   WeightOf weight) {
 #if defined(__SSE2__)
-  // The scalar loop's sums, the three channels in one register.
-  __m128 sum = _mm_setzero_ps();
-  for (int k = 0; k < taps; ++k)
-    sum = _mm_add_ps(sum, _mm_mul_ps(load_texel<F>(texture, texel(k)), _mm_set1_ps(weight(k))));
-  alignas(16) float out[4];
-  _mm_store_ps(out, sum);
-  return {out[0], out[1], out[2]};
+  Rgb out;
+  store_rgb(weighted_sum_register<F>(texture, taps, texel, weight), out);
+  return out;
 #else
   Rgb sum{};
   for (int k = 0; k < taps; ++k) sum += texture.texel(texel(k)) * weight(k);
@@ -88,15 +131,10 @@ template <class Body>
   }
 }
 
-// Texture::gather for samples [0, count) of a run, into out.
-inline void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out) {
-  with_format(texture, [&](auto format) {
-    for (int i = 0; i < count; ++i)
-      out[i] = weighted_sum_in<decltype(format)::value>(
-          texture, f.taps[i], [&](int k) { return f.texel[k][i]; },
-          [&](int k) { return f.weight[k][i]; });
-  });
-}
+// Texture::gather for samples [0, count) of a run, into out. Out of line,
+// cloned (ILLUM_LANES): AVX2 broadcasts a weight from memory, widens bytes
+// and inserts floats in one instruction each (texture.cpp).
+void gather(const Texture& texture, const FootprintLanes& f, int count, Rgb* out);
 
 // Texture::gather for sample i of a run.
 inline Rgb gather(const Texture& texture, const FootprintLanes& f, int i) {
