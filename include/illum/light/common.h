@@ -4,14 +4,14 @@
 //   kType                the scene file's `type`,
 //   radiance             I_light, the light's colour times its intensity,
 //   at(p)                the Incident light at world point p,
-// and, optionally, simple() and at<true>(p): where simple() holds for its
-// parameters, at<true>() gives at()'s floats with less arithmetic, and the
-// lighting loops use it for the whole batch;
 //   shadow_coverage()    what its shadow map must cover,
 //   opengl()             its OpenGL 1.x glLight parameters, if it has them,
 //   move(point, dir)     itself carried along by a motion of the world;
 // the LightType concept of illum/light.h checks each one, so a type that
 // misses one fails to compile.
+// A type may also offer simple() and at<true>(p): where simple() holds for
+// its parameters, at<true>() gives at()'s floats with less arithmetic, and
+// the lighting loops use it for the whole batch (PointLight, SpotLight).
 #pragma once
 
 #include <algorithm>
