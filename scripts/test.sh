@@ -16,7 +16,8 @@
 # ThreadSanitizer reported once in CI; illum's threads are all still there.
 # It also sets MESA_SHADER_CACHE_DISABLE: the shader cache's writer thread,
 # which OSMesa starts with each context, raced in the same teardown in a
-# later CI run, TextureConformance.MatchesMesa.)
+# later CI run, TextureConformance.MatchesMesa. A third report, in session
+# 13, again wholly inside Mesa, is suppressed: tests/sanitizers/tsan.supp.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
