@@ -322,7 +322,6 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
   const bool derivatives = mapping.reads_derivatives();
   FaceLanes faces;
   int face[kBatchSize];
-  int32_t back_facing[kBatchSize];
   const SetupTriangle* last = nullptr;
   const int count = b.count;
   int lane = -1;  // kept in a register, not in faces.count
@@ -345,7 +344,6 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
       last = &t;
     }
     face[i] = lane;
-    back_facing[i] = t.back_facing();
   }
   faces.count = lane + 1;
   FrameLanes frames;
@@ -361,7 +359,7 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
   NormalInputs in;
   in.count = count;
   in.face = face;
-  in.back_facing = back_facing;
+  in.back_facing = b.corners.back_facing;  // find_corners' flags
   in.tangent_corners = &b.corners.extra;
   in.weights = &b.corners.here;
   in.texel = normal_texels;
@@ -684,7 +682,7 @@ inline void gather(const TileTriangle& tt, const Fragment& f, ShadingScratch& sc
   list.push_back(f);
 }
 
-// Shades `count` fragments of draw d in batches; fragment f's colour goes
+// Shades `count` fragments of `draw` in batches; fragment f's colour goes
 // to colors[f.index]. Under flat shading the fragments are reordered.
 void shade_fragments(const Frame& frame, const Draw& draw, Fragment* fragments, std::size_t count,
                      ShadingScratch& scratch, Rgb* colors) {
