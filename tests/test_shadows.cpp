@@ -84,6 +84,20 @@ Agreement compare_with_traced_shadows(const Scene& scene, const LinearImage& img
   return a;
 }
 
+// Random depths (every seventh texel uncovered, at 1) and slopes: flat,
+// steep, infinite and NaN among them.
+void fill_random_texels(ShadowView& view, std::mt19937& random) {
+  std::uniform_real_distribution<float> unit(0, 1);
+  for (std::size_t t = 0; t < view.depth.size(); ++t) {
+    view.depth[t] = t % 7 == 0 ? 1.0f : unit(random);
+    const float kind = unit(random);
+    view.slope[t] = kind < 0.05f   ? std::numeric_limits<float>::infinity()
+                    : kind < 0.08f ? std::numeric_limits<float>::quiet_NaN()
+                    : kind < 0.3f  ? 0.0f
+                                   : 0.05f * unit(random);
+  }
+}
+
 }  // namespace
 
 TEST(Shadows, AgreeWithTracedShadowRays) {
@@ -300,15 +314,7 @@ TEST(Shadows, TheKernelInsideTheMapCountsAsTheClampedLoop) {
   view.depth.resize(res * res);
   view.slope.resize(res * res);
   std::mt19937 random(17);
-  std::uniform_real_distribution<float> unit(0, 1);
-  for (std::size_t t = 0; t < view.depth.size(); ++t) {
-    view.depth[t] = t % 7 == 0 ? 1.0f : unit(random);
-    const float kind = unit(random);
-    view.slope[t] = kind < 0.05f   ? std::numeric_limits<float>::infinity()
-                    : kind < 0.08f ? std::numeric_limits<float>::quiet_NaN()
-                    : kind < 0.3f  ? 0.0f
-                                   : 0.05f * unit(random);
-  }
+  fill_random_texels(view, random);
   auto clamped = [&](Vec3 p, int radius) {
     // The loop as it was, on the same texel and depth as lit_fraction's.
     const float x = p.x, y = p.y, z = p.z * 0.5f + 0.5f;
@@ -355,14 +361,7 @@ ShadowMap random_map(const std::vector<Mat4>& projections, bool perspective, int
     view.texel_world_size = 0.01f + 0.1f * unit(random);
     view.depth.resize(std::size_t(res * res));
     view.slope.resize(view.depth.size());
-    for (std::size_t t = 0; t < view.depth.size(); ++t) {
-      view.depth[t] = t % 7 == 0 ? 1.0f : unit(random);
-      const float kind = unit(random);
-      view.slope[t] = kind < 0.05f   ? std::numeric_limits<float>::infinity()
-                      : kind < 0.08f ? std::numeric_limits<float>::quiet_NaN()
-                      : kind < 0.3f  ? 0.0f
-                                     : 0.05f * unit(random);
-    }
+    fill_random_texels(view, random);
   }
   return map;
 }
