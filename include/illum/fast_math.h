@@ -17,12 +17,15 @@ namespace illum::fast {
   const uint32_t bits = std::bit_cast<uint32_t>(x);
   float e = float(int((bits >> 23) & 0xff) - 126);
   float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f000000u);  // [0.5, 1)
-  // Keep the mantissa in [sqrt(1/2), sqrt(2)) so that the series converges fast.
-  // Both arms are computed and one selected, so that loops stay branch-free.
-  const bool small = m < 0.707106781186547524f;
-  const float e_small = e - 1, m_small = m + m - 1, m_large = m - 1;
-  e = small ? e_small : e;
-  m = small ? m_small : m_large;
+  // Keep the mantissa in [sqrt(1/2), sqrt(2)) so that the series converges
+  // fast: below sqrt(1/2), 2m - 1 and e - 1, else m - 1 and e. Selected with
+  // a bit mask, not a ?: which GCC turned into a branch and then, joining
+  // the arms again in the vectorized loops, into the whole polynomial
+  // computed on both. (m - 1) + m is 2m - 1 exactly (Sterbenz: both steps
+  // are exact), and adding +0 changes nothing, so the values are the same.
+  const uint32_t small = 0u - uint32_t(m < 0.707106781186547524f);
+  e -= std::bit_cast<float>(std::bit_cast<uint32_t>(1.0f) & small);
+  m = (m - 1) + std::bit_cast<float>(std::bit_cast<uint32_t>(m) & small);
   const float z = m * m;
   float y = 7.0376836292e-2f;
   y = y * m - 1.1514610310e-1f;
