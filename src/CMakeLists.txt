@@ -47,6 +47,7 @@ add_library(illum
   clip/clip.cpp
   setup/triangle_setup.cpp
   setup/setup_stage.cpp
+  setup/setup_lanes.cpp
   raster/rasterizer.cpp
   shade/illumination.cpp
   shade/fragment_stage.cpp

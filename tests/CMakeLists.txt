@@ -8,7 +8,7 @@ set(ILLUM_REALWORLD_MODELS "${PROJECT_SOURCE_DIR}/../shared/realworld/gltf-sampl
 # One test program per module; they see the library's internal headers.
 set(ILLUM_TESTS
   test_assert
-  test_math test_clip test_fill_rule test_rasterizer test_interpolation test_normal_lanes test_primitives
+  test_math test_clip test_fill_rule test_setup test_rasterizer test_interpolation test_normal_lanes test_primitives
   test_scene_json test_model_loader test_obj test_lighting test_image test_render test_shadows test_texture test_gltf test_realworld test_tangents test_microfacet test_robustness test_thread_pool test_ply_stl
   test_emission test_alpha_mask test_transparency test_gltf_compression test_cluster_cull test_environment
   test_aov test_animation test_gltf_animation)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <memory>
@@ -199,4 +200,100 @@ TEST(Rasterizer, EveryPathGivesTheSameDepthsBitForBit) {
     }
   }
   EXPECT_GT(compared, 10000);
+}
+
+namespace {
+
+// A frame of one chunk holding `triangles`, each binned to the tiles its
+// sample box touches (as setup_frame bins them).
+SetupFrame frame_of(const std::vector<SetupTriangle>& triangles, bool depth_only) {
+  SetupFrame frame;
+  frame.viewport = kViewport;
+  frame.grid = TileGrid::covering(kViewport);
+  frame.record_slopes = depth_only;
+  frame.depth_bias = depth_only ? 1e-4f : 0;
+  frame.depth_slope_bias = depth_only ? 1.5f : 0;
+  SetupChunk& chunk = frame.chunks.emplace_back();
+  chunk.triangles = triangles;
+  std::vector<std::vector<uint32_t>> lists(std::size_t(frame.grid.count()));
+  for (uint32_t id = 0; id < triangles.size(); ++id) {
+    const SampleBox box = triangles[id].box();
+    for (int ty = std::max(0, box.min_y) / kTileSize;
+         ty <= std::min(kViewport.height - 1, box.max_y) / kTileSize; ++ty)
+      for (int tx = std::max(0, box.min_x) / kTileSize;
+           tx <= std::min(kViewport.width - 1, box.max_x) / kTileSize; ++tx)
+        lists[std::size_t(ty * frame.grid.tiles_x + tx)].push_back(id);
+  }
+  chunk.tile_start.push_back(0);
+  for (const std::vector<uint32_t>& list : lists) {
+    chunk.tile_triangles.insert(chunk.tile_triangles.end(), list.begin(), list.end());
+    chunk.tile_start.push_back(uint32_t(chunk.tile_triangles.size()));
+  }
+  return frame;
+}
+
+}  // namespace
+
+TEST(Rasterizer, SixteenTrianglesAtATimeDrawWhatOneAtATimeDraws) {
+  const std::vector<RasterLanes> lanes = every_lanes();
+  if (lanes.size() < 2) GTEST_SKIP() << "this processor runs the baseline's walk only";
+  std::mt19937 rng(11);
+  // Sizes from below a sample to edges longer than the lanes hold (the
+  // walk by rows), some drawn twice: a tie goes to the first drawn.
+  std::vector<SetupTriangle> triangles;
+  for (double size : {0.7, 2.0, 6.0, 20.0, 60.0, 300.0})
+    for (int n = 0; n < 150; ++n) {
+      SetupTriangle t;
+      if (!random_triangle(rng, size, t)) continue;
+      triangles.push_back(t);
+      if (n % 7 == 0) triangles.push_back(t);
+    }
+  // Quads with their corners on sample centres, in two halves, in front of
+  // the rest: samples on their edges, where the fill rule decides.
+  std::uniform_int_distribution<int> corner_x(-4, kViewport.width + 4),
+      corner_y(-4, kViewport.height + 4), side(1, 12);
+  const auto at_centre = [](int sx, int sy) {
+    return Vec4{float((sx + 0.5) / kViewport.width * 2 - 1),
+                float(1 - (sy + 0.5) / kViewport.height * 2), -0.999f + 0.001f * float(sx % 7), 1};
+  };
+  for (int n = 0; n < 300; ++n) {
+    const int x = corner_x(rng), y = corner_y(rng), w = side(rng), h = side(rng);
+    const Vec4 a = at_centre(x, y), b = at_centre(x + w, y), c = at_centre(x + w, y + h),
+               d = at_centre(x, y + h);
+    for (const auto& clip : {std::array<Vec4, 3>{a, d, c}, std::array<Vec4, 3>{a, c, b}}) {
+      const Vec4 corners[3] = {clip[0], clip[1], clip[2]};
+      if (SetupTriangle t; setup_triangle(corners, kRefs, true, kViewport, t))
+        triangles.push_back(t);
+    }
+  }
+  std::shuffle(triangles.begin(), triangles.end(), rng);
+  auto baseline = std::make_unique<TileBuffer>(), wide = std::make_unique<TileBuffer>();
+  int compared = 0;
+  for (bool depth_only : {false, true}) {
+    const SetupFrame frame = frame_of(triangles, depth_only);
+    for (int ty = 0; ty < frame.grid.tiles_y; ++ty)
+      for (int tx = 0; tx < frame.grid.tiles_x; ++tx) {
+        SCOPED_TRACE(testing::Message()
+                     << "tile " << tx << ", " << ty << ", depth only " << depth_only);
+        rasterize_tile(frame, tx, ty, *baseline, lanes[0]);
+        rasterize_tile(frame, tx, ty, *wide, lanes[1]);
+        ASSERT_EQ(baseline->triangles.size(), wide->triangles.size());
+        for (std::size_t k = 0; k < baseline->triangles.size(); ++k)
+          ASSERT_EQ(baseline->triangles[k].triangle, wide->triangles[k].triangle);
+        for (int i = 0; i < kTileSize * kTileSize; ++i) {
+          ASSERT_EQ(std::bit_cast<uint32_t>(baseline->depth[i]),
+                    std::bit_cast<uint32_t>(wide->depth[i]))
+              << "sample " << i;
+          if (baseline->depth[i] == 1) continue;
+          if (depth_only) {
+            ASSERT_EQ(std::bit_cast<uint32_t>(baseline->slope[i]),
+                      std::bit_cast<uint32_t>(wide->slope[i]));
+          } else {
+            ASSERT_EQ(baseline->triangle[i], wide->triangle[i]) << "sample " << i;
+          }
+          ++compared;
+        }
+      }
+  }
+  EXPECT_GT(compared, 50000);
 }

@@ -8,18 +8,11 @@
 #include <type_traits>
 
 #include "core/assert.h"
+#include "core/avx512.h"
+#include "setup/triangle_lanes.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
-#endif
-
-// The AVX-512 walk of small triangles, chosen at run time (GCC on x86-64;
-// not under ThreadSanitizer, like the lighting's clones).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
-#define ILLUM_RASTER_AVX512 1
-#include <immintrin.h>
-#else
-#define ILLUM_RASTER_AVX512 0
 #endif
 
 namespace illum {
@@ -155,9 +148,11 @@ struct KeepAll {
 
 // The depth test and write of a covered sample; `keep(sx, sy)` decides, for a
 // sample that passes, whether it is drawn (the alpha test) before any write.
+// A depth-only pass's walk in blocks leaves the ids (`write_ids` false).
 template <class Keep>
 [[gnu::always_inline]] inline void draw_sample(int x, int y, float z, uint32_t id, float slope,
-                                               bool record_slope, TileBuffer& tile, Keep&& keep) {
+                                               bool record_slope, TileBuffer& tile, Keep&& keep,
+                                               bool write_ids = true) {
   const int i = (y - tile.y0) * kTileSize + x - tile.x0;
   if constexpr (std::is_same_v<std::decay_t<Keep>, KeepAll>) {
     // Selects rather than branches: whether a sample of a detailed mesh is
@@ -165,7 +160,7 @@ template <class Keep>
     const float old_depth = tile.depth[i];
     const bool nearer = z < old_depth;
     tile.depth[i] = nearer ? z : old_depth;
-    tile.triangle[i] = nearer ? id : tile.triangle[i];
+    if (write_ids) tile.triangle[i] = nearer ? id : tile.triangle[i];
     if (record_slope) tile.slope[i] = nearer ? slope : tile.slope[i];
   } else if (z < tile.depth[i] && keep(x, y)) {
     tile.depth[i] = z;
@@ -195,8 +190,7 @@ template <class Keep>
   }
 }
 
-#if ILLUM_RASTER_AVX512
-#define ILLUM_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512vl")))
+#if ILLUM_HAS_AVX512_PATHS
 
 // From this many covered samples of a block on, draw_block tests them.
 constexpr int kBlockLanesFrom = 4;
@@ -208,12 +202,12 @@ constexpr int kBlockLanesFrom = 4;
 // touch only the covered samples, which are inside the tile.
 // One row of draw_block: the samples of `lanes` at index i on.
 ILLUM_AVX512 inline void draw_block_row(__mmask8 lanes, int i, __m128 z, uint32_t id, float slope,
-                                        bool record_slope, TileBuffer& tile) {
+                                        bool record_slope, bool write_ids, TileBuffer& tile) {
   if (!lanes) return;
   const __m128 old_depth = _mm_maskz_loadu_ps(lanes, &tile.depth[i]);
   const __mmask8 nearer = _mm_mask_cmp_ps_mask(lanes, z, old_depth, _CMP_LT_OQ);
   _mm_mask_storeu_ps(&tile.depth[i], nearer, z);
-  _mm_mask_storeu_epi32(&tile.triangle[i], nearer, _mm_set1_epi32(int(id)));
+  if (write_ids) _mm_mask_storeu_epi32(&tile.triangle[i], nearer, _mm_set1_epi32(int(id)));
   if (record_slope) _mm_mask_storeu_ps(&tile.slope[i], nearer, _mm_set1_ps(slope));
 }
 
@@ -232,22 +226,26 @@ ILLUM_AVX512 inline __m256 block_depths(const DepthPlane& plane, int dy, __m512d
 
 ILLUM_AVX512 inline void draw_block(int bx, int by, unsigned covered, const SampleSpan& s,
                                     const DepthPlane& plane, uint32_t id, bool record_slope,
-                                    TileBuffer& tile) {
+                                    bool write_ids, TileBuffer& tile) {
   const __m512d dx =
       _mm512_add_pd(_mm512_set_pd(3, 2, 1, 0, 3, 2, 1, 0), _mm512_set1_pd(double(bx - s.x_begin)));
   const int dy = by - s.y_begin;
   const __m256 upper = block_depths(plane, dy, dx), lower = block_depths(plane, dy + 2, dx);
   const float slope = float(plane.slope);
   const int i = (by - tile.y0) * kTileSize + bx - tile.x0;
-  draw_block_row(__mmask8(covered & 15u), i, _mm256_castps256_ps128(upper), id, slope, record_slope,
-                 tile);
-  draw_block_row(__mmask8((covered >> 4) & 15u), i + kTileSize, _mm256_extractf128_ps(upper, 1), id,
-                 slope, record_slope, tile);
-  draw_block_row(__mmask8((covered >> 8) & 15u), i + 2 * kTileSize, _mm256_castps256_ps128(lower),
-                 id, slope, record_slope, tile);
-  draw_block_row(__mmask8((covered >> 12) & 15u), i + 3 * kTileSize,
-                 _mm256_extractf128_ps(lower, 1), id, slope, record_slope, tile);
+  const __m128 rows[4] = {_mm256_castps256_ps128(upper), _mm256_extractf128_ps(upper, 1),
+                          _mm256_castps256_ps128(lower), _mm256_extractf128_ps(lower, 1)};
+  for (int r = 0; r < 4; ++r)
+    draw_block_row(__mmask8((covered >> (4 * r)) & 15u), i + r * kTileSize, rows[r], id, slope,
+                   record_slope, write_ids, tile);
 }
+
+// A triangle's edge functions at its span's first sample and their steps
+// to the next sample right and down, as lane_walk has them: from a
+// LaneWalk, or from lane j of a TriangleLanes.
+struct BlockEdges {
+  int32_t row[3], step_x[3], step_y[3];
+};
 
 // The walk of a triangle with a lane_walk in blocks of 4 x 4 samples, one
 // AVX-512 vector of 16 lanes an edge (lane 4 r + c for the sample c right
@@ -255,9 +253,11 @@ ILLUM_AVX512 inline void draw_block(int bx, int by, unsigned covered, const Samp
 // and one compare, without a branch. Most triangles of a detailed mesh are
 // one block; the sample-at-a-time walk guesses wrong about once a sample.
 template <class Keep>
-[[gnu::always_inline]] ILLUM_AVX512 inline void rasterize_in_blocks(
-    const SetupTriangle& t, const SampleSpan& s, const LaneWalk& w, uint32_t id, TileBuffer& tile,
-    float depth_bias, float depth_slope_bias, bool record_slope, Keep&& keep) {
+[[gnu::always_inline]] ILLUM_AVX512 inline void walk_blocks(const SampleSpan& s,
+                                                            const BlockEdges& w,
+                                                            const DepthPlane& plane, uint32_t id,
+                                                            TileBuffer& tile, bool record_slope,
+                                                            bool write_ids, Keep&& keep) {
   const __m512i column = _mm512_set_epi32(3, 2, 1, 0, 3, 2, 1, 0, 3, 2, 1, 0, 3, 2, 1, 0);
   const __m512i row = _mm512_set_epi32(3, 3, 3, 3, 2, 2, 2, 2, 1, 1, 1, 1, 0, 0, 0, 0);
   __m512i first[3], block_x[3], block_y[3];
@@ -269,7 +269,6 @@ template <class Keep>
     block_x[i] = _mm512_set1_epi32(4 * w.step_x[i]);
     block_y[i] = _mm512_set1_epi32(4 * w.step_y[i]);
   }
-  const DepthPlane plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
   for (int by = s.y_begin; by <= s.y_end; by += 4) {
     const unsigned rows = s.y_end - by >= 3 ? 0xffffu : (1u << (4 * (s.y_end - by + 1))) - 1;
     __m512i e[3] = {first[0], first[1], first[2]};
@@ -283,19 +282,33 @@ template <class Keep>
         // is depth-tested in lanes; a tiny triangle's one or two a sample
         // at a time, where the lanes would cost more than they save.
         if (__builtin_popcount(covered) >= kBlockLanesFrom) {
-          draw_block(bx, by, covered, s, plane, id, record_slope, tile);
+          draw_block(bx, by, covered, s, plane, id, record_slope, write_ids, tile);
           covered = 0;
         }
       }
       for (; covered; covered &= covered - 1) {
         const int bit = __builtin_ctz(covered), x = bx + (bit & 3), y = by + (bit >> 2);
         draw_sample(x, y, plane.at_row(plane.row(y - s.y_begin), x - s.x_begin), id,
-                    float(plane.slope), record_slope, tile, keep);
+                    float(plane.slope), record_slope, tile, keep, write_ids);
       }
       for (int i = 0; i < 3; ++i) e[i] = _mm512_add_epi32(e[i], block_x[i]);
     }
     for (int i = 0; i < 3; ++i) first[i] = _mm512_add_epi32(first[i], block_y[i]);
   }
+}
+
+template <class Keep>
+[[gnu::always_inline]] ILLUM_AVX512 inline void rasterize_in_blocks(
+    const SetupTriangle& t, const SampleSpan& s, const LaneWalk& w, uint32_t id, TileBuffer& tile,
+    float depth_bias, float depth_slope_bias, bool record_slope, Keep&& keep) {
+  BlockEdges edges;
+  for (int i = 0; i < 3; ++i) {
+    edges.row[i] = w.row[i];
+    edges.step_x[i] = w.step_x[i];
+    edges.step_y[i] = w.step_y[i];
+  }
+  const DepthPlane plane = depth_plane(t, s.first_x(), s.first_y(), depth_bias, depth_slope_bias);
+  walk_blocks(s, edges, plane, id, tile, record_slope, /*write_ids=*/true, keep);
 }
 #endif
 
@@ -426,7 +439,7 @@ float alpha_at(const AlphaTest& test, const SetupTriangle& t, const SetupChunk& 
   return test.opacity * sample_alpha(test, uv);
 }
 
-#if ILLUM_RASTER_AVX512
+#if ILLUM_HAS_AVX512_PATHS
 // rasterize_samples with the small triangles' walk in blocks.
 ILLUM_AVX512 void rasterize_avx512(const SetupTriangle& t, uint32_t id, TileBuffer& tile,
                                    float depth_bias, float depth_slope_bias, bool record_slope) {
@@ -438,24 +451,197 @@ ILLUM_AVX512 void rasterize_avx512(const SetupTriangle& t, uint32_t id, TileBuff
   else
     rasterize_samples(t, id, tile, depth_bias, depth_slope_bias, record_slope, KeepAll{});
 }
+
+ILLUM_AVX512_WARNINGS_OFF
+
+// Sixteen triangles of a tile's list as rasterize_avx512 finds them before
+// its walk (the span in the tile, lane_walk's edge functions, the depth
+// plane), lane j the list's j-th: computed in the lanes of vectors with
+// the same integer and double operations as one triangle's call, in the
+// same order, so that each lane holds that call's values. One triangle at a
+// time, these were a chain of about a hundred scalar instructions and a
+// division per triangle, most of a tiny triangle's cost.
+constexpr int kTriangleLanes = 16;
+
+struct alignas(64) TriangleLanes {
+  int32_t x_begin[kTriangleLanes], x_end[kTriangleLanes];
+  int32_t y_begin[kTriangleLanes], y_end[kTriangleLanes];
+  int32_t row[3][kTriangleLanes], step_x[3][kTriangleLanes], step_y[3][kTriangleLanes];
+  double dzdx[kTriangleLanes], dzdy[kTriangleLanes], slope[kTriangleLanes];
+  double z_origin[kTriangleLanes];
+  unsigned drawn;      // bit j: lane j's span in the tile is not empty
+  unsigned in_blocks;  // bit j: and lane_walk holds for it (walk_blocks)
+
+  BlockEdges edges(int j) const {
+    BlockEdges e;
+    for (int i = 0; i < 3; ++i) {
+      e.row[i] = row[i][j];
+      e.step_x[i] = step_x[i][j];
+      e.step_y[i] = step_y[i][j];
+    }
+    return e;
+  }
+  SampleSpan span(int j) const { return {x_begin[j], x_end[j], y_begin[j], y_end[j]}; }
+  DepthPlane plane(int j) const { return {dzdx[j], dzdy[j], slope[j], z_origin[j]}; }
+};
+
+// The vertices of the triangles named by ids[0..count), gathered.
+struct VertexLanes {
+  __m512i x[3], y[3];
+  __m512 z[3];
+};
+
+ILLUM_AVX512 inline VertexLanes gather_vertices(const SetupTriangle* triangles, const uint32_t* ids,
+                                                __mmask16 valid) {
+  static_assert(sizeof(SetupTriangle) == 16 * sizeof(int32_t) && offsetof(SetupTriangle, x) == 0 &&
+                offsetof(SetupTriangle, y) == 12 && offsetof(SetupTriangle, z) == 24);
+  const __m512i index = _mm512_slli_epi32(_mm512_maskz_loadu_epi32(valid, ids), 4);
+  const int32_t* base = reinterpret_cast<const int32_t*>(triangles);
+  VertexLanes v;
+  for (int i = 0; i < 3; ++i) {
+    v.x[i] = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), valid, index, base + i, 4);
+    v.y[i] = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), valid, index, base + 3 + i, 4);
+    v.z[i] = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), valid, index, base + 6 + i, 4);
+  }
+  return v;
+}
+
+// The fixed-point centre of sample i (sample_centre).
+ILLUM_AVX512 inline __m512i centres(__m512i i) {
+  return _mm512_add_epi32(_mm512_slli_epi32(i, kSubpixelBits),
+                          _mm512_set1_epi32(int32_t(kSubpixelHalf)));
+}
+
+// TriangleLanes' spans: SetupTriangle::box() clamped to the tile
+// (span_in_tile).
+ILLUM_AVX512 inline void spans_in_lanes(const VertexLanes& v, const TileBuffer& tile,
+                                        __mmask16 valid, TriangleLanes& out) {
+  const BoxLanes span =
+      sample_boxes(v.x, v.y, tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1);
+  _mm512_store_si512(out.x_begin, span.min_x);
+  _mm512_store_si512(out.x_end, span.max_x);
+  _mm512_store_si512(out.y_begin, span.min_y);
+  _mm512_store_si512(out.y_end, span.max_y);
+  out.drawn = valid & span.not_empty();
+}
+
+// TriangleLanes' edge functions at the spans' first samples (px, py):
+// lane_walk's, lane by lane. Returns the lanes where an edge is too long
+// for them.
+ILLUM_AVX512 inline unsigned edges_in_lanes(const VertexLanes& v, __m512i px, __m512i py,
+                                            TriangleLanes& out) {
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i limit = _mm512_set1_epi32(1 << 14), minus_limit = _mm512_set1_epi32(-(1 << 14));
+  unsigned too_long = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int a = (i + 1) % 3, b = (i + 2) % 3;
+    const __m512i dx = _mm512_sub_epi32(v.x[b], v.x[a]), dy = _mm512_sub_epi32(v.y[b], v.y[a]);
+    too_long |= _mm512_cmpge_epi32_mask(dx, limit) | _mm512_cmple_epi32_mask(dx, minus_limit) |
+                _mm512_cmpge_epi32_mask(dy, limit) | _mm512_cmple_epi32_mask(dy, minus_limit);
+    // SetupTriangle::edge_bias: 0 for a top or left edge, else -1.
+    const __mmask16 top_left =
+        __mmask16(_mm512_cmplt_epi32_mask(dy, zero) |
+                  (_mm512_cmpeq_epi32_mask(dy, zero) & _mm512_cmpgt_epi32_mask(dx, zero)));
+    const __m512i bias = _mm512_mask_mov_epi32(_mm512_set1_epi32(-1), top_left, zero);
+    const __m512i row = _mm512_sub_epi32(_mm512_mullo_epi32(dx, _mm512_sub_epi32(py, v.y[a])),
+                                         _mm512_mullo_epi32(dy, _mm512_sub_epi32(px, v.x[a])));
+    _mm512_store_si512(out.row[i], _mm512_add_epi32(row, bias));
+    _mm512_store_si512(out.step_x[i], _mm512_sub_epi32(zero, _mm512_slli_epi32(dy, kSubpixelBits)));
+    _mm512_store_si512(out.step_y[i], _mm512_slli_epi32(dx, kSubpixelBits));
+  }
+  return too_long;
+}
+
+// Lanes 0-7 (half 0) or 8-15 (half 1) of a vector as doubles.
+ILLUM_AVX512 inline __m512d doubles_of(__m512i lanes, int half) {
+  return _mm512_cvtepi32_pd(half_of(lanes, half));
+}
+ILLUM_AVX512 inline __m512d doubles_of(__m512 lanes, int half) {
+  return _mm512_cvtps_pd(half ? _mm512_extractf32x8_ps(lanes, 1) : _mm512_castps512_ps256(lanes));
+}
+
+// depth_plane for the 8 lanes of one half, from the spans' first samples.
+ILLUM_AVX512 inline void depth_planes_in_lanes(const VertexLanes& v, __m512i px, __m512i py,
+                                               int half, float depth_bias, float depth_slope_bias,
+                                               TriangleLanes& out) {
+  // SetupTriangle::area(), the same integer as twice_signed_area.
+  const __m512d area = _mm512_cvtepi64_pd(twice_areas(v.x, v.y, half));
+  const __m512d e1x = doubles_of(_mm512_sub_epi32(v.x[1], v.x[0]), half);
+  const __m512d e1y = doubles_of(_mm512_sub_epi32(v.y[1], v.y[0]), half);
+  const __m512d e2x = doubles_of(_mm512_sub_epi32(v.x[2], v.x[0]), half);
+  const __m512d e2y = doubles_of(_mm512_sub_epi32(v.y[2], v.y[0]), half);
+  const __m512d z0 = doubles_of(v.z[0], half);
+  const __m512d dz1 = _mm512_sub_pd(doubles_of(v.z[1], half), z0);
+  const __m512d dz2 = _mm512_sub_pd(doubles_of(v.z[2], half), z0);
+  const __m512d one = _mm512_set1_pd(double(kSubpixelOne));
+  const __m512d dzdx = _mm512_mul_pd(
+      _mm512_div_pd(_mm512_sub_pd(_mm512_mul_pd(dz1, e2y), _mm512_mul_pd(dz2, e1y)), area), one);
+  const __m512d dzdy = _mm512_mul_pd(
+      _mm512_div_pd(_mm512_sub_pd(_mm512_mul_pd(dz2, e1x), _mm512_mul_pd(dz1, e2x)), area), one);
+  // std::max(a, b) is b > a ? b : a, which max_pd(b, a) is, NaN included.
+  const __m512d slope = _mm512_max_pd(_mm512_abs_pd(dzdy), _mm512_abs_pd(dzdx));
+  const __m512d offset =
+      _mm512_add_pd(_mm512_set1_pd(double(depth_bias)),
+                    _mm512_mul_pd(_mm512_set1_pd(double(depth_slope_bias)), slope));
+  const __m512d moved =
+      _mm512_add_pd(_mm512_mul_pd(dzdx, doubles_of(_mm512_sub_epi32(px, v.x[0]), half)),
+                    _mm512_mul_pd(dzdy, doubles_of(_mm512_sub_epi32(py, v.y[0]), half)));
+  const __m512d z_origin = _mm512_add_pd(_mm512_add_pd(z0, offset), _mm512_div_pd(moved, one));
+  const int at = 8 * half;
+  _mm512_store_pd(out.dzdx + at, dzdx);
+  _mm512_store_pd(out.dzdy + at, dzdy);
+  _mm512_store_pd(out.slope + at, slope);
+  _mm512_store_pd(out.z_origin + at, z_origin);
+}
+
+ILLUM_AVX512 inline void set_up_lanes(const SetupTriangle* triangles, const uint32_t* ids,
+                                      int count, const TileBuffer& tile, float depth_bias,
+                                      float depth_slope_bias, TriangleLanes& out) {
+  const __mmask16 valid = __mmask16((1u << count) - 1u);
+  const VertexLanes v = gather_vertices(triangles, ids, valid);
+  spans_in_lanes(v, tile, valid, out);
+  const __m512i px = centres(_mm512_load_si512(out.x_begin));
+  const __m512i py = centres(_mm512_load_si512(out.y_begin));
+  out.in_blocks = out.drawn & ~edges_in_lanes(v, px, py, out);
+  depth_planes_in_lanes(v, px, py, 0, depth_bias, depth_slope_bias, out);
+  if (count > 8) depth_planes_in_lanes(v, px, py, 1, depth_bias, depth_slope_bias, out);
+}
+
+// rasterize_avx512 of chunk.triangles[list[k]] for k in [begin, end) with
+// ids first_id on, in order, set up 16 at a time; a depth-only pass's
+// walks in blocks (`write_ids` false) leave the ids, which nothing reads.
+ILLUM_AVX512 void rasterize_list_avx512(const SetupChunk& chunk, uint32_t begin, uint32_t end,
+                                        uint32_t first_id, TileBuffer& tile, float depth_bias,
+                                        float depth_slope_bias, bool record_slope, bool write_ids) {
+  const SetupTriangle* triangles = chunk.triangles.data();
+  const uint32_t* list = chunk.tile_triangles.data();
+  TriangleLanes lanes;
+  for (uint32_t k = begin; k < end; k += kTriangleLanes) {
+    // The next sixteen are fetched while these are drawn.
+    for (uint32_t n = k + kTriangleLanes; n < std::min(end, k + 2 * kTriangleLanes); ++n)
+      __builtin_prefetch(&triangles[list[n]]);
+    const int count = int(std::min<uint32_t>(kTriangleLanes, end - k));
+    set_up_lanes(triangles, list + k, count, tile, depth_bias, depth_slope_bias, lanes);
+    for (unsigned drawn = lanes.drawn; drawn; drawn &= drawn - 1) {
+      const int j = __builtin_ctz(drawn);
+      const uint32_t id = first_id + (k - begin) + uint32_t(j);
+      if (lanes.in_blocks >> j & 1)
+        walk_blocks(lanes.span(j), lanes.edges(j), lanes.plane(j), id, tile, record_slope,
+                    write_ids, KeepAll{});
+      else
+        rasterize_samples(triangles[list[k + j]], id, tile, depth_bias, depth_slope_bias,
+                          record_slope, KeepAll{});
+    }
+  }
+}
+ILLUM_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace
 
-RasterLanes best_raster_lanes() {
-#if ILLUM_RASTER_AVX512
-  static const bool avx512 =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
-  return avx512 ? RasterLanes::avx512 : RasterLanes::baseline;
-#else
-  return RasterLanes::baseline;
-#endif
-}
-
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias,
                float depth_slope_bias, bool record_slope, RasterLanes lanes) {
-#if ILLUM_RASTER_AVX512
+#if ILLUM_HAS_AVX512_PATHS
   if (lanes == RasterLanes::avx512) {
     rasterize_avx512(t, id, tile, depth_bias, depth_slope_bias, record_slope);
     return;
@@ -473,7 +659,8 @@ void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test
   });
 }
 
-void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile) {
+void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile,
+                    RasterLanes lanes) {
   ILLUM_ASSERT(
       tile_x >= 0 && tile_x < setup.grid.tiles_x && tile_y >= 0 && tile_y < setup.grid.tiles_y,
       "a tile of the frame's grid: t indexes every chunk's tile_start");
@@ -482,7 +669,6 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
   tile.triangles.clear();
   const int t = tile_y * setup.grid.tiles_x + tile_x;
   const std::vector<SetupChunk>& chunks = setup.chunks;
-  const RasterLanes lanes = best_raster_lanes();
   // The tile's list in each chunk, and the triangles it names, are cache
   // misses in a chain (start -> list -> triangle), met once per chunk and
   // tile. Fetched ahead in a pipeline: the start of the list two chunks on,
@@ -504,6 +690,17 @@ void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer&
                                 ? nullptr
                                 : &setup.alpha_tests[chunk.draw];
     const uint32_t begin = chunk.tile_start[t], end = chunk.tile_start[t + 1];
+#if ILLUM_HAS_AVX512_PATHS
+    if (!test && lanes == RasterLanes::avx512) {
+      rasterize_list_avx512(chunk, begin, end, uint32_t(tile.triangles.size()), tile,
+                            setup.depth_bias, setup.depth_slope_bias, setup.record_slopes,
+                            !depth_only);
+      if (!depth_only)
+        for (uint32_t k = begin; k < end; ++k)
+          tile.triangles.push_back({&chunk.triangles[chunk.tile_triangles[k]], &chunk});
+      continue;
+    }
+#endif
     for (uint32_t k = begin; k < std::min(end, begin + kTrianglesAhead); ++k)
       prefetch_triangle(chunk.triangles[chunk.tile_triangles[k]]);
     for (uint32_t k = begin; k < end; ++k) {

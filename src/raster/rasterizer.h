@@ -38,12 +38,6 @@ struct TileBuffer {
   void reset(int tile_x, int tile_y, Viewport viewport, bool with_ids = true);
 };
 
-// The vector instructions the walk of small triangles runs in: SSE2, the
-// baseline, or AVX-512 (16 lanes, a block of 4 x 4 samples per vector) where
-// the processor has it. Both give the same samples and depths.
-enum class RasterLanes { baseline, avx512 };
-RasterLanes best_raster_lanes();  // this processor's widest
-
 // `depth_bias` + `depth_slope_bias` * (the largest of |dz/dx|, |dz/dy|) is
 // added to every depth of the triangle (glPolygonOffset's units and factor).
 void rasterize(const SetupTriangle& t, uint32_t id, TileBuffer& tile, float depth_bias = 0,
@@ -58,9 +52,12 @@ void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test
 
 // Rasterizes every triangle binned to tile (tile_x, tile_y) but the blended
 // ones, each masked draw's with its alpha test. A depth-only pass (setup's
-// record_slopes) leaves `triangle` and `triangles` as they were: its tiles
-// are read for their depths and slopes alone.
-void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile);
+// record_slopes) leaves `triangles` as it was and `triangle` unspecified
+// (the AVX-512 walk does not write it): its tiles are read for their depths
+// and slopes alone. With AVX-512, the opaque
+// triangles are set up for their walks 16 at a time.
+void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile,
+                    RasterLanes lanes = best_raster_lanes());
 
 // Order-independent transparency (spec, "Additions: transparency"): each
 // sample keeps up to kMaxLayers fragments of blended triangles in front of

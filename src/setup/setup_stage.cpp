@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/assert.h"
+#include "setup/setup_lanes.h"
 
 namespace illum {
 
@@ -17,10 +18,11 @@ struct ChunkRange {
 constexpr std::size_t kVerticesPerItem = 16384;
 static_assert(kTrianglesPerChunk % kClusterTriangles == 0 && kVerticesPerItem % kVertexBlock == 0,
               "chunks hold whole clusters, items whole vertex blocks");
+static_assert(kClusterTriangles % kSetupLanes == 0, "a group of 16 triangles is in one cluster");
 
 void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32_t draw_index,
                  const ScreenVertices& screen, const ClipPlanes& planes, Viewport viewport,
-                 const TileGrid& grid, bool cull_back_faces, SetupChunk& chunk) {
+                 const TileGrid& grid, bool cull_back_faces, RasterLanes lanes, SetupChunk& chunk) {
   const Draw& draw = draws[range.draw];
   const bool double_sided = draw.material->double_sided || !cull_back_faces;
   chunk.clear();
@@ -52,35 +54,29 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
     SampleBox box;
     if (setup_triangle(vertices, refs, double_sided, viewport, t, box)) keep(t, box, face);
   };
-  for (std::size_t f = range.begin; f < range.end; ++f) {
-    // Clusters culled before vertex processing, whole (cull/cluster_cull.h).
-    if (f % kClusterTriangles == 0 && draw.culling &&
-        !draw.culling->cluster_drawn(f / kClusterTriangles)) {
-      f += kClusterTriangles - 1;
-      continue;
-    }
+  auto set_up_one = [&](std::size_t f) {
     const uint32_t* idx = draw.triangle(f);
     const unsigned ca = screen.outcodes[idx[0]], cb = screen.outcodes[idx[1]],
                    cc = screen.outcodes[idx[2]];
-    if (ca & cb & cc) continue;  // wholly outside one plane
+    if (ca & cb & cc) return;  // wholly outside one plane
     if ((ca | cb | cc) == 0) {
       // Most triangles of a closed mesh that are culled face away: tested
       // before anything is copied.
       const int64_t area = twice_signed_area(screen.vertices[idx[0]], screen.vertices[idx[1]],
                                              screen.vertices[idx[2]]);
-      if (culled_by_area(area, double_sided)) continue;
+      if (culled_by_area(area, double_sided)) return;
       const uint32_t refs[3] = {idx[0], idx[1], idx[2]};
       const ScreenVertex v[3] = {screen.vertices[idx[0]], screen.vertices[idx[1]],
                                  screen.vertices[idx[2]]};
       SetupTriangle t;
       SampleBox box;
       if (setup_unculled_triangle(v, refs, area, viewport, t, box)) keep(t, box, uint32_t(f));
-      continue;
+      return;
     }
     ClipVertex polygon[kMaxClippedVertices];
     int n = clip_triangle(draw.vertex(idx[0]), draw.vertex(idx[1]), draw.vertex(idx[2]), planes,
                           polygon);
-    if (n == 0) continue;
+    if (n == 0) return;
     const uint32_t base = uint32_t(chunk.clipped_vertices.size()) | kClippedVertex;
     for (int i = 0; i < n; ++i) chunk.clipped_vertices.push_back(polygon[i]);
     for (int i = 1; i + 1 < n; ++i) {
@@ -88,6 +84,27 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
       const uint32_t refs[3] = {base, base + uint32_t(i), base + uint32_t(i) + 1};
       emit(piece, refs, uint32_t(f));
     }
+  };
+  // In groups of 16 (the range starts at a cluster, whose size they divide).
+  SetUpSixteen sixteen;
+  for (std::size_t f = range.begin; f < range.end;) {
+    // Clusters culled before vertex processing, whole (cull/cluster_cull.h).
+    if (f % kClusterTriangles == 0 && draw.culling &&
+        !draw.culling->cluster_drawn(f / kClusterTriangles)) {
+      f += kClusterTriangles;
+      continue;
+    }
+    const std::size_t group_end = std::min(range.end, f + kSetupLanes);
+    if (lanes == RasterLanes::avx512 && group_end - f == kSetupLanes &&
+        set_up_sixteen(draw.triangle(f), screen, double_sided, viewport, sixteen)) {
+      for (unsigned kept = sixteen.kept; kept; kept &= kept - 1) {
+        const int j = __builtin_ctz(kept);
+        keep(sixteen.triangles[j], sixteen.box(j), uint32_t(f) + uint32_t(j));
+      }
+    } else {
+      for (std::size_t g = f; g < group_end; ++g) set_up_one(g);
+    }
+    f = group_end;
   }
   // Counting sort by tile; stable, so each tile's list stays in submission order.
   chunk.tile_start.assign(std::size_t(grid.count()) + 1, 0);
@@ -145,7 +162,7 @@ void SetupChunk::clear() {
 }
 
 void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadPool& pool,
-                 SetupFrame& out) {
+                 SetupFrame& out, RasterLanes lanes) {
   out.viewport = {pass.sample_width(), pass.sample_height()};
   out.grid = TileGrid::covering(out.viewport);
   out.depth_bias = pass.depth_bias;
@@ -163,7 +180,7 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
     const std::size_t n =
         skipped_in_pass(*draws[d].material, pass.depth_only) ? 0 : draws[d].clip.size();
     out.screen[d].vertices.resize(n);
-    out.screen[d].outcodes.resize(n);
+    out.screen[d].outcodes.resize(n + kOutcodePadding);
     for (std::size_t b = 0; b < n; b += kVerticesPerItem)
       vertex_ranges.push_back({d, b, std::min(n, b + kVerticesPerItem)});
   }
@@ -190,7 +207,7 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
   out.chunks.resize(ranges.size());
   pool.parallel_for(ranges.size(), [&](std::size_t i, int) {
     setup_chunk(draws, ranges[i], uint32_t(ranges[i].draw), out.screen[ranges[i].draw], planes,
-                out.viewport, out.grid, pass.cull_back_faces, out.chunks[i]);
+                out.viewport, out.grid, pass.cull_back_faces, lanes, out.chunks[i]);
   });
 }
 

@@ -45,8 +45,10 @@ struct alignas(64) SetupChunk {
 // computed once, read by every triangle that shares the vertex.
 struct ScreenVertices {
   std::vector<ScreenVertex> vertices;  // valid where outcodes[i] == 0
-  std::vector<uint8_t> outcodes;
+  std::vector<uint8_t> outcodes;       // and kOutcodePadding bytes more
 };
+// Setup in lanes reads the outcodes 4 bytes at a time (setup_lanes.h).
+inline constexpr std::size_t kOutcodePadding = 3;
 
 // A masked material's alpha test (spec, "Additions: transparency"): a
 // sample whose alpha, opacity times the opacity map at its uv, is below
@@ -98,8 +100,9 @@ struct TriangleVertices {
   }
 };
 
-// Fills `out`, reusing the memory it already holds.
+// Fills `out`, reusing the memory it already holds; with `lanes` AVX-512,
+// 16 triangles are set up at a time where none needs clipping.
 void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadPool& pool,
-                 SetupFrame& out);
+                 SetupFrame& out, RasterLanes lanes = best_raster_lanes());
 
 }  // namespace illum

@@ -3,7 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/avx512.h"
+
 namespace illum {
+
+RasterLanes best_raster_lanes() {
+#if ILLUM_HAS_AVX512_PATHS
+  static const bool avx512 =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  return avx512 ? RasterLanes::avx512 : RasterLanes::baseline;
+#else
+  return RasterLanes::baseline;
+#endif
+}
 
 bool setup_triangle(const Vec4 (&clip)[3], const uint32_t (&refs)[3], bool double_sided,
                     Viewport viewport, SetupTriangle& t, SampleBox& box) {

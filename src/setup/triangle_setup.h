@@ -111,6 +111,13 @@ struct alignas(64) SetupTriangle {
 };
 static_assert(sizeof(SetupTriangle) == 64);
 
+// The vector instructions that setup and the walk of small triangles run
+// in: SSE2, the baseline, or AVX-512 (16 lanes: 16 triangles set up at
+// once, a block of 4 x 4 samples per vector) where the processor has it.
+// Both give the same triangles, samples and depths.
+enum class RasterLanes { baseline, avx512 };
+RasterLanes best_raster_lanes();  // this processor's widest
+
 struct Viewport {
   int width, height;  // in samples
 };
