@@ -2,7 +2,8 @@
 // at run time: built with GCC on x86-64 only, and not under
 // ThreadSanitizer, like the lighting's clones (core/simd_clones.h). A
 // function marked ILLUM_AVX512 is compiled for AVX-512 whatever the
-// baseline; it runs only where lanes_of_this_processor() says so.
+// baseline; it runs only where best_raster_lanes() (setup/triangle_setup.h)
+// says so.
 #pragma once
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)

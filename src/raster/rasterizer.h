@@ -54,8 +54,8 @@ void rasterize_masked(const SetupTriangle& t, uint32_t id, const AlphaTest& test
 // ones, each masked draw's with its alpha test. A depth-only pass (setup's
 // record_slopes) leaves `triangles` as it was and `triangle` unspecified
 // (the AVX-512 walk does not write it): its tiles are read for their depths
-// and slopes alone. With AVX-512, the opaque
-// triangles are set up for their walks 16 at a time.
+// and slopes alone. With AVX-512, the opaque triangles are set up for their
+// walks 16 at a time.
 void rasterize_tile(const SetupFrame& setup, int tile_x, int tile_y, TileBuffer& tile,
                     RasterLanes lanes = best_raster_lanes());
 
