@@ -5,33 +5,11 @@
 #include <limits>
 
 #include "core/assert.h"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "core/stream_floats.h"
 
 namespace illum {
 
-namespace {
-
-// Copies `count` floats into the image with stores that bypass the cache:
-// the frame's image is written once and not read again while rendering, so
-// caching it would first read each line from memory (25 MB a 1080p frame)
-// and evict what the other tiles need.
-void stream_floats(const float* from, float* to, std::size_t count) {
-#if defined(__SSE2__)
-  std::size_t i = 0;
-  for (; i < count && reinterpret_cast<std::uintptr_t>(to + i) % 16 != 0; ++i) to[i] = from[i];
-  for (; i + 4 <= count; i += 4) _mm_stream_ps(to + i, _mm_loadu_ps(from + i));
-  for (; i < count; ++i) to[i] = from[i];
-#else
-  std::copy_n(from, count, to);
-#endif
-}
-
 static_assert(sizeof(Rgb) == 3 * sizeof(float), "rows of Rgb are copied as floats");
-
-}  // namespace
 
 void resolve_tile(const TileBuffer& tile, const Rgb* colors, int k, LinearImage& image) {
   ILLUM_ASSERT(tile.x0 % k == 0 && tile.y0 % k == 0 && tile.width % k == 0 &&
@@ -45,9 +23,9 @@ void resolve_tile(const TileBuffer& tile, const Rgb* colors, int k, LinearImage&
           &image.pixels[std::size_t(tile.y0 + y) * std::size_t(image.width) + std::size_t(tile.x0)]
                .x,
           3 * std::size_t(tile.width));
-#if defined(__SSE2__)
-    _mm_sfence();  // the streamed stores are ordered before whatever reads the image
-#endif
+    // The image is written once and not read again while rendering: caching
+    // it would read each line from memory first (25 MB a 1080p frame).
+    stream_fence();
     return;
   }
   const float weight = 1.0f / float(k * k);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/overloaded.h"
+#include "core/stream_floats.h"
 #include "cull/cluster_cull.h"
 #include "raster/rasterizer.h"
 #include "setup/setup_stage.h"
@@ -416,11 +417,16 @@ void ShadowRenderer::render(const Scene& scene, const Frame& camera, ThreadPool&
       pool.parallel_for(std::size_t(setup.grid.count()), [&](std::size_t t, int worker) {
         TileBuffer& tile = *memory_->tiles[std::size_t(worker)];
         rasterize_tile(setup, int(t) % setup.grid.tiles_x, int(t) / setup.grid.tiles_x, tile);
+        // Streamed past the cache: the lookups read the map only after the
+        // main pass's setup, whose triangles evict it from the cache anyway
+        // (32 MB of depths and slopes at 2048^2), and a cached store first
+        // reads its line from memory.
         for (int y = 0; y < tile.height; ++y) {
           std::size_t row = std::size_t(tile.y0 + y) * std::size_t(res) + std::size_t(tile.x0);
-          std::copy_n(&tile.depth[y * kTileSize], tile.width, &view.depth[row]);
-          std::copy_n(&tile.slope[y * kTileSize], tile.width, &view.slope[row]);
+          stream_floats(&tile.depth[y * kTileSize], &view.depth[row], std::size_t(tile.width));
+          stream_floats(&tile.slope[y * kTileSize], &view.slope[row], std::size_t(tile.width));
         }
+        stream_fence();
       });
     }
   }
