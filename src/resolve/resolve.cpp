@@ -1,7 +1,6 @@
 #include "resolve/resolve.h"
 
-#include <algorithm>
-#include <cstdint>
+#include <cstddef>
 #include <limits>
 
 #include "core/assert.h"
