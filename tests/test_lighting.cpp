@@ -340,6 +340,13 @@ TEST(ReflectanceFactors, EqualReflectForEveryPhongTypeModel) {
       const ReflectanceFactors f = model.factors(n[k], s[k], v[k]);
       const float diffuse = f.diffuse, specular = f.specular;
       Reflectance r = model.reflect(n[k], s[k], v[k]);
+      // The power the lighting loops choose for the exponent gives the same.
+      if constexpr (requires { model.shininess; })
+        fast::with_power(model.shininess, [&](auto power) {
+          const ReflectanceFactors chosen = model.factors(n[k], s[k], v[k], power);
+          EXPECT_EQ(chosen.diffuse, diffuse) << i;
+          EXPECT_NEAR(chosen.specular, specular, 1e-5f * std::max(1.0f, specular)) << i;
+        });
       EXPECT_NEAR((tint.diffuse * diffuse).x, r.diffuse.x, 1e-6f) << i;
       EXPECT_NEAR((tint.specular * specular).y, r.specular.y, 1e-5f * std::max(1.0f, r.specular.y))
           << i;

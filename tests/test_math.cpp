@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "illum/fast_math.h"
 #include "illum/math.h"
@@ -89,4 +90,36 @@ TEST(FastMath, ExpLogAndPowAgreeWithLibm) {
   EXPECT_EQ(fast::pow(0.0f, 40.0f), 0.0f);
   EXPECT_EQ(fast::exp(-100.0f), 0.0f);
   EXPECT_FLOAT_EQ(fast::pow(1.0f, 1000.0f), 1.0f);
+}
+
+// Repeated squaring for whole exponents: within (p + 8) roundings of the
+// exact power (one per product), chosen by with_power for 1..255 only,
+// and at 0 and 1 exact.
+TEST(FastMath, WholePowersAreWithinTheirRoundings) {
+  int whole = 0, any = 0;
+  for (int p = 1; p <= 256; ++p) {
+    double worst = 0;
+    fast::with_power(float(p), [&](auto power) {
+      constexpr bool is_whole = !std::is_same_v<decltype(power), fast::AnyPower>;
+      ++(is_whole ? whole : any);
+      if (is_whole) {
+        EXPECT_EQ(power(0.0f), 0.0f) << p;
+        EXPECT_EQ(power(1.0f), 1.0f) << p;
+      }
+      for (float c = 0.0005f; c <= 1.0f; c += 0.0005f) {
+        const double exact = std::pow(double(c), double(p));
+        // Subnormal results keep fewer bits; fast::pow is held to its own
+        // test's range above.
+        if (exact < (is_whole ? 1e-30 : 1e-6)) continue;
+        worst = std::max(worst, std::abs(power(c) - exact) / exact);
+      }
+    });
+    EXPECT_LT(worst, p <= 255 ? (p + 8) * 0x1p-24 : 1e-5) << p;
+  }
+  EXPECT_EQ(whole, 255);
+  EXPECT_EQ(any, 1);
+  fast::with_power(2.5f, [](auto power) {
+    EXPECT_TRUE((std::is_same_v<decltype(power), fast::AnyPower>));
+    EXPECT_FLOAT_EQ(power(0.25f), 0.03125f);
+  });
 }

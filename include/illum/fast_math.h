@@ -68,4 +68,43 @@ namespace illum::fast {
   return x > 1e-30f ? r : 0.0f;
 }
 
+// The exponent of a shading loop, the same at every point: x^p by
+// fast::pow for any p, or, for a whole p in [1, 255], by repeated squaring
+// (Knuth, TAOCP vol. 2, 4.6.3): at most 7 squarings and 8 products of
+// exact 1s or squares, where the logarithm and exponential are some 40
+// operations. Each product rounds once; for x in [0, 1] the relative error
+// of x^40 is below 32 ulp (4e-6), as small as fast::pow's, and far below an
+// 8-bit channel's 1/255.
+struct AnyPower {
+  float p;
+  [[gnu::always_inline]] float operator()(float x) const { return fast::pow(x, p); }
+};
+template <int kBits>  // p < 2^kBits
+struct WholePower {
+  uint32_t p;
+  [[gnu::always_inline]] float operator()(float x) const {
+    float r = (p & 1u) ? x : 1.0f;
+    for (int k = 1; k < kBits; ++k) {
+      x *= x;
+      r *= ((p >> k) & 1u) ? x : 1.0f;
+    }
+    return r;
+  }
+};
+
+// Calls f with the fastest of the powers above that computes x^p.
+template <class F>
+[[gnu::always_inline]] inline void with_power(float p, F&& f) {
+  const bool whole = p >= 1 && p <= 255 && p == std::floor(p);
+  const uint32_t n = whole ? uint32_t(p) : 0;
+  if (!whole)
+    f(AnyPower{p});
+  else if (n < 16)
+    f(WholePower<4>{n});
+  else if (n < 64)
+    f(WholePower<6>{n});
+  else
+    f(WholePower<8>{n});
+}
+
 }  // namespace illum::fast

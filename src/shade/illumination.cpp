@@ -45,10 +45,11 @@ ILLUM_INLINE inline void light_up(const Light& light, std::span<const float* con
 
 // The Phong family (FactoredModel): the bracket as k_d and k_s times two
 // factors, every loop in lanes.
-template <FactoredModel Model>
-ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light> lights,
-                                      const SurfaceBatch& surface, LightSums& out,
-                                      std::span<const float* const> visibility) {
+// `factors_at(n, s, v)` is the model's factors.
+template <FactoredModel Model, class Factors>
+ILLUM_INLINE inline void sum_factored(const Model& model, Factors&& factors_at,
+                                      std::span<const Light> lights, const SurfaceBatch& surface,
+                                      LightSums& out, std::span<const float* const> visibility) {
   const int n = surface.count;
   const VectorLanes &normal = surface.normal, &to_viewer = surface.to_viewer;
   SumLanes sum;
@@ -61,7 +62,7 @@ ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light>
     const VectorLanes& s = incident.to_light;
     const Rgb d = incident.radiance * tint.diffuse, sp = incident.radiance * tint.specular;
     for (int i = 0; i < n; ++i) {
-      const ReflectanceFactors f = model.factors(normal[i], s[i], to_viewer[i]);
+      const ReflectanceFactors f = factors_at(normal[i], s[i], to_viewer[i]);
       const float wd = incident.falloff[i] * f.diffuse;
       const float ws = incident.falloff[i] * f.specular;
       sum.d[0][i] += d.x * wd;
@@ -75,6 +76,25 @@ ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light>
   for (int i = 0; i < n; ++i) {
     out.diffuse[i] = {sum.d[0][i], sum.d[1][i], sum.d[2][i]};
     out.specular[i] = {sum.s[0][i], sum.s[1][i], sum.s[2][i]};
+  }
+}
+
+// A model with a specular exponent has its power chosen once for the
+// batch: repeated squaring where the exponent is whole (fast::with_power).
+template <FactoredModel Model>
+ILLUM_INLINE inline void sum_factored(const Model& model, std::span<const Light> lights,
+                                      const SurfaceBatch& surface, LightSums& out,
+                                      std::span<const float* const> visibility) {
+  if constexpr (requires { model.shininess; }) {
+    fast::with_power(model.shininess, [&](auto power) ILLUM_INLINE {
+      const auto factors_at = [&](Vec3 n, Vec3 s, Vec3 v)
+                                  ILLUM_INLINE { return model.factors(n, s, v, power); };
+      sum_factored(model, factors_at, lights, surface, out, visibility);
+    });
+  } else {
+    const auto factors_at = [&](Vec3 n, Vec3 s, Vec3 v)
+                                ILLUM_INLINE { return model.factors(n, s, v); };
+    sum_factored(model, factors_at, lights, surface, out, visibility);
   }
 }
 

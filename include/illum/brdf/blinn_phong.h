@@ -32,13 +32,18 @@ struct BlinnPhong {
   // reflect() as ReflectanceFactors: branch-free, so that it vectorizes.
   Reflectance tints() const { return {kd, ks}; }
   [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 v) const {
+    return factors(n, s, v, fast::AnyPower{shininess});
+  }
+  // The same with x^shininess computed by `power` (fast::with_power).
+  template <class Power>
+  [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 v, Power power) const {
     const float p = shininess;
     const float ns = n.x * s.x + n.y * s.y + n.z * s.z;
     const float hx = s.x + v.x, hy = s.y + v.y, hz = s.z + v.z;
     const float h2 = hx * hx + hy * hy + hz * hz;
     const float nh = (n.x * hx + n.y * hy + n.z * hz) * (1.0f / std::sqrt(h2));
-    const float power = fast::pow(nh > 0 ? nh : 0.0f, p);
-    const float spec = p == 0 ? 1.0f : power;
+    const float raised = power(nh > 0 ? nh : 0.0f);
+    const float spec = p == 0 ? 1.0f : raised;
     return {ns > 0 ? ns : 0.0f, ns > 0 && h2 > 0 ? spec : 0.0f};
   }
 };

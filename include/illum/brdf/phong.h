@@ -32,12 +32,17 @@ struct Phong {
   // reflect() as ReflectanceFactors: branch-free, so that it vectorizes.
   Reflectance tints() const { return {kd, ks}; }
   [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 v) const {
+    return factors(n, s, v, fast::AnyPower{shininess});
+  }
+  // The same with x^shininess computed by `power` (fast::with_power).
+  template <class Power>
+  [[gnu::always_inline]] ReflectanceFactors factors(Vec3 n, Vec3 s, Vec3 v, Power power) const {
     const float p = shininess;
     const float ns = n.x * s.x + n.y * s.y + n.z * s.z;
     const float rx = 2 * ns * n.x - s.x, ry = 2 * ns * n.y - s.y, rz = 2 * ns * n.z - s.z;
     const float rv = rx * v.x + ry * v.y + rz * v.z;
-    const float power = fast::pow(rv > 0 ? rv : 0.0f, p);
-    const float spec = p == 0 ? 1.0f : power;
+    const float raised = power(rv > 0 ? rv : 0.0f);
+    const float spec = p == 0 ? 1.0f : raised;
     return {ns > 0 ? ns : 0.0f, ns > 0 ? spec : 0.0f};
   }
 };
