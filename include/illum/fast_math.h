@@ -72,9 +72,9 @@ namespace illum::fast {
 // fast::pow for any p, or, for a whole p in [1, 255], by repeated squaring
 // (Knuth, TAOCP vol. 2, 4.6.3): at most 7 squarings and 8 products of
 // exact 1s or squares, where the logarithm and exponential are some 40
-// operations. Each product rounds once; for x in [0, 1] the relative error
-// of x^40 is below 32 ulp (4e-6), as small as fast::pow's, and far below an
-// 8-bit channel's 1/255.
+// operations. Each product rounds once, so for x in [0, 1] the result is
+// within (p + 8) 2^-24 of the exact power (3e-6 at p = 40): as close as
+// fast::pow, and far below an 8-bit channel's 1/255.
 struct AnyPower {
   float p;
   [[gnu::always_inline]] float operator()(float x) const { return fast::pow(x, p); }
