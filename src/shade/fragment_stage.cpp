@@ -71,7 +71,7 @@ struct BatchCorners {
   const ExtraVaryings* extra[3][kBatchSize];  // only where the batch reads them
   WeightLanes here;                           // the weights at each fragment's sample
   int32_t back_facing[kBatchSize];            // -1 on a back face, else 0
-  NeighbourWeights weights[kBatchSize];       // only where maps are sampled
+  WeightLanes right, down;                    // at its neighbours, only where maps are sampled
 
   template <class C>
   const C& vertex(int k, int i) const {
@@ -99,10 +99,14 @@ template <class C>
 void uv_lanes(const BatchCorners& corners, int count, Vec2 C::*set, UvLanes& out) {
   out.count = count;
   for (int i = 0; i < count; ++i) {
-    const NeighbourWeights& w = corners.weights[i];
-    const Vec2 uv = corners.at(i, set, w.here);
-    const Vec2 right = corners.at(i, set, w.right);
-    const Vec2 down = corners.at(i, set, w.down);
+    // Each corner's coordinates read once for the three weights, as
+    // corners.at(i, set, w) sums them (the same floats).
+    const Vec2 c[3] = {corners.vertex<C>(0, i).*set, corners.vertex<C>(1, i).*set,
+                       corners.vertex<C>(2, i).*set};
+    auto weigh = [&](const WeightLanes& w) {
+      return c[0] * w.b[0][i] + c[1] * w.b[1][i] + c[2] * w.b[2][i];
+    };
+    const Vec2 uv = weigh(corners.here), right = weigh(corners.right), down = weigh(corners.down);
     out.u[i] = uv.x;
     out.v[i] = uv.y;
     out.du_dx[i] = right.x - uv.x;
@@ -203,9 +207,7 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
   }
   WeightLanes& here = b.corners.here;
   if (plan.samples_maps) {
-    WeightLanes right, down;
-    neighbour_weight_lanes(fragments, b.count, here, right, down);
-    for (int i = 0; i < b.count; ++i) b.corners.weights[i] = {here[i], right[i], down[i]};
+    neighbour_weight_lanes(fragments, b.count, here, b.corners.right, b.corners.down);
   } else {
     perspective_weight_lanes(fragments, b.count, here);
   }
