@@ -197,8 +197,21 @@ struct BatchSurface : SurfaceBatch {
 // those of its neighbours where maps are sampled (texture derivatives).
 void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragments,
                   BatchSurface& b) {
+  // With extra varyings a triangle's corners are six chained look-ups, and
+  // neighbouring fragments mostly share a triangle: then they are looked up
+  // once per run of fragments. (For three, the test costs what it saves
+  // where triangles are a few pixels: bench/phong.json.)
+  const SetupTriangle* previous = nullptr;
   for (int i = 0; i < b.count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
+    if (&t == previous) {
+      for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = b.corners.surface[k][i - 1];
+      b.corners.back_facing[i] = b.corners.back_facing[i - 1];
+      if (plan.reads_extra)
+        for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = b.corners.extra[k][i - 1];
+      continue;
+    }
+    if (plan.reads_extra) previous = &t;
     const TriangleVertices vertices{draw, *fragments[i].chunk};
     for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = &vertices.surface(t.vertex[k]);
     b.corners.back_facing[i] = -int32_t(t.back_facing());
