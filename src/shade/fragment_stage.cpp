@@ -204,11 +204,10 @@ void find_corners(const BatchPlan& plan, const Draw& draw, const Fragment* fragm
   const SetupTriangle* previous = nullptr;
   for (int i = 0; i < b.count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
-    if (&t == previous) {
+    if (&t == previous) {  // only followed with extra varyings
       for (int k = 0; k < 3; ++k) b.corners.surface[k][i] = b.corners.surface[k][i - 1];
       b.corners.back_facing[i] = b.corners.back_facing[i - 1];
-      if (plan.reads_extra)
-        for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = b.corners.extra[k][i - 1];
+      for (int k = 0; k < 3; ++k) b.corners.extra[k][i] = b.corners.extra[k][i - 1];
       continue;
     }
     if (plan.reads_extra) previous = &t;
