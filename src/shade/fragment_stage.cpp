@@ -94,26 +94,19 @@ struct BatchCorners {
 
 // A texture-coordinate set at every fragment, with its change toward the
 // next sample right and down, evaluated on the triangle's plane: the level
-// of detail's derivatives (GL 4.6, section 8.14.1).
+// of detail's derivatives (GL 4.6, section 8.14.1). The corners gathered
+// here, the sums in lanes (uv_derivative_lanes): per fragment they were 30
+// scalar products and sums, a sixth of textured.json's shade_batch.
 template <class C>
 void uv_lanes(const BatchCorners& corners, int count, Vec2 C::*set, UvLanes& out) {
-  out.count = count;
-  for (int i = 0; i < count; ++i) {
-    // Each corner's coordinates read once for the three weights, as
-    // corners.at(i, set, w) sums them (the same floats).
-    const Vec2 c[3] = {corners.vertex<C>(0, i).*set, corners.vertex<C>(1, i).*set,
-                       corners.vertex<C>(2, i).*set};
-    auto weigh = [&](const WeightLanes& w) {
-      return c[0] * w.b[0][i] + c[1] * w.b[1][i] + c[2] * w.b[2][i];
-    };
-    const Vec2 uv = weigh(corners.here), right = weigh(corners.right), down = weigh(corners.down);
-    out.u[i] = uv.x;
-    out.v[i] = uv.y;
-    out.du_dx[i] = right.x - uv.x;
-    out.dv_dx[i] = right.y - uv.y;
-    out.du_dy[i] = down.x - uv.x;
-    out.dv_dy[i] = down.y - uv.y;
-  }
+  CornerUvLanes c;
+  for (int i = 0; i < count; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 uv = corners.vertex<C>(k, i).*set;
+      c.u[k][i] = uv.x;
+      c.v[k][i] = uv.y;
+    }
+  uv_derivative_lanes(c, corners.here, corners.right, corners.down, count, out);
 }
 
 // What shading a draw's batches involves, decided once per draw from the

@@ -215,6 +215,27 @@ ILLUM_LANES void interpolate_surface_lanes(const SurfaceVaryings* const (&corner
     normalize_lane(e.x - position.x[i], e.y - position.y[i], e.z - position.z[i], to_viewer, i);
 }
 
+ILLUM_LANES void uv_derivative_lanes(const CornerUvLanes& corners, const WeightLanes& here,
+                                     const WeightLanes& right, const WeightLanes& down, int count,
+                                     UvLanes& __restrict out) {
+  // __restrict: without it the loop stays scalar (out might overlap the
+  // weights for the compiler).
+  out.count = count;
+  // (c0 w0 + c1 w1) + c2 w2, as Vec2's sums.
+  auto weigh = [&](const float(&c)[3][kBatchSize], const WeightLanes& w, int i) ILLUM_INLINE {
+    return c[0][i] * w.b[0][i] + c[1][i] * w.b[1][i] + c[2][i] * w.b[2][i];
+  };
+  for (int i = 0; i < count; ++i) {
+    const float u = weigh(corners.u, here, i), v = weigh(corners.v, here, i);
+    out.u[i] = u;
+    out.v[i] = v;
+    out.du_dx[i] = weigh(corners.u, right, i) - u;
+    out.dv_dx[i] = weigh(corners.v, right, i) - v;
+    out.du_dy[i] = weigh(corners.u, down, i) - u;
+    out.dv_dy[i] = weigh(corners.v, down, i) - v;
+  }
+}
+
 ILLUM_LANES void perspective_weight_lanes(const Fragment* fragments, int count, WeightLanes& here) {
   CornerLanes corners;
   gather_corners(fragments, count, corners);

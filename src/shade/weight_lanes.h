@@ -8,6 +8,7 @@
 
 #include "core/batch.h"
 #include "shade/fragment_stage.h"
+#include "texture/texture_lanes.h"
 
 namespace illum {
 
@@ -32,5 +33,19 @@ void neighbour_weight_lanes(const Fragment* fragments, int count, WeightLanes& h
 void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatchSize],
                                const WeightLanes& weights, int count, const Vec3* eye,
                                VectorLanes& position, VectorLanes& normal, VectorLanes& to_viewer);
+
+// A texture-coordinate set at each fragment's three corners, one lane a
+// fragment: [corner][fragment].
+struct CornerUvLanes {
+  float u[3][kBatchSize], v[3][kBatchSize];
+};
+
+// Each fragment's texture coordinates under the weights `here`, and their
+// changes toward the next sample right and down (under `right` and `down`),
+// with the operations of Vec2's corners.at(...) in the same order (the same
+// floats), into out[0 .. count).
+void uv_derivative_lanes(const CornerUvLanes& corners, const WeightLanes& here,
+                         const WeightLanes& right, const WeightLanes& down, int count,
+                         UvLanes& out);
 
 }  // namespace illum
