@@ -120,12 +120,12 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
     uv.du_dy[i] = i == 3 ? 0 : 0.0015f * float(i % 9);
     uv.dv_dy[i] = i == 3 ? 0 : 0.03f * float(i % 3);
   }
-  for (const TextureMap& map : maps) {
+  auto expect_as_one_at_a_time = [](const TextureMap& map, const UvLanes& run) {
     FootprintLanes batch;
-    footprints(map, uv, batch);
-    for (int i = 0; i < uv.count; ++i) {
-      TexelFootprint one =
-          map.footprint({uv.u[i], uv.v[i]}, {uv.du_dx[i], uv.dv_dx[i]}, {uv.du_dy[i], uv.dv_dy[i]});
+    footprints(map, run, batch);
+    for (int i = 0; i < run.count; ++i) {
+      TexelFootprint one = map.footprint({run.u[i], run.v[i]}, {run.du_dx[i], run.dv_dx[i]},
+                                         {run.du_dy[i], run.dv_dy[i]});
       ASSERT_EQ(batch.taps[i], one.taps) << i;
       for (int k = 0; k < one.taps; ++k) {
         EXPECT_EQ(batch.texel[k][i], one.texel[k]) << i;
@@ -133,12 +133,25 @@ TEST(Texture, BatchedFootprintsEqualOneAtATime) {
       }
       EXPECT_EQ(gather(*map.image, batch, i), map.image->gather(one)) << i;
     }
-  }
+  };
+  for (const TextureMap& map : maps) expect_as_one_at_a_time(map, uv);
   // The sweep covers both magnification (one level) and trilinear blends.
   FootprintLanes batch;
   footprints(maps[0], uv, batch);
   EXPECT_EQ(batch.taps[3], 4);
   EXPECT_EQ(batch.taps[30], 8);
+  // Runs whose samples all start on one level (the lanes' own loop): a
+  // blend of levels 1 and 2 (lod 1.1 to 1.8 on the 16 x 8 texture), and
+  // the top level, which has none above it.
+  for (float first_lod : {1.1f, 9.0f}) {
+    for (int i = 0; i < uv.count; ++i) {
+      uv.du_dx[i] = std::exp2(first_lod + 0.02f * float(i)) / 16;
+      uv.dv_dx[i] = uv.du_dy[i] = uv.dv_dy[i] = 0;
+    }
+    for (const TextureMap& map : maps) expect_as_one_at_a_time(map, uv);
+    footprints(maps[0], uv, batch);
+    EXPECT_EQ(batch.taps[20], first_lod < 2 ? 8 : 4);
+  }
 }
 
 // Texture coordinates far beyond the texture, infinite or not a number (a

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <new>
 #include <string_view>
+#include <type_traits>
 
 #include "core/assert.h"
 #include "core/read_file.h"
@@ -456,9 +457,69 @@ ILLUM_LANES void lods(const Texture& texture, const UvLanes& uv, float* out) {
     out[i] = level_of_detail(w, h, uv.du_dx[i], uv.dv_dx[i], uv.du_dy[i], uv.dv_dy[i]);
 }
 
+namespace {
+
+// A mip level's shape as the lane loops read it.
+struct LevelShape {
+  uint32_t width, height, first;
+};
+
+// add_bilinear() for sample i on level l of a repeated texture with sides
+// of powers of two, scaled by `weight`, into taps [tap, tap + 4): the same
+// arithmetic without branches or calls, so the same texels and weights.
+ILLUM_INLINE inline void bilinear_taps(const UvLanes& uv, int i, LevelShape l, float weight,
+                                       int tap, FootprintLanes& out) {
+  // Through int32_t: the same float (a side is below 2^31), in one
+  // conversion a lane where SSE2 has none from unsigned (seven instructions).
+  const float x = uv.u[i] * float(int32_t(l.width)) - 0.5f,
+              y = (1 - uv.v[i]) * float(int32_t(l.height)) - 0.5f;
+  const int i0 = floor_to_int(x), j0 = floor_to_int(y);
+  const float a = x - float(i0), b = y - float(j0);
+  // wrap_index's mask, and the next texel wrapped.
+  const uint32_t ia = uint32_t(i0) & (l.width - 1), ib = (ia + 1) & (l.width - 1);
+  const uint32_t ja = uint32_t(j0) & (l.height - 1), jb = (ja + 1) & (l.height - 1);
+  const uint32_t row_a = l.first + ja * l.width, row_b = l.first + jb * l.width;
+  out.texel[tap][i] = row_a + ia;
+  out.texel[tap + 1][i] = row_a + ib;
+  out.texel[tap + 2][i] = row_b + ia;
+  out.texel[tap + 3][i] = row_b + ib;
+  out.weight[tap][i] = (1 - a) * (1 - b) * weight;
+  out.weight[tap + 1][i] = a * (1 - b) * weight;
+  out.weight[tap + 2][i] = (1 - a) * b * weight;
+  out.weight[tap + 3][i] = a * b * weight;
+}
+
+// GL_LINEAR_MIPMAP_LINEAR's level at a sample, with GL_LINEAR for
+// magnification (footprint()'s), at most `top`.
+ILLUM_INLINE inline float level_at(float lod, float top) {
+  return lod > 0 ? std::min(lod, top) : 0.0f;
+}
+
+// The lanes where every sample's first level is l0: the two levels' shapes
+// are the run's, so the loop has no per-lane look-ups and is cloned for
+// AVX2 and AVX-512 (most runs: the level of detail changes slowly across
+// the screen). `blends` is whether level l0 has a level above it.
+ILLUM_LANES void footprints_on_levels(const UvLanes& uv, const float* lod, float top, int l0,
+                                      LevelShape first, LevelShape second, bool blends,
+                                      FootprintLanes& __restrict out) {
+  // Two loops: with the test inside, the loop had control flow and stayed scalar.
+  auto run = [&](auto blend) ILLUM_INLINE {
+    for (int i = 0; i < uv.count; ++i) {
+      const float frac = blend ? level_at(lod[i], top) - float(l0) : 0.0f;
+      out.taps[i] = frac == 0 ? 4 : 8;
+      bilinear_taps(uv, i, first, 1 - frac, 0, out);
+      bilinear_taps(uv, i, second, frac, 4, out);
+    }
+  };
+  blends ? run(std::true_type{}) : run(std::false_type{});
+}
+
+}  // namespace
+
 // Not cloned for AVX2 as lods is: its clone took 880M instructions of
 // textured.json's 3 frames where the SSE2 build takes 513M (the per-lane
-// level shapes become emulated gathers).
+// level shapes become emulated gathers). Runs on one level pair take
+// footprints_on_levels.
 void footprints(const Texture& texture, const UvLanes& uv, const float* lod, const Sampler& sampler,
                 FootprintLanes& out) {
   const std::vector<Texture::Level>& levels = texture.levels();
@@ -479,49 +540,32 @@ void footprints(const Texture& texture, const UvLanes& uv, const float* lod, con
     }
     return;
   }
-  // footprint() and add_bilinear() for the most common textures, repeated
-  // with sides of powers of two, in a loop without branches or calls: the
-  // same arithmetic, so the same texels and weights.
-  struct LevelShape {
-    uint32_t width, height, first;
-  };
   LevelShape shape[32];
   for (std::size_t l = 0; l < levels.size(); ++l)
     shape[l] = {uint32_t(levels[l].width), uint32_t(levels[l].height), uint32_t(levels[l].first)};
   // Bilinear filtering reads level 0 whatever the level of detail.
   const float top = sampler.filter == TextureFilter::trilinear ? float(levels.size() - 1) : 0.0f;
   const int top_level = int(levels.size()) - 1;
-  auto bilinear = [&](int i, int level, float weight, int tap) {
-    const LevelShape l = shape[level];
-    // Through int32_t: the same float (a side is below 2^31), in one
-    // conversion a lane where SSE2 has none from unsigned (seven instructions).
-    const float x = uv.u[i] * float(int32_t(l.width)) - 0.5f,
-                y = (1 - uv.v[i]) * float(int32_t(l.height)) - 0.5f;
-    const int i0 = floor_to_int(x), j0 = floor_to_int(y);
-    const float a = x - float(i0), b = y - float(j0);
-    // wrap_index's mask, and the next texel wrapped.
-    const uint32_t ia = uint32_t(i0) & (l.width - 1), ib = (ia + 1) & (l.width - 1);
-    const uint32_t ja = uint32_t(j0) & (l.height - 1), jb = (ja + 1) & (l.height - 1);
-    const uint32_t row_a = l.first + ja * l.width, row_b = l.first + jb * l.width;
-    out.texel[tap][i] = row_a + ia;
-    out.texel[tap + 1][i] = row_a + ib;
-    out.texel[tap + 2][i] = row_b + ia;
-    out.texel[tap + 3][i] = row_b + ib;
-    out.weight[tap][i] = (1 - a) * (1 - b) * weight;
-    out.weight[tap + 1][i] = a * (1 - b) * weight;
-    out.weight[tap + 2][i] = (1 - a) * b * weight;
-    out.weight[tap + 3][i] = a * b * weight;
-  };
+  int lowest = top_level, highest = 0;
   for (int i = 0; i < uv.count; ++i) {
-    // GL_LINEAR_MIPMAP_LINEAR, with GL_LINEAR for magnification; a blend
-    // with no weight on the second level reads only the first.
-    const float l = lod[i] > 0 ? std::min(lod[i], top) : 0.0f;
-    const int l0 = int(l);  // l >= 0
+    const int l0 = int(level_at(lod[i], top));  // >= 0
+    lowest = std::min(lowest, l0);
+    highest = std::max(highest, l0);
+  }
+  if (lowest == highest) {
+    const int l1 = std::min(lowest + 1, top_level);
+    footprints_on_levels(uv, lod, top, lowest, shape[lowest], shape[l1], l1 != lowest, out);
+    return;
+  }
+  for (int i = 0; i < uv.count; ++i) {
+    // A blend with no weight on the second level reads only the first.
+    const float l = level_at(lod[i], top);
+    const int l0 = int(l);
     const int l1 = std::min(l0 + 1, top_level);
     const float frac = l1 == l0 ? 0.0f : l - float(l0);
     out.taps[i] = frac == 0 ? 4 : 8;
-    bilinear(i, l0, 1 - frac, 0);
-    bilinear(i, l1, frac, 4);
+    bilinear_taps(uv, i, shape[l0], 1 - frac, 0, out);
+    bilinear_taps(uv, i, shape[l1], frac, 4, out);
   }
 }
 
