@@ -2,6 +2,7 @@
 // functions covers every sample of a mesh's union exactly once.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -171,4 +172,27 @@ TEST(FillRule, BackFacesAreCulledUnlessDoubleSided) {
   EXPECT_FALSE(setup_triangle(cw, kRefs, false, kViewport, t));
   EXPECT_TRUE(setup_triangle(cw, kRefs, true, kViewport, t));
   EXPECT_TRUE(t.back_facing());
+}
+
+// Setup orders a triangle's corners clockwise on screen; mesh_order gives
+// them back in the mesh's order (the fragment stage's tangent frames read
+// them so), on either side; a piece of a clipped triangle has none.
+TEST(FillRule, SetUpTrianglesGiveBackTheirMeshOrder) {
+  const Vec4 a{-0.5f, -0.5f, 0, 1}, b{0.5f, -0.5f, 0, 1}, c{0, 0.5f, 0, 1};
+  const uint32_t refs[3] = {7, 11, 13};
+  for (const auto& clip :
+       {std::array<Vec4, 3>{a, b, c}, std::array<Vec4, 3>{a, c, b}, std::array<Vec4, 3>{c, a, b}}) {
+    const Vec4 corners[3] = {clip[0], clip[1], clip[2]};
+    SetupTriangle t;
+    ASSERT_TRUE(setup_triangle(corners, refs, true, kViewport, t));
+    uint32_t order[3];
+    ASSERT_TRUE(t.mesh_order(order));
+    EXPECT_EQ(std::vector<uint32_t>(order, order + 3), std::vector<uint32_t>(refs, refs + 3));
+  }
+  const uint32_t clipped[3] = {kClippedVertex, kClippedVertex | 1, kClippedVertex | 2};
+  const Vec4 corners[3] = {a, b, c};
+  SetupTriangle t;
+  ASSERT_TRUE(setup_triangle(corners, clipped, true, kViewport, t));
+  uint32_t order[3];
+  EXPECT_FALSE(t.mesh_order(order));
 }

@@ -75,6 +75,17 @@ struct alignas(64) SetupTriangle {
   static constexpr uint32_t kBackFacing = 1u << 31;
   uint32_t face() const { return face_and_side & ~kBackFacing; }
   bool back_facing() const { return face_and_side & kBackFacing; }  // of a double-sided material
+  // An unclipped triangle's vertex indices in its mesh's order, read from
+  // this cache line rather than the index buffer: setup_unculled_triangle
+  // swapped a front face's last two. False for a piece of a clipped one.
+  bool mesh_order(uint32_t (&out)[3]) const {
+    if ((vertex[0] | vertex[1] | vertex[2]) & kClippedVertex) return false;
+    const bool swapped = !back_facing();
+    out[0] = vertex[0];
+    out[1] = vertex[swapped ? 2 : 1];
+    out[2] = vertex[swapped ? 1 : 2];
+    return true;
+  }
 
   // Edge function of the edge opposite vertex i at fixed-point (px, py):
   // positive inside; vertex i's barycentric weight is edge(i) / area.

@@ -339,7 +339,12 @@ void sample_maps(const BatchPlan& plan, const Material& material, SurfaceTexels*
   for (int i = 0; i < count; ++i) {
     const SetupTriangle& t = *fragments[i].triangle;
     if (&t != last) {
-      const uint32_t* idx = indices + 3 * std::size_t(t.face());
+      // The index buffer only for clipped triangles: read here it missed
+      // the cache, half of this function's time in textured.json.
+      const uint32_t* in_mesh = indices + 3 * std::size_t(t.face());
+      uint32_t idx[3];
+      if (!t.mesh_order(idx)) std::copy(in_mesh, in_mesh + 3, idx);
+      ILLUM_ASSERT(std::equal(idx, idx + 3, in_mesh), "setup keeps a triangle's mesh vertices");
       ++lane;
       for (int k = 0; k < 3; ++k) {
         const SurfaceVaryings& v = surface[idx[k]];
