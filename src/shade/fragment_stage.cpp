@@ -103,8 +103,8 @@ void uv_lanes(const BatchCorners& corners, int count, Vec2 C::*set, UvLanes& out
   for (int i = 0; i < count; ++i)
     for (int k = 0; k < 3; ++k) {
       const Vec2 uv = corners.vertex<C>(k, i).*set;
-      c.u[k][i] = uv.x;
-      c.v[k][i] = uv.y;
+      c.uv[k][0][i] = uv.x;
+      c.uv[k][1][i] = uv.y;
     }
   uv_derivative_lanes(c, corners.here, corners.right, corners.down, count, out);
 }

@@ -179,8 +179,10 @@ ILLUM_INLINE inline void gather_varyings(const SurfaceVaryings* const (&corners)
     }
 }
 
-// (a0 w0 + a1 w1) + a2 w2, as BatchCorners::at adds Vec3s.
-ILLUM_INLINE inline float weighted(const float (&a)[3][3][kBatchSize], int d, int i,
+// (a0 w0 + a1 w1) + a2 w2, as BatchCorners::at adds Vec3s and Vec2s:
+// component d of fragment i of a [corner][component][fragment] array.
+template <int kComponents>
+ILLUM_INLINE inline float weighted(const float (&a)[3][kComponents][kBatchSize], int d, int i,
                                    const WeightLanes& w) {
   return a[0][d][i] * w.b[0][i] + a[1][d][i] * w.b[1][i] + a[2][d][i] * w.b[2][i];
 }
@@ -221,18 +223,15 @@ ILLUM_LANES void uv_derivative_lanes(const CornerUvLanes& corners, const WeightL
   // __restrict: without it the loop stays scalar (out might overlap the
   // weights for the compiler).
   out.count = count;
-  // (c0 w0 + c1 w1) + c2 w2, as Vec2's sums.
-  auto weigh = [&](const float(&c)[3][kBatchSize], const WeightLanes& w, int i) ILLUM_INLINE {
-    return c[0][i] * w.b[0][i] + c[1][i] * w.b[1][i] + c[2][i] * w.b[2][i];
-  };
+  const auto& c = corners.uv;
   for (int i = 0; i < count; ++i) {
-    const float u = weigh(corners.u, here, i), v = weigh(corners.v, here, i);
+    const float u = weighted(c, 0, i, here), v = weighted(c, 1, i, here);
     out.u[i] = u;
     out.v[i] = v;
-    out.du_dx[i] = weigh(corners.u, right, i) - u;
-    out.dv_dx[i] = weigh(corners.v, right, i) - v;
-    out.du_dy[i] = weigh(corners.u, down, i) - u;
-    out.dv_dy[i] = weigh(corners.v, down, i) - v;
+    out.du_dx[i] = weighted(c, 0, i, right) - u;
+    out.dv_dx[i] = weighted(c, 1, i, right) - v;
+    out.du_dy[i] = weighted(c, 0, i, down) - u;
+    out.dv_dy[i] = weighted(c, 1, i, down) - v;
   }
 }
 

@@ -35,9 +35,9 @@ void interpolate_surface_lanes(const SurfaceVaryings* const (&corners)[3][kBatch
                                VectorLanes& position, VectorLanes& normal, VectorLanes& to_viewer);
 
 // A texture-coordinate set at each fragment's three corners, one lane a
-// fragment: [corner][fragment].
+// fragment: [corner][u or v][fragment].
 struct CornerUvLanes {
-  float u[3][kBatchSize], v[3][kBatchSize];
+  float uv[3][2][kBatchSize];
 };
 
 // Each fragment's texture coordinates under the weights `here`, and their
