@@ -20,6 +20,44 @@ static_assert(kTrianglesPerChunk % kClusterTriangles == 0 && kVerticesPerItem % 
               "chunks hold whole clusters, items whole vertex blocks");
 static_assert(kClusterTriangles % kSetupLanes == 0, "a group of 16 triangles is in one cluster");
 
+// Counting sort of the chunk's binned triangles by tile; stable, so each
+// tile's list stays in submission order. Consecutive triangles mostly fall
+// in the same tile, so both passes count in runs, one memory update a run:
+// an update per triangle waited on the previous one's store to the same
+// counter (a quarter of setup_chunk's time at 1M triangles).
+void sort_by_tile(const TileGrid& grid, SetupChunk& chunk) {
+  const auto& binned = chunk.binned;
+  std::vector<uint32_t>& start = chunk.tile_start;
+  start.assign(std::size_t(grid.count()) + 1, 0);
+  uint32_t run_tile = 0, run = 0;
+  for (const auto& [tile, id] : binned) {
+    if (tile != run_tile) {
+      start[run_tile + 1] += run;
+      run_tile = tile;
+      run = 0;
+    }
+    ++run;
+  }
+  start[run_tile + 1] += run;
+  for (int t = 0; t < grid.count(); ++t) start[t + 1] += start[t];
+  chunk.tile_triangles.resize(binned.size());
+  // start[t] serves as tile t's write position, then is shifted back.
+  uint32_t* out = chunk.tile_triangles.data();
+  uint32_t at = start[0];
+  run_tile = 0;
+  for (const auto& [tile, id] : binned) {
+    if (tile != run_tile) {
+      start[run_tile] = at;
+      run_tile = tile;
+      at = start[tile];
+    }
+    out[at++] = id;
+  }
+  start[run_tile] = at;
+  for (int t = grid.count(); t > 0; --t) start[t] = start[t - 1];
+  start[0] = 0;
+}
+
 void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32_t draw_index,
                  const ScreenVertices& screen, const ClipPlanes& planes, Viewport viewport,
                  const TileGrid& grid, bool cull_back_faces, RasterLanes lanes, SetupChunk& chunk) {
@@ -106,15 +144,7 @@ void setup_chunk(const std::vector<Draw>& draws, const ChunkRange& range, uint32
     }
     f = group_end;
   }
-  // Counting sort by tile; stable, so each tile's list stays in submission order.
-  chunk.tile_start.assign(std::size_t(grid.count()) + 1, 0);
-  for (auto& [tile, id] : binned) ++chunk.tile_start[tile + 1];
-  for (int t = 0; t < grid.count(); ++t) chunk.tile_start[t + 1] += chunk.tile_start[t];
-  chunk.tile_triangles.resize(binned.size());
-  // tile_start[t] serves as tile t's write position, then is shifted back.
-  for (auto& [tile, id] : binned) chunk.tile_triangles[chunk.tile_start[tile]++] = id;
-  for (int t = grid.count(); t > 0; --t) chunk.tile_start[t] = chunk.tile_start[t - 1];
-  chunk.tile_start[0] = 0;
+  sort_by_tile(grid, chunk);
 }
 
 // Draw d's alpha: opacity times its opacity map, read at level 0.
