@@ -44,6 +44,7 @@ add_library(illum
   environment/environment_lighting.cpp
   cull/cluster_cull.cpp
   vertex/vertex_stage.cpp
+  vertex/transform_lanes.cpp
   clip/clip.cpp
   setup/triangle_setup.cpp
   setup/setup_stage.cpp

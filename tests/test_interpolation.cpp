@@ -11,6 +11,7 @@
 #include "render/frame.h"
 #include "shade/weight_lanes.h"
 #include "test_support.h"
+#include "vertex/transform_lanes.h"
 
 using namespace illum;
 
@@ -171,6 +172,55 @@ TEST(Interpolation, SurfaceLanesAreTheScalarSurfaceBitForBit) {
         EXPECT_TRUE(same(normal[i][d], n[d])) << count << " " << i << " " << d;
         EXPECT_TRUE(same(to_viewer[i][d], v[d])) << count << " " << i << " " << d;
       }
+    }
+  }
+}
+
+// Vertex processing's transforms in lanes (vertex/transform_lanes.h)
+// against Transform::point, Transform::normal and Mat4 * Vec4 one vertex
+// at a time, bit for bit: under rotations, a non-uniform scale and a
+// perspective, for counts that are not a multiple of any vector's lanes,
+// with and without uvs and surface varyings, and for a zero normal.
+TEST(Interpolation, VertexTransformLanesAreTheScalarTransformsBitForBit) {
+  auto same = [](float a, float b) {
+    return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> value(-3.0f, 3.0f);
+  const Transform world(translation({0.5f, -2, 3}) * rotation_y(37) * rotation_x(-21) *
+                        scaling({1.5f, 0.25f, 3}));
+  const Mat4 clip_from_world =
+      perspective(50, 1.5f, 0.1f, 40) * look_at({1, 2, 9}, {0, 0, 0}, {0, 1, 0});
+  for (const std::size_t count :
+       {std::size_t(1), std::size_t(15), std::size_t(64), std::size_t(67)}) {
+    std::vector<Vec3> positions(count), normals(count);
+    std::vector<Vec2> uvs(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      positions[i] = {value(rng), value(rng), value(rng)};
+      normals[i] = i == 3 ? Vec3{} : Vec3{value(rng), value(rng), value(rng)};
+      uvs[i] = {value(rng), value(rng)};
+    }
+    for (int variant = 0; variant < 3; ++variant) {
+      const bool surface = variant > 0, with_uvs = variant == 2;
+      std::vector<Vec4> clip(count);
+      std::vector<SurfaceVaryings> out(count);
+      transform_vertex_lanes({world.matrix(), world.normal_matrix(), clip_from_world},
+                             positions.data(), surface ? normals.data() : nullptr,
+                             with_uvs ? uvs.data() : nullptr, count, clip.data(),
+                             surface ? out.data() : nullptr);
+      int wrong = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        const Vec3 p = world.point(positions[i]);
+        const Vec4 c = clip_from_world * Vec4{p.x, p.y, p.z, 1};
+        for (int d = 0; d < 4; ++d) wrong += !same(clip[i][d], c[d]);
+        if (!surface) continue;
+        const Vec3 n = world.normal(normals[i]);
+        const Vec2 uv = with_uvs ? uvs[i] : Vec2{};
+        for (int d = 0; d < 3; ++d)
+          wrong += !same(out[i].world_position[d], p[d]) + !same(out[i].world_normal[d], n[d]);
+        wrong += !same(out[i].uv.x, uv.x) + !same(out[i].uv.y, uv.y);
+      }
+      EXPECT_EQ(wrong, 0) << count << " vertices, variant " << variant;
     }
   }
 }

@@ -2,6 +2,7 @@
 
 #include "core/assert.h"
 #include "shade/illumination.h"
+#include "vertex/transform_lanes.h"
 
 namespace illum {
 
@@ -94,15 +95,13 @@ void transform_vertices(const Mesh& mesh, const Mat4& clip_from_world, Draw& dra
                         std::size_t begin, std::size_t end) {
   const Transform& world_from_object = draw.instance->world_from_object;
   const bool positions_only = draw.surface.empty();
+  transform_vertex_lanes(
+      {world_from_object.matrix(), world_from_object.normal_matrix(), clip_from_world},
+      &mesh.positions[begin], positions_only ? nullptr : &mesh.normals[begin],
+      positions_only || mesh.uvs.empty() ? nullptr : &mesh.uvs[begin], end - begin,
+      &draw.clip[begin], positions_only ? nullptr : &draw.surface[begin]);
+  if (draw.extra.empty()) return;
   for (std::size_t i = begin; i < end; ++i) {
-    Vec3 p = world_from_object.point(mesh.positions[i]);
-    draw.clip[i] = clip_from_world * Vec4{p.x, p.y, p.z, 1};
-    if (positions_only) continue;
-    SurfaceVaryings& out = draw.surface[i];
-    out.world_position = p;
-    out.world_normal = world_from_object.normal(mesh.normals[i]);
-    out.uv = mesh.uvs.empty() ? Vec2{} : mesh.uvs[i];
-    if (draw.extra.empty()) continue;
     // Every member, the defaults where the mesh lacks one: the stream is
     // kept from frame to frame, and from scene to scene.
     ExtraVaryings& extra = draw.extra[i];
