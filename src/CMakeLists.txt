@@ -49,6 +49,7 @@ add_library(illum
   setup/triangle_setup.cpp
   setup/setup_stage.cpp
   setup/setup_lanes.cpp
+  setup/screen_lanes.cpp
   raster/rasterizer.cpp
   shade/illumination.cpp
   shade/fragment_stage.cpp

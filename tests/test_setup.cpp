@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "core/thread_pool.h"
 #include "render/frame.h"
+#include "setup/screen_lanes.h"
 #include "setup/setup_stage.h"
 #include "test_support.h"
 #include "vertex/vertex_stage.h"
@@ -78,4 +80,45 @@ TEST(Setup, SixteenTrianglesAtATimeSetUpWhatOneAtATimeSetsUp) {
 }
 
 }  // namespace
+
+// The viewport pass in lanes (setup/screen_lanes.h) against outcode() and
+// to_screen() one vertex at a time, bit for bit: points inside the guard
+// band, beyond each of its planes and the near and far planes, behind the
+// eye, at w = 0 (NaN after the division), and samples exactly half-way
+// between two snapped positions (ties go to even).
+TEST(Setup, ScreenVertexLanesAreOutcodeAndToScreenBitForBit) {
+  const Viewport viewport{1920, 1080};
+  const ClipPlanes planes{float(2 * kMaxScreenCoordinate / 1920 - 1)};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> near_one(-1.5f, 1.5f), far_out(-3000.0f, 3000.0f),
+      w(-0.5f, 4.0f);
+  std::vector<Vec4> clip;
+  for (int i = 0; i < 300; ++i) {
+    const float cw = w(rng);
+    const bool outside = i % 5 == 0;
+    clip.push_back({(outside ? far_out(rng) : near_one(rng)) * cw, near_one(rng) * cw,
+                    near_one(rng) * cw, cw});
+  }
+  clip.push_back({0, 0, 0, 0});
+  // x = -1 + 2 k / (1920 * 256 * 2): the sample grid's half steps, exact in float.
+  for (int k = 1; k < 40; k += 2) clip.push_back({-1 + float(k) / (1920 * 256), 0.25f, 0.5f, 1});
+  std::vector<uint8_t> codes(clip.size());
+  std::vector<ScreenVertex> screen(clip.size());
+  screen_vertex_lanes(clip.data(), clip.size(), planes, viewport, codes.data(), screen.data());
+  int wrong = 0, inside = 0;
+  for (std::size_t i = 0; i < clip.size(); ++i) {
+    const unsigned code = outcode(clip[i], planes);
+    wrong += codes[i] != code;
+    if (code != 0) continue;
+    ++inside;
+    const ScreenVertex v = to_screen(clip[i], viewport);
+    wrong += v.x != screen[i].x || v.y != screen[i].y ||
+             std::memcmp(&v.z, &screen[i].z, sizeof v.z) != 0 ||
+             std::memcmp(&v.inv_w, &screen[i].inv_w, sizeof v.inv_w) != 0;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(inside, 150);  // about half the points are inside, each compared
+  EXPECT_LT(inside, int(clip.size()) - 50);
+}
+
 }  // namespace illum

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/assert.h"
+#include "setup/screen_lanes.h"
 #include "setup/setup_lanes.h"
 
 namespace illum {
@@ -221,10 +222,8 @@ void setup_frame(const std::vector<Draw>& draws, const RasterPass& pass, ThreadP
     ScreenVertices& screen = out.screen[r.draw];
     for (std::size_t b = r.begin; b < r.end; b += kVertexBlock) {
       if (culling && !culling->block_used(b / kVertexBlock)) continue;
-      for (std::size_t v = b; v < std::min(r.end, b + kVertexBlock); ++v) {
-        screen.outcodes[v] = uint8_t(outcode(clip[v], planes));
-        if (screen.outcodes[v] == 0) screen.vertices[v] = to_screen(clip[v], out.viewport);
-      }
+      screen_vertex_lanes(&clip[b], std::min(r.end, b + kVertexBlock) - b, planes, out.viewport,
+                          &screen.outcodes[b], &screen.vertices[b]);
     }
   });
 
