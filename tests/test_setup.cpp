@@ -4,6 +4,7 @@
 // (double-sided) and snap tiny triangles to nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
@@ -119,6 +120,23 @@ TEST(Setup, ScreenVertexLanesAreOutcodeAndToScreenBitForBit) {
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(inside, 150);  // about half the points are inside, each compared
   EXPECT_LT(inside, int(clip.size()) - 50);
+}
+
+// snap_to_grid is std::llrint (ties to even) within the guard band's
+// range, half-integers and negative values included, and 0 for NaN.
+TEST(Setup, SnapToGridRoundsAsLlrint) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> value(-double(1 << 28), double(1 << 28));
+  std::vector<double> values = {0.0, -0.0, 0.5, 1.5, 2.5, -0.5, -1.5, -2.5, 0.49999999999999994};
+  for (int i = 0; i < 2000; ++i) {
+    const double v = value(rng);
+    values.push_back(v);
+    values.push_back(std::floor(v) + 0.5);
+  }
+  int wrong = 0;
+  for (double v : values) wrong += snap_to_grid(v) != int32_t(std::llrint(v));
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(snap_to_grid(std::nan("")), 0);
 }
 
 }  // namespace illum

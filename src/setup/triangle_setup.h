@@ -141,7 +141,20 @@ struct ScreenVertex {
   float inv_w;   // 1 / w_clip
 };
 
-// Only for a vertex inside the guard band with w > 0 (clipping made sure).
+// A snapped coordinate: rounded to nearest, ties to even, as std::llrint
+// rounds in the default mode. Adding and taking away 1.5 * 2^52 leaves the
+// nearest integer below 2^51, which the conversion keeps exactly; unlike
+// llrint it vectorizes without AVX-512DQ (the viewport pass,
+// setup/screen_lanes.h). The guard band keeps a vertex inside it within
+// 2^28; outside it (never snapped for a triangle) and for NaN, 0, as
+// llrint's result in 32 bits is for NaN.
+inline int32_t snap_to_grid(double v) {
+  constexpr double kShift = 0x1.8p52;
+  return std::abs(v) < 0x1p30 ? int32_t((v + kShift) - kShift) : 0;
+}
+
+// Meaningful only for a vertex inside the guard band with w > 0 (clipping
+// made sure); any other gives some vertex, without undefined behaviour.
 // Inline: the viewport pass runs it for every vertex of the frame.
 inline ScreenVertex to_screen(const Vec4& p, Viewport viewport) {
   ScreenVertex v;
@@ -149,10 +162,8 @@ inline ScreenVertex to_screen(const Vec4& p, Viewport viewport) {
   // Viewport transform (GL 2.1, 2.11.1) with y flipped: row 0 is the top.
   double sx = (double(p.x) * inv_w * 0.5 + 0.5) * viewport.width;
   double sy = (0.5 - double(p.y) * inv_w * 0.5) * viewport.height;
-  // Round to nearest (ties to even): one instruction, where llround is a call.
-  // The guard band keeps both within int32.
-  v.x = int32_t(std::llrint(sx * double(kSubpixelOne)));
-  v.y = int32_t(std::llrint(sy * double(kSubpixelOne)));
+  v.x = snap_to_grid(sx * double(kSubpixelOne));
+  v.y = snap_to_grid(sy * double(kSubpixelOne));
   v.z = std::clamp(float(double(p.z) * inv_w * 0.5 + 0.5), 0.0f, 1.0f);
   v.inv_w = float(inv_w);
   return v;
